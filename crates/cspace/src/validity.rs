@@ -1,0 +1,324 @@
+//! State validity and motion validity, independent of how collisions are computed.
+//!
+//! Planners ask two questions: *is this state valid?* and *is the straight motion (the
+//! space's interpolation) between two states valid?* [`StateValidityChecker`] answers the
+//! first; the collision crate implements it for its scenes and robots, and a closure
+//! works too. [`SpaceInformation`] bundles a space with a checker and answers the second
+//! by OMPL's discrete motion validation: the motion is cut into
+//! `n = ⌈d(a, b) / (resolution · maximum extent)⌉` segments, the end state is checked
+//! first, then the interior states in bisection order (coarse to fine), so that an
+//! invalid motion is usually rejected after few checks. It counts every check.
+//!
+//! # Example
+//! ```
+//! use piano_cspace::{RealVectorSpace, validity::SpaceInformation};
+//! use std::sync::Arc;
+//!
+//! let plane = RealVectorSpace::new([0.0, 0.0], [10.0, 10.0]).unwrap();
+//! // A wall at 4 ≤ x ≤ 6 with a gap at y > 8.
+//! let wall = |s: &[f64; 2]| !(s[0] >= 4.0 && s[0] <= 6.0 && s[1] <= 8.0);
+//! let si = SpaceInformation::new(plane, Arc::new(wall));
+//! assert!(si.is_valid(&[1.0, 1.0]));
+//! assert!(!si.check_motion(&[1.0, 1.0], &[9.0, 1.0]));
+//! assert!(si.check_motion(&[1.0, 9.0], &[9.0, 9.0]));
+//! assert!(si.counts().state_checks > 0);
+//! ```
+
+use crate::{Real, StateSpace};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicU64, Ordering};
+
+/// Decides whether a state is valid (collision-free, and anything else the problem asks).
+///
+/// Bounds are checked by [`SpaceInformation`] before the checker is asked, so a checker
+/// may assume its input is inside the space's bounds.
+pub trait StateValidityChecker<State>: Send + Sync {
+    /// Whether `state` is valid.
+    fn is_valid(&self, state: &State) -> bool;
+
+    /// The distance from `state` to the nearest obstacle, where the checker can compute
+    /// it (the maximum-clearance objective needs it); `None` otherwise.
+    fn clearance(&self, _state: &State) -> Option<Real> {
+        None
+    }
+}
+
+impl<State, F> StateValidityChecker<State> for F
+where
+    F: Fn(&State) -> bool + Send + Sync,
+{
+    fn is_valid(&self, state: &State) -> bool {
+        self(state)
+    }
+}
+
+/// How many checks were made.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct ValidityCounts {
+    /// State validity checks (each interior state of a motion counts once).
+    pub state_checks: u64,
+    /// Motion checks.
+    pub motion_checks: u64,
+}
+
+/// The result of checking a motion from its start onwards.
+#[derive(Clone, Debug, PartialEq)]
+pub enum MotionCheck<State> {
+    /// Every checked state is valid.
+    Valid,
+    /// The motion became invalid. `last_valid` is the last valid state before the first
+    /// invalid one, at fraction `last_valid_fraction` of the motion (0 when even the
+    /// first step after the start is invalid); the first invalid state is at
+    /// `first_invalid_fraction`.
+    Invalid {
+        /// The last valid state along the motion.
+        last_valid: State,
+        /// Where it lies, as a fraction of the motion.
+        last_valid_fraction: Real,
+        /// Where the first invalid state lies, as a fraction of the motion.
+        first_invalid_fraction: Real,
+    },
+}
+
+/// A state space together with its validity checker and motion resolution: everything a
+/// planner needs to know about where it may go (OMPL's `SpaceInformation`).
+pub struct SpaceInformation<S: StateSpace> {
+    space: S,
+    checker: Arc<dyn StateValidityChecker<S::State>>,
+    resolution: Real,
+    longest_valid_segment: Real,
+    state_checks: AtomicU64,
+    motion_checks: AtomicU64,
+}
+
+impl<S: StateSpace> SpaceInformation<S> {
+    /// OMPL's default motion resolution: 1% of the space's maximum extent.
+    pub const DEFAULT_RESOLUTION: Real = 0.01;
+
+    /// The space with this checker, at the default resolution.
+    pub fn new(space: S, checker: Arc<dyn StateValidityChecker<S::State>>) -> Self {
+        Self::with_resolution(space, checker, Self::DEFAULT_RESOLUTION)
+    }
+
+    /// The space with this checker, checking motions every `resolution × maximum extent`.
+    pub fn with_resolution(
+        space: S,
+        checker: Arc<dyn StateValidityChecker<S::State>>,
+        resolution: Real,
+    ) -> Self {
+        let resolution = if resolution.is_finite() && resolution > 0.0 {
+            resolution
+        } else {
+            Self::DEFAULT_RESOLUTION
+        };
+        let longest_valid_segment = resolution * space.maximum_extent();
+        Self {
+            space,
+            checker,
+            resolution,
+            longest_valid_segment,
+            state_checks: AtomicU64::new(0),
+            motion_checks: AtomicU64::new(0),
+        }
+    }
+
+    /// The state space.
+    #[inline]
+    pub fn space(&self) -> &S {
+        &self.space
+    }
+
+    /// The validity checker.
+    pub fn checker(&self) -> &Arc<dyn StateValidityChecker<S::State>> {
+        &self.checker
+    }
+
+    /// The motion resolution as a fraction of the maximum extent.
+    pub fn resolution(&self) -> Real {
+        self.resolution
+    }
+
+    /// The longest segment a motion check leaves unchecked (resolution × extent).
+    pub fn longest_valid_segment(&self) -> Real {
+        self.longest_valid_segment
+    }
+
+    /// The same space and checker at another resolution (counters start at zero).
+    pub fn at_resolution(&self, resolution: Real) -> Self
+    where
+        S: Clone,
+    {
+        Self::with_resolution(self.space.clone(), self.checker.clone(), resolution)
+    }
+
+    /// Whether the state is inside the bounds and valid. Counts one state check.
+    #[inline]
+    pub fn is_valid(&self, state: &S::State) -> bool {
+        self.state_checks.fetch_add(1, Ordering::Relaxed);
+        self.space.satisfies_bounds(state) && self.checker.is_valid(state)
+    }
+
+    /// The distance between two states, in the space's metric.
+    #[inline]
+    pub fn distance(&self, a: &S::State, b: &S::State) -> Real {
+        self.space.distance(a, b)
+    }
+
+    /// The number of segments a motion from `a` to `b` is cut into (at least 1).
+    #[inline]
+    pub fn motion_segments(&self, a: &S::State, b: &S::State) -> usize {
+        let d = self.space.distance(a, b);
+        ((d / self.longest_valid_segment).ceil() as usize).max(1)
+    }
+
+    /// Whether the motion from `a` (assumed valid, as OMPL assumes) to `b` is valid: `b`
+    /// first, then the interior states in bisection order.
+    pub fn check_motion(&self, a: &S::State, b: &S::State) -> bool {
+        self.motion_checks.fetch_add(1, Ordering::Relaxed);
+        if !self.is_valid(b) {
+            return false;
+        }
+        let n = self.motion_segments(a, b);
+        if n < 2 {
+            return true;
+        }
+        // Every interior index j ∈ [1, n) is an odd multiple of exactly one power of two;
+        // visiting the powers from large to small checks the midpoint first, then the
+        // quarter points, and so on, without a queue.
+        let mut stride = 1usize << (usize::BITS - 1 - (n - 1).leading_zeros());
+        let inv = 1.0 / n as Real;
+        while stride >= 1 {
+            let mut j = stride;
+            while j < n {
+                let s = self.space.interpolate(a, b, j as Real * inv);
+                if !self.is_valid(&s) {
+                    return false;
+                }
+                j += 2 * stride;
+            }
+            stride /= 2;
+        }
+        true
+    }
+
+    /// Checks the motion from `a` towards `b` in order from the start, and reports where
+    /// it first became invalid (OMPL's `checkMotion` with `lastValid`).
+    pub fn check_motion_until(&self, a: &S::State, b: &S::State) -> MotionCheck<S::State> {
+        self.motion_checks.fetch_add(1, Ordering::Relaxed);
+        let n = self.motion_segments(a, b);
+        let inv = 1.0 / n as Real;
+        let mut last_valid = a.clone();
+        for j in 1..=n {
+            let t = j as Real * inv;
+            let s = if j == n {
+                b.clone()
+            } else {
+                self.space.interpolate(a, b, t)
+            };
+            if !self.is_valid(&s) {
+                return MotionCheck::Invalid {
+                    last_valid,
+                    last_valid_fraction: (j - 1) as Real * inv,
+                    first_invalid_fraction: t,
+                };
+            }
+            last_valid = s;
+        }
+        MotionCheck::Valid
+    }
+
+    /// Whether every motion of the path is valid, and its first state too.
+    pub fn check_path(&self, path: &[S::State]) -> bool {
+        match path.first() {
+            None => false,
+            Some(first) => {
+                self.is_valid(first) && path.windows(2).all(|w| self.check_motion(&w[0], &w[1]))
+            }
+        }
+    }
+
+    /// The checks made so far.
+    pub fn counts(&self) -> ValidityCounts {
+        ValidityCounts {
+            state_checks: self.state_checks.load(Ordering::Relaxed),
+            motion_checks: self.motion_checks.load(Ordering::Relaxed),
+        }
+    }
+
+    /// Sets the counters back to zero.
+    pub fn reset_counts(&self) {
+        self.state_checks.store(0, Ordering::Relaxed);
+        self.motion_checks.store(0, Ordering::Relaxed);
+    }
+
+    /// The length of a path in the space's metric.
+    pub fn path_length(&self, path: &[S::State]) -> Real {
+        path.windows(2)
+            .map(|w| self.space.distance(&w[0], &w[1]))
+            .sum()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::RealVectorSpace;
+    use std::collections::HashSet;
+    use std::sync::Mutex;
+
+    #[test]
+    fn bisection_visits_every_interior_state_once_end_first() {
+        let plane = RealVectorSpace::new([0.0, 0.0], [100.0, 0.0]).unwrap();
+        let seen = Arc::new(Mutex::new(Vec::new()));
+        let log = seen.clone();
+        let si = SpaceInformation::with_resolution(
+            plane,
+            Arc::new(move |s: &[f64; 2]| {
+                log.lock().unwrap().push(s[0]);
+                true
+            }),
+            0.01, // segments of length 1
+        );
+        assert!(si.check_motion(&[0.0, 0.0], &[13.0, 0.0]));
+        let seen = seen.lock().unwrap().clone();
+        assert_eq!(seen[0], 13.0, "the end state is checked first");
+        assert_eq!(seen[1], 8.0, "then the largest power-of-two midpoint");
+        let set: HashSet<i64> = seen.iter().map(|x| x.round() as i64).collect();
+        assert_eq!(set.len(), 13);
+        assert_eq!(seen.len(), 13);
+        assert!((1..=13).all(|j| set.contains(&j)));
+        assert_eq!(
+            si.counts(),
+            ValidityCounts {
+                state_checks: 13,
+                motion_checks: 1
+            }
+        );
+    }
+
+    #[test]
+    fn check_until_reports_the_first_invalid_state() {
+        let line = RealVectorSpace::new([0.0], [100.0]).unwrap();
+        let si = SpaceInformation::with_resolution(line, Arc::new(|s: &[f64; 1]| s[0] < 4.5), 0.01);
+        match si.check_motion_until(&[0.0], &[10.0]) {
+            MotionCheck::Invalid {
+                last_valid,
+                last_valid_fraction,
+                first_invalid_fraction,
+            } => {
+                assert_eq!(last_valid, [4.0]);
+                assert!((last_valid_fraction - 0.4).abs() < 1e-12);
+                assert!((first_invalid_fraction - 0.5).abs() < 1e-12);
+            }
+            MotionCheck::Valid => panic!("the motion crosses x = 4.5"),
+        }
+        assert_eq!(si.check_motion_until(&[0.0], &[4.0]), MotionCheck::Valid);
+    }
+
+    #[test]
+    fn out_of_bounds_states_are_invalid() {
+        let plane = RealVectorSpace::new([0.0, 0.0], [1.0, 1.0]).unwrap();
+        let si = SpaceInformation::new(plane, Arc::new(|_: &[f64; 2]| true));
+        assert!(!si.is_valid(&[2.0, 0.5]));
+    }
+}
