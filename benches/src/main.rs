@@ -1,0 +1,78 @@
+//! # piano-bench — the benchmark runner behind `cargo xtask bench`
+//!
+//! ```text
+//! cargo xtask bench --suite SUITE [--data DIR] [--out DIR] [--runs N] [--time-limit S]
+//!                   [--planners a,b,c] [--jobs N] [--seed N] [--configs a,b] [--solvers a,b]
+//! ```
+//!
+//! Each suite is a module of `suites/`; it reads its problems (from the project's
+//! fixtures or from `--data`), runs every configuration, seeds each run reproducibly from
+//! `--seed` and the run index, shows a progress bar on stderr, and writes its outputs
+//! under `--out` (default `bench-results/<suite>/`). No file is read inside a timed region.
+
+mod report;
+mod suites;
+
+use clap::Parser;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// Options shared by every suite; a suite ignores those it does not use.
+#[derive(Parser, Debug, Clone)]
+#[command(name = "piano-bench", about = "piano's benchmark runner")]
+pub struct BenchArgs {
+    /// Which suite to run.
+    #[arg(long)]
+    pub suite: String,
+    /// Folder of external problems (for example ../shared/benchmarks/omplapp).
+    #[arg(long)]
+    pub data: Option<PathBuf>,
+    /// Output folder (default: bench-results/<suite>).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Runs per planner and problem.
+    #[arg(long, default_value_t = 10)]
+    pub runs: usize,
+    /// Time limit per run, in seconds.
+    #[arg(long = "time-limit", default_value_t = 10.0)]
+    pub time_limit: f64,
+    /// Comma-separated planner names.
+    #[arg(long, value_delimiter = ',')]
+    pub planners: Vec<String>,
+    /// Comma-separated configurations (task planning: e.g. gbfs-hff,astar-hmax,sat).
+    #[arg(long, value_delimiter = ',')]
+    pub configs: Vec<String>,
+    /// Comma-separated solver names (planning under uncertainty).
+    #[arg(long, value_delimiter = ',')]
+    pub solvers: Vec<String>,
+    /// Only problems whose name contains one of these (comma-separated).
+    #[arg(long, value_delimiter = ',')]
+    pub problems: Vec<String>,
+    /// Parallel runs (1 = sequential, the default, for clean timings).
+    #[arg(long, default_value_t = 1)]
+    pub jobs: usize,
+    /// Base seed; run i of a configuration uses seed + i.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// A peer to run side by side where the suite supports it (a binary or tool path).
+    #[arg(long)]
+    pub peer: Option<PathBuf>,
+}
+
+impl BenchArgs {
+    /// The output folder for this suite.
+    pub fn out_dir(&self) -> PathBuf {
+        self.out.clone().unwrap_or_else(|| PathBuf::from("bench-results").join(&self.suite))
+    }
+}
+
+fn main() -> ExitCode {
+    let args = BenchArgs::parse();
+    match suites::run(&args) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(message) => {
+            eprintln!("piano-bench: {message}");
+            ExitCode::from(2)
+        }
+    }
+}

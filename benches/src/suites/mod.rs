@@ -1,0 +1,16 @@
+//! The suites. Each module has `pub fn run(args: &BenchArgs) -> Result<(), String>`.
+
+use crate::BenchArgs;
+
+/// The suites this runner knows, with a one-line description each.
+pub const SUITES: &[(&str, &str)] = &[];
+
+/// Runs the suite named in `args`.
+pub fn run(args: &BenchArgs) -> Result<(), String> {
+    match args.suite.as_str() {
+        other => Err(format!(
+            "unknown suite {other:?}; known suites: {}",
+            SUITES.iter().map(|(n, d)| format!("\n  {n:<12} {d}")).collect::<String>()
+        )),
+    }
+}

@@ -1,0 +1,70 @@
+//! # piano — the command-line front end
+//!
+//! One subcommand per job; each lives in its own module under `cmd/`. Exit status: 0 when
+//! the job succeeded (a path or plan was found), 1 when it ran but found nothing, 2 for
+//! bad input (the message on stderr names the file and what is wrong).
+//!
+//! ```text
+//! piano demo                          solve the bundled default problem, write piano-demo.svg
+//! piano plan SCENE [--planner NAME] [--time S] [--iterations N] [--seed N] [--json] [--svg FILE]
+//! piano check FILE... | --all DIR     parse files and check their start and goal
+//! ```
+
+mod cmd;
+mod error;
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+pub use error::CliError;
+
+/// piano: motion planning from bug algorithms to POMDPs.
+#[derive(Parser)]
+#[command(name = "piano", version, about, long_about = None, propagate_version = true)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Parse input files and check that their start and goal are valid.
+    Check(cmd::check::Args),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Check(args) => cmd::check::run(args),
+    };
+    match result {
+        Ok(outcome) => outcome.exit_code(),
+        Err(error) => {
+            eprintln!("piano: {error}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+/// What a subcommand achieved, mapped to the exit status.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Outcome {
+    /// The job succeeded: exit 0.
+    Success,
+    /// The job ran but found no solution: exit 1.
+    NotFound,
+}
+
+impl Outcome {
+    fn exit_code(self) -> ExitCode {
+        match self {
+            Outcome::Success => ExitCode::SUCCESS,
+            Outcome::NotFound => ExitCode::from(1),
+        }
+    }
+
+    /// `Success` when `found`, else `NotFound`.
+    pub fn from_found(found: bool) -> Self {
+        if found { Outcome::Success } else { Outcome::NotFound }
+    }
+}
