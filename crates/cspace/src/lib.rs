@@ -50,6 +50,7 @@ pub mod arm;
 pub mod cobstacle;
 mod compound;
 pub mod conformance;
+pub mod problem;
 mod real_vector;
 mod se2;
 mod se3;

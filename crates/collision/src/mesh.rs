@@ -1,0 +1,103 @@
+//! Triangle meshes and the Wavefront `.obj` reader.
+
+use crate::CollisionError;
+use piano_geom::{Aabb3, Triangle3, Vec3};
+use std::path::Path;
+
+/// A triangle mesh: vertices and triangles as index triples.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TriangleMesh {
+    /// Vertex positions.
+    pub vertices: Vec<Vec3>,
+    /// Triangles, as indices into `vertices`.
+    pub triangles: Vec<[u32; 3]>,
+}
+
+impl TriangleMesh {
+    /// A mesh from vertices and triangles; fails on an out-of-range index, a non-finite
+    /// vertex or an empty triangle list.
+    pub fn new(vertices: Vec<Vec3>, triangles: Vec<[u32; 3]>) -> Result<Self, CollisionError> {
+        if triangles.is_empty() {
+            return Err(CollisionError::Geometry("the mesh has no triangles".into()));
+        }
+        if let Some((i, v)) = vertices.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+            return Err(CollisionError::Geometry(format!(
+                "vertex {i} is not finite: {v:?}"
+            )));
+        }
+        let n = vertices.len() as u32;
+        if let Some((i, t)) = triangles
+            .iter()
+            .enumerate()
+            .find(|(_, t)| t.iter().any(|&k| k >= n))
+        {
+            return Err(CollisionError::Geometry(format!(
+                "triangle {i} refers to vertex {:?}, but there are only {n} vertices",
+                t
+            )));
+        }
+        Ok(Self {
+            vertices,
+            triangles,
+        })
+    }
+
+    /// Reads a Wavefront `.obj` file (all objects merged; polygons triangulated).
+    pub fn load_obj(path: &Path) -> Result<Self, CollisionError> {
+        let options = tobj::LoadOptions {
+            triangulate: true,
+            single_index: true,
+            ..Default::default()
+        };
+        let (models, _materials) =
+            tobj::load_obj(path, &options).map_err(|e| CollisionError::File {
+                path: path.display().to_string(),
+                message: format!("cannot read the OBJ mesh: {e}"),
+            })?;
+        let mut vertices = Vec::new();
+        let mut triangles = Vec::new();
+        for m in &models {
+            let base = vertices.len() as u32;
+            let mesh = &m.mesh;
+            for p in mesh.positions.chunks_exact(3) {
+                vertices.push(Vec3::new(p[0] as f64, p[1] as f64, p[2] as f64));
+            }
+            for t in mesh.indices.chunks_exact(3) {
+                triangles.push([base + t[0], base + t[1], base + t[2]]);
+            }
+        }
+        Self::new(vertices, triangles).map_err(|e| CollisionError::File {
+            path: path.display().to_string(),
+            message: e.to_string(),
+        })
+    }
+
+    /// The mesh with every vertex moved by `offset`.
+    pub fn translated(&self, offset: Vec3) -> Self {
+        Self {
+            vertices: self.vertices.iter().map(|&v| v + offset).collect(),
+            triangles: self.triangles.clone(),
+        }
+    }
+
+    /// The bounding box.
+    pub fn aabb(&self) -> Aabb3 {
+        Aabb3::from_points(self.vertices.iter().copied())
+    }
+
+    /// Triangle `i`.
+    pub fn triangle(&self, i: usize) -> Triangle3 {
+        let [a, b, c] = self.triangles[i];
+        Triangle3::new(
+            self.vertices[a as usize],
+            self.vertices[b as usize],
+            self.vertices[c as usize],
+        )
+    }
+
+    /// The parry triangle mesh (with its own BVH).
+    pub fn to_parry(&self) -> Result<parry3d_f64::shape::TriMesh, CollisionError> {
+        parry3d_f64::shape::TriMesh::new(self.vertices.clone(), self.triangles.clone())
+            .map_err(|e| CollisionError::Geometry(format!("cannot build the triangle mesh: {e:?}")))
+    }
+}
