@@ -1,0 +1,520 @@
+//! Grounding: from a PDDL [`Domain`] and [`Problem`] to a ground [`Task`], instantiating
+//! only what is reachable in the delete relaxation.
+//!
+//! The algorithm is a semi-naive fixpoint (the way Datalog engines evaluate rules): a
+//! queue holds the facts not yet processed, starting with the initial state. Processing a
+//! fact `f` matches it against every positive precondition atom of every schema with the
+//! same predicate, then completes the binding by a backtracking join over the facts
+//! processed so far (always joining next the atom with the most bound arguments, through
+//! an index by predicate, argument position and object). Every binding found instantiates
+//! an action whose add effects join the queue. A binding is found exactly when the last of
+//! its precondition facts is processed, so the work is proportional to the reachable
+//! actions, never to all type-correct instantiations.
+//!
+//! Static predicates (never in an effect) are evaluated during the join and do not appear
+//! in the task. Negative preconditions are ignored for reachability (the relaxation) and
+//! kept in the operators, except those on facts that are never reachable (always true).
+
+use crate::pddl::{CostExpr, Domain, Literal, Problem, Term};
+use crate::task::{Operator, Task};
+use crate::TampError;
+use std::collections::{HashMap, HashSet, VecDeque};
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum T {
+    P(usize),
+    O(u32),
+}
+
+#[derive(Clone, Debug)]
+struct CAtom {
+    pred: u32,
+    args: Vec<T>,
+}
+
+struct Schema {
+    params: Vec<Vec<usize>>, // allowed types per parameter
+    pos: Vec<CAtom>,
+    neg: Vec<CAtom>,
+    eq: Vec<(bool, T, T)>,
+    add: Vec<CAtom>,
+    del: Vec<CAtom>,
+}
+
+const NONE: u32 = u32::MAX;
+
+struct Grounder<'a> {
+    schemas: &'a [Schema],
+    obj_is: &'a [Vec<bool>], // [type][object]
+    type_objects: &'a [Vec<u32>],
+    facts: Vec<(u32, Vec<u32>)>,
+    fact_id: HashMap<(u32, Vec<u32>), u32>,
+    by_pred: Vec<Vec<u32>>,
+    by_arg: Vec<Vec<Vec<Vec<u32>>>>, // [pred][position][object] -> processed facts
+    queue: VecDeque<u32>,
+    actions: Vec<(usize, Vec<u32>)>,
+    action_seen: HashSet<(usize, Vec<u32>)>,
+    static_pred: &'a [bool],
+    init_static: HashSet<(u32, Vec<u32>)>,
+}
+
+impl Grounder<'_> {
+    fn intern(&mut self, pred: u32, args: Vec<u32>) {
+        if !self.fact_id.contains_key(&(pred, args.clone())) {
+            let id = self.facts.len() as u32;
+            self.facts.push((pred, args.clone()));
+            self.fact_id.insert((pred, args), id);
+            self.queue.push_back(id);
+        }
+    }
+
+    fn type_ok(&self, s: usize, p: usize, o: u32) -> bool {
+        self.schemas[s].params[p].iter().any(|&t| self.obj_is[t][o as usize])
+    }
+
+    fn process(&mut self, f: u32, triggers: &[Vec<(usize, usize)>]) {
+        let (pred, args) = self.facts[f as usize].clone();
+        self.by_pred[pred as usize].push(f);
+        for (pos, &o) in args.iter().enumerate() {
+            self.by_arg[pred as usize][pos][o as usize].push(f);
+        }
+        for &(s, j) in &triggers[pred as usize] {
+            let schema = &self.schemas[s];
+            let mut binding = vec![NONE; schema.params.len()];
+            if !self.unify(s, &schema.pos[j].args, &args, &mut binding).is_some() {
+                continue;
+            }
+            let mut matched = vec![false; schema.pos.len()];
+            matched[j] = true;
+            self.join(s, &mut binding, &mut matched);
+        }
+    }
+
+    /// Binds `atom` to `args`; returns the parameters newly bound (to undo), or `None`.
+    fn unify(&self, s: usize, atom: &[T], args: &[u32], binding: &mut [u32]) -> Option<Vec<usize>> {
+        let mut newly = Vec::new();
+        for (t, &o) in atom.iter().zip(args) {
+            let ok = match *t {
+                T::O(c) => c == o,
+                T::P(p) => {
+                    if binding[p] == NONE {
+                        if self.type_ok(s, p, o) {
+                            binding[p] = o;
+                            newly.push(p);
+                            true
+                        } else {
+                            false
+                        }
+                    } else {
+                        binding[p] == o
+                    }
+                }
+            };
+            if !ok {
+                for &p in &newly {
+                    binding[p] = NONE;
+                }
+                return None;
+            }
+        }
+        Some(newly)
+    }
+
+    fn join(&mut self, s: usize, binding: &mut Vec<u32>, matched: &mut Vec<bool>) {
+        let schema = &self.schemas[s];
+        // The unmatched atom with the most bound arguments.
+        let mut best: Option<(usize, usize)> = None;
+        for (i, a) in schema.pos.iter().enumerate() {
+            if matched[i] {
+                continue;
+            }
+            let bound = a.args.iter().filter(|t| matches!(t, T::O(_)) || matches!(t, T::P(p) if binding[*p] != NONE)).count();
+            if best.is_none_or(|(_, b)| bound > b) {
+                best = Some((i, bound));
+            }
+        }
+        let Some((i, _)) = best else {
+            self.complete(s, binding, 0);
+            return;
+        };
+        let atom = &schema.pos[i];
+        let pred = atom.pred as usize;
+        // The shortest candidate list among the bound positions.
+        let mut cands: &[u32] = &self.by_pred[pred];
+        for (pos, t) in atom.args.iter().enumerate() {
+            let o = match *t {
+                T::O(c) => c,
+                T::P(p) if binding[p] != NONE => binding[p],
+                _ => continue,
+            };
+            let l = &self.by_arg[pred][pos][o as usize];
+            if l.len() < cands.len() {
+                cands = l;
+            }
+        }
+        let cands: Vec<u32> = cands.to_vec();
+        matched[i] = true;
+        let atom_args = atom.args.clone();
+        for c in cands {
+            let args = self.facts[c as usize].1.clone();
+            if let Some(newly) = self.unify(s, &atom_args, &args, binding) {
+                self.join(s, binding, matched);
+                for p in newly {
+                    binding[p] = NONE;
+                }
+            }
+        }
+        matched[i] = false;
+    }
+
+    /// Enumerates parameters not bound by any positive precondition, then emits.
+    fn complete(&mut self, s: usize, binding: &mut Vec<u32>, from: usize) {
+        let schema = &self.schemas[s];
+        if let Some(p) = (from..binding.len()).find(|&p| binding[p] == NONE) {
+            let mut objs: Vec<u32> = schema.params[p].iter().flat_map(|&t| self.type_objects[t].iter().copied()).collect();
+            objs.sort_unstable();
+            objs.dedup();
+            for o in objs {
+                binding[p] = o;
+                self.complete(s, binding, p + 1);
+            }
+            binding[p] = NONE;
+            return;
+        }
+        let val = |t: T| match t {
+            T::O(c) => c,
+            T::P(p) => binding[p],
+        };
+        for &(positive, a, b) in &schema.eq {
+            if (val(a) == val(b)) != positive {
+                return;
+            }
+        }
+        for n in &schema.neg {
+            if self.static_pred[n.pred as usize] {
+                let args: Vec<u32> = n.args.iter().map(|&t| val(t)).collect();
+                if self.init_static.contains(&(n.pred, args)) {
+                    return;
+                }
+            }
+        }
+        let key = (s, binding.clone());
+        if self.action_seen.contains(&key) {
+            return;
+        }
+        self.action_seen.insert(key.clone());
+        let adds: Vec<(u32, Vec<u32>)> = schema.add.iter().map(|a| (a.pred, a.args.iter().map(|&t| val(t)).collect())).collect();
+        self.actions.push(key);
+        for (p, args) in adds {
+            self.intern(p, args);
+        }
+    }
+}
+
+/// Grounds `problem` over `domain`.
+///
+/// # Guarantees
+/// The task contains exactly the facts and operators reachable in the delete relaxation
+/// (negative preconditions ignored); its plans are exactly the plans of the PDDL task.
+/// Facts and operators are sorted (predicate/schema order, then argument objects in
+/// declaration order), so the result does not depend on hashing.
+///
+/// # Complexity
+/// Proportional to the number of reachable ground actions times the join work per
+/// action (bounded by the candidate list lengths), plus the facts.
+///
+/// # Errors
+/// [`TampError::Parse`] (in the domain's file) when a cost function has no value in the
+/// problem's `:init`.
+pub fn ground(domain: &Domain, problem: &Problem) -> Result<Task, TampError> {
+    // Objects: domain constants, then the problem's objects.
+    let mut obj_names: Vec<String> = Vec::new();
+    let mut obj_index: HashMap<String, u32> = HashMap::new();
+    let mut obj_decl: Vec<Vec<String>> = Vec::new();
+    for o in domain.constants.iter().chain(problem.objects.iter()) {
+        match obj_index.get(&o.name) {
+            Some(&i) => obj_decl[i as usize].extend(o.types.iter().cloned()),
+            None => {
+                obj_index.insert(o.name.clone(), obj_names.len() as u32);
+                obj_names.push(o.name.clone());
+                obj_decl.push(o.types.clone());
+            }
+        }
+    }
+    // Types and their closure.
+    let mut type_names: Vec<String> = vec!["object".into()];
+    for t in &domain.types {
+        if !type_names.contains(&t.name) {
+            type_names.push(t.name.clone());
+        }
+    }
+    let type_index: HashMap<String, usize> = type_names.iter().enumerate().map(|(i, n)| (n.clone(), i)).collect();
+    let parents: Vec<Vec<usize>> = type_names
+        .iter()
+        .map(|n| {
+            domain
+                .types
+                .iter()
+                .filter(|t| &t.name == n)
+                .flat_map(|t| t.types.iter().filter_map(|p| type_index.get(p).copied()))
+                .collect()
+        })
+        .collect();
+    let ancestors = |t: usize| -> Vec<usize> {
+        let mut seen = vec![false; type_names.len()];
+        let mut stack = vec![t];
+        while let Some(x) = stack.pop() {
+            if !seen[x] {
+                seen[x] = true;
+                stack.extend(parents[x].iter().copied());
+            }
+        }
+        seen[0] = true; // everything is an object
+        (0..type_names.len()).filter(|&i| seen[i]).collect()
+    };
+    let mut obj_is = vec![vec![false; obj_names.len()]; type_names.len()];
+    for (o, decl) in obj_decl.iter().enumerate() {
+        for t in decl {
+            if let Some(&ti) = type_index.get(t) {
+                for a in ancestors(ti) {
+                    obj_is[a][o] = true;
+                }
+            }
+        }
+        obj_is[0][o] = true;
+    }
+    let type_objects: Vec<Vec<u32>> =
+        obj_is.iter().map(|row| row.iter().enumerate().filter(|(_, b)| **b).map(|(o, _)| o as u32).collect()).collect();
+
+    // Predicates.
+    let pred_names: Vec<String> = domain.predicates.iter().map(|p| p.name.clone()).collect();
+    let pred_index: HashMap<&str, u32> = pred_names.iter().enumerate().map(|(i, n)| (n.as_str(), i as u32)).collect();
+    let mut static_pred = vec![true; pred_names.len()];
+    for a in &domain.actions {
+        for e in a.add.iter().chain(a.del.iter()) {
+            static_pred[pred_index[e.predicate.as_str()] as usize] = false;
+        }
+    }
+    let cterm = |t: &Term| match t {
+        Term::Param(i) => T::P(*i),
+        Term::Object(n) => T::O(obj_index[n]),
+    };
+    let catom = |a: &crate::pddl::Atom| CAtom { pred: pred_index[a.predicate.as_str()], args: a.args.iter().map(cterm).collect() };
+    let schemas: Vec<Schema> = domain
+        .actions
+        .iter()
+        .map(|a| {
+            let mut s = Schema {
+                params: a.params.iter().map(|p| p.types.iter().filter_map(|t| type_index.get(t).copied()).collect()).collect(),
+                pos: Vec::new(),
+                neg: Vec::new(),
+                eq: Vec::new(),
+                add: a.add.iter().map(catom).collect(),
+                del: a.del.iter().map(catom).collect(),
+            };
+            for l in &a.precondition {
+                match l {
+                    Literal::Atom { positive: true, atom } => s.pos.push(catom(atom)),
+                    Literal::Atom { positive: false, atom } => s.neg.push(catom(atom)),
+                    Literal::Equal { positive, a, b } => s.eq.push((*positive, cterm(a), cterm(b))),
+                }
+            }
+            s
+        })
+        .collect();
+    let mut triggers: Vec<Vec<(usize, usize)>> = vec![Vec::new(); pred_names.len()];
+    for (si, s) in schemas.iter().enumerate() {
+        for (j, a) in s.pos.iter().enumerate() {
+            triggers[a.pred as usize].push((si, j));
+        }
+    }
+    let arity: Vec<usize> = domain.predicates.iter().map(|p| p.params.len()).collect();
+    let mut g = Grounder {
+        schemas: &schemas,
+        obj_is: &obj_is,
+        type_objects: &type_objects,
+        facts: Vec::new(),
+        fact_id: HashMap::new(),
+        by_pred: vec![Vec::new(); pred_names.len()],
+        by_arg: arity.iter().map(|&k| vec![vec![Vec::new(); obj_names.len()]; k]).collect(),
+        queue: VecDeque::new(),
+        actions: Vec::new(),
+        action_seen: HashSet::new(),
+        static_pred: &static_pred,
+        init_static: HashSet::new(),
+    };
+    for a in &problem.init {
+        let p = pred_index[a.predicate.as_str()];
+        let args: Vec<u32> = a.args.iter().map(|n| obj_index[n]).collect();
+        if static_pred[p as usize] {
+            g.init_static.insert((p, args.clone()));
+        }
+        g.intern(p, args);
+    }
+    // Schemas without positive preconditions fire once, unconditionally.
+    for (si, s) in schemas.iter().enumerate() {
+        if s.pos.is_empty() {
+            let mut binding = vec![NONE; s.params.len()];
+            g.complete(si, &mut binding, 0);
+        }
+    }
+    while let Some(f) = g.queue.pop_front() {
+        g.process(f, &triggers);
+    }
+
+    // Keep the fluent facts, sorted.
+    let mut fluent: Vec<u32> = (0..g.facts.len() as u32).filter(|&f| !static_pred[g.facts[f as usize].0 as usize]).collect();
+    fluent.sort_by(|&a, &b| g.facts[a as usize].cmp(&g.facts[b as usize]));
+    let mut new_id: HashMap<(u32, Vec<u32>), u32> = HashMap::new();
+    let mut facts = Vec::with_capacity(fluent.len());
+    let mut fact_atoms = Vec::with_capacity(fluent.len());
+    for (i, &f) in fluent.iter().enumerate() {
+        let (p, args) = &g.facts[f as usize];
+        new_id.insert((*p, args.clone()), i as u32);
+        let names: Vec<String> = args.iter().map(|&o| obj_names[o as usize].clone()).collect();
+        facts.push(if names.is_empty() {
+            format!("({})", pred_names[*p as usize])
+        } else {
+            format!("({} {})", pred_names[*p as usize], names.join(" "))
+        });
+        fact_atoms.push((pred_names[*p as usize].clone(), names));
+    }
+
+    let unit_cost = !problem.minimize_total_cost;
+    let fvalues: HashMap<(&str, Vec<u32>), u64> =
+        problem.function_values.iter().map(|(n, args, v)| ((n.as_str(), args.iter().map(|a| obj_index[a]).collect()), *v)).collect();
+
+    let mut actions = std::mem::take(&mut g.actions);
+    actions.sort();
+    let mut operators = Vec::with_capacity(actions.len());
+    for (si, binding) in actions {
+        let s = &schemas[si];
+        let a = &domain.actions[si];
+        let inst = |atom: &CAtom| -> (u32, Vec<u32>) {
+            (
+                atom.pred,
+                atom.args
+                    .iter()
+                    .map(|t| match *t {
+                        T::O(c) => c,
+                        T::P(p) => binding[p],
+                    })
+                    .collect(),
+            )
+        };
+        let mut pre: Vec<u32> = s.pos.iter().filter(|x| !static_pred[x.pred as usize]).map(|x| new_id[&inst(x)]).collect();
+        let mut pre_neg: Vec<u32> =
+            s.neg.iter().filter(|x| !static_pred[x.pred as usize]).filter_map(|x| new_id.get(&inst(x)).copied()).collect();
+        let mut add: Vec<u32> = s.add.iter().map(|x| new_id[&inst(x)]).collect();
+        let mut del: Vec<u32> = s.del.iter().filter_map(|x| new_id.get(&inst(x)).copied()).collect();
+        for v in [&mut pre, &mut pre_neg, &mut add, &mut del] {
+            v.sort_unstable();
+            v.dedup();
+        }
+        del.retain(|f| add.binary_search(f).is_err());
+        if pre_neg.iter().any(|f| pre.binary_search(f).is_ok()) {
+            continue; // contradictory precondition: never applicable
+        }
+        let cost = if unit_cost {
+            1
+        } else {
+            match &a.cost {
+                None => 0,
+                Some(CostExpr::Constant(c)) => *c,
+                Some(CostExpr::Function { name, args }) => {
+                    let key: Vec<u32> = args
+                        .iter()
+                        .map(|t| match cterm(t) {
+                            T::O(c) => c,
+                            T::P(p) => binding[p],
+                        })
+                        .collect();
+                    match fvalues.get(&(name.as_str(), key.clone())) {
+                        Some(&v) => v,
+                        None => {
+                            let names: Vec<&str> = key.iter().map(|&o| obj_names[o as usize].as_str()).collect();
+                            return Err(TampError::Parse {
+                                file: problem.file.clone(),
+                                line: 1,
+                                column: 1,
+                                message: format!(
+                                    "no value for `({name} {})` in `:init`, needed by action `{}` ({}:{}:{})",
+                                    names.join(" "),
+                                    a.name,
+                                    domain.file,
+                                    a.pos.line,
+                                    a.pos.column
+                                ),
+                            });
+                        }
+                    }
+                }
+            }
+        };
+        let names: Vec<&str> = binding.iter().map(|&o| obj_names[o as usize].as_str()).collect();
+        let name = if names.is_empty() { format!("({})", a.name) } else { format!("({} {})", a.name, names.join(" ")) };
+        operators.push(Operator { name, pre, pre_neg, add, del, cost });
+    }
+
+    let mut init: Vec<u32> = problem
+        .init
+        .iter()
+        .filter_map(|a| new_id.get(&(pred_index[a.predicate.as_str()], a.args.iter().map(|n| obj_index[n]).collect())).copied())
+        .collect();
+    init.sort_unstable();
+    init.dedup();
+    let mut goal = Vec::new();
+    let mut goal_neg = Vec::new();
+    let mut goal_reachable = true;
+    for l in &problem.goal {
+        match l {
+            Literal::Atom { positive, atom } => {
+                let p = pred_index[atom.predicate.as_str()];
+                let args: Vec<u32> = atom
+                    .args
+                    .iter()
+                    .map(|t| match t {
+                        Term::Object(n) => obj_index[n],
+                        Term::Param(_) => unreachable!("goals have no parameters"),
+                    })
+                    .collect();
+                if static_pred[p as usize] {
+                    if g.init_static.contains(&(p, args)) != *positive {
+                        goal_reachable = false;
+                    }
+                } else {
+                    match (new_id.get(&(p, args)), positive) {
+                        (Some(&f), true) => goal.push(f),
+                        (None, true) => goal_reachable = false,
+                        (Some(&f), false) => goal_neg.push(f),
+                        (None, false) => {}
+                    }
+                }
+            }
+            Literal::Equal { positive, a, b } => {
+                if (a == b) != *positive {
+                    goal_reachable = false;
+                }
+            }
+        }
+    }
+    goal.sort_unstable();
+    goal.dedup();
+    goal_neg.sort_unstable();
+    goal_neg.dedup();
+    if goal.iter().any(|f| goal_neg.binary_search(f).is_ok()) {
+        goal_reachable = false;
+    }
+    Ok(Task {
+        domain: domain.name.clone(),
+        problem: problem.name.clone(),
+        facts,
+        fact_atoms,
+        operators,
+        init,
+        goal,
+        goal_neg,
+        goal_reachable,
+        unit_cost,
+    })
+}

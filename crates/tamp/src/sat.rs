@@ -1,0 +1,528 @@
+//! SATPlan: planning as satisfiability (Kautz and Selman).
+//!
+//! For a horizon k the formula has a variable for every fact at every step 0..=k and for
+//! every operator at every step 0..k, and these clauses:
+//!
+//! * **initial state** at step 0: unit clauses (every fact true or false);
+//! * **goal** at step k (passed as assumptions, so one solver serves every k);
+//! * **operator axioms**: `a@t → p@t` for each precondition p (`¬p@t` for negative ones),
+//!   `a@t → e@t+1` for each add effect, `a@t → ¬d@t+1` for each delete effect;
+//! * **explanatory frame axioms**: `p@t ∧ ¬p@t+1 → ∨{a@t : a deletes p}` and
+//!   `¬p@t ∧ p@t+1 → ∨{a@t : a adds p}`;
+//! * **operator exclusion**: *complete exclusion* (at most one operator per step, the
+//!   sequential encoding; written as a sequential-counter at-most-one, equivalent to the
+//!   pairwise clauses and linear in size), or the parallel **∀-step** encoding that
+//!   excludes only pairs that interfere (one deletes a precondition or add effect of the
+//!   other), so that every ordering of a step's operators is executable.
+//!
+//! The horizon grows from the planning-graph bound (the step where all goals first appear
+//! in the relaxation) until the formula is satisfiable. Facts and operators not yet
+//! reachable in the relaxation at a step get no variable there (they are false), which
+//! prunes the formula without changing its models. With complete exclusion the first
+//! satisfiable horizon is the length of a shortest plan.
+//!
+//! The solver is [batsat](https://crates.io/crates/batsat) (a pure-Rust MiniSat), used
+//! incrementally: clauses of step k are added to the same solver, and the goal of horizon
+//! k enters as assumptions.
+
+use crate::search::{Limits, Termination};
+use crate::task::Task;
+use batsat::{lbool, Callbacks, Lit, SolverInterface, SolverOpts};
+use std::collections::HashSet;
+use std::fmt::Write as _;
+use std::time::Instant;
+
+/// The exclusion axioms.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SatEncoding {
+    /// Complete exclusion: one operator per step; the horizon is the plan length.
+    Sequential,
+    /// ∀-step parallel plans: non-interfering operators may share a step.
+    ForallStep,
+}
+
+/// Parameters of [`satplan`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SatParams {
+    /// Exclusion axioms.
+    pub encoding: SatEncoding,
+    /// The largest horizon tried.
+    pub max_steps: usize,
+    /// Time budget (checked by the solver while it works).
+    pub limits: Limits,
+}
+
+impl Default for SatParams {
+    fn default() -> Self {
+        SatParams { encoding: SatEncoding::Sequential, max_steps: 200, limits: Limits::default() }
+    }
+}
+
+/// How [`satplan`] ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SatStatus {
+    /// A plan was found at the horizon [`SatResult::steps`].
+    Solved,
+    /// Every horizon up to [`SatParams::max_steps`] is unsatisfiable: no plan within that many steps.
+    NoPlanWithin(usize),
+    /// The time limit was reached.
+    LimitReached,
+}
+
+/// The result of [`satplan`].
+#[derive(Clone, Debug)]
+pub struct SatResult {
+    /// How it ended.
+    pub status: SatStatus,
+    /// The plan (operator indices); empty unless solved.
+    pub plan: Vec<usize>,
+    /// The satisfiable horizon (the plan length for the sequential encoding).
+    pub steps: usize,
+    /// Variables in the final formula.
+    pub variables: usize,
+    /// Clauses in the final formula.
+    pub clauses: usize,
+    /// Horizons handed to the solver.
+    pub solve_calls: usize,
+}
+
+/// A destination for clauses: the solver, or a DIMACS text.
+trait Sink {
+    fn new_var(&mut self) -> u32;
+    fn clause(&mut self, lits: &[i32]);
+}
+
+/// Literals are DIMACS-style: `v` or `-v`, variables from 1.
+struct Encoder<'t> {
+    task: &'t Task,
+    encoding: SatEncoding,
+    fact_level: Vec<usize>,
+    op_level: Vec<usize>,
+    fact_var: Vec<Vec<u32>>, // [t][f], 0 = none (false)
+    op_var: Vec<Vec<u32>>,   // [t][o], 0 = none
+    adders: Vec<Vec<u32>>,
+    deleters: Vec<Vec<u32>>,
+    interfere: Vec<(u32, u32)>,
+    layers: usize,
+    clauses: usize,
+    vars: usize,
+}
+
+const UNREACHED: usize = usize::MAX;
+
+impl<'t> Encoder<'t> {
+    fn new(task: &'t Task, encoding: SatEncoding) -> Self {
+        let nf = task.facts.len();
+        // Planning-graph levels (unit-cost h_max from the initial state).
+        let mut fact_level = vec![UNREACHED; nf];
+        let mut op_level = vec![UNREACHED; task.operators.len()];
+        for &f in &task.init {
+            fact_level[f as usize] = 0;
+        }
+        let mut level = 0;
+        loop {
+            let mut changed = false;
+            let mut newly = Vec::new();
+            for (o, op) in task.operators.iter().enumerate() {
+                if op_level[o] == UNREACHED && op.pre.iter().all(|&p| fact_level[p as usize] <= level) {
+                    op_level[o] = level;
+                    for &e in &op.add {
+                        if fact_level[e as usize] == UNREACHED {
+                            newly.push(e);
+                        }
+                    }
+                    changed = true;
+                }
+            }
+            for e in newly {
+                if fact_level[e as usize] == UNREACHED {
+                    fact_level[e as usize] = level + 1;
+                }
+            }
+            if !changed {
+                break;
+            }
+            level += 1;
+        }
+        let mut adders = vec![Vec::new(); nf];
+        let mut deleters = vec![Vec::new(); nf];
+        for (o, op) in task.operators.iter().enumerate() {
+            for &e in &op.add {
+                adders[e as usize].push(o as u32);
+            }
+            for &d in &op.del {
+                deleters[d as usize].push(o as u32);
+            }
+        }
+        let mut interfere = Vec::new();
+        if encoding == SatEncoding::ForallStep {
+            let mut needs = vec![Vec::new(); nf];
+            let mut needs_not = vec![Vec::new(); nf];
+            for (o, op) in task.operators.iter().enumerate() {
+                for &p in op.pre.iter().chain(op.add.iter()) {
+                    needs[p as usize].push(o as u32);
+                }
+                for &p in &op.pre_neg {
+                    needs_not[p as usize].push(o as u32);
+                }
+            }
+            let mut set = HashSet::new();
+            for f in 0..nf {
+                for &a in &deleters[f] {
+                    for &b in &needs[f] {
+                        if a != b {
+                            set.insert((a.min(b), a.max(b)));
+                        }
+                    }
+                }
+                for &a in &adders[f] {
+                    for &b in &needs_not[f] {
+                        if a != b {
+                            set.insert((a.min(b), a.max(b)));
+                        }
+                    }
+                }
+            }
+            interfere = set.into_iter().collect();
+            interfere.sort_unstable();
+        }
+        Encoder {
+            task,
+            encoding,
+            fact_level,
+            op_level,
+            fact_var: Vec::new(),
+            op_var: Vec::new(),
+            adders,
+            deleters,
+            interfere,
+            layers: 0,
+            clauses: 0,
+            vars: 0,
+        }
+    }
+
+    /// The first horizon at which every goal fact can hold.
+    fn lower_bound(&self) -> Option<usize> {
+        self.task.goal.iter().map(|&g| self.fact_level[g as usize]).try_fold(0usize, |m, l| (l != UNREACHED).then_some(m.max(l)))
+    }
+
+    fn add(&mut self, sink: &mut dyn Sink, lits: &[i32]) {
+        self.clauses += 1;
+        sink.clause(lits);
+    }
+
+    fn var(&mut self, sink: &mut dyn Sink) -> u32 {
+        self.vars += 1;
+        sink.new_var()
+    }
+
+    /// Adds fact layer 0 and the initial state.
+    fn layer0(&mut self, sink: &mut dyn Sink) {
+        let nf = self.task.facts.len();
+        let mut row = vec![0u32; nf];
+        for f in 0..nf {
+            if self.fact_level[f] == 0 {
+                row[f] = self.var(sink);
+                self.add(sink, &[row[f] as i32]);
+            }
+        }
+        self.fact_var.push(row);
+        self.layers = 1;
+    }
+
+    /// Adds operator step t = layers-1 and fact layer t+1.
+    fn next_layer(&mut self, sink: &mut dyn Sink) {
+        let t = self.layers - 1;
+        let nf = self.task.facts.len();
+        let no = self.task.operators.len();
+        let mut frow = vec![0u32; nf];
+        for (f, v) in frow.iter_mut().enumerate() {
+            if self.fact_level[f] <= t + 1 {
+                *v = self.var(sink);
+            }
+        }
+        let mut orow = vec![0u32; no];
+        for (o, v) in orow.iter_mut().enumerate() {
+            if self.op_level[o] <= t {
+                *v = self.var(sink);
+            }
+        }
+        let cur = self.fact_var[t].clone();
+        let task = self.task;
+        // operator axioms
+        for o in 0..no {
+            let a = orow[o] as i32;
+            if a == 0 {
+                continue;
+            }
+            let op = &task.operators[o];
+            for &p in &op.pre {
+                let v = cur[p as usize] as i32;
+                debug_assert!(v != 0);
+                self.add(sink, &[-a, v]);
+            }
+            for &p in &op.pre_neg {
+                let v = cur[p as usize] as i32;
+                if v != 0 {
+                    self.add(sink, &[-a, -v]);
+                }
+            }
+            for &e in &op.add {
+                self.add(sink, &[-a, frow[e as usize] as i32]);
+            }
+            for &d in &op.del {
+                let v = frow[d as usize] as i32;
+                if v != 0 {
+                    self.add(sink, &[-a, -v]);
+                }
+            }
+        }
+        // explanatory frame axioms
+        let mut lits = Vec::new();
+        for f in 0..nf {
+            let (p0, p1) = (cur[f] as i32, frow[f] as i32);
+            if p1 == 0 {
+                continue;
+            }
+            if p0 != 0 {
+                lits.clear();
+                lits.extend([-p0, p1]);
+                lits.extend(self.deleters[f].iter().map(|&o| orow[o as usize] as i32).filter(|&v| v != 0));
+                let c = lits.clone();
+                self.add(sink, &c);
+            }
+            lits.clear();
+            if p0 != 0 {
+                lits.push(p0);
+            }
+            lits.push(-p1);
+            lits.extend(self.adders[f].iter().map(|&o| orow[o as usize] as i32).filter(|&v| v != 0));
+            let c = lits.clone();
+            self.add(sink, &c);
+        }
+        // exclusion
+        let active: Vec<i32> = orow.iter().filter(|&&v| v != 0).map(|&v| v as i32).collect();
+        match self.encoding {
+            SatEncoding::Sequential => {
+                if active.len() <= 8 {
+                    for i in 0..active.len() {
+                        for j in i + 1..active.len() {
+                            self.add(sink, &[-active[i], -active[j]]);
+                        }
+                    }
+                } else {
+                    // Sinz's sequential counter: s_i = "some of x_1..x_i is true".
+                    let n = active.len();
+                    let s: Vec<i32> = (0..n - 1).map(|_| self.var(sink) as i32).collect();
+                    self.add(sink, &[-active[0], s[0]]);
+                    for i in 1..n - 1 {
+                        self.add(sink, &[-active[i], s[i]]);
+                        self.add(sink, &[-s[i - 1], s[i]]);
+                        self.add(sink, &[-active[i], -s[i - 1]]);
+                    }
+                    self.add(sink, &[-active[n - 1], -s[n - 2]]);
+                }
+            }
+            SatEncoding::ForallStep => {
+                let pairs = std::mem::take(&mut self.interfere);
+                for &(a, b) in &pairs {
+                    let (va, vb) = (orow[a as usize] as i32, orow[b as usize] as i32);
+                    if va != 0 && vb != 0 {
+                        self.add(sink, &[-va, -vb]);
+                    }
+                }
+                self.interfere = pairs;
+            }
+        }
+        self.fact_var.push(frow);
+        self.op_var.push(orow);
+        self.layers += 1;
+    }
+
+    /// The goal literals at horizon k, or `None` when a goal fact cannot hold there.
+    fn goal_lits(&self, k: usize) -> Option<Vec<i32>> {
+        let row = &self.fact_var[k];
+        let mut out = Vec::new();
+        for &g in &self.task.goal {
+            match row[g as usize] {
+                0 => return None,
+                v => out.push(v as i32),
+            }
+        }
+        for &g in &self.task.goal_neg {
+            if row[g as usize] != 0 {
+                out.push(-(row[g as usize] as i32));
+            }
+        }
+        Some(out)
+    }
+}
+
+struct BatSink<'s, C: Callbacks> {
+    solver: &'s mut batsat::Solver<C>,
+}
+
+impl<C: Callbacks> Sink for BatSink<'_, C> {
+    fn new_var(&mut self) -> u32 {
+        self.solver.new_var_default().idx() + 1
+    }
+
+    fn clause(&mut self, lits: &[i32]) {
+        let mut c: Vec<Lit> = lits.iter().map(|&l| lit(l)).collect();
+        self.solver.add_clause_reuse(&mut c);
+    }
+}
+
+fn lit(l: i32) -> Lit {
+    Lit::new(batsat::Var::unsafe_from_idx(l.unsigned_abs() - 1), l > 0)
+}
+
+struct Deadline {
+    until: Option<Instant>,
+}
+
+impl Callbacks for Deadline {
+    fn stop(&self) -> bool {
+        self.until.is_some_and(|u| Instant::now() >= u)
+    }
+}
+
+/// Plans by SAT: grows the horizon from the relaxation's bound until the encoding is
+/// satisfiable, then reads the plan off the model.
+///
+/// # Guarantees
+/// The plan is executable and reaches the goal (∀-step plans in any order within a
+/// step; the operators of a step are listed in index order). With
+/// [`SatEncoding::Sequential`] its length is the minimum over all plans. Deterministic
+/// (batsat's default seed). [`SatStatus::NoPlanWithin`] is a proof that no plan of at
+/// most that many steps exists.
+///
+/// # Complexity
+/// The formula at horizon k has O(k·(|F| + |O|)) variables and O(k·Σ(|pre| + |eff|))
+/// clauses (plus the interfering pairs for ∀-step); each horizon is an NP-complete
+/// satisfiability problem.
+///
+/// # References
+/// Kautz and Selman, "Planning as satisfiability", ECAI 1992, and "Pushing the envelope",
+/// AAAI 1996 (explanatory frame axioms); Rintanen, Heljanko and Niemelä, "Planning as
+/// satisfiability: parallel plans and algorithms for plan search", AIJ 2006 (∀-step);
+/// Sinz, "Towards an optimal CNF encoding of Boolean cardinality constraints", CP 2005.
+pub fn satplan(task: &Task, params: &SatParams) -> SatResult {
+    let term = Termination::start(params.limits);
+    let until = term.remaining().map(|r| Instant::now() + r);
+    let mut solver = batsat::Solver::new(SolverOpts::default(), Deadline { until });
+    let mut enc = Encoder::new(task, params.encoding);
+    let mut result =
+        SatResult { status: SatStatus::NoPlanWithin(params.max_steps), plan: Vec::new(), steps: 0, variables: 0, clauses: 0, solve_calls: 0 };
+    let bound = if task.goal_reachable { enc.lower_bound() } else { None };
+    let Some(bound) = bound else {
+        return result;
+    };
+    enc.layer0(&mut BatSink { solver: &mut solver });
+    for k in 0..=params.max_steps {
+        while enc.layers <= k {
+            enc.next_layer(&mut BatSink { solver: &mut solver });
+        }
+        result.variables = enc.vars;
+        result.clauses = enc.clauses;
+        if term.out_of_time() {
+            result.status = SatStatus::LimitReached;
+            return result;
+        }
+        if k < bound {
+            continue;
+        }
+        let Some(goal) = enc.goal_lits(k) else { continue };
+        let assumptions: Vec<Lit> = goal.iter().map(|&l| lit(l)).collect();
+        result.solve_calls += 1;
+        let r = solver.solve_limited(&assumptions);
+        if r == lbool::TRUE {
+            let mut plan = Vec::new();
+            for t in 0..k {
+                for (o, &v) in enc.op_var[t].iter().enumerate() {
+                    if v != 0 && solver.value_var(batsat::Var::unsafe_from_idx(v - 1)) == lbool::TRUE {
+                        plan.push(o);
+                    }
+                }
+            }
+            result.status = SatStatus::Solved;
+            result.plan = plan;
+            result.steps = k;
+            return result;
+        }
+        if r == lbool::UNDEF {
+            result.status = SatStatus::LimitReached;
+            return result;
+        }
+        if !solver.is_ok() {
+            // Unsatisfiable without assumptions: no horizon can work.
+            result.status = SatStatus::NoPlanWithin(params.max_steps);
+            return result;
+        }
+    }
+    result
+}
+
+struct DimacsSink {
+    vars: u32,
+    body: String,
+}
+
+impl Sink for DimacsSink {
+    fn new_var(&mut self) -> u32 {
+        self.vars += 1;
+        self.vars
+    }
+
+    fn clause(&mut self, lits: &[i32]) {
+        for l in lits {
+            let _ = write!(self.body, "{l} ");
+        }
+        self.body.push_str("0\n");
+    }
+}
+
+/// The SATPlan formula for horizon `k` (goal as unit clauses) in DIMACS CNF, with comment
+/// lines naming each variable (`c fact@t ...`, `c op@t ...`), for an external solver.
+pub fn dimacs(task: &Task, k: usize, encoding: SatEncoding) -> String {
+    let mut enc = Encoder::new(task, encoding);
+    let mut sink = DimacsSink { vars: 0, body: String::new() };
+    enc.layer0(&mut sink);
+    while enc.layers <= k {
+        enc.next_layer(&mut sink);
+    }
+    let mut units = 0;
+    match enc.goal_lits(k) {
+        Some(g) => {
+            for l in g {
+                sink.clause(&[l]);
+                units += 1;
+            }
+        }
+        None => {
+            // A goal fact cannot hold at step k: the empty clause makes that explicit.
+            sink.body.push_str("0\n");
+            units += 1;
+        }
+    }
+    let mut out = String::new();
+    let _ = writeln!(out, "c SATPlan encoding of {} / {}, horizon {k}, {:?}", task.domain, task.problem, encoding);
+    for (t, row) in enc.fact_var.iter().enumerate() {
+        for (f, &v) in row.iter().enumerate() {
+            if v != 0 {
+                let _ = writeln!(out, "c {v} {}@{t}", task.facts[f]);
+            }
+        }
+    }
+    for (t, row) in enc.op_var.iter().enumerate() {
+        for (o, &v) in row.iter().enumerate() {
+            if v != 0 {
+                let _ = writeln!(out, "c {v} {}@{t}", task.operators[o].name);
+            }
+        }
+    }
+    let _ = writeln!(out, "p cnf {} {}", sink.vars, enc.clauses + units);
+    out.push_str(&sink.body);
+    out
+}
