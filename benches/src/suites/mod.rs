@@ -2,12 +2,15 @@
 
 use crate::BenchArgs;
 
+pub mod pddl;
+
 /// The suites this runner knows, with a one-line description each.
-pub const SUITES: &[(&str, &str)] = &[];
+pub const SUITES: &[(&str, &str)] = &[("pddl", "classical planning on PDDL domains, piano vs Fast Downward and pyperplan")];
 
 /// Runs the suite named in `args`.
 pub fn run(args: &BenchArgs) -> Result<(), String> {
     match args.suite.as_str() {
+        "pddl" => pddl::run(args),
         other => Err(format!(
             "unknown suite {other:?}; known suites: {}",
             SUITES.iter().map(|(n, d)| format!("\n  {n:<12} {d}")).collect::<String>()

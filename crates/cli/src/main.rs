@@ -8,6 +8,7 @@
 //! piano demo                          solve the bundled default problem, write piano-demo.svg
 //! piano plan SCENE [--planner NAME] [--time S] [--iterations N] [--seed N] [--json] [--svg FILE]
 //! piano check FILE... | --all DIR     parse files and check their start and goal
+//! piano pddl DOMAIN PROBLEM [--search astar|gbfs|bfs|wastar|sat] [--heuristic hff|hadd|hmax|lmcut|blind] [--json]
 //! ```
 
 mod cmd;
@@ -28,14 +29,23 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// Solve the bundled default problem (the Piano Mover's Problem) and write a picture.
+    Demo(cmd::demo::Args),
+    /// Plan a path for the robot of a scene file.
+    Plan(cmd::plan::Args),
     /// Parse input files and check that their start and goal are valid.
     Check(cmd::check::Args),
+    /// Classical planning on a PDDL domain and problem (search or SATPlan).
+    Pddl(cmd::pddl::Args),
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
+        Command::Demo(args) => cmd::demo::run(args),
+        Command::Plan(args) => cmd::plan::run(args),
         Command::Check(args) => cmd::check::run(args),
+        Command::Pddl(args) => cmd::pddl::run(args),
     };
     match result {
         Ok(outcome) => outcome.exit_code(),

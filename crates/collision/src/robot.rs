@@ -43,6 +43,19 @@ impl StateValidityChecker<[Real; 2]> for PointRobot {
         !self.world.contains_point(Vec2::new(s[0], s[1]))
     }
 
+    /// Exact: the segment may not touch any obstacle.
+    fn segment_is_valid(&self, a: &[Real; 2], b: &[Real; 2]) -> Option<bool> {
+        let (a, b) = (Vec2::from(*a), Vec2::from(*b));
+        if a == b {
+            return Some(self.is_valid(&a.to_array()));
+        }
+        Some(
+            !self
+                .world
+                .intersects(&Pose2::IDENTITY, &Segment2d::new(a, b)),
+        )
+    }
+
     fn clearance(&self, s: &[Real; 2]) -> Option<Real> {
         Some(self.world.distance_to_point(Vec2::new(s[0], s[1])))
     }
@@ -73,6 +86,12 @@ impl StateValidityChecker<[Real; 2]> for DiscRobot {
     #[inline]
     fn is_valid(&self, s: &[Real; 2]) -> bool {
         !self.world.intersects(&pose2(s[0], s[1], 0.0), &self.ball)
+    }
+
+    /// Exact: the disc sweeps a capsule, which may not touch any obstacle.
+    fn segment_is_valid(&self, a: &[Real; 2], b: &[Real; 2]) -> Option<bool> {
+        let capsule = parry2d_f64::shape::Capsule::new(Vec2::from(*a), Vec2::from(*b), self.radius);
+        Some(!self.world.intersects(&Pose2::IDENTITY, &capsule))
     }
 
     fn clearance(&self, s: &[Real; 2]) -> Option<Real> {

@@ -769,16 +769,17 @@ impl Scene {
         checker: Arc<dyn StateValidityChecker<S::State>>,
     ) -> Result<PlanningProblem<S>, SceneError> {
         let start = space
-            .from_coordinates(&self.start)
+            .state_from_coordinates(&self.start)
             .map_err(|e| self.err("start", e.to_string()))?;
         let goal = space
-            .from_coordinates(&self.goal)
+            .state_from_coordinates(&self.goal)
             .map_err(|e| self.err("goal", e.to_string()))?;
-        let si = Arc::new(SpaceInformation::with_resolution(
-            space,
-            checker,
-            self.resolution,
-        ));
+        let mut si = SpaceInformation::with_resolution(space, checker, self.resolution);
+        if self.kind == SpaceKind::R2 {
+            // Points and discs translating in the plane: their motions are checked exactly.
+            si = si.with_exact_segments();
+        }
+        let si = Arc::new(si);
         Ok(PlanningProblem {
             si,
             start,

@@ -12,7 +12,10 @@ use proptest::prelude::*;
 use rand::RngExt;
 use std::sync::Arc;
 
-fn disc_world() -> (Arc<World2>, Vec<(Vec2, f64)>, Vec<(Vec2, Vec2)>) {
+/// Circles (centre, radius) and axis-aligned boxes (centre, half extents).
+type DiscWorld = (Arc<World2>, Vec<(Vec2, f64)>, Vec<(Vec2, Vec2)>);
+
+fn disc_world() -> DiscWorld {
     let circles = vec![(Vec2::new(2.0, 2.0), 1.0), (Vec2::new(6.0, 3.0), 0.5)];
     let boxes = vec![
         (Vec2::new(4.0, 7.0), Vec2::new(1.5, 0.5)),
@@ -118,7 +121,7 @@ fn polygon_robot_matches_the_exact_edge_test() {
         let s = Se2::new(
             rng.random_range(0.0..10.0),
             rng.random_range(0.0..10.0),
-            rng.random_range(-3.14..3.14),
+            rng.random_range(-3.1..3.1),
         );
         let placed = robot.placed(&s);
         if polys.iter().any(|p| boundary_gap(&placed, p) < 1e-7)
@@ -151,7 +154,7 @@ fn chain_matches_the_exact_edge_test() {
     let mut rng = seeded_rng(5);
     let mut checked = 0;
     for _ in 0..3000 {
-        let q: [f64; 3] = std::array::from_fn(|_| rng.random_range(-3.14..3.14));
+        let q: [f64; 3] = std::array::from_fn(|_| rng.random_range(-3.1..3.1));
         let links = chain.link_polygons(&q);
         let grazing =
             |a: &Polygon, b: &Polygon| boundary_gap(a, b) < 1e-7 && !a.interiors_overlap(b);

@@ -158,14 +158,14 @@ mod tests {
         // whose first link points at it (for a reach of 2).
         let arm = PlanarArm::new(Vec2::ZERO, vec![1.0, 1.0]);
         let wall = Polygon::rectangle(Vec2::new(1.5, -0.25), Vec2::new(3.0, 0.25));
-        let r = arm_cspace_raster(&arm, &[wall.clone()], 64);
+        let r = arm_cspace_raster(&arm, std::slice::from_ref(&wall), 64);
         let frac = r.blocked_fraction();
         assert!(frac > 0.0 && frac < 0.5, "{frac}");
         // Straight out at θ = 0 reaches x = 2: blocked. Folded back (θ₂ = π): free.
         let cell = |a: Real| ((a + PI) / TAU * 64.0) as usize;
         assert!(r.is_blocked(cell(0.0), cell(0.0)));
         assert!(!r.is_blocked(cell(PI / 2.0), cell(0.0)));
-        assert!(arm.skeleton_collides(&[0.0, 0.0], &[wall.clone()]));
+        assert!(arm.skeleton_collides(&[0.0, 0.0], std::slice::from_ref(&wall)));
         assert!(!arm.skeleton_collides(&[0.0, PI * 0.99], &[wall]));
     }
 }

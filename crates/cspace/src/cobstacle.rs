@@ -41,9 +41,7 @@ pub fn minkowski_sum_convex(a: &Polygon, b: &Polygon) -> Polygon {
         let cross = ea.perp_dot(eb);
         let (advance_a, advance_b) = if i >= n {
             (false, true)
-        } else if j >= m {
-            (true, false)
-        } else if cross > 0.0 {
+        } else if j >= m || cross > 0.0 {
             (true, false)
         } else if cross < 0.0 {
             (false, true)

@@ -141,7 +141,7 @@ impl<A: StateSpace, B: StateSpace> StateSpace for CompoundSpace<A, B> {
         self.second.write_coordinates(&s.1, out);
     }
 
-    fn from_coordinates(&self, c: &[Real]) -> Result<Self::State, CspaceError> {
+    fn state_from_coordinates(&self, c: &[Real]) -> Result<Self::State, CspaceError> {
         let n = self.first.coordinate_count();
         if c.len() != self.coordinate_count() {
             return Err(CspaceError::WrongCoordinateCount {
@@ -151,8 +151,8 @@ impl<A: StateSpace, B: StateSpace> StateSpace for CompoundSpace<A, B> {
             });
         }
         Ok((
-            self.first.from_coordinates(&c[..n])?,
-            self.second.from_coordinates(&c[n..])?,
+            self.first.state_from_coordinates(&c[..n])?,
+            self.second.state_from_coordinates(&c[n..])?,
         ))
     }
 

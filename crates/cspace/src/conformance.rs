@@ -135,7 +135,7 @@ pub fn check_states<S: StateSpace>(
     // Bounds enforcement: result in bounds, idempotent, a no-op inside the bounds.
     let coords = space.coordinates(b);
     let stretched: Vec<Real> = coords.iter().map(|x| 3.0 * x + 1.0).collect();
-    if let Ok(mut wild) = space.from_coordinates(&stretched) {
+    if let Ok(mut wild) = space.state_from_coordinates(&stretched) {
         space.enforce_bounds(&mut wild);
         if !space.satisfies_bounds(&wild) {
             return fail("enforce_bounds result inside bounds", format!("{wild:?}"));
@@ -158,7 +158,7 @@ pub fn check_states<S: StateSpace>(
         );
     }
     // Coordinates round trip.
-    match space.from_coordinates(&coords) {
+    match space.state_from_coordinates(&coords) {
         Ok(back) if space.distance(&back, b) <= TOLERANCE * scale => {}
         Ok(back) => {
             return fail(

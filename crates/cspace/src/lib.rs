@@ -196,7 +196,7 @@ pub trait StateSpace: Send + Sync {
 
     /// The state with these coordinates (the inverse of [`Self::write_coordinates`]);
     /// angles are wrapped and quaternions normalised, positions are not clamped.
-    fn from_coordinates(&self, coordinates: &[Real]) -> Result<Self::State, CspaceError>;
+    fn state_from_coordinates(&self, coordinates: &[Real]) -> Result<Self::State, CspaceError>;
 
     /// Whether [`Self::interpolate`] follows a geodesic of [`Self::distance`], so that
     /// `d(a, interpolate(a, b, t)) = t·d(a, b)`. True for every built-in space.

@@ -109,8 +109,8 @@ impl<const N: usize> StateSpace for RealVectorSpace<N> {
 
     #[inline]
     fn enforce_bounds(&self, s: &mut [Real; N]) {
-        for i in 0..N {
-            s[i] = s[i].clamp(self.low[i], self.high[i]);
+        for (x, (lo, hi)) in s.iter_mut().zip(self.low.iter().zip(&self.high)) {
+            *x = x.clamp(*lo, *hi);
         }
     }
 
@@ -135,7 +135,7 @@ impl<const N: usize> StateSpace for RealVectorSpace<N> {
         out.extend_from_slice(s);
     }
 
-    fn from_coordinates(&self, c: &[Real]) -> Result<[Real; N], CspaceError> {
+    fn state_from_coordinates(&self, c: &[Real]) -> Result<[Real; N], CspaceError> {
         check_coordinates(c, N, "one value per axis")?;
         Ok(std::array::from_fn(|i| c[i]))
     }

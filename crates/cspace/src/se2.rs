@@ -174,7 +174,7 @@ impl StateSpace for SE2Space {
         out.extend_from_slice(&[s.x, s.y, s.theta]);
     }
 
-    fn from_coordinates(&self, c: &[Real]) -> Result<Se2, CspaceError> {
+    fn state_from_coordinates(&self, c: &[Real]) -> Result<Se2, CspaceError> {
         check_coordinates(c, 3, "x, y, theta")?;
         Ok(Se2::new(c[0], c[1], c[2]))
     }

@@ -177,9 +177,9 @@ impl StateSpace for SE3Space {
         SO3Space.write_coordinates(&s.rotation, out);
     }
 
-    fn from_coordinates(&self, c: &[Real]) -> Result<Se3, CspaceError> {
+    fn state_from_coordinates(&self, c: &[Real]) -> Result<Se3, CspaceError> {
         check_coordinates(c, 7, "x, y, z, qx, qy, qz, qw")?;
-        let q = SO3Space.from_coordinates(&c[3..7])?;
+        let q = SO3Space.state_from_coordinates(&c[3..7])?;
         Ok(Se3 {
             position: Vec3::new(c[0], c[1], c[2]),
             rotation: q,

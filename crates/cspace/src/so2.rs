@@ -82,7 +82,7 @@ impl StateSpace for SO2Space {
         out.push(*s);
     }
 
-    fn from_coordinates(&self, c: &[Real]) -> Result<Real, CspaceError> {
+    fn state_from_coordinates(&self, c: &[Real]) -> Result<Real, CspaceError> {
         check_coordinates(c, 1, "angle")?;
         Ok(wrap_angle(c[0]))
     }

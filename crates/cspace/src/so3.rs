@@ -164,7 +164,7 @@ impl StateSpace for SO3Space {
         out.extend_from_slice(&[s.x, s.y, s.z, s.w]);
     }
 
-    fn from_coordinates(&self, c: &[Real]) -> Result<Quat, CspaceError> {
+    fn state_from_coordinates(&self, c: &[Real]) -> Result<Quat, CspaceError> {
         check_coordinates(c, 4, "qx, qy, qz, qw")?;
         let q = Quat::from_xyzw(c[0], c[1], c[2], c[3]);
         let len = q.length();

@@ -105,7 +105,7 @@ impl<const N: usize> StateSpace for TorusSpace<N> {
         out.extend_from_slice(s);
     }
 
-    fn from_coordinates(&self, c: &[Real]) -> Result<[Real; N], CspaceError> {
+    fn state_from_coordinates(&self, c: &[Real]) -> Result<[Real; N], CspaceError> {
         check_coordinates(c, N, "one angle per axis")?;
         Ok(std::array::from_fn(|i| wrap_angle(c[i])))
     }

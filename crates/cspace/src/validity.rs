@@ -41,6 +41,16 @@ pub trait StateValidityChecker<State>: Send + Sync {
     fn clearance(&self, _state: &State) -> Option<Real> {
         None
     }
+
+    /// Whether the straight segment from `a` to `b` (linear interpolation of the
+    /// coordinates) is valid, decided exactly, where the checker can (a point or a disc
+    /// translating in the plane sweeps a segment or a capsule); `None` otherwise.
+    ///
+    /// [`SpaceInformation`] uses it only when told that its space interpolates linearly
+    /// ([`SpaceInformation::with_exact_segments`]).
+    fn segment_is_valid(&self, _a: &State, _b: &State) -> Option<bool> {
+        None
+    }
 }
 
 impl<State, F> StateValidityChecker<State> for F
@@ -87,6 +97,7 @@ pub struct SpaceInformation<S: StateSpace> {
     checker: Arc<dyn StateValidityChecker<S::State>>,
     resolution: Real,
     longest_valid_segment: Real,
+    exact_segments: bool,
     state_checks: AtomicU64,
     motion_checks: AtomicU64,
 }
@@ -117,9 +128,23 @@ impl<S: StateSpace> SpaceInformation<S> {
             checker,
             resolution,
             longest_valid_segment,
+            exact_segments: false,
             state_checks: AtomicU64::new(0),
             motion_checks: AtomicU64::new(0),
         }
+    }
+
+    /// Declares that the space interpolates coordinates linearly (R^n), so motions may be
+    /// checked exactly by the checker's [`StateValidityChecker::segment_is_valid`] where
+    /// it offers that, instead of at discrete states.
+    pub fn with_exact_segments(mut self) -> Self {
+        self.exact_segments = true;
+        self
+    }
+
+    /// Whether motions are checked exactly where the checker can.
+    pub fn uses_exact_segments(&self) -> bool {
+        self.exact_segments
     }
 
     /// The state space.
@@ -148,7 +173,9 @@ impl<S: StateSpace> SpaceInformation<S> {
     where
         S: Clone,
     {
-        Self::with_resolution(self.space.clone(), self.checker.clone(), resolution)
+        let mut si = Self::with_resolution(self.space.clone(), self.checker.clone(), resolution);
+        si.exact_segments = self.exact_segments;
+        si
     }
 
     /// Whether the state is inside the bounds and valid. Counts one state check.
@@ -177,6 +204,12 @@ impl<S: StateSpace> SpaceInformation<S> {
         self.motion_checks.fetch_add(1, Ordering::Relaxed);
         if !self.is_valid(b) {
             return false;
+        }
+        if self.exact_segments
+            && let Some(valid) = self.checker.segment_is_valid(a, b)
+        {
+            self.state_checks.fetch_add(1, Ordering::Relaxed);
+            return valid;
         }
         let n = self.motion_segments(a, b);
         if n < 2 {

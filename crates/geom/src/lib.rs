@@ -47,6 +47,7 @@ mod polygon;
 mod pose;
 mod predicates;
 mod segment;
+pub mod svg;
 mod triangle;
 
 pub use aabb::{Aabb2, Aabb3};

@@ -479,13 +479,13 @@ impl Polygon {
             let mut merged_any = false;
             'outer: for i in 0..pieces.len() {
                 for j in (i + 1)..pieces.len() {
-                    if let Some(m) = merge_along_shared_edge(&pieces[i], &pieces[j]) {
-                        if Polygon::new(m.clone()).is_convex() {
-                            pieces[i] = m;
-                            pieces.swap_remove(j);
-                            merged_any = true;
-                            break 'outer;
-                        }
+                    if let Some(m) = merge_along_shared_edge(&pieces[i], &pieces[j])
+                        && Polygon::new(m.clone()).is_convex()
+                    {
+                        pieces[i] = m;
+                        pieces.swap_remove(j);
+                        merged_any = true;
+                        break 'outer;
                     }
                 }
             }

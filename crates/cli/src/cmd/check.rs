@@ -42,7 +42,11 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
     if failures.is_empty() {
         Ok(Outcome::Success)
     } else {
-        Err(CliError::Input(format!("{} of {} files failed the check", failures.len(), checked + failures.len())))
+        Err(CliError::Input(format!(
+            "{} of {} files failed the check",
+            failures.len(),
+            checked + failures.len()
+        )))
     }
 }
 
@@ -64,6 +68,8 @@ fn kind_of(path: &std::path::Path) -> Option<&'static str> {
     let name = path.file_name()?.to_string_lossy().to_lowercase();
     if name.ends_with(".scene.json") {
         Some("scene")
+    } else if name.ends_with(".pddl") {
+        Some("pddl")
     } else {
         None
     }
@@ -72,6 +78,8 @@ fn kind_of(path: &std::path::Path) -> Option<&'static str> {
 /// Checks one file; `Ok(None)` for files of no known kind.
 fn check_file(path: &std::path::Path) -> Result<Option<String>, CliError> {
     match kind_of(path) {
+        Some("scene") => crate::cmd::plan::check_scene_file(path).map(Some),
+        Some("pddl") => crate::cmd::pddl::check_pddl_file(path).map(Some),
         _ => Ok(None),
     }
 }

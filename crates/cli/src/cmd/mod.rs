@@ -1,3 +1,6 @@
 //! One module per subcommand. Each has an `Args` (clap) and a `run(Args)`.
 
 pub mod check;
+pub mod demo;
+pub mod plan;
+pub mod pddl;

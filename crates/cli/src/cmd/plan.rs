@@ -1,0 +1,329 @@
+//! `piano plan`: plan a path for the robot of a scene file.
+
+use crate::error::write_text;
+use crate::{CliError, Outcome};
+use piano_cli::draw::{self, ChainView, DiscView, PlanPicture, PolygonView, SceneView, TopView};
+use piano_cli::planners::make_planner;
+use piano_collision::scene::{MAX_JOINTS, Robot, Scene, SpaceKind, Workspace};
+use piano_cspace::problem::PlanningProblem;
+use piano_cspace::{Real, StateSpace, seeded_rng};
+use piano_geom::Aabb2;
+use piano_sampling::{PlannerStatus, Termination};
+use serde::Serialize;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// Arguments of `piano plan`.
+#[derive(clap::Args, Debug, Clone)]
+pub struct Args {
+    /// The scene file (`*.scene.json`, see docs/scene-format.md).
+    pub scene: PathBuf,
+    /// The planner (`rrt-connect`, ...).
+    #[arg(long, default_value = "rrt-connect")]
+    pub planner: String,
+    /// Wall-time limit in seconds (default 10 when no iteration limit is given).
+    #[arg(long)]
+    pub time: Option<Real>,
+    /// Iteration limit (planner iterations; deterministic across machines).
+    #[arg(long)]
+    pub iterations: Option<u64>,
+    /// Seed of the random generator.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Print one JSON object instead of text.
+    #[arg(long)]
+    pub json: bool,
+    /// Write a picture of the scene, the planner's graph and the path.
+    #[arg(long)]
+    pub svg: Option<PathBuf>,
+    /// Override the scene's goal tolerance.
+    #[arg(long = "goal-tolerance")]
+    pub goal_tolerance: Option<Real>,
+}
+
+/// The JSON `piano plan --json` prints.
+#[derive(Serialize)]
+struct PlanReport {
+    solved: bool,
+    status: PlannerStatus,
+    planner: String,
+    problem: String,
+    space: String,
+    time_s: Real,
+    path: Option<Vec<Vec<Real>>>,
+    length: Option<Real>,
+    collision_checks: u64,
+    motion_checks: u64,
+    iterations: u64,
+    graph_states: usize,
+    seed: u64,
+}
+
+/// Runs `piano plan`.
+pub fn run(args: Args) -> Result<Outcome, CliError> {
+    let mut scene = Scene::load(&args.scene).map_err(|e| CliError::Input(e.to_string()))?;
+    if let Some(t) = args.goal_tolerance {
+        if !(t >= 0.0 && t.is_finite()) {
+            return Err(CliError::Input(format!(
+                "--goal-tolerance must be a non-negative number, got {t}"
+            )));
+        }
+        scene.goal_tolerance = t;
+    }
+    plan_scene(&scene, &args)
+}
+
+/// Plans on a loaded scene (also used by `piano demo`).
+pub fn plan_scene(scene: &Scene, args: &Args) -> Result<Outcome, CliError> {
+    let input = |e: piano_collision::scene::SceneError| CliError::Input(e.to_string());
+    match (&scene.robot, &scene.workspace) {
+        (Robot::Point(r), _) => {
+            let view = DiscView {
+                world: r.world.clone(),
+                bounds: bounds2(scene),
+                radius: 0.0,
+            };
+            plan_problem(scene.r2_problem().map_err(input)?, &view, scene, args)
+        }
+        (Robot::Disc(r), _) => {
+            let view = DiscView::disc(r, &scene.bounds_min, &scene.bounds_max);
+            plan_problem(scene.r2_problem().map_err(input)?, &view, scene, args)
+        }
+        (Robot::Polygon(r), _) => {
+            let view = PolygonView {
+                robot: r.clone(),
+                bounds: bounds2(scene),
+            };
+            plan_problem(scene.se2_problem().map_err(input)?, &view, scene, args)
+        }
+        (Robot::Sphere(r), Workspace::Spatial(w)) => {
+            let view = TopView {
+                world: w.clone(),
+                bounds: bounds2(scene),
+                robot_vertices: vec![],
+                radius: r.radius,
+            };
+            plan_problem(scene.r3_problem().map_err(input)?, &view, scene, args)
+        }
+        (Robot::Mesh(r), _) => {
+            let view = TopView::mesh(r, &scene.bounds_min, &scene.bounds_max);
+            match scene.kind {
+                SpaceKind::SE2 => {
+                    plan_problem(scene.se2_problem().map_err(input)?, &view, scene, args)
+                }
+                _ => plan_problem(scene.se3_problem().map_err(input)?, &view, scene, args),
+            }
+        }
+        (Robot::Chain(c), _) => {
+            let limits = (scene.kind == SpaceKind::Rn)
+                .then(|| (scene.bounds_min.clone(), scene.bounds_max.clone()));
+            let view = ChainView::new(c, limits);
+            macro_rules! chain {
+                ($($n:literal),*) => {
+                    match (scene.kind, c.joint_count()) {
+                        $(
+                            (SpaceKind::Rn, $n) => plan_problem(scene.rn_problem::<$n>().map_err(input)?, &view, scene, args),
+                            (SpaceKind::Tn, $n) => plan_problem(scene.tn_problem::<$n>().map_err(input)?, &view, scene, args),
+                        )*
+                        (_, n) => Err(CliError::Input(format!("{}: chains have 1 to {MAX_JOINTS} joints, this one has {n}", scene.source))),
+                    }
+                };
+            }
+            chain!(1, 2, 3, 4, 5, 6, 7, 8)
+        }
+        (Robot::Sphere(_), Workspace::Planar(_)) => {
+            unreachable!("sphere robots live in spatial scenes")
+        }
+    }
+}
+
+fn bounds2(scene: &Scene) -> Aabb2 {
+    Aabb2::new(
+        piano_geom::Vec2::new(scene.bounds_min[0], scene.bounds_min[1]),
+        piano_geom::Vec2::new(scene.bounds_max[0], scene.bounds_max[1]),
+    )
+}
+
+/// The termination condition the arguments ask for.
+pub fn termination_of(
+    time: Option<Real>,
+    iterations: Option<u64>,
+) -> Result<Termination, CliError> {
+    if let Some(t) = time {
+        if !(t > 0.0 && t.is_finite()) {
+            return Err(CliError::Input(format!(
+                "--time must be a positive number of seconds, got {t}"
+            )));
+        }
+    }
+    Ok(match (time, iterations) {
+        (None, None) => Termination::time(10.0),
+        (Some(t), None) => Termination::time(t),
+        (None, Some(n)) => Termination::iterations(n),
+        (Some(t), Some(n)) => Termination::time(t).with_iterations(n),
+    })
+}
+
+fn plan_problem<S: StateSpace + 'static>(
+    problem: PlanningProblem<S>,
+    view: &dyn SceneView<S>,
+    scene: &Scene,
+    args: &Args,
+) -> Result<Outcome, CliError> {
+    let mut planner = make_planner::<S>(&args.planner).map_err(CliError::Input)?;
+    let mut termination = termination_of(args.time, args.iterations)?;
+    let mut rng = seeded_rng(args.seed);
+    let clock = Instant::now();
+    let outcome = planner.solve(&problem, &mut termination, &mut rng);
+    let time_s = clock.elapsed().as_secs_f64();
+    let counts = problem.si.counts();
+    let space = problem.space();
+    let solved = outcome.status.is_exact();
+    let length = outcome.path.as_ref().map(|p| problem.si.path_length(p));
+    if args.json {
+        let report = PlanReport {
+            solved,
+            status: outcome.status,
+            planner: planner.name().to_string(),
+            problem: scene.name.clone(),
+            space: space.name(),
+            time_s,
+            path: outcome
+                .path
+                .as_ref()
+                .map(|p| p.iter().map(|s| space.coordinates(s)).collect()),
+            length,
+            collision_checks: counts.state_checks,
+            motion_checks: counts.motion_checks,
+            iterations: outcome.stats.iterations,
+            graph_states: outcome.stats.graph_states,
+            seed: args.seed,
+        };
+        println!(
+            "{}",
+            serde_json::to_string(&report).expect("plain data serialises")
+        );
+    } else {
+        match (&outcome.path, outcome.status) {
+            (Some(p), PlannerStatus::ExactSolution) => println!(
+                "{}: solved by {} in {:.3} s: {} states, length {:.4} ({} collision checks, {} graph states, seed {})",
+                scene.name,
+                planner.name(),
+                time_s,
+                p.len(),
+                length.unwrap_or(0.0),
+                counts.state_checks,
+                outcome.stats.graph_states,
+                args.seed
+            ),
+            (_, status) => println!(
+                "{}: no solution ({}) by {} after {:.3} s and {} iterations ({} collision checks, seed {})",
+                scene.name,
+                status_text(status),
+                planner.name(),
+                time_s,
+                outcome.stats.iterations,
+                counts.state_checks,
+                args.seed
+            ),
+        }
+    }
+    if let Some(svg_path) = &args.svg {
+        let graph = planner.graph();
+        let title = format!(
+            "{} — {} {} ({} graph states)",
+            scene.name,
+            planner.name(),
+            if solved {
+                format!("path length {:.3}", length.unwrap_or(0.0))
+            } else {
+                format!("no solution: {}", status_text(outcome.status))
+            },
+            graph.states.len()
+        );
+        let picture = PlanPicture {
+            space,
+            graph: &graph,
+            path: outcome.path.as_deref(),
+            start: &problem.start,
+            goal: problem.goal.state(),
+            title,
+        };
+        let workspace = draw::draw_plan(view, &picture);
+        let svg = match view.extra_panel(&picture) {
+            Some(panel) => piano_geom::svg::side_by_side(vec![workspace, panel], 16.0),
+            None => workspace.finish(),
+        };
+        write_text(svg_path, &svg)?;
+        if !args.json {
+            println!("picture written to {}", svg_path.display());
+        }
+    }
+    Ok(Outcome::from_found(solved))
+}
+
+/// A human description of a status.
+pub fn status_text(status: PlannerStatus) -> &'static str {
+    match status {
+        PlannerStatus::ExactSolution => "exact solution",
+        PlannerStatus::ApproximateSolution => "approximate solution only",
+        PlannerStatus::Timeout => "no solution within the budget",
+        PlannerStatus::InvalidStart => "the start state is invalid (out of bounds or in collision)",
+        PlannerStatus::InvalidGoal => "the goal state is invalid (out of bounds or in collision)",
+    }
+}
+
+/// `piano check` for scene files: parse, build the problem, check start and goal.
+pub fn check_scene_file(path: &Path) -> Result<String, CliError> {
+    let scene = Scene::load(path).map_err(|e| CliError::Input(e.to_string()))?;
+    let valid = |start_ok: bool, goal_ok: bool| -> Result<(), CliError> {
+        match (start_ok, goal_ok) {
+            (true, true) => Ok(()),
+            (false, _) => Err(CliError::Input(format!(
+                "{}: start: the start state is invalid (out of bounds or in collision)",
+                scene.source
+            ))),
+            (_, false) => Err(CliError::Input(format!(
+                "{}: goal: the goal state is invalid (out of bounds or in collision)",
+                scene.source
+            ))),
+        }
+    };
+    let input = |e: piano_collision::scene::SceneError| CliError::Input(e.to_string());
+    macro_rules! endpoints {
+        ($problem:expr) => {{
+            let p = $problem.map_err(input)?;
+            let goal_ok = p.goal.state().map(|g| p.si.is_valid(g)).unwrap_or(true);
+            valid(p.si.is_valid(&p.start), goal_ok)?;
+        }};
+    }
+    match scene.kind {
+        SpaceKind::R2 => endpoints!(scene.r2_problem()),
+        SpaceKind::SE2 => endpoints!(scene.se2_problem()),
+        SpaceKind::R3 => endpoints!(scene.r3_problem()),
+        SpaceKind::SE3 => endpoints!(scene.se3_problem()),
+        SpaceKind::Rn | SpaceKind::Tn => {
+            let Robot::Chain(chain) = &scene.robot else {
+                unreachable!("joint spaces have chains")
+            };
+            let inside = |q: &[Real]| {
+                scene.kind == SpaceKind::Tn
+                    || q.iter()
+                        .enumerate()
+                        .all(|(i, &v)| v >= scene.bounds_min[i] && v <= scene.bounds_max[i])
+            };
+            valid(
+                inside(&scene.start) && chain.is_valid_joints(&scene.start),
+                inside(&scene.goal) && chain.is_valid_joints(&scene.goal),
+            )?;
+        }
+    }
+    let obstacles = match &scene.workspace {
+        Workspace::Planar(w) => w.obstacles().len(),
+        Workspace::Spatial(w) => w.obstacles().len(),
+    };
+    Ok(format!(
+        "scene {:?} in {:?}, {} obstacles; start and goal valid",
+        scene.name, scene.kind, obstacles
+    ))
+}

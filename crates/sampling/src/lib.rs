@@ -1,0 +1,45 @@
+//! # piano-sampling — sampling-based motion planners
+//!
+//! Planners that explore a configuration space by drawing random states and connecting
+//! them with motions the collision checker approves: RRT-Connect (more planners arrive
+//! with the sampling-based planning module). They are generic over
+//! [`StateSpace`](piano_cspace::StateSpace) and see the world only through
+//! [`SpaceInformation`](piano_cspace::validity::SpaceInformation): a planner never knows
+//! whether it moves a point among boxes or a mesh through a puzzle.
+//!
+//! ## The key decision: planners are values with typed parameters
+//!
+//! A planner is a struct holding its parameters (public fields, OMPL's names and
+//! defaults) and its data (trees, roadmaps). [`Planner::solve`] takes the problem, a
+//! [`Termination`] and the random generator, and returns a [`PlannerOutcome`]: status,
+//! path and counters. Nothing is written into the problem; the only clock is the
+//! termination condition, the only randomness the generator passed in, so a seed fixes
+//! the result. Nearest neighbours ([`nn`]) and samplers ([`sampler`]) are trait objects
+//! that plug into every planner.
+//!
+//! ## Example
+//!
+//! ```
+//! use piano_collision::scene::Scene;
+//! use piano_sampling::{Planner, RrtConnect, Termination};
+//! use piano_cspace::seeded_rng;
+//!
+//! let scene = Scene::parse(r#"{"space": "R2", "bounds": {"min": [0, 0], "max": [10, 10]},
+//!     "robot": {"type": "disc", "radius": 0.3},
+//!     "obstacles": [{"type": "box", "center": [5, 4], "size": [1, 8]}],
+//!     "start": [1, 1], "goal": [9, 1]}"#, "doc", None).unwrap();
+//! let problem = scene.r2_problem().unwrap();
+//! let mut planner = RrtConnect::new(Default::default());
+//! let outcome = planner.solve(&problem, &mut Termination::iterations(20_000), &mut seeded_rng(42));
+//! assert!(outcome.status.is_exact());
+//! ```
+
+pub mod nn;
+pub mod planner;
+mod rrt_connect;
+pub mod sampler;
+mod termination;
+
+pub use planner::{Planner, PlannerGraph, PlannerOutcome, PlannerStats, PlannerStatus};
+pub use rrt_connect::{RrtConnect, RrtConnectParams};
+pub use termination::Termination;
