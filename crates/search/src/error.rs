@@ -1,0 +1,87 @@
+//! The crate's error type.
+
+use std::path::PathBuf;
+
+/// Everything that can go wrong in `piano-search`: malformed input files, impossible
+/// queries, and bad graph data (negative or NaN costs).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SearchError {
+    /// A Moving AI `.map` or `.scen` file is malformed.
+    #[error("{file}:{line}: {message}")]
+    Parse {
+        /// The file (or the name given to the parser).
+        file: PathBuf,
+        /// The 1-based line number.
+        line: usize,
+        /// What is wrong.
+        message: String,
+    },
+    /// A file could not be read.
+    #[error("{file}: {message}")]
+    Io {
+        /// The file.
+        file: PathBuf,
+        /// The operating system's message.
+        message: String,
+    },
+    /// An edge cost is negative, NaN or infinite.
+    #[error("edge cost {cost} is not a finite non-negative number")]
+    BadCost {
+        /// The offending cost.
+        cost: f64,
+    },
+    /// A heuristic value is negative or NaN.
+    #[error("heuristic value {value} is not a non-negative number")]
+    BadHeuristic {
+        /// The offending value.
+        value: f64,
+    },
+    /// A weighted-A* weight below 1 or not finite.
+    #[error("weighted A* needs a finite weight >= 1, got {0}")]
+    BadWeight(f64),
+    /// A cell outside the grid.
+    #[error("cell ({x}, {y}) is outside the {width} x {height} grid")]
+    OutOfBounds {
+        /// Column.
+        x: usize,
+        /// Row.
+        y: usize,
+        /// Grid width.
+        width: usize,
+        /// Grid height.
+        height: usize,
+    },
+    /// A query endpoint on a blocked cell.
+    #[error("{what} cell ({x}, {y}) is blocked")]
+    Blocked {
+        /// `"start"` or `"goal"`.
+        what: &'static str,
+        /// Column.
+        x: usize,
+        /// Row.
+        y: usize,
+    },
+    /// A node index that is not in the graph.
+    #[error("node {0} is not in the graph")]
+    NoSuchNode(usize),
+    /// A polygon that is not simple (visibility graphs need simple polygons).
+    #[error("obstacle {index}: {message}")]
+    BadPolygon {
+        /// Index of the polygon.
+        index: usize,
+        /// What is wrong.
+        message: String,
+    },
+    /// A query point strictly inside an obstacle.
+    #[error("the {what} ({x}, {y}) is inside obstacle {obstacle}")]
+    InsideObstacle {
+        /// `"start"` or `"goal"`.
+        what: &'static str,
+        /// x coordinate.
+        x: f64,
+        /// y coordinate.
+        y: f64,
+        /// Index of the obstacle.
+        obstacle: usize,
+    },
+}

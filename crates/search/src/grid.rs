@@ -1,0 +1,923 @@
+//! Occupancy grids, their heuristics, the Moving AI file formats, and fast grid search.
+//!
+//! A [`Grid`] stores one `bool` per cell (free or blocked) in a flat array with a blocked
+//! border of one cell, so neighbour tests need no bounds checks. Cells are addressed by
+//! `(x, y)` with `(0, 0)` the upper-left cell, x the column and y the row, as in the
+//! Moving AI files.
+//!
+//! # Movement rules
+//! * [`Connectivity::Four`]: the four cardinal steps, cost 1.
+//! * [`Connectivity::Eight`]: also the diagonal steps, cost √2, **without corner
+//!   cutting**: a diagonal step from `(x, y)` to `(x+dx, y+dy)` is legal only when the
+//!   target and both side cells `(x+dx, y)` and `(x, y+dy)` are free. These are the
+//!   rules that reproduce the optimal lengths of the Moving AI scenarios.
+//!
+//! # The fast searcher
+//! [`GridSearcher`] keeps its node table (g-values, parents, open/closed stamps) in flat
+//! arrays indexed by cell and **reuses it across queries**: each query bumps a
+//! generation counter instead of clearing the arrays, so a query costs only what it
+//! touches. The open list is a binary heap of `(f, g, cell)` with the same tie-breaking
+//! as the generic searches (smaller f, then larger g).
+
+use crate::SearchError;
+use std::collections::{BinaryHeap, VecDeque};
+use std::path::{Path, PathBuf};
+
+/// √2, the cost of a diagonal step.
+pub const SQRT2: f64 = std::f64::consts::SQRT_2;
+
+/// Which steps are allowed on the grid.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Connectivity {
+    /// North, south, east, west; cost 1.
+    Four,
+    /// Also the diagonals (cost √2), without corner cutting (Moving AI rules).
+    Eight,
+}
+
+/// A heuristic on grid cells (distances in cells).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Heuristic {
+    /// Always 0 (A* becomes Dijkstra).
+    Zero,
+    /// `|dx| + |dy|`: exact on an empty 4-connected grid; inadmissible with diagonals.
+    Manhattan,
+    /// `max + (√2 − 1)·min`: exact on an empty 8-connected grid.
+    Octile,
+    /// `√(dx² + dy²)`: admissible for both connectivities, weaker than the others.
+    Euclidean,
+}
+
+/// `|dx| + |dy|`.
+#[inline]
+pub fn manhattan(dx: f64, dy: f64) -> f64 {
+    dx.abs() + dy.abs()
+}
+
+/// The octile distance: `max(|dx|, |dy|) + (√2 − 1)·min(|dx|, |dy|)`, the length of the
+/// shortest 8-connected path on an empty grid.
+#[inline]
+pub fn octile(dx: f64, dy: f64) -> f64 {
+    let (a, b) = (dx.abs(), dy.abs());
+    let (hi, lo) = if a > b { (a, b) } else { (b, a) };
+    hi + (SQRT2 - 1.0) * lo
+}
+
+/// The Euclidean distance `√(dx² + dy²)`.
+#[inline]
+pub fn euclidean(dx: f64, dy: f64) -> f64 {
+    (dx * dx + dy * dy).sqrt()
+}
+
+impl Heuristic {
+    /// The estimate for a displacement `(dx, dy)`.
+    #[inline]
+    pub fn eval(self, dx: f64, dy: f64) -> f64 {
+        match self {
+            Heuristic::Zero => 0.0,
+            Heuristic::Manhattan => manhattan(dx, dy),
+            Heuristic::Octile => octile(dx, dy),
+            Heuristic::Euclidean => euclidean(dx, dy),
+        }
+    }
+
+    /// The heuristic that is exact on an empty grid of this connectivity.
+    pub fn natural(conn: Connectivity) -> Self {
+        match conn {
+            Connectivity::Four => Heuristic::Manhattan,
+            Connectivity::Eight => Heuristic::Octile,
+        }
+    }
+}
+
+/// A rectangular occupancy grid.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Grid {
+    width: usize,
+    height: usize,
+    /// Padded width (`width + 2`).
+    pub(crate) pw: usize,
+    /// `(width + 2) × (height + 2)` cells, the border blocked.
+    pub(crate) free: Vec<bool>,
+}
+
+impl Grid {
+    /// A grid of `width × height` free cells.
+    pub fn new(width: usize, height: usize) -> Self {
+        let pw = width + 2;
+        let mut free = vec![false; pw * (height + 2)];
+        for y in 0..height {
+            for x in 0..width {
+                free[(y + 1) * pw + x + 1] = true;
+            }
+        }
+        Self {
+            width,
+            height,
+            pw,
+            free,
+        }
+    }
+
+    /// A grid whose cell `(x, y)` is free when `is_free(x, y)`.
+    pub fn from_fn(width: usize, height: usize, mut is_free: impl FnMut(usize, usize) -> bool) -> Self {
+        let mut g = Self::new(width, height);
+        for y in 0..height {
+            for x in 0..width {
+                g.set_free(x, y, is_free(x, y));
+            }
+        }
+        g
+    }
+
+    /// Number of columns.
+    #[inline]
+    pub fn width(&self) -> usize {
+        self.width
+    }
+
+    /// Number of rows.
+    #[inline]
+    pub fn height(&self) -> usize {
+        self.height
+    }
+
+    /// Whether `(x, y)` is inside the grid.
+    #[inline]
+    pub fn in_bounds(&self, x: usize, y: usize) -> bool {
+        x < self.width && y < self.height
+    }
+
+    /// Whether `(x, y)` is inside the grid and free (outside cells count as blocked).
+    #[inline]
+    pub fn is_free(&self, x: usize, y: usize) -> bool {
+        self.in_bounds(x, y) && self.free[self.index(x, y)]
+    }
+
+    /// Marks `(x, y)` free or blocked.
+    ///
+    /// # Panics
+    /// If `(x, y)` is outside the grid.
+    pub fn set_free(&mut self, x: usize, y: usize, free: bool) {
+        assert!(self.in_bounds(x, y), "cell ({x}, {y}) outside the grid");
+        let i = self.index(x, y);
+        self.free[i] = free;
+    }
+
+    /// Number of free cells.
+    pub fn free_count(&self) -> usize {
+        self.free.iter().filter(|&&f| f).count()
+    }
+
+    /// The internal (padded) index of a cell.
+    #[inline]
+    pub(crate) fn index(&self, x: usize, y: usize) -> usize {
+        (y + 1) * self.pw + x + 1
+    }
+
+    /// The cell of an internal index.
+    #[inline]
+    pub(crate) fn cell(&self, i: usize) -> (usize, usize) {
+        (i % self.pw - 1, i / self.pw - 1)
+    }
+
+    /// Number of internal (padded) indices.
+    #[inline]
+    pub(crate) fn padded_len(&self) -> usize {
+        self.free.len()
+    }
+
+    /// Whether a single step from `a` to `b` is legal under `conn` (adjacent, both free,
+    /// and for a diagonal both side cells free).
+    pub fn step_allowed(&self, a: (usize, usize), b: (usize, usize), conn: Connectivity) -> bool {
+        let dx = b.0 as isize - a.0 as isize;
+        let dy = b.1 as isize - a.1 as isize;
+        if !self.is_free(a.0, a.1) || !self.is_free(b.0, b.1) || dx.abs() > 1 || dy.abs() > 1 {
+            return false;
+        }
+        match (dx, dy) {
+            (0, 0) => false,
+            (0, _) | (_, 0) => true,
+            _ => {
+                conn == Connectivity::Eight
+                    && self.is_free(b.0, a.1)
+                    && self.is_free(a.0, b.1)
+            }
+        }
+    }
+
+    /// The length of a cell path (sum of 1 and √2 steps), or `None` when a step is
+    /// illegal under `conn`.
+    pub fn path_length(&self, path: &[(usize, usize)], conn: Connectivity) -> Option<f64> {
+        let mut len = 0.0;
+        for w in path.windows(2) {
+            if !self.step_allowed(w[0], w[1], conn) {
+                return None;
+            }
+            len += if w[0].0 != w[1].0 && w[0].1 != w[1].1 { SQRT2 } else { 1.0 };
+        }
+        Some(len)
+    }
+
+    /// The legal neighbours of a cell with their step costs, in the fixed order E, W, S,
+    /// N, then SE, NE, SW, NW (S is +y).
+    pub fn neighbors(&self, x: usize, y: usize, conn: Connectivity) -> Vec<((usize, usize), f64)> {
+        let mut out = Vec::with_capacity(8);
+        if !self.is_free(x, y) {
+            return out;
+        }
+        let i = self.index(x, y) as isize;
+        let pw = self.pw as isize;
+        let f = |j: isize| self.free[j as usize];
+        for d in [1, -1, pw, -pw] {
+            if f(i + d) {
+                out.push((self.cell((i + d) as usize), 1.0));
+            }
+        }
+        if conn == Connectivity::Eight {
+            for (a, b) in [(1, pw), (1, -pw), (-1, pw), (-1, -pw)] {
+                if f(i + a) && f(i + b) && f(i + a + b) {
+                    out.push((self.cell((i + a + b) as usize), SQRT2));
+                }
+            }
+        }
+        out
+    }
+
+    /// Parses a Moving AI `.map` file's text (`type octile`, `height H`, `width W`,
+    /// `map`, then H rows). `.`, `G` and `S` are free; `@`, `O`, `T` and `W` blocked.
+    /// `file` names the text in error messages.
+    pub fn parse_movingai(text: &str, file: &Path) -> Result<Self, SearchError> {
+        let err = |line: usize, message: String| SearchError::Parse {
+            file: file.to_path_buf(),
+            line,
+            message,
+        };
+        let mut lines = text.lines().enumerate().map(|(i, l)| (i + 1, l.trim_end_matches('\r')));
+        let mut header = |want: &str| -> Result<(usize, String), SearchError> {
+            match lines.next() {
+                Some((n, l)) => {
+                    let mut parts = l.split_whitespace();
+                    if parts.next() != Some(want) {
+                        return Err(err(n, format!("expected `{want} ...`, found {l:?}")));
+                    }
+                    Ok((n, parts.collect::<Vec<_>>().join(" ")))
+                }
+                None => Err(err(0, format!("file ends before the `{want}` line"))),
+            }
+        };
+        let (n, ty) = header("type")?;
+        if ty != "octile" {
+            return Err(err(n, format!("unsupported map type {ty:?} (only `octile`)")));
+        }
+        let (n, h) = header("height")?;
+        let height: usize = h
+            .parse()
+            .map_err(|_| err(n, format!("height {h:?} is not a number")))?;
+        let (n, w) = header("width")?;
+        let width: usize = w
+            .parse()
+            .map_err(|_| err(n, format!("width {w:?} is not a number")))?;
+        let (n, rest) = header("map")?;
+        if !rest.is_empty() {
+            return Err(err(n, "unexpected text after `map`".into()));
+        }
+        let mut grid = Grid::new(width, height);
+        for y in 0..height {
+            let Some((n, row)) = lines.next() else {
+                return Err(err(
+                    0,
+                    format!("the map has {y} rows, the header says {height}"),
+                ));
+            };
+            if row.len() != width {
+                return Err(err(
+                    n,
+                    format!("row {y} has {} characters, the header says width {width}", row.len()),
+                ));
+            }
+            for (x, c) in row.bytes().enumerate() {
+                let free = match c {
+                    b'.' | b'G' | b'S' => true,
+                    b'@' | b'O' | b'T' | b'W' => false,
+                    other => {
+                        return Err(err(
+                            n,
+                            format!("column {}: unknown terrain character {:?}", x + 1, other as char),
+                        ));
+                    }
+                };
+                grid.set_free(x, y, free);
+            }
+        }
+        for (n, l) in lines {
+            if !l.trim().is_empty() {
+                return Err(err(n, "text after the last map row".into()));
+            }
+        }
+        Ok(grid)
+    }
+
+    /// Reads a Moving AI `.map` file.
+    pub fn load_movingai(path: &Path) -> Result<Self, SearchError> {
+        let text = std::fs::read_to_string(path).map_err(|e| SearchError::Io {
+            file: path.to_path_buf(),
+            message: e.to_string(),
+        })?;
+        Self::parse_movingai(&text, path)
+    }
+}
+
+/// One problem of a Moving AI `.map.scen` file.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Scenario {
+    /// The bucket (`floor(optimal / 4)` in the official files).
+    pub bucket: usize,
+    /// The map name as written (a relative path; look up its file name next to the scen).
+    pub map: String,
+    /// Map width as written.
+    pub map_width: usize,
+    /// Map height as written.
+    pub map_height: usize,
+    /// Start cell `(x, y)`.
+    pub start: (usize, usize),
+    /// Goal cell `(x, y)`.
+    pub goal: (usize, usize),
+    /// The optimal length as written.
+    pub optimal: f64,
+    /// How many decimals the optimal length was printed with.
+    pub decimals: usize,
+    /// The 1-based line in the file.
+    pub line: usize,
+}
+
+impl Scenario {
+    /// How close a computed length must be to [`Scenario::optimal`]: 1e-4, or half a unit
+    /// of the last printed digit when the file printed fewer than 4 decimals (some
+    /// scenario files print 6 significant digits, e.g. `1005.74`).
+    pub fn tolerance(&self) -> f64 {
+        let printed = 0.5 * 10f64.powi(-(self.decimals as i32)) + 1e-9;
+        printed.max(1e-4)
+    }
+
+    /// Whether `length` matches the optimum within [`Scenario::tolerance`].
+    pub fn matches(&self, length: f64) -> bool {
+        (length - self.optimal).abs() <= self.tolerance()
+    }
+}
+
+/// Parses the text of a Moving AI `.map.scen` file (`version 1` then tab- or
+/// space-separated lines of 9 fields). `file` names the text in error messages.
+pub fn parse_scenarios(text: &str, file: &Path) -> Result<Vec<Scenario>, SearchError> {
+    let err = |line: usize, message: String| SearchError::Parse {
+        file: file.to_path_buf(),
+        line,
+        message,
+    };
+    let mut out = Vec::new();
+    let mut seen_version = false;
+    for (i, raw) in text.lines().enumerate() {
+        let n = i + 1;
+        let line = raw.trim_end_matches('\r');
+        if line.trim().is_empty() {
+            continue;
+        }
+        if !seen_version {
+            let mut p = line.split_whitespace();
+            if p.next() != Some("version") {
+                return Err(err(n, format!("expected `version 1`, found {line:?}")));
+            }
+            match p.next() {
+                Some("1") | Some("1.0") => {}
+                v => return Err(err(n, format!("unsupported scenario version {v:?}"))),
+            }
+            seen_version = true;
+            continue;
+        }
+        let f: Vec<&str> = line.split_whitespace().collect();
+        if f.len() != 9 {
+            return Err(err(n, format!("expected 9 fields, found {}", f.len())));
+        }
+        let num = |k: usize, what: &str| -> Result<usize, SearchError> {
+            f[k].parse()
+                .map_err(|_| err(n, format!("field {} ({what}) {:?} is not a whole number", k + 1, f[k])))
+        };
+        let optimal: f64 = f[8]
+            .parse()
+            .map_err(|_| err(n, format!("field 9 (optimal length) {:?} is not a number", f[8])))?;
+        if !(optimal.is_finite() && optimal >= 0.0) {
+            return Err(err(n, format!("optimal length {optimal} is not a non-negative number")));
+        }
+        let s = Scenario {
+            bucket: num(0, "bucket")?,
+            map: f[1].to_string(),
+            map_width: num(2, "map width")?,
+            map_height: num(3, "map height")?,
+            start: (num(4, "start x")?, num(5, "start y")?),
+            goal: (num(6, "goal x")?, num(7, "goal y")?),
+            optimal,
+            decimals: f[8].split('.').nth(1).map_or(0, str::len),
+            line: n,
+        };
+        for (what, (x, y)) in [("start", s.start), ("goal", s.goal)] {
+            if x >= s.map_width || y >= s.map_height {
+                return Err(err(
+                    n,
+                    format!("{what} ({x}, {y}) is outside the {} x {} map", s.map_width, s.map_height),
+                ));
+            }
+        }
+        out.push(s);
+    }
+    if !seen_version {
+        return Err(err(1, "empty scenario file (no `version` line)".into()));
+    }
+    Ok(out)
+}
+
+/// Reads a Moving AI `.map.scen` file.
+pub fn load_scenarios(path: &Path) -> Result<Vec<Scenario>, SearchError> {
+    let text = std::fs::read_to_string(path).map_err(|e| SearchError::Io {
+        file: path.to_path_buf(),
+        message: e.to_string(),
+    })?;
+    parse_scenarios(&text, path)
+}
+
+/// The map file a scenario file refers to: the file name of its first scenario's `map`
+/// field, next to the scenario file (`None` for a file without scenarios).
+pub fn scenario_map_path(scen_path: &Path, scenarios: &[Scenario]) -> Option<PathBuf> {
+    let first = scenarios.first()?;
+    let name = Path::new(&first.map).file_name()?;
+    Some(scen_path.parent().unwrap_or(Path::new(".")).join(name))
+}
+
+/// Checks that the scenarios fit the grid (same size, start and goal free).
+pub fn check_scenarios(grid: &Grid, scenarios: &[Scenario], scen_file: &Path) -> Result<(), SearchError> {
+    for s in scenarios {
+        let err = |message: String| SearchError::Parse {
+            file: scen_file.to_path_buf(),
+            line: s.line,
+            message,
+        };
+        if s.map_width != grid.width() || s.map_height != grid.height() {
+            return Err(err(format!(
+                "the scenario says a {} x {} map, the map is {} x {}",
+                s.map_width,
+                s.map_height,
+                grid.width(),
+                grid.height()
+            )));
+        }
+        for (what, (x, y)) in [("start", s.start), ("goal", s.goal)] {
+            if !grid.is_free(x, y) {
+                return Err(err(format!("{what} ({x}, {y}) is a blocked cell")));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// A path on a grid.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GridPath {
+    /// Cells from start to goal (both included), each step to an adjacent cell.
+    pub cells: Vec<(usize, usize)>,
+    /// Its length (sum of 1 and √2 steps).
+    pub cost: f64,
+}
+
+/// The outcome of a grid search.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GridResult {
+    /// The path found, `None` when the goal is unreachable.
+    pub path: Option<GridPath>,
+    /// Expanded nodes (cells for A*, Dijkstra and BFS; jump points for JPS).
+    pub expansions: usize,
+    /// The expanded cells in order, when [`GridSearcher::record_order`] is set.
+    pub order: Vec<(usize, usize)>,
+}
+
+impl GridResult {
+    /// The path length, `None` when no path was found.
+    pub fn cost(&self) -> Option<f64> {
+        self.path.as_ref().map(|p| p.cost)
+    }
+}
+
+/// An open-list entry of the grid searches; `BinaryHeap` pops the smallest `f`, then the
+/// largest `g`.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Open {
+    pub(crate) f: f64,
+    pub(crate) g: f64,
+    pub(crate) cell: u32,
+}
+
+impl PartialEq for Open {
+    fn eq(&self, other: &Self) -> bool {
+        self.cmp(other) == std::cmp::Ordering::Equal
+    }
+}
+impl Eq for Open {}
+impl PartialOrd for Open {
+    fn partial_cmp(&self, other: &Self) -> Option<std::cmp::Ordering> {
+        Some(self.cmp(other))
+    }
+}
+impl Ord for Open {
+    #[inline]
+    fn cmp(&self, other: &Self) -> std::cmp::Ordering {
+        // Costs are finite and non-negative, so partial_cmp never fails; total_cmp is
+        // used for a lawful Ord.
+        other
+            .f
+            .total_cmp(&self.f)
+            .then(self.g.total_cmp(&other.g))
+            .then(other.cell.cmp(&self.cell))
+    }
+}
+
+/// A reusable grid searcher: A*, weighted A*, Dijkstra, BFS and jump point search
+/// over one grid size, its node table reused across queries (generation stamps).
+///
+/// # Example
+/// ```
+/// use piano_search::grid::{Connectivity, Grid, GridSearcher, Heuristic};
+/// let mut grid = Grid::new(10, 10);
+/// for y in 0..9 { grid.set_free(5, y, false); } // a wall with a gap at the bottom
+/// let mut s = GridSearcher::new(&grid);
+/// let r = s.astar(&grid, (0, 0), (9, 0), Connectivity::Eight, Heuristic::Octile, 1.0).unwrap();
+/// let jps = s.jps(&grid, (0, 0), (9, 0)).unwrap();
+/// assert!((r.cost().unwrap() - jps.cost().unwrap()).abs() < 1e-9);
+/// assert!(jps.expansions < r.expansions);
+/// ```
+#[derive(Clone, Debug)]
+pub struct GridSearcher {
+    pub(crate) g: Vec<f64>,
+    pub(crate) parent: Vec<u32>,
+    /// `seen[c] == generation`: `g[c]` and `parent[c]` are valid for this query.
+    pub(crate) seen: Vec<u32>,
+    /// `closed[c] == generation`: `c` was expanded in this query.
+    pub(crate) closed: Vec<u32>,
+    pub(crate) generation: u32,
+    pub(crate) heap: BinaryHeap<Open>,
+    /// Record the expansion order (for pictures); off by default (it costs time).
+    pub record_order: bool,
+}
+
+impl GridSearcher {
+    /// A searcher for grids of `grid`'s size.
+    pub fn new(grid: &Grid) -> Self {
+        let n = grid.padded_len();
+        Self {
+            g: vec![f64::INFINITY; n],
+            parent: vec![u32::MAX; n],
+            seen: vec![0; n],
+            closed: vec![0; n],
+            generation: 0,
+            heap: BinaryHeap::with_capacity(1024),
+            record_order: false,
+        }
+    }
+
+    /// Starts a new query: bumps the generation (clearing only on wrap-around).
+    pub(crate) fn begin(&mut self, grid: &Grid) {
+        if self.g.len() != grid.padded_len() {
+            *self = Self {
+                record_order: self.record_order,
+                ..Self::new(grid)
+            };
+        }
+        self.heap.clear();
+        if self.generation == u32::MAX {
+            self.seen.iter_mut().for_each(|s| *s = 0);
+            self.closed.iter_mut().for_each(|s| *s = 0);
+            self.generation = 0;
+        }
+        self.generation += 1;
+    }
+
+    pub(crate) fn check_endpoints(
+        grid: &Grid,
+        start: (usize, usize),
+        goal: (usize, usize),
+    ) -> Result<(), SearchError> {
+        for (what, (x, y)) in [("start", start), ("goal", goal)] {
+            if !grid.in_bounds(x, y) {
+                return Err(SearchError::OutOfBounds {
+                    x,
+                    y,
+                    width: grid.width(),
+                    height: grid.height(),
+                });
+            }
+            if !grid.is_free(x, y) {
+                return Err(SearchError::Blocked { what, x, y });
+            }
+        }
+        Ok(())
+    }
+
+    pub(crate) fn unwind(&self, grid: &Grid, goal: usize) -> Vec<(usize, usize)> {
+        let mut cells = vec![grid.cell(goal)];
+        let mut c = goal;
+        while self.parent[c] != u32::MAX {
+            c = self.parent[c] as usize;
+            cells.push(grid.cell(c));
+        }
+        cells.reverse();
+        cells
+    }
+
+    /// A* with `f = g + weight·h` (weight 1: A*; heuristic [`Heuristic::Zero`]:
+    /// Dijkstra).
+    ///
+    /// # Guarantees
+    /// Optimal when `weight = 1` and the heuristic is admissible for `conn` (octile or
+    /// Euclidean for [`Connectivity::Eight`]; any of them for [`Connectivity::Four`]);
+    /// within `weight ×` the optimum otherwise (admissible `h`). Manhattan with
+    /// diagonals is inadmissible and gives no guarantee. Cells are not reopened, which
+    /// is exact for the consistent heuristics (all of the above when admissible) and
+    /// bounded by `weight` for weighted A*.
+    ///
+    /// # Complexity
+    /// O(C log C) for the C cells touched; no per-query allocation beyond the heap.
+    ///
+    /// # References
+    /// Hart, Nilsson, Raphael 1968; Pohl 1970 (weighted A*).
+    pub fn astar(
+        &mut self,
+        grid: &Grid,
+        start: (usize, usize),
+        goal: (usize, usize),
+        conn: Connectivity,
+        heuristic: Heuristic,
+        weight: f64,
+    ) -> Result<GridResult, SearchError> {
+        Self::check_endpoints(grid, start, goal)?;
+        if !(weight.is_finite() && weight >= 1.0) {
+            return Err(SearchError::BadWeight(weight));
+        }
+        self.begin(grid);
+        let s = grid.index(start.0, start.1);
+        let t = grid.index(goal.0, goal.1);
+        match (conn, heuristic) {
+            // The hot case gets its own monomorphised loop with the octile heuristic inlined.
+            (Connectivity::Eight, Heuristic::Octile) => {
+                Ok(self.run_astar::<true>(grid, s, t, weight, octile))
+            }
+            (Connectivity::Eight, h) => Ok(self.run_astar::<true>(grid, s, t, weight, move |dx, dy| h.eval(dx, dy))),
+            (Connectivity::Four, h) => Ok(self.run_astar::<false>(grid, s, t, weight, move |dx, dy| h.eval(dx, dy))),
+        }
+    }
+
+    #[inline(always)]
+    fn run_astar<const EIGHT: bool>(
+        &mut self,
+        grid: &Grid,
+        s: usize,
+        t: usize,
+        weight: f64,
+        h: impl Fn(f64, f64) -> f64,
+    ) -> GridResult {
+        let stamp = self.generation;
+        let pw = grid.pw;
+        let free = &grid.free[..];
+        let (tx, ty) = ((t % pw) as f64, (t / pw) as f64);
+        let hval = |c: usize| h((c % pw) as f64 - tx, (c / pw) as f64 - ty);
+        self.g[s] = 0.0;
+        self.parent[s] = u32::MAX;
+        self.seen[s] = stamp;
+        self.heap.push(Open {
+            f: weight * hval(s),
+            g: 0.0,
+            cell: s as u32,
+        });
+        let mut expansions = 0usize;
+        let mut order = Vec::new();
+        while let Some(Open { g, cell, .. }) = self.heap.pop() {
+            let c = cell as usize;
+            if self.closed[c] == stamp || g > self.g[c] {
+                continue;
+            }
+            self.closed[c] = stamp;
+            expansions += 1;
+            if self.record_order {
+                order.push(grid.cell(c));
+            }
+            if c == t {
+                let cells = self.unwind(grid, t);
+                return GridResult {
+                    path: Some(GridPath { cells, cost: g }),
+                    expansions,
+                    order,
+                };
+            }
+            let (e, w, so, n) = (c + 1, c - 1, c + pw, c - pw);
+            let (fe, fw, fs, fn_) = (free[e], free[w], free[so], free[n]);
+            let mut relax = |m: usize, cost: f64, heap: &mut BinaryHeap<Open>| {
+                let ng = g + cost;
+                if self.seen[m] != stamp {
+                    self.seen[m] = stamp;
+                } else if ng >= self.g[m] || self.closed[m] == stamp {
+                    return;
+                }
+                self.g[m] = ng;
+                self.parent[m] = c as u32;
+                heap.push(Open {
+                    f: ng + weight * hval(m),
+                    g: ng,
+                    cell: m as u32,
+                });
+            };
+            let heap = &mut self.heap;
+            if fe {
+                relax(e, 1.0, heap);
+            }
+            if fw {
+                relax(w, 1.0, heap);
+            }
+            if fs {
+                relax(so, 1.0, heap);
+            }
+            if fn_ {
+                relax(n, 1.0, heap);
+            }
+            if EIGHT {
+                if fe && fs && free[so + 1] {
+                    relax(so + 1, SQRT2, heap);
+                }
+                if fe && fn_ && free[n + 1] {
+                    relax(n + 1, SQRT2, heap);
+                }
+                if fw && fs && free[so - 1] {
+                    relax(so - 1, SQRT2, heap);
+                }
+                if fw && fn_ && free[n - 1] {
+                    relax(n - 1, SQRT2, heap);
+                }
+            }
+        }
+        GridResult {
+            path: None,
+            expansions,
+            order,
+        }
+    }
+
+    /// Breadth-first search: the path with the fewest steps (under `conn`); its `cost`
+    /// is the geometric length of that path (not optimal with diagonals).
+    ///
+    /// # Guarantees
+    /// Fewest steps; complete.
+    ///
+    /// # Complexity
+    /// O(C) for the C cells touched.
+    pub fn bfs(
+        &mut self,
+        grid: &Grid,
+        start: (usize, usize),
+        goal: (usize, usize),
+        conn: Connectivity,
+    ) -> Result<GridResult, SearchError> {
+        Self::check_endpoints(grid, start, goal)?;
+        self.begin(grid);
+        let stamp = self.generation;
+        let s = grid.index(start.0, start.1);
+        let t = grid.index(goal.0, goal.1);
+        let mut queue = VecDeque::from([s]);
+        self.seen[s] = stamp;
+        self.parent[s] = u32::MAX;
+        let mut expansions = 0;
+        let mut order = Vec::new();
+        while let Some(c) = queue.pop_front() {
+            expansions += 1;
+            if self.record_order {
+                order.push(grid.cell(c));
+            }
+            if c == t {
+                let cells = self.unwind(grid, t);
+                let cost = grid.path_length(&cells, conn).expect("BFS steps are legal");
+                return Ok(GridResult {
+                    path: Some(GridPath { cells, cost }),
+                    expansions,
+                    order,
+                });
+            }
+            let (x, y) = grid.cell(c);
+            for ((nx, ny), _) in grid.neighbors(x, y, conn) {
+                let m = grid.index(nx, ny);
+                if self.seen[m] != stamp {
+                    self.seen[m] = stamp;
+                    self.parent[m] = c as u32;
+                    queue.push_back(m);
+                }
+            }
+        }
+        Ok(GridResult {
+            path: None,
+            expansions,
+            order,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn parse_errors_name_the_line() {
+        let f = Path::new("x.map");
+        let bad = "type octile\nheight 2\nwidth 3\nmap\n...\n.x.\n";
+        match Grid::parse_movingai(bad, f) {
+            Err(SearchError::Parse { line, message, .. }) => {
+                assert_eq!(line, 6);
+                assert!(message.contains("unknown terrain"), "{message}");
+            }
+            other => panic!("{other:?}"),
+        }
+        let short = "type octile\nheight 2\nwidth 3\nmap\n...\n..\n";
+        assert!(matches!(Grid::parse_movingai(short, f), Err(SearchError::Parse { line: 6, .. })));
+        let e = parse_scenarios("version 1\n0\ta.map\t3\t3\t0\t0\t1\tz\t1.0\n", Path::new("a.scen")).unwrap_err();
+        assert_eq!(e.to_string(), "a.scen:2: field 8 (goal y) \"z\" is not a whole number");
+        assert!(parse_scenarios("0 a.map 3 3 0 0 1 1 1\n", f).is_err());
+    }
+
+    #[test]
+    fn no_corner_cutting() {
+        let mut g = Grid::new(2, 2);
+        g.set_free(1, 0, false);
+        assert!(!g.step_allowed((0, 0), (1, 1), Connectivity::Eight));
+        assert!(g.step_allowed((0, 0), (0, 1), Connectivity::Eight));
+        let mut s = GridSearcher::new(&g);
+        let r = s.astar(&g, (0, 0), (1, 1), Connectivity::Eight, Heuristic::Octile, 1.0).unwrap();
+        assert_eq!(r.cost(), Some(2.0));
+        let j = s.jps(&g, (0, 0), (1, 1)).unwrap();
+        assert_eq!(j.cost(), Some(2.0));
+    }
+
+    #[test]
+    fn unreachable_and_blocked_endpoints() {
+        let mut g = Grid::new(5, 5);
+        for y in 0..5 {
+            g.set_free(2, y, false);
+        }
+        let mut s = GridSearcher::new(&g);
+        let r = s.astar(&g, (0, 0), (4, 4), Connectivity::Eight, Heuristic::Octile, 1.0).unwrap();
+        assert!(r.path.is_none());
+        assert_eq!(r.expansions, 10);
+        assert!(s.jps(&g, (0, 0), (4, 4)).unwrap().path.is_none());
+        assert!(s.bfs(&g, (0, 0), (4, 4), Connectivity::Four).unwrap().path.is_none());
+        assert_eq!(
+            s.astar(&g, (2, 2), (4, 4), Connectivity::Four, Heuristic::Manhattan, 1.0),
+            Err(SearchError::Blocked { what: "start", x: 2, y: 2 })
+        );
+        assert!(matches!(
+            s.astar(&g, (0, 0), (9, 4), Connectivity::Four, Heuristic::Manhattan, 1.0),
+            Err(SearchError::OutOfBounds { .. })
+        ));
+    }
+
+    #[test]
+    fn four_connected_and_heuristics_agree_with_dijkstra() {
+        let g = Grid::from_fn(20, 15, |x, y| (x * 7 + y * 3) % 5 != 0 || x == 0 || y == 0 || x == 19 || y == 14);
+        let mut s = GridSearcher::new(&g);
+        for conn in [Connectivity::Four, Connectivity::Eight] {
+            let d = s.astar(&g, (0, 0), (19, 14), conn, Heuristic::Zero, 1.0).unwrap();
+            for h in [Heuristic::Euclidean, Heuristic::natural(conn)] {
+                let a = s.astar(&g, (0, 0), (19, 14), conn, h, 1.0).unwrap();
+                assert!((a.cost().unwrap() - d.cost().unwrap()).abs() < 1e-9);
+                assert!(a.expansions <= d.expansions);
+                let p = a.path.unwrap();
+                assert!((g.path_length(&p.cells, conn).unwrap() - p.cost).abs() < 1e-9);
+            }
+            let w = s.astar(&g, (0, 0), (19, 14), conn, Heuristic::natural(conn), 2.0).unwrap();
+            assert!(w.cost().unwrap() <= 2.0 * d.cost().unwrap() + 1e-9);
+        }
+        // Generic A* over the same grid agrees with the fast one.
+        let generic = crate::astar(
+            &(0usize, 0usize),
+            |&(x, y)| g.neighbors(x, y, Connectivity::Eight),
+            |&(x, y)| octile(x as f64 - 19.0, y as f64 - 14.0),
+            |&c| c == (19, 14),
+        )
+        .unwrap();
+        let fast = s.astar(&g, (0, 0), (19, 14), Connectivity::Eight, Heuristic::Octile, 1.0).unwrap();
+        assert!((generic.cost().unwrap() - fast.cost().unwrap()).abs() < 1e-9);
+    }
+
+    #[test]
+    fn bfs_fewest_steps() {
+        let g = Grid::new(6, 4);
+        let mut s = GridSearcher::new(&g);
+        s.record_order = true;
+        let r = s.bfs(&g, (0, 0), (5, 3), Connectivity::Eight).unwrap();
+        let p = r.path.unwrap();
+        assert_eq!(p.cells.len(), 6);
+        assert_eq!(r.order[0], (0, 0));
+        let r4 = s.bfs(&g, (0, 0), (5, 3), Connectivity::Four).unwrap();
+        assert_eq!(r4.cost(), Some(8.0));
+    }
+}

@@ -1,0 +1,55 @@
+//! # piano-search — discrete search, grids and visibility graphs
+//!
+//! The discrete half of motion planning: searching graphs for shortest paths.
+//!
+//! * [`bfs`], [`dfs`], [`dijkstra`], [`astar`], [`weighted_astar`] over **implicit**
+//!   graphs (a successor closure; no graph type needed) and over the explicit
+//!   [`Graph`]. Costs are plain `f64` (checked: negative or NaN costs are errors), and
+//!   every result reports the path, its cost, the number of expansions and the
+//!   expansion order.
+//! * [`grid`]: occupancy grids (4- and 8-connected, Moving AI's no-corner-cutting rule),
+//!   the Manhattan, octile and Euclidean heuristics, the Moving AI `.map` and
+//!   `.map.scen` readers, and [`grid::GridSearcher`], a fast A*/Dijkstra/BFS with
+//!   [jump point search](jps).
+//! * [`dstar_lite`]: D* Lite, incremental replanning for a robot that discovers
+//!   obstacles as it moves.
+//! * [`visgraph`]: visibility graphs of polygonal obstacles (Lee's O(n² log n) sweep and
+//!   the O(n³) reference), exact in every geometric decision, and obstacle growing for
+//!   a disc robot.
+//!
+//! ## The key decision: two layers, one set of rules
+//!
+//! The generic searches take closures, so a student can search any state space (a
+//! puzzle, a lattice of poses, a roadmap) without building a graph, and read exactly
+//! the algorithm of the textbook. The grid searcher is the same algorithm specialised
+//! to flat arrays: cells are indices, the node table is reused across queries with
+//! generation stamps (no clearing, no hashing, no allocation per query), and the
+//! octile heuristic is inlined. Both layers break ties the same way (smaller `f`, then
+//! larger `g`, then first inserted), and the tests check them against each other and
+//! against the optimal lengths published with the Moving AI benchmarks.
+//!
+//! ## Example
+//!
+//! ```
+//! use piano_search::grid::{Connectivity, Grid, GridSearcher, Heuristic};
+//!
+//! let map = "type octile\nheight 3\nwidth 4\nmap\n....\n.@@.\n....\n";
+//! let grid = Grid::parse_movingai(map, "tiny.map".as_ref()).unwrap();
+//! let mut searcher = GridSearcher::new(&grid);
+//! let r = searcher
+//!     .astar(&grid, (0, 1), (3, 1), Connectivity::Eight, Heuristic::Octile, 1.0)
+//!     .unwrap();
+//! // Around the wall: two diagonals and a straight step (no corner cutting).
+//! assert!((r.cost().unwrap() - (1.0 + 2.0 * std::f64::consts::SQRT_2)).abs() < 1e-12);
+//! ```
+
+mod error;
+mod generic;
+
+pub mod dstar_lite;
+pub mod grid;
+pub mod jps;
+pub mod visgraph;
+
+pub use error::SearchError;
+pub use generic::{Graph, SearchResult, Solution, astar, bfs, dfs, dijkstra, weighted_astar};
