@@ -2,7 +2,8 @@
 //!
 //! ```text
 //! cargo xtask test        the whole test suite (what the README and .ci/run run)
-//! cargo xtask ci          fmt check, clippy -D warnings, tests, docs, exercises, fixtures
+//! cargo xtask ci          tests, then `lint`
+//! cargo xtask lint        fmt check, clippy -D warnings, docs, exercises, fixtures
 //! cargo xtask exercises   every exercise: solution passes, unsolved fails, tests identical
 //! cargo xtask fixtures    parse every fixture and check that start and goal are valid
 //! cargo xtask bench ...   the benchmark runner (release build); see `cargo xtask bench --help`
@@ -24,7 +25,8 @@ fn main() -> ExitCode {
     let rest = &args[1..];
     let result = match task.as_str() {
         "test" => test(rest),
-        "ci" => ci(),
+        "ci" => test(&[]).and_then(|()| lint()),
+        "lint" => lint(),
         "exercises" => exercises::check(&root()),
         "fixtures" => fixtures(),
         "bench" => bench(rest),
@@ -45,7 +47,8 @@ fn main() -> ExitCode {
 
 const USAGE: &str = "usage: cargo xtask <test|ci|exercises|fixtures|bench> [args]
   test       cargo test for the whole workspace (extra args go to cargo test)
-  ci         fmt check, clippy with warnings denied, tests, doc build, exercises, fixtures
+  ci         tests, then everything `lint` does
+  lint       fmt check, clippy with warnings denied, doc build, exercises, fixtures
   exercises  check every exercise the rustlings way
   fixtures   parse every fixture and check start and goal
   bench      run the benchmark runner in release mode (args go to piano-bench; try --help)";
@@ -82,7 +85,7 @@ fn test(extra: &[String]) -> Result<(), String> {
     run(c, "cargo test")
 }
 
-fn ci() -> Result<(), String> {
+fn lint() -> Result<(), String> {
     let mut fmt = cargo();
     fmt.args(["fmt", "--all", "--", "--check"]);
     run(fmt, "cargo fmt --check")?;
@@ -96,7 +99,6 @@ fn ci() -> Result<(), String> {
         "warnings",
     ]);
     run(clippy, "cargo clippy -D warnings")?;
-    test(&[])?;
     let mut doc = cargo();
     doc.args(["doc", "--workspace", "--no-deps"])
         .env("RUSTDOCFLAGS", "-D warnings");

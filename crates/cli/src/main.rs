@@ -7,6 +7,7 @@
 //! ```text
 //! piano demo                          solve the bundled default problem, write piano-demo.svg
 //! piano plan SCENE [--planner NAME] [--time S] [--iterations N] [--seed N] [--json] [--svg FILE]
+//! piano cspace SCENE [--svg FILE]      draw the configuration space next to the workspace
 //! piano check FILE... | --all DIR     parse files and check their start and goal
 //! piano pddl DOMAIN PROBLEM [--search astar|gbfs|bfs|wastar|sat] [--heuristic hff|hadd|hmax|lmcut|blind] [--json]
 //! ```
@@ -33,6 +34,8 @@ enum Command {
     Demo(cmd::demo::Args),
     /// Plan a path for the robot of a scene file.
     Plan(cmd::plan::Args),
+    /// Draw a scene's configuration space next to its workspace.
+    Cspace(cmd::cspace::Args),
     /// Parse input files and check that their start and goal are valid.
     Check(cmd::check::Args),
     /// Classical planning on a PDDL domain and problem (search or SATPlan).
@@ -44,6 +47,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Demo(args) => cmd::demo::run(args),
         Command::Plan(args) => cmd::plan::run(args),
+        Command::Cspace(args) => cmd::cspace::run(args),
         Command::Check(args) => cmd::check::run(args),
         Command::Pddl(args) => cmd::pddl::run(args),
     };

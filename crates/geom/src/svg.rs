@@ -101,6 +101,7 @@ pub struct Svg {
     width: Real,
     height: Real,
     body: String,
+    caption: String,
 }
 
 impl Svg {
@@ -124,23 +125,21 @@ impl Svg {
             width: width_px,
             height,
             body: String::new(),
+            caption: String::new(),
         }
     }
 
-    /// Writes a caption in the header band (in pixels from the top-left corner).
+    /// Writes a caption in the header band (drawn on top of everything, on white).
     pub fn caption(&mut self, text: &str, size_px: Real) {
-        let escaped = text
-            .replace('&', "&amp;")
-            .replace('<', "&lt;")
-            .replace('>', "&gt;");
-        writeln!(
-            self.body,
-            "<text x=\"{}\" y=\"{}\" font-family=\"sans-serif\" font-size=\"{}\" fill=\"#222222\">{escaped}</text>",
+        let escaped = text.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;");
+        self.caption = format!(
+            "<rect width=\"{}\" height=\"{}\" fill=\"white\"/>\n<text x=\"{}\" y=\"{}\" font-family=\"sans-serif\" font-size=\"{}\" fill=\"#222222\">{escaped}</text>\n",
+            num(self.width),
+            num(self.header.max(size_px + 6.0)),
             num(self.margin),
             num(self.margin + size_px),
             num(size_px)
-        )
-        .unwrap();
+        );
     }
 
     /// The canvas width in pixels.
@@ -284,7 +283,7 @@ impl Svg {
     pub fn finish(self) -> String {
         format!(
             "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w}\" height=\"{h}\" viewBox=\"0 0 {w} {h}\">\n<rect width=\"{w}\" height=\"{h}\" fill=\"white\"/>\n{}</svg>\n",
-            self.body,
+            self.body + &self.caption,
             w = num(self.width),
             h = num(self.height)
         )
@@ -297,7 +296,20 @@ pub fn side_by_side(pictures: Vec<Svg>, gap_px: Real) -> String {
     let mut body = String::new();
     let mut height: Real = 0.0;
     for p in &pictures {
-        writeln!(body, "<g transform=\"translate({},0)\">\n<rect width=\"{}\" height=\"{}\" fill=\"white\"/>\n{}</g>", num(x), num(p.width), num(p.height), p.body).unwrap();
+        // A nested <svg> clips its content to its own viewport.
+        writeln!(
+            body,
+            "<svg x=\"{}\" y=\"0\" width=\"{}\" height=\"{}\" viewBox=\"0 0 {} {}\">\n<rect width=\"{}\" height=\"{}\" fill=\"white\"/>\n{}</svg>",
+            num(x),
+            num(p.width),
+            num(p.height),
+            num(p.width),
+            num(p.height),
+            num(p.width),
+            num(p.height),
+            p.body.clone() + &p.caption
+        )
+        .unwrap();
         x += p.width + gap_px;
         height = height.max(p.height);
     }

@@ -1,6 +1,7 @@
 //! One module per subcommand. Each has an `Args` (clap) and a `run(Args)`.
 
 pub mod check;
+pub mod cspace;
 pub mod demo;
 pub mod plan;
 pub mod pddl;
