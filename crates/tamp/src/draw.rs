@@ -85,7 +85,7 @@ pub fn search_svg(task: &Task, trace: &SearchTrace, max_nodes: usize) -> String 
     }
     let widest = layers.iter().map(Vec::len).max().unwrap_or(1).max(1);
     let (dx, dy, r) = (34.0, 70.0, 11.0);
-    let width = (widest as f64 * dx + 80.0).max(420.0);
+    let width = (widest as f64 * dx + 80.0).max(640.0);
     let height = (max_depth + 1) as f64 * dy + 90.0;
     let mut pos = vec![(0.0f64, 0.0f64); n];
     for (d, layer) in layers.iter().enumerate() {
@@ -244,7 +244,7 @@ pub fn blocks_svg(task: &Task, plan: &[usize]) -> Option<String> {
                 esc(b)
             );
         }
-        let label = if i < plan.len() { format!("{}. {}", i + 1, task.operators[plan[i]].name) } else { "goal".to_string() };
+        let label = if i < plan.len() { format!("then {}. {}", i + 1, task.operators[plan[i]].name) } else { "goal".to_string() };
         let _ = writeln!(out, "<text x=\"{:.1}\" y=\"{:.1}\" font-size=\"10\">{}</text>", x0 + 6.0, floor + 16.0, esc(&label));
     }
     out.push_str("</svg>\n");

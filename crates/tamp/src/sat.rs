@@ -103,6 +103,7 @@ struct Encoder<'t> {
     adders: Vec<Vec<u32>>,
     deleters: Vec<Vec<u32>>,
     interfere: Vec<(u32, u32)>,
+    mutex: Vec<(u32, u32)>,
     layers: usize,
     clauses: usize,
     vars: usize,
@@ -186,8 +187,19 @@ impl<'t> Encoder<'t> {
             interfere = set.into_iter().collect();
             interfere.sort_unstable();
         }
+        let mutex = mutex_pairs(task);
+        // Operators whose preconditions are mutually exclusive can never be applied.
+        let mut mutex_set: HashSet<(u32, u32)> = HashSet::new();
+        mutex_set.extend(mutex.iter().copied());
+        for (o, op) in task.operators.iter().enumerate() {
+            let dead = op.pre.iter().enumerate().any(|(i, &p)| op.pre[i + 1..].iter().any(|&q| mutex_set.contains(&(p.min(q), p.max(q)))));
+            if dead {
+                op_level[o] = UNREACHED;
+            }
+        }
         Encoder {
             task,
+            mutex,
             encoding,
             fact_level,
             op_level,
@@ -301,6 +313,15 @@ impl<'t> Encoder<'t> {
             let c = lits.clone();
             self.add(sink, &c);
         }
+        // invariants: mutually exclusive facts (implied by the axioms, but they prune the search)
+        let mutex = std::mem::take(&mut self.mutex);
+        for &(p, q) in &mutex {
+            let (vp, vq) = (frow[p as usize] as i32, frow[q as usize] as i32);
+            if vp != 0 && vq != 0 {
+                self.add(sink, &[-vp, -vq]);
+            }
+        }
+        self.mutex = mutex;
         // exclusion
         let active: Vec<i32> = orow.iter().filter(|&&v| v != 0).map(|&v| v as i32).collect();
         match self.encoding {
@@ -357,6 +378,77 @@ impl<'t> Encoder<'t> {
         }
         Some(out)
     }
+}
+
+/// Pairs of facts never true together in a reachable state (p < q), found as the greatest
+/// fixpoint of 2-literal invariants: start from every pair not true together initially and
+/// drop each pair some applicable operator can make true together (Rintanen 1998; the
+/// same pairs as h² mutexes restricted to invariants). Skipped for very large tasks.
+fn mutex_pairs(task: &Task) -> Vec<(u32, u32)> {
+    let nf = task.facts.len();
+    if nf == 0 || nf > 3000 {
+        return Vec::new();
+    }
+    let words = nf.div_ceil(64);
+    // m[p] = bitset of q mutex with p (symmetric)
+    let mut m = vec![vec![!0u64; words]; nf];
+    let clear = |m: &mut Vec<Vec<u64>>, p: usize, q: usize| {
+        m[p][q / 64] &= !(1u64 << (q % 64));
+        m[q][p / 64] &= !(1u64 << (p % 64));
+    };
+    let get = |m: &Vec<Vec<u64>>, p: usize, q: usize| (m[p][q / 64] >> (q % 64)) & 1 == 1;
+    for p in 0..nf {
+        clear(&mut m, p, p);
+    }
+    for &p in &task.init {
+        for &q in &task.init {
+            clear(&mut m, p as usize, q as usize);
+        }
+    }
+    let ops = &task.operators;
+    loop {
+        let mut changed = false;
+        for op in ops {
+            if op.pre.iter().enumerate().any(|(i, &p)| op.pre[i + 1..].iter().any(|&q| get(&m, p as usize, q as usize))) {
+                continue; // not applicable while these invariants hold
+            }
+            for &p in &op.add {
+                let p = p as usize;
+                // facts q that can be true with p after op
+                for w in 0..words {
+                    let mut bits = m[p][w];
+                    while bits != 0 {
+                        let q = w * 64 + bits.trailing_zeros() as usize;
+                        bits &= bits - 1;
+                        if q >= nf {
+                            continue;
+                        }
+                        let q32 = q as u32;
+                        let together = op.add.binary_search(&q32).is_ok()
+                            || (op.del.binary_search(&q32).is_err()
+                                && op.pre_neg.binary_search(&q32).is_err()
+                                && op.pre.iter().all(|&r| !get(&m, q, r as usize)));
+                        if together {
+                            clear(&mut m, p, q);
+                            changed = true;
+                        }
+                    }
+                }
+            }
+        }
+        if !changed {
+            break;
+        }
+    }
+    let mut out = Vec::new();
+    for p in 0..nf {
+        for q in p + 1..nf {
+            if get(&m, p, q) {
+                out.push((p as u32, q as u32));
+            }
+        }
+    }
+    out
 }
 
 struct BatSink<'s, C: Callbacks> {
