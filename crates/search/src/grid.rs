@@ -16,8 +16,11 @@
 //! [`GridSearcher`] keeps its node table (g-values, parents, open/closed stamps) in flat
 //! arrays indexed by cell and **reuses it across queries**: each query bumps a
 //! generation counter instead of clearing the arrays, so a query costs only what it
-//! touches. The open list is a binary heap of `(f, g, cell)` with the same tie-breaking
-//! as the generic searches (smaller f, then larger g).
+//! touches. With a consistent heuristic (A*, Dijkstra) the open list is a radix heap on
+//! the bit patterns of the `f` values (O(1) pushes; among equal `f` the last generated,
+//! deeper node first); weighted A* and the inconsistent Manhattan-with-diagonals use a
+//! binary heap of `(f, g, cell)` with the generic searches' tie-breaking (smaller f, then
+//! larger g).
 
 use crate::SearchError;
 use std::collections::{BinaryHeap, VecDeque};
@@ -538,6 +541,119 @@ impl Ord for Open {
     }
 }
 
+/// A cell's record in the searcher's node table.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Node {
+    pub(crate) g: f64,
+    pub(crate) parent: u32,
+    pub(crate) state: u32,
+}
+
+/// An open list of the grid searches: `pop` returns the entry's `g` (for the stale
+/// check; the radix heap returns −∞ and relies on the closed stamps) and the cell.
+pub(crate) trait OpenList {
+    fn push(&mut self, f: f64, g: f64, cell: u32);
+    fn pop(&mut self) -> Option<(f64, u32)>;
+}
+
+impl OpenList for BinaryHeap<Open> {
+    #[inline(always)]
+    fn push(&mut self, f: f64, g: f64, cell: u32) {
+        BinaryHeap::push(self, Open { f, g, cell });
+    }
+    #[inline(always)]
+    fn pop(&mut self) -> Option<(f64, u32)> {
+        BinaryHeap::pop(self).map(|o| (o.g, o.cell))
+    }
+}
+
+/// A radix heap (Ahuja, Mehlhorn, Orlin, Tarjan 1990) on the bit patterns of
+/// non-negative `f64` keys, which order like the numbers. It needs monotone keys (no key
+/// below the last one popped), which a consistent heuristic guarantees up to rounding;
+/// a key one rounding step below the last popped one is raised to it. Pushes are O(1),
+/// pops amortised O(log C) over 65 buckets; among equal keys the last pushed pops first
+/// (LIFO), which favours the deeper node like the binary heap's larger-g rule.
+///
+/// An entry whose cell was later reached more cheaply is popped after the cheaper entry
+/// (its key is larger, or equal and pushed earlier), when the cell is already closed, so
+/// the closed stamps alone discard it.
+#[derive(Clone, Debug)]
+pub(crate) struct RadixHeap {
+    last: u64,
+    /// Bit i set: bucket i is not empty.
+    occupied: u128,
+    buckets: Vec<Vec<(u64, u32)>>,
+}
+
+impl Default for RadixHeap {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl RadixHeap {
+    pub(crate) fn new() -> Self {
+        Self {
+            last: 0,
+            occupied: 0,
+            buckets: vec![Vec::new(); 65],
+        }
+    }
+
+    pub(crate) fn clear(&mut self) {
+        while self.occupied != 0 {
+            let i = self.occupied.trailing_zeros() as usize;
+            self.buckets[i].clear();
+            self.occupied &= !(1u128 << i);
+        }
+        self.last = 0;
+    }
+
+    #[inline(always)]
+    fn bucket(last: u64, key: u64) -> usize {
+        (64 - (key ^ last).leading_zeros()) as usize
+    }
+}
+
+impl OpenList for RadixHeap {
+    #[inline(always)]
+    fn push(&mut self, f: f64, _g: f64, cell: u32) {
+        let key = f.to_bits().max(self.last);
+        let b = Self::bucket(self.last, key);
+        self.buckets[b].push((key, cell));
+        self.occupied |= 1u128 << b;
+    }
+
+    #[inline(always)]
+    fn pop(&mut self) -> Option<(f64, u32)> {
+        if self.occupied & 1 == 0 {
+            if self.occupied == 0 {
+                return None;
+            }
+            let i = self.occupied.trailing_zeros() as usize;
+            let mut moved = std::mem::take(&mut self.buckets[i]);
+            self.occupied &= !(1u128 << i);
+            let min = moved.iter().map(|e| e.0).min().expect("non-empty bucket");
+            self.last = min;
+            // Keep the push order within each target bucket (stable LIFO among equals).
+            for &e in &moved {
+                let b = Self::bucket(min, e.0);
+                self.buckets[b].push(e);
+                self.occupied |= 1u128 << b;
+            }
+            moved.clear();
+            if self.buckets[i].is_empty() {
+                self.buckets[i] = moved;
+            }
+        }
+        let (_, cell) = self.buckets[0].pop().expect("bucket 0 non-empty");
+        if self.buckets[0].is_empty() {
+            self.occupied &= !1;
+        }
+        Some((f64::NEG_INFINITY, cell))
+    }
+}
+
 /// A reusable grid searcher: A*, weighted A*, Dijkstra, BFS and jump point search
 /// over one grid size, its node table reused across queries (generation stamps).
 ///
@@ -554,14 +670,12 @@ impl Ord for Open {
 /// ```
 #[derive(Clone, Debug)]
 pub struct GridSearcher {
-    pub(crate) g: Vec<f64>,
-    pub(crate) parent: Vec<u32>,
-    /// `seen[c] == generation`: `g[c]` and `parent[c]` are valid for this query.
-    pub(crate) seen: Vec<u32>,
-    /// `closed[c] == generation`: `c` was expanded in this query.
-    pub(crate) closed: Vec<u32>,
+    /// One record per cell: g, parent and a state stamp (`2·generation`: reached in
+    /// this query; `2·generation + 1`: expanded in this query; anything else: untouched).
+    pub(crate) nodes: Vec<Node>,
     pub(crate) generation: u32,
     pub(crate) heap: BinaryHeap<Open>,
+    pub(crate) radix: RadixHeap,
     /// Record the expansion order (for pictures); off by default (it costs time).
     pub record_order: bool,
 }
@@ -571,28 +685,33 @@ impl GridSearcher {
     pub fn new(grid: &Grid) -> Self {
         let n = grid.padded_len();
         Self {
-            g: vec![f64::INFINITY; n],
-            parent: vec![u32::MAX; n],
-            seen: vec![0; n],
-            closed: vec![0; n],
+            nodes: vec![
+                Node {
+                    g: f64::INFINITY,
+                    parent: u32::MAX,
+                    state: 0
+                };
+                n
+            ],
             generation: 0,
             heap: BinaryHeap::with_capacity(1024),
+            radix: RadixHeap::new(),
             record_order: false,
         }
     }
 
     /// Starts a new query: bumps the generation (clearing only on wrap-around).
     pub(crate) fn begin(&mut self, grid: &Grid) {
-        if self.g.len() != grid.padded_len() {
+        if self.nodes.len() != grid.padded_len() {
             *self = Self {
                 record_order: self.record_order,
                 ..Self::new(grid)
             };
         }
         self.heap.clear();
-        if self.generation == u32::MAX {
-            self.seen.iter_mut().for_each(|s| *s = 0);
-            self.closed.iter_mut().for_each(|s| *s = 0);
+        self.radix.clear();
+        if self.generation >= u32::MAX / 2 - 1 {
+            self.nodes.iter_mut().for_each(|n| n.state = 0);
             self.generation = 0;
         }
         self.generation += 1;
@@ -622,8 +741,8 @@ impl GridSearcher {
     pub(crate) fn unwind(&self, grid: &Grid, goal: usize) -> Vec<(usize, usize)> {
         let mut cells = vec![grid.cell(goal)];
         let mut c = goal;
-        while self.parent[c] != u32::MAX {
-            c = self.parent[c] as usize;
+        while self.nodes[c].parent != u32::MAX {
+            c = self.nodes[c].parent as usize;
             cells.push(grid.cell(c));
         }
         cells.reverse();
@@ -662,100 +781,127 @@ impl GridSearcher {
         self.begin(grid);
         let s = grid.index(start.0, start.1);
         let t = grid.index(goal.0, goal.1);
-        match (conn, heuristic) {
+        // A consistent heuristic gives monotone keys, so the radix heap can serve as the
+        // open list; weighted A* and Manhattan-with-diagonals use the binary heap.
+        let monotone = weight == 1.0 && !(conn == Connectivity::Eight && heuristic == Heuristic::Manhattan);
+        let mut radix = std::mem::take(&mut self.radix);
+        let mut heap = std::mem::take(&mut self.heap);
+        let r = match (conn, heuristic, monotone) {
             // The hot case gets its own monomorphised loop with the octile heuristic inlined.
-            (Connectivity::Eight, Heuristic::Octile) => {
-                Ok(self.run_astar::<true>(grid, s, t, weight, octile))
-            }
-            (Connectivity::Eight, h) => Ok(self.run_astar::<true>(grid, s, t, weight, move |dx, dy| h.eval(dx, dy))),
-            (Connectivity::Four, h) => Ok(self.run_astar::<false>(grid, s, t, weight, move |dx, dy| h.eval(dx, dy))),
-        }
+            (Connectivity::Eight, Heuristic::Octile, true) => self.run_astar::<true, _>(grid, s, t, 1.0, octile, &mut radix),
+            (Connectivity::Eight, h, true) => self.run_astar::<true, _>(grid, s, t, 1.0, move |dx, dy| h.eval(dx, dy), &mut radix),
+            (Connectivity::Four, h, true) => self.run_astar::<false, _>(grid, s, t, 1.0, move |dx, dy| h.eval(dx, dy), &mut radix),
+            (Connectivity::Eight, h, false) => self.run_astar::<true, _>(grid, s, t, weight, move |dx, dy| h.eval(dx, dy), &mut heap),
+            (Connectivity::Four, h, false) => self.run_astar::<false, _>(grid, s, t, weight, move |dx, dy| h.eval(dx, dy), &mut heap),
+        };
+        self.radix = radix;
+        self.heap = heap;
+        Ok(r)
     }
 
     #[inline(always)]
-    fn run_astar<const EIGHT: bool>(
+    #[allow(clippy::too_many_arguments)]
+    fn run_astar<const EIGHT: bool, Q: OpenList>(
         &mut self,
         grid: &Grid,
         s: usize,
         t: usize,
         weight: f64,
         h: impl Fn(f64, f64) -> f64,
+        open: &mut Q,
     ) -> GridResult {
-        let stamp = self.generation;
+        let reached = 2 * self.generation;
+        let closed = reached + 1;
         let pw = grid.pw;
         let free = &grid.free[..];
-        let (tx, ty) = ((t % pw) as f64, (t / pw) as f64);
-        let hval = |c: usize| h((c % pw) as f64 - tx, (c / pw) as f64 - ty);
-        self.g[s] = 0.0;
-        self.parent[s] = u32::MAX;
-        self.seen[s] = stamp;
-        self.heap.push(Open {
-            f: weight * hval(s),
+        let (tx, ty) = (((t as u32) % pw as u32) as f64, ((t as u32) / pw as u32) as f64);
+        let nodes = &mut self.nodes[..];
+        nodes[s] = Node {
             g: 0.0,
-            cell: s as u32,
-        });
+            parent: u32::MAX,
+            state: reached,
+        };
+        let (sx, sy) = (((s as u32) % pw as u32) as f64, ((s as u32) / pw as u32) as f64);
+        open.push(weight * h(sx - tx, sy - ty), 0.0, s as u32);
         let mut expansions = 0usize;
         let mut order = Vec::new();
-        while let Some(Open { g, cell, .. }) = self.heap.pop() {
+        while let Some((g_entry, cell)) = open.pop() {
             let c = cell as usize;
-            if self.closed[c] == stamp || g > self.g[c] {
+            let node = &mut nodes[c];
+            if node.state == closed || g_entry > node.g {
                 continue;
             }
-            self.closed[c] = stamp;
+            node.state = closed;
+            let g = node.g;
             expansions += 1;
             if self.record_order {
                 order.push(grid.cell(c));
             }
             if c == t {
-                let cells = self.unwind(grid, t);
+                let cells = {
+                    let mut cells = vec![grid.cell(t)];
+                    let mut k = t;
+                    while nodes[k].parent != u32::MAX {
+                        k = nodes[k].parent as usize;
+                        cells.push(grid.cell(k));
+                    }
+                    cells.reverse();
+                    cells
+                };
                 return GridResult {
                     path: Some(GridPath { cells, cost: g }),
                     expansions,
                     order,
                 };
             }
+            // The displacement to the goal of this cell; neighbours differ by ±1.
+            let (hx, hy) = (
+                ((cell % pw as u32) as f64) - tx,
+                ((cell / pw as u32) as f64) - ty,
+            );
             let (e, w, so, n) = (c + 1, c - 1, c + pw, c - pw);
             let (fe, fw, fs, fn_) = (free[e], free[w], free[so], free[n]);
-            let mut relax = |m: usize, cost: f64, heap: &mut BinaryHeap<Open>| {
-                let ng = g + cost;
-                if self.seen[m] != stamp {
-                    self.seen[m] = stamp;
-                } else if ng >= self.g[m] || self.closed[m] == stamp {
-                    return;
-                }
-                self.g[m] = ng;
-                self.parent[m] = c as u32;
-                heap.push(Open {
-                    f: ng + weight * hval(m),
-                    g: ng,
-                    cell: m as u32,
-                });
-            };
-            let heap = &mut self.heap;
+            // A macro rather than a closure, so the relaxation is always inlined.
+            macro_rules! relax {
+                ($m:expr, $cost:expr, $dx:expr, $dy:expr) => {{
+                    let m: usize = $m;
+                    let ng = g + $cost;
+                    let nd = &mut nodes[m];
+                    let fresh = nd.state != reached;
+                    if fresh || ng < nd.g {
+                        if !(fresh && nd.state == closed) {
+                            nd.state = reached;
+                            nd.g = ng;
+                            nd.parent = c as u32;
+                            open.push(ng + weight * h(hx + $dx, hy + $dy), ng, m as u32);
+                        }
+                    }
+                }};
+            }
             if fe {
-                relax(e, 1.0, heap);
+                relax!(e, 1.0, 1.0, 0.0);
             }
             if fw {
-                relax(w, 1.0, heap);
+                relax!(w, 1.0, -1.0, 0.0);
             }
             if fs {
-                relax(so, 1.0, heap);
+                relax!(so, 1.0, 0.0, 1.0);
             }
             if fn_ {
-                relax(n, 1.0, heap);
+                relax!(n, 1.0, 0.0, -1.0);
             }
             if EIGHT {
                 if fe && fs && free[so + 1] {
-                    relax(so + 1, SQRT2, heap);
+                    relax!(so + 1, SQRT2, 1.0, 1.0);
                 }
                 if fe && fn_ && free[n + 1] {
-                    relax(n + 1, SQRT2, heap);
+                    relax!(n + 1, SQRT2, 1.0, -1.0);
                 }
                 if fw && fs && free[so - 1] {
-                    relax(so - 1, SQRT2, heap);
+                    relax!(so - 1, SQRT2, -1.0, 1.0);
                 }
                 if fw && fn_ && free[n - 1] {
-                    relax(n - 1, SQRT2, heap);
+                    relax!(n - 1, SQRT2, -1.0, -1.0);
                 }
             }
         }
@@ -783,12 +929,12 @@ impl GridSearcher {
     ) -> Result<GridResult, SearchError> {
         Self::check_endpoints(grid, start, goal)?;
         self.begin(grid);
-        let stamp = self.generation;
+        let reached = 2 * self.generation;
         let s = grid.index(start.0, start.1);
         let t = grid.index(goal.0, goal.1);
         let mut queue = VecDeque::from([s]);
-        self.seen[s] = stamp;
-        self.parent[s] = u32::MAX;
+        self.nodes[s].state = reached;
+        self.nodes[s].parent = u32::MAX;
         let mut expansions = 0;
         let mut order = Vec::new();
         while let Some(c) = queue.pop_front() {
@@ -808,9 +954,9 @@ impl GridSearcher {
             let (x, y) = grid.cell(c);
             for ((nx, ny), _) in grid.neighbors(x, y, conn) {
                 let m = grid.index(nx, ny);
-                if self.seen[m] != stamp {
-                    self.seen[m] = stamp;
-                    self.parent[m] = c as u32;
+                if self.nodes[m].state != reached {
+                    self.nodes[m].state = reached;
+                    self.nodes[m].parent = c as u32;
                     queue.push_back(m);
                 }
             }

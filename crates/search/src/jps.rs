@@ -29,7 +29,7 @@
 //! 2011; "Improving jump point search", ICAPS 2014 (the no-corner-cutting rules).
 
 use crate::SearchError;
-use crate::grid::{Grid, GridPath, GridResult, GridSearcher, Open, SQRT2, octile};
+use crate::grid::{Grid, GridPath, GridResult, GridSearcher, OpenList, SQRT2, octile};
 
 /// The direction from `a` to `b` as `(dx, dy)` in {-1, 0, 1}².
 #[inline]
@@ -144,23 +144,25 @@ impl GridSearcher {
         };
         let (tx, ty) = ((t % pw) as f64, (t / pw) as f64);
         let h = |c: usize| octile((c % pw) as f64 - tx, (c / pw) as f64 - ty);
-        self.g[s] = 0.0;
-        self.parent[s] = u32::MAX;
-        self.seen[s] = stamp;
-        self.heap.push(Open {
-            f: h(s),
+        let reached = 2 * stamp;
+        let closed = reached + 1;
+        self.nodes[s] = crate::grid::Node {
             g: 0.0,
-            cell: s as u32,
-        });
+            parent: u32::MAX,
+            state: reached,
+        };
+        let mut open = std::mem::take(&mut self.radix);
+        open.push(h(s), 0.0, s as u32);
         let mut expansions = 0usize;
         let mut order = Vec::new();
         let mut dirs: [(isize, isize); 8] = [(0, 0); 8];
-        while let Some(Open { g, cell, .. }) = self.heap.pop() {
+        while let Some((_, cell)) = open.pop() {
             let c = cell as usize;
-            if self.closed[c] == stamp || g > self.g[c] {
+            if self.nodes[c].state == closed {
                 continue;
             }
-            self.closed[c] = stamp;
+            let g = self.nodes[c].g;
+            self.nodes[c].state = closed;
             expansions += 1;
             if self.record_order {
                 order.push(grid.cell(c));
@@ -168,6 +170,7 @@ impl GridSearcher {
             if c == t {
                 let jumps = self.unwind(grid, t);
                 let cells = fill_in(&jumps);
+                self.radix = open;
                 return Ok(GridResult {
                     path: Some(GridPath { cells, cost: g }),
                     expansions,
@@ -175,7 +178,7 @@ impl GridSearcher {
                 });
             }
             let ci = c as isize;
-            let p = self.parent[c];
+            let p = self.nodes[c].parent;
             let ndirs = if p == u32::MAX {
                 dirs = ALL;
                 8
@@ -219,20 +222,21 @@ impl GridSearcher {
                 let (cx, cy) = ((c % pw) as f64, (c / pw) as f64);
                 let steps = (jx - cx).abs().max((jy - cy).abs());
                 let ng = g + if dx != 0 && dy != 0 { steps * SQRT2 } else { steps };
-                if self.seen[j] != stamp {
-                    self.seen[j] = stamp;
-                } else if ng >= self.g[j] || self.closed[j] == stamp {
+                let nd = &mut self.nodes[j];
+                if nd.state != reached {
+                    if nd.state == closed {
+                        continue;
+                    }
+                    nd.state = reached;
+                } else if ng >= nd.g {
                     continue;
                 }
-                self.g[j] = ng;
-                self.parent[j] = c as u32;
-                self.heap.push(Open {
-                    f: ng + h(j),
-                    g: ng,
-                    cell: j as u32,
-                });
+                nd.g = ng;
+                nd.parent = c as u32;
+                open.push(ng + h(j), ng, j as u32);
             }
         }
+        self.radix = open;
         Ok(GridResult {
             path: None,
             expansions,

@@ -39,8 +39,11 @@
 //! let r = searcher
 //!     .astar(&grid, (0, 1), (3, 1), Connectivity::Eight, Heuristic::Octile, 1.0)
 //!     .unwrap();
-//! // Around the wall: two diagonals and a straight step (no corner cutting).
-//! assert!((r.cost().unwrap() - (1.0 + 2.0 * std::f64::consts::SQRT_2)).abs() < 1e-12);
+//! // Around the wall by five straight steps: a diagonal past the wall's end would cut
+//! // its corner, which the Moving AI rules forbid.
+//! assert_eq!(r.cost(), Some(5.0));
+//! let jps = searcher.jps(&grid, (0, 1), (3, 1)).unwrap();
+//! assert_eq!(jps.cost(), Some(5.0));
 //! ```
 
 mod error;
