@@ -113,13 +113,19 @@ fn thread_cpu() -> Option<f64> {
     Some(ns * 1e-9)
 }
 
+/// The thread's CPU time as a [`Limits::clock`], so that time limits mean CPU seconds as
+/// they do for the peers (falls back to zero, i.e. no time limit, where unavailable).
+fn cpu_clock() -> Duration {
+    Duration::from_secs_f64(thread_cpu().unwrap_or(0.0))
+}
+
 enum Planner {
     Search(SearchParams),
     Sat(SatEncoding),
 }
 
 fn planner(config: &str, limit: Duration) -> Result<Planner, String> {
-    let limits = Limits { time: Some(limit), max_memory_bytes: Some(4 << 30), ..Default::default() };
+    let limits = Limits { time: Some(limit), max_memory_bytes: Some(4 << 30), clock: Some(cpu_clock), ..Default::default() };
     match config {
         "sat" => return Ok(Planner::Sat(SatEncoding::Sequential)),
         "sat-forall" => return Ok(Planner::Sat(SatEncoding::ForallStep)),
@@ -147,7 +153,7 @@ fn run_piano(config: &str, dom: &str, prob: &str, dtext: &str, ptext: &str, limi
     let task = pddl::parse_domain(dtext, "domain.pddl")
         .and_then(|d| pddl::parse_problem(ptext, prob, &d).and_then(|p| ground(&d, &p)))
         .map_err(|e| format!("{dom}/{prob}: {e}"))?;
-    let remaining = limit.saturating_sub(t0.elapsed());
+    let remaining = limit.saturating_sub(Duration::from_secs_f64(thread_cpu().map_or(t0.elapsed().as_secs_f64(), |c| c - c0)));
     let (plan, status, expansions) = match planner {
         Planner::Search(mut params) => {
             params.limits.time = Some(remaining);
@@ -160,7 +166,7 @@ fn run_piano(config: &str, dom: &str, prob: &str, dtext: &str, ptext: &str, limi
             (r.plan, status, Some(r.stats.expanded))
         }
         Planner::Sat(encoding) => {
-            let r = satplan(&task, &SatParams { encoding, max_steps: 1000, limits: Limits { time: Some(remaining), ..Default::default() } });
+            let r = satplan(&task, &SatParams { encoding, max_steps: 1000, limits: Limits { time: Some(remaining), clock: Some(cpu_clock), ..Default::default() } });
             let status = match r.status {
                 SatStatus::Solved => "solved",
                 SatStatus::NoPlanWithin(_) => "unsolvable",

@@ -30,7 +30,6 @@ use crate::task::Task;
 use batsat::{lbool, Callbacks, Lit, SolverInterface, SolverOpts};
 use std::collections::HashSet;
 use std::fmt::Write as _;
-use std::time::Instant;
 
 /// The exclusion axioms.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -42,7 +41,7 @@ pub enum SatEncoding {
 }
 
 /// Parameters of [`satplan`].
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug)]
 pub struct SatParams {
     /// Exclusion axioms.
     pub encoding: SatEncoding,
@@ -471,12 +470,12 @@ fn lit(l: i32) -> Lit {
 }
 
 struct Deadline {
-    until: Option<Instant>,
+    term: Termination,
 }
 
 impl Callbacks for Deadline {
     fn stop(&self) -> bool {
-        self.until.is_some_and(|u| Instant::now() >= u)
+        self.term.out_of_time()
     }
 }
 
@@ -502,8 +501,7 @@ impl Callbacks for Deadline {
 /// Sinz, "Towards an optimal CNF encoding of Boolean cardinality constraints", CP 2005.
 pub fn satplan(task: &Task, params: &SatParams) -> SatResult {
     let term = Termination::start(params.limits);
-    let until = term.remaining().map(|r| Instant::now() + r);
-    let mut solver = batsat::Solver::new(SolverOpts::default(), Deadline { until });
+    let mut solver = batsat::Solver::new(SolverOpts::default(), Deadline { term: term.clone() });
     let mut enc = Encoder::new(task, params.encoding);
     let mut result =
         SatResult { status: SatStatus::NoPlanWithin(params.max_steps), plan: Vec::new(), steps: 0, variables: 0, clauses: 0, solve_calls: 0 };

@@ -50,14 +50,17 @@ impl SearchAlgorithm {
 }
 
 /// When a search gives up. Planners read the clock only through this.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default)]
 pub struct Limits {
-    /// Wall-clock budget from the start of the search.
+    /// Time budget from the start of the search (wall clock, unless `clock` is given).
     pub time: Option<Duration>,
     /// Maximum number of expansions.
     pub max_expansions: Option<u64>,
     /// Approximate memory budget for stored states and search nodes, in bytes.
     pub max_memory_bytes: Option<usize>,
+    /// A clock to measure `time` with (time since any fixed origin), for example the
+    /// thread's CPU time; `None` is the wall clock.
+    pub clock: Option<fn() -> Duration>,
 }
 
 /// Tracks a [`Limits`] during one run.
@@ -65,22 +68,31 @@ pub struct Limits {
 pub struct Termination {
     limits: Limits,
     start: Instant,
+    start_clock: Duration,
 }
 
 impl Termination {
     /// Starts the clock now.
     pub fn start(limits: Limits) -> Self {
-        Termination { limits, start: Instant::now() }
+        Termination { limits, start: Instant::now(), start_clock: limits.clock.map_or(Duration::ZERO, |c| c()) }
+    }
+
+    /// Time used so far, on the chosen clock.
+    pub fn elapsed(&self) -> Duration {
+        match self.limits.clock {
+            Some(c) => c().saturating_sub(self.start_clock),
+            None => self.start.elapsed(),
+        }
     }
 
     /// Has the time budget run out?
     pub fn out_of_time(&self) -> bool {
-        self.limits.time.is_some_and(|t| self.start.elapsed() >= t)
+        self.limits.time.is_some_and(|t| self.elapsed() >= t)
     }
 
     /// The time budget left (`None` when unlimited).
     pub fn remaining(&self) -> Option<Duration> {
-        self.limits.time.map(|t| t.saturating_sub(self.start.elapsed()))
+        self.limits.time.map(|t| t.saturating_sub(self.elapsed()))
     }
 
     fn exceeded(&self, expansions: u64, bytes: usize) -> bool {
@@ -91,7 +103,7 @@ impl Termination {
 }
 
 /// Parameters of [`search`].
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug)]
 pub struct SearchParams {
     /// The algorithm.
     pub algorithm: SearchAlgorithm,

@@ -2,7 +2,7 @@
 
 use crate::task::{has, Task};
 
-const EMPTY: u32 = u32::MAX;
+const EMPTY: u64 = u64::MAX;
 
 /// Every state a search has seen, packed in one arena of `u64` words, with an
 /// open-addressing hash table for duplicate detection. A state is named by its id
@@ -11,7 +11,7 @@ const EMPTY: u32 = u32::MAX;
 pub struct StateRegistry {
     words: usize,
     data: Vec<u64>,
-    table: Vec<u32>,
+    table: Vec<u64>, // (hash >> 32) << 32 | id, or EMPTY
     len: usize,
 }
 
@@ -50,7 +50,7 @@ impl StateRegistry {
 
     /// Bytes used by the states and the table (for memory limits).
     pub fn bytes(&self) -> usize {
-        self.data.capacity() * 8 + self.table.len() * 4
+        self.data.capacity() * 8 + self.table.len() * 8
     }
 
     /// Inserts `s` if new; returns its id and whether it was new.
@@ -60,18 +60,23 @@ impl StateRegistry {
             self.grow();
         }
         let mask = self.table.len() - 1;
-        let mut i = hash_words(s) as usize & mask;
+        let h = hash_words(s);
+        let tag = h & 0xFFFF_FFFF_0000_0000;
+        let mut i = h as usize & mask;
         loop {
-            let id = self.table[i];
-            if id == EMPTY {
+            let e = self.table[i];
+            if e == EMPTY {
                 let new = self.len as u32;
-                self.table[i] = new;
+                self.table[i] = tag | new as u64;
                 self.data.extend_from_slice(s);
                 self.len += 1;
                 return (new, true);
             }
-            if self.get(id) == s {
-                return (id, false);
+            if e & 0xFFFF_FFFF_0000_0000 == tag {
+                let id = e as u32;
+                if self.get(id) == s {
+                    return (id, false);
+                }
             }
             i = (i + 1) & mask;
         }
@@ -80,14 +85,16 @@ impl StateRegistry {
     /// The id of `s`, if stored.
     pub fn find(&self, s: &[u64]) -> Option<u32> {
         let mask = self.table.len() - 1;
-        let mut i = hash_words(s) as usize & mask;
+        let h = hash_words(s);
+        let tag = h & 0xFFFF_FFFF_0000_0000;
+        let mut i = h as usize & mask;
         loop {
-            let id = self.table[i];
-            if id == EMPTY {
+            let e = self.table[i];
+            if e == EMPTY {
                 return None;
             }
-            if self.get(id) == s {
-                return Some(id);
+            if e & 0xFFFF_FFFF_0000_0000 == tag && self.get(e as u32) == s {
+                return Some(e as u32);
             }
             i = (i + 1) & mask;
         }
@@ -97,12 +104,15 @@ impl StateRegistry {
         let size = self.table.len() * 2;
         let mut table = vec![EMPTY; size];
         let mask = size - 1;
-        for id in 0..self.len as u32 {
-            let mut i = hash_words(self.get(id)) as usize & mask;
+        for &e in &self.table {
+            if e == EMPTY {
+                continue;
+            }
+            let mut i = hash_words(self.get(e as u32)) as usize & mask;
             while table[i] != EMPTY {
                 i = (i + 1) & mask;
             }
-            table[i] = id;
+            table[i] = e;
         }
         self.table = table;
     }

@@ -1,10 +1,8 @@
 //! The LM-cut heuristic (Helmert and Domshlak 2009).
 
-use super::relaxed::{Csr, INF};
+use super::relaxed::{BucketQueue, Csr, INF};
 use super::Heuristic;
 use crate::task::Task;
-use std::cmp::Reverse;
-use std::collections::BinaryHeap;
 
 /// LM-cut: repeatedly computes h_max, builds the justification graph (each operator's
 /// costliest precondition to each of its effects), cuts it between the state and the goal
@@ -39,7 +37,7 @@ pub struct LmCut<'t> {
     pc: Vec<u32>,
     unsat: Vec<u32>,
     zone: Vec<u8>, // 1 = goal zone, 2 = reached before the zone
-    heap: BinaryHeap<Reverse<(u64, u32)>>,
+    heap: BucketQueue,
     stack: Vec<u32>,
     cut: Vec<u32>,
 }
@@ -82,7 +80,7 @@ impl<'t> LmCut<'t> {
             pc: vec![u32::MAX; no],
             unsat: vec![0; no],
             zone: vec![0; nf],
-            heap: BinaryHeap::new(),
+            heap: BucketQueue::default(),
             stack: Vec::new(),
             cut: Vec::new(),
         }
@@ -98,9 +96,9 @@ impl<'t> LmCut<'t> {
         self.heap.clear();
         for f in crate::task::true_facts(s).filter(|&f| (f as usize) < n).chain(std::iter::once(n as u32)) {
             self.hmax[f as usize] = 0;
-            self.heap.push(Reverse((0, f)));
+            self.heap.push(0, f);
         }
-        while let Some(Reverse((c, f))) = self.heap.pop() {
+        while let Some((c, f)) = self.heap.pop() {
             if c > self.hmax[f as usize] {
                 continue;
             }
@@ -114,7 +112,7 @@ impl<'t> LmCut<'t> {
                     for &e in self.add.row(o) {
                         if val < self.hmax[e as usize] {
                             self.hmax[e as usize] = val;
-                            self.heap.push(Reverse((val, e)));
+                            self.heap.push(val, e);
                         }
                     }
                 }

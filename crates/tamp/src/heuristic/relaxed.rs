@@ -53,6 +53,54 @@ impl Csr {
     }
 }
 
+/// A monotone priority queue for Dijkstra-like sweeps with integer keys: one bucket per
+/// key below 2^16 (O(1) push and pop), a binary heap above.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct BucketQueue {
+    buckets: Vec<Vec<u32>>,
+    cur: usize,
+    used: usize,
+    overflow: BinaryHeap<Reverse<(u64, u32)>>,
+}
+
+const BUCKETS: u64 = 1 << 16;
+
+impl BucketQueue {
+    #[inline]
+    pub(crate) fn push(&mut self, c: u64, f: u32) {
+        if c < BUCKETS {
+            let c = c as usize;
+            if c >= self.buckets.len() {
+                self.buckets.resize_with(c + 1, Vec::new);
+            }
+            self.buckets[c].push(f);
+            self.used = self.used.max(c + 1);
+        } else {
+            self.overflow.push(Reverse((c, f)));
+        }
+    }
+
+    #[inline]
+    pub(crate) fn pop(&mut self) -> Option<(u64, u32)> {
+        while self.cur < self.used {
+            if let Some(f) = self.buckets[self.cur].pop() {
+                return Some((self.cur as u64, f));
+            }
+            self.cur += 1;
+        }
+        self.overflow.pop().map(|Reverse(x)| x)
+    }
+
+    pub(crate) fn clear(&mut self) {
+        for b in &mut self.buckets[..self.used] {
+            b.clear();
+        }
+        self.cur = 0;
+        self.used = 0;
+        self.overflow.clear();
+    }
+}
+
 /// h_max, h_add or h_FF for a task.
 ///
 /// # Guarantees
@@ -85,7 +133,7 @@ pub struct Relaxed<'t> {
     supporter: Vec<u32>,
     unsat: Vec<u32>,
     acc: Vec<u64>,
-    heap: BinaryHeap<Reverse<(u64, u32)>>,
+    heap: BucketQueue,
     marked_op: Vec<bool>,
     marked_fact: Vec<bool>,
     stack: Vec<u32>,
@@ -120,7 +168,7 @@ impl<'t> Relaxed<'t> {
             supporter: vec![u32::MAX; nf],
             unsat: vec![0; no],
             acc: vec![0; no],
-            heap: BinaryHeap::new(),
+            heap: BucketQueue::default(),
             marked_op: vec![false; no],
             marked_fact: vec![false; nf],
             stack: Vec::new(),
@@ -141,7 +189,7 @@ impl<'t> Relaxed<'t> {
             if val < self.fact_cost[e as usize] {
                 self.fact_cost[e as usize] = val;
                 self.supporter[e as usize] = o as u32;
-                self.heap.push(Reverse((val, e)));
+                self.heap.push(val, e);
             }
         }
     }
@@ -156,7 +204,7 @@ impl<'t> Relaxed<'t> {
             if (f as usize) < self.fact_cost.len() {
                 self.fact_cost[f as usize] = 0;
                 self.supporter[f as usize] = u32::MAX;
-                self.heap.push(Reverse((0, f)));
+                self.heap.push(0, f);
             }
         }
         for i in 0..self.no_pre.len() {
@@ -167,7 +215,7 @@ impl<'t> Relaxed<'t> {
         if goals_left == 0 {
             return true;
         }
-        while let Some(Reverse((c, f))) = self.heap.pop() {
+        while let Some((c, f)) = self.heap.pop() {
             if c > self.fact_cost[f as usize] {
                 continue;
             }
