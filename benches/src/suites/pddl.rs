@@ -20,11 +20,11 @@
 //! validated by piano's validator and, when `simulate.py` is found beside `run.py` (or in
 //! `<data>/../../tools/pddl/`), by that independent simulator.
 
-use crate::report::{csv_field, machine_description, markdown_table, median, progress, write_file};
 use crate::BenchArgs;
+use crate::report::{csv_field, machine_description, markdown_table, median, progress, write_file};
 use piano_tamp::{
-    ground, pddl, satplan, search, validate, HeuristicKind, Limits, SatEncoding, SatParams, SatStatus, SearchAlgorithm, SearchParams,
-    SearchStatus,
+    HeuristicKind, Limits, SatEncoding, SatParams, SatStatus, SearchAlgorithm, SearchParams,
+    SearchStatus, ground, pddl, satplan, search, validate,
 };
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
@@ -32,7 +32,14 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::{Duration, Instant};
 
-const PEERS: &[&str] = &["fd-lama-first", "fd-astar-lmcut", "pp-gbfs-hff", "pp-astar-hmax", "pp-bfs", "pp-sat"];
+const PEERS: &[&str] = &[
+    "fd-lama-first",
+    "fd-astar-lmcut",
+    "pp-gbfs-hff",
+    "pp-astar-hmax",
+    "pp-bfs",
+    "pp-sat",
+];
 
 #[derive(Clone, Debug, Default)]
 struct Row {
@@ -77,7 +84,10 @@ fn natural_key(s: &str) -> Vec<(u64, String)> {
 }
 
 /// (domain, problem file name, domain path, problem path), in run.py's order.
-fn problems(data: &Path, filters: &[String]) -> Result<Vec<(String, String, PathBuf, PathBuf)>, String> {
+fn problems(
+    data: &Path,
+    filters: &[String],
+) -> Result<Vec<(String, String, PathBuf, PathBuf)>, String> {
     let mut domains: Vec<String> = std::fs::read_dir(data)
         .map_err(|e| format!("{}: {e}", data.display()))?
         .filter_map(|e| e.ok())
@@ -125,7 +135,12 @@ enum Planner {
 }
 
 fn planner(config: &str, limit: Duration) -> Result<Planner, String> {
-    let limits = Limits { time: Some(limit), max_memory_bytes: Some(4 << 30), clock: Some(cpu_clock), ..Default::default() };
+    let limits = Limits {
+        time: Some(limit),
+        max_memory_bytes: Some(4 << 30),
+        clock: Some(cpu_clock),
+        ..Default::default()
+    };
     match config {
         "sat" => return Ok(Planner::Sat(SatEncoding::Sequential)),
         "sat-forall" => return Ok(Planner::Sat(SatEncoding::ForallStep)),
@@ -139,21 +154,44 @@ fn planner(config: &str, limit: Duration) -> Result<Planner, String> {
         }
         _ => {}
     }
-    let (a, h) = config.split_once('-').ok_or_else(|| format!("unknown configuration {config:?}"))?;
-    let algorithm = SearchAlgorithm::parse(a).ok_or_else(|| format!("unknown search {a:?} in {config:?}"))?;
-    let heuristic = HeuristicKind::parse(h).ok_or_else(|| format!("unknown heuristic {h:?} in {config:?}"))?;
-    Ok(Planner::Search(SearchParams { algorithm, heuristic, limits, ..Default::default() }))
+    let (a, h) = config
+        .split_once('-')
+        .ok_or_else(|| format!("unknown configuration {config:?}"))?;
+    let algorithm =
+        SearchAlgorithm::parse(a).ok_or_else(|| format!("unknown search {a:?} in {config:?}"))?;
+    let heuristic =
+        HeuristicKind::parse(h).ok_or_else(|| format!("unknown heuristic {h:?} in {config:?}"))?;
+    Ok(Planner::Search(SearchParams {
+        algorithm,
+        heuristic,
+        limits,
+        ..Default::default()
+    }))
 }
 
-fn run_piano(config: &str, dom: &str, prob: &str, dtext: &str, ptext: &str, limit: Duration) -> Result<(Row, Vec<String>), String> {
+fn run_piano(
+    config: &str,
+    dom: &str,
+    prob: &str,
+    dtext: &str,
+    ptext: &str,
+    limit: Duration,
+) -> Result<(Row, Vec<String>), String> {
     let planner = planner(config, limit)?;
     let c0 = thread_cpu().unwrap_or(0.0);
     let t0 = Instant::now();
-    let mut row = Row { config: config.into(), domain: dom.into(), problem: prob.into(), ..Default::default() };
+    let mut row = Row {
+        config: config.into(),
+        domain: dom.into(),
+        problem: prob.into(),
+        ..Default::default()
+    };
     let task = pddl::parse_domain(dtext, "domain.pddl")
         .and_then(|d| pddl::parse_problem(ptext, prob, &d).and_then(|p| ground(&d, &p)))
         .map_err(|e| format!("{dom}/{prob}: {e}"))?;
-    let remaining = limit.saturating_sub(Duration::from_secs_f64(thread_cpu().map_or(t0.elapsed().as_secs_f64(), |c| c - c0)));
+    let remaining = limit.saturating_sub(Duration::from_secs_f64(
+        thread_cpu().map_or(t0.elapsed().as_secs_f64(), |c| c - c0),
+    ));
     let (plan, status, expansions) = match planner {
         Planner::Search(mut params) => {
             params.limits.time = Some(remaining);
@@ -166,7 +204,18 @@ fn run_piano(config: &str, dom: &str, prob: &str, dtext: &str, ptext: &str, limi
             (r.plan, status, Some(r.stats.expanded))
         }
         Planner::Sat(encoding) => {
-            let r = satplan(&task, &SatParams { encoding, max_steps: 1000, limits: Limits { time: Some(remaining), clock: Some(cpu_clock), ..Default::default() } });
+            let r = satplan(
+                &task,
+                &SatParams {
+                    encoding,
+                    max_steps: 1000,
+                    limits: Limits {
+                        time: Some(remaining),
+                        clock: Some(cpu_clock),
+                        ..Default::default()
+                    },
+                },
+            );
             let status = match r.status {
                 SatStatus::Solved => "solved",
                 SatStatus::NoPlanWithin(_) => "unsolvable",
@@ -188,7 +237,10 @@ fn run_piano(config: &str, dom: &str, prob: &str, dtext: &str, ptext: &str, limi
         };
         row.length = Some(plan.len());
         row.cost = Some(task.plan_cost(&plan));
-        names = plan.iter().map(|&o| task.operators[o].name.clone()).collect();
+        names = plan
+            .iter()
+            .map(|&o| task.operators[o].name.clone())
+            .collect();
     }
     Ok((row, names))
 }
@@ -197,8 +249,20 @@ fn read_peer_csv(path: &Path, config: &str) -> Result<Vec<Row>, String> {
     let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
     let mut lines = text.lines();
     let header: Vec<&str> = lines.next().unwrap_or("").split(',').collect();
-    let col = |name: &str| header.iter().position(|h| *h == name).ok_or_else(|| format!("{}: no column {name}", path.display()));
-    let (cd, cp, cs, cl, ct, cv) = (col("domain")?, col("problem")?, col("status")?, col("plan_length")?, col("time_s")?, col("valid")?);
+    let col = |name: &str| {
+        header
+            .iter()
+            .position(|h| *h == name)
+            .ok_or_else(|| format!("{}: no column {name}", path.display()))
+    };
+    let (cd, cp, cs, cl, ct, cv) = (
+        col("domain")?,
+        col("problem")?,
+        col("status")?,
+        col("plan_length")?,
+        col("time_s")?,
+        col("valid")?,
+    );
     Ok(lines
         .filter(|l| !l.trim().is_empty())
         .map(|l| {
@@ -227,7 +291,11 @@ fn optimal_lengths(data: &Path) -> BTreeMap<(String, String), usize> {
     if let Ok(text) = std::fs::read_to_string(data.join("optimal-lengths.csv")) {
         for l in text.lines().skip(1) {
             let f: Vec<&str> = l.split(',').collect();
-            if let (Some(d), Some(p), Some(n)) = (f.first(), f.get(1), f.get(2).and_then(|n| n.trim().parse().ok())) {
+            if let (Some(d), Some(p), Some(n)) = (
+                f.first(),
+                f.get(1),
+                f.get(2).and_then(|n| n.trim().parse().ok()),
+            ) {
                 out.insert((d.to_string(), p.to_string()), n);
             }
         }
@@ -248,9 +316,15 @@ fn simulator(args: &BenchArgs, data: &Path) -> Option<PathBuf> {
 
 /// Runs the suite.
 pub fn run(args: &BenchArgs) -> Result<(), String> {
-    let data = args.data.clone().unwrap_or_else(|| PathBuf::from("fixtures/pddl"));
+    let data = args
+        .data
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("fixtures/pddl"));
     let configs: Vec<String> = if args.configs.is_empty() {
-        ["gbfs-hff", "astar-hmax", "astar-lmcut", "sat"].iter().map(|s| s.to_string()).collect()
+        ["gbfs-hff", "astar-hmax", "astar-lmcut", "sat"]
+            .iter()
+            .map(|s| s.to_string())
+            .collect()
     } else {
         args.configs.clone()
     };
@@ -262,8 +336,14 @@ pub fn run(args: &BenchArgs) -> Result<(), String> {
     let out = args.out_dir();
     let optimal = optimal_lengths(&data);
     let sim = simulator(args, &data);
-    let mine: Vec<&String> = configs.iter().filter(|c| !PEERS.contains(&c.as_str())).collect();
-    let peers: Vec<&String> = configs.iter().filter(|c| PEERS.contains(&c.as_str())).collect();
+    let mine: Vec<&String> = configs
+        .iter()
+        .filter(|c| !PEERS.contains(&c.as_str()))
+        .collect();
+    let peers: Vec<&String> = configs
+        .iter()
+        .filter(|c| PEERS.contains(&c.as_str()))
+        .collect();
     for c in &mine {
         planner(c, limit)?;
     }
@@ -272,15 +352,18 @@ pub fn run(args: &BenchArgs) -> Result<(), String> {
     for c in &mine {
         for (dom, prob, dpath, ppath) in &probs {
             bar.set_message(format!("{c} {dom}/{prob}"));
-            let dtext = std::fs::read_to_string(dpath).map_err(|e| format!("{}: {e}", dpath.display()))?;
-            let ptext = std::fs::read_to_string(ppath).map_err(|e| format!("{}: {e}", ppath.display()))?;
+            let dtext =
+                std::fs::read_to_string(dpath).map_err(|e| format!("{}: {e}", dpath.display()))?;
+            let ptext =
+                std::fs::read_to_string(ppath).map_err(|e| format!("{}: {e}", ppath.display()))?;
             let (mut row, plan) = run_piano(c, dom, prob, &dtext, &ptext, limit)?;
             if row.solved {
                 let dir = out.join("plans").join(c.as_str()).join(dom);
                 let name = format!("{}.plan", prob.trim_end_matches(".pddl"));
                 let text = plan.iter().map(|s| format!("{s}\n")).collect::<String>();
                 std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
-                std::fs::write(dir.join(&name), text).map_err(|e| format!("{}: {e}", dir.display()))?;
+                std::fs::write(dir.join(&name), text)
+                    .map_err(|e| format!("{}: {e}", dir.display()))?;
                 if let Some(sim) = &sim {
                     let ok = Command::new("python3")
                         .arg(sim)
@@ -300,12 +383,19 @@ pub fn run(args: &BenchArgs) -> Result<(), String> {
     bar.finish_and_clear();
     // Peers: run run.py, or read earlier CSVs.
     if !peers.is_empty() {
-        let peer = args.peer.clone().ok_or("peer configurations need --peer (run.py, or a folder of its CSVs)")?;
+        let peer = args
+            .peer
+            .clone()
+            .ok_or("peer configurations need --peer (run.py, or a folder of its CSVs)")?;
         let dir = if peer.is_dir() {
             peer
         } else {
             let dir = out.join("peers");
-            let list = peers.iter().map(|s| s.as_str()).collect::<Vec<_>>().join(",");
+            let list = peers
+                .iter()
+                .map(|s| s.as_str())
+                .collect::<Vec<_>>()
+                .join(",");
             eprintln!("piano-bench: running peers {list} with {}", peer.display());
             let status = Command::new("python3")
                 .arg(&peer)
@@ -326,7 +416,10 @@ pub fn run(args: &BenchArgs) -> Result<(), String> {
             }
             dir
         };
-        let wanted: std::collections::HashSet<(String, String)> = probs.iter().map(|(d, p, _, _)| (d.clone(), p.clone())).collect();
+        let wanted: std::collections::HashSet<(String, String)> = probs
+            .iter()
+            .map(|(d, p, _, _)| (d.clone(), p.clone()))
+            .collect();
         for c in &peers {
             let mut r = read_peer_csv(&dir.join(format!("{c}.csv")), c)?;
             r.retain(|x| wanted.contains(&(x.domain.clone(), x.problem.clone())));
@@ -334,9 +427,13 @@ pub fn run(args: &BenchArgs) -> Result<(), String> {
         }
     }
     // raw.csv
-    let mut csv = String::from("config,domain,problem,status,solved,length,cost,expansions,time_s,cpu_s,valid,optimal_length\n");
+    let mut csv = String::from(
+        "config,domain,problem,status,solved,length,cost,expansions,time_s,cpu_s,valid,optimal_length\n",
+    );
     for r in &rows {
-        let opt = optimal.get(&(r.domain.clone(), r.problem.clone())).map_or(String::new(), |n| n.to_string());
+        let opt = optimal
+            .get(&(r.domain.clone(), r.problem.clone()))
+            .map_or(String::new(), |n| n.to_string());
         let _ = writeln!(
             csv,
             "{},{},{},{},{},{},{},{},{:.4},{:.4},{},{opt}",
@@ -357,9 +454,15 @@ pub fn run(args: &BenchArgs) -> Result<(), String> {
     let md = summary(&rows, &configs, &probs, &optimal, args);
     write_file(&out, "summary.md", &md)?;
     println!("{md}");
-    let invalid: Vec<&Row> = rows.iter().filter(|r| r.solved && r.valid.contains("FAIL")).collect();
+    let invalid: Vec<&Row> = rows
+        .iter()
+        .filter(|r| r.solved && r.valid.contains("FAIL"))
+        .collect();
     if !invalid.is_empty() {
-        return Err(format!("{} plans failed validation (see raw.csv)", invalid.len()));
+        return Err(format!(
+            "{} plans failed validation (see raw.csv)",
+            invalid.len()
+        ));
     }
     Ok(())
 }
@@ -372,20 +475,40 @@ fn summary(
     args: &BenchArgs,
 ) -> String {
     let by = |c: &str| -> BTreeMap<(String, String), &Row> {
-        rows.iter().filter(|r| r.config == c).map(|r| ((r.domain.clone(), r.problem.clone()), r)).collect()
+        rows.iter()
+            .filter(|r| r.config == c)
+            .map(|r| ((r.domain.clone(), r.problem.clone()), r))
+            .collect()
     };
     let mut md = String::new();
     let _ = writeln!(md, "machine: {}", machine_description());
-    let _ = writeln!(md, "time limit {} s per problem, {} problems\n", args.time_limit, probs.len());
+    let _ = writeln!(
+        md,
+        "time limit {} s per problem, {} problems\n",
+        args.time_limit,
+        probs.len()
+    );
     let mut table = Vec::new();
     for c in configs {
         let m = by(c);
         let solved: Vec<&&Row> = m.values().filter(|r| r.solved).collect();
         let times: Vec<f64> = solved.iter().map(|r| r.cpu_s).collect();
-        let with_opt: Vec<&&&Row> = solved.iter().filter(|r| optimal.contains_key(&(r.domain.clone(), r.problem.clone()))).collect();
-        let opt_ok = with_opt.iter().filter(|r| r.length == optimal.get(&(r.domain.clone(), r.problem.clone())).copied()).count();
-        let exp: Vec<f64> = solved.iter().filter_map(|r| r.expansions.map(|e| e as f64)).collect();
-        let lens: Vec<f64> = solved.iter().filter_map(|r| r.length.map(|l| l as f64)).collect();
+        let with_opt: Vec<&&&Row> = solved
+            .iter()
+            .filter(|r| optimal.contains_key(&(r.domain.clone(), r.problem.clone())))
+            .collect();
+        let opt_ok = with_opt
+            .iter()
+            .filter(|r| r.length == optimal.get(&(r.domain.clone(), r.problem.clone())).copied())
+            .count();
+        let exp: Vec<f64> = solved
+            .iter()
+            .filter_map(|r| r.expansions.map(|e| e as f64))
+            .collect();
+        let lens: Vec<f64> = solved
+            .iter()
+            .filter_map(|r| r.length.map(|l| l as f64))
+            .collect();
         table.push(vec![
             c.clone(),
             format!("{}/{}", solved.len(), probs.len()),
@@ -397,7 +520,15 @@ fn summary(
         ]);
     }
     md.push_str(&markdown_table(
-        &["config", "solved", "total CPU s (solved)", "median CPU s", "median expansions", "median length", "optimal length / with reference"],
+        &[
+            "config",
+            "solved",
+            "total CPU s (solved)",
+            "median CPU s",
+            "median expansions",
+            "median length",
+            "optimal length / with reference",
+        ],
         &table,
     ));
     // Side by side with peers.
@@ -415,7 +546,8 @@ fn summary(
             continue;
         }
         let (a, b) = (by(mine), by(peer));
-        let peer_solved: Vec<&(String, String)> = b.iter().filter(|(_, r)| r.solved).map(|(k, _)| k).collect();
+        let peer_solved: Vec<&(String, String)> =
+            b.iter().filter(|(_, r)| r.solved).map(|(k, _)| k).collect();
         let mut t_mine = 0.0;
         let mut t_peer = 0.0;
         let mut faster = 0;
@@ -469,7 +601,10 @@ fn summary(
     let maps: Vec<_> = configs.iter().map(|c| by(c)).collect();
     for (d, p, _, _) in probs {
         let k = (d.clone(), p.clone());
-        let mut row = vec![format!("{d}/{p}"), optimal.get(&k).map_or("-".into(), |n| n.to_string())];
+        let mut row = vec![
+            format!("{d}/{p}"),
+            optimal.get(&k).map_or("-".into(), |n| n.to_string()),
+        ];
         for m in &maps {
             row.push(match m.get(&k) {
                 Some(r) if r.solved => format!("{} / {:.3}", r.length.unwrap_or(0), r.cpu_s),

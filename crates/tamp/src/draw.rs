@@ -3,12 +3,15 @@
 //! Output is plain text, byte-stable for the same input.
 
 use crate::search::SearchTrace;
-use crate::task::{has, Task};
+use crate::task::{Task, has};
 use std::collections::VecDeque;
 use std::fmt::Write as _;
 
 fn esc(s: &str) -> String {
-    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
 }
 
 /// The states along `plan`, the initial state first (`plan.len() + 1` bitsets).
@@ -27,12 +30,20 @@ pub fn plan_states(task: &Task, plan: &[usize]) -> Vec<Vec<u64>> {
 /// the plan's states and edges in red, expanded states filled.
 pub fn search_dot(task: &Task, trace: &SearchTrace) -> String {
     let mut out = String::new();
-    let _ = writeln!(out, "digraph search {{\n  rankdir=TB;\n  node [shape=box, fontsize=9, fontname=\"Helvetica\"];\n  edge [fontsize=8];");
+    let _ = writeln!(
+        out,
+        "digraph search {{\n  rankdir=TB;\n  node [shape=box, fontsize=9, fontname=\"Helvetica\"];\n  edge [fontsize=8];"
+    );
     let on_plan = |i: u32| trace.plan_states.contains(&i);
     let expanded: std::collections::HashSet<u32> = trace.expanded.iter().copied().collect();
     for (i, s) in trace.states.iter().enumerate() {
         let facts = task.describe_state(s).join("\\n");
-        let h = trace.h.get(i).copied().flatten().map_or("?".to_string(), |h| h.to_string());
+        let h = trace
+            .h
+            .get(i)
+            .copied()
+            .flatten()
+            .map_or("?".to_string(), |h| h.to_string());
         let mut attrs = String::new();
         if expanded.contains(&(i as u32)) {
             attrs.push_str(", style=filled, fillcolor=\"#e8e8e8\"");
@@ -40,12 +51,24 @@ pub fn search_dot(task: &Task, trace: &SearchTrace) -> String {
         if on_plan(i as u32) {
             attrs.push_str(", color=red, penwidth=2");
         }
-        let _ = writeln!(out, "  s{i} [label=\"s{i}  h={h}\\n{}\"{attrs}];", facts.replace('"', "\\\""));
+        let _ = writeln!(
+            out,
+            "  s{i} [label=\"s{i}  h={h}\\n{}\"{attrs}];",
+            facts.replace('"', "\\\"")
+        );
     }
     let plan_edge = |a: u32, b: u32| trace.plan_states.windows(2).any(|w| w[0] == a && w[1] == b);
     for &(a, b, o) in &trace.edges {
-        let style = if plan_edge(a, b) { ", color=red, penwidth=2" } else { "" };
-        let _ = writeln!(out, "  s{a} -> s{b} [label=\"{}\"{style}];", task.operators[o as usize].name);
+        let style = if plan_edge(a, b) {
+            ", color=red, penwidth=2"
+        } else {
+            ""
+        };
+        let _ = writeln!(
+            out,
+            "  s{a} -> s{b} [label=\"{}\"{style}];",
+            task.operators[o as usize].name
+        );
     }
     out.push_str("}\n");
     out
@@ -76,7 +99,12 @@ pub fn search_svg(task: &Task, trace: &SearchTrace, max_nodes: usize) -> String 
             }
         }
     }
-    let max_depth = depth.iter().copied().filter(|&d| d != usize::MAX).max().unwrap_or(0);
+    let max_depth = depth
+        .iter()
+        .copied()
+        .filter(|&d| d != usize::MAX)
+        .max()
+        .unwrap_or(0);
     let mut layers: Vec<Vec<usize>> = vec![Vec::new(); max_depth + 1];
     for (i, &d) in depth.iter().enumerate() {
         if d != usize::MAX {
@@ -91,7 +119,10 @@ pub fn search_svg(task: &Task, trace: &SearchTrace, max_nodes: usize) -> String 
     for (d, layer) in layers.iter().enumerate() {
         let w = layer.len() as f64 * dx;
         for (k, &i) in layer.iter().enumerate() {
-            pos[i] = ((width - w) / 2.0 + (k as f64 + 0.5) * dx, 60.0 + d as f64 * dy);
+            pos[i] = (
+                (width - w) / 2.0 + (k as f64 + 0.5) * dx,
+                60.0 + d as f64 * dy,
+            );
         }
     }
     let on_plan: std::collections::HashSet<u32> = trace.plan_states.iter().copied().collect();
@@ -117,7 +148,11 @@ pub fn search_svg(task: &Task, trace: &SearchTrace, max_nodes: usize) -> String 
             continue;
         }
         let red = plan_edge(a as u32, b as u32);
-        let (c, w) = if red { ("#d62728", 2.5) } else { ("#9a9a9a", 0.8) };
+        let (c, w) = if red {
+            ("#d62728", 2.5)
+        } else {
+            ("#9a9a9a", 0.8)
+        };
         let _ = writeln!(
             out,
             "<line x1=\"{:.1}\" y1=\"{:.1}\" x2=\"{:.1}\" y2=\"{:.1}\" stroke=\"{c}\" stroke-width=\"{w}\"><title>{}</title></line>",
@@ -132,10 +167,27 @@ pub fn search_svg(task: &Task, trace: &SearchTrace, max_nodes: usize) -> String 
         if depth[i] == usize::MAX {
             continue;
         }
-        let fill = if expanded.contains(&(i as u32)) { "#dddddd" } else { "#ffffff" };
-        let stroke = if on_plan.contains(&(i as u32)) { "#d62728" } else { "#444444" };
-        let sw = if on_plan.contains(&(i as u32)) { 2.5 } else { 1.0 };
-        let h = trace.h.get(i).copied().flatten().map_or(String::new(), |h| h.to_string());
+        let fill = if expanded.contains(&(i as u32)) {
+            "#dddddd"
+        } else {
+            "#ffffff"
+        };
+        let stroke = if on_plan.contains(&(i as u32)) {
+            "#d62728"
+        } else {
+            "#444444"
+        };
+        let sw = if on_plan.contains(&(i as u32)) {
+            2.5
+        } else {
+            1.0
+        };
+        let h = trace
+            .h
+            .get(i)
+            .copied()
+            .flatten()
+            .map_or(String::new(), |h| h.to_string());
         let facts = esc(&task.describe_state(&trace.states[i]).join(" "));
         let _ = writeln!(
             out,
@@ -197,8 +249,14 @@ pub fn blocks_svg(task: &Task, plan: &[usize]) -> Option<String> {
         return None;
     }
     let states = plan_states(task, plan);
-    let all: Vec<(Vec<Vec<String>>, Option<String>)> = states.iter().map(|s| blocks_stacks(task, s)).collect();
-    let nblocks = task.fact_atoms.iter().filter(|(p, a)| p == "ontable" && a.len() == 1).count().max(1);
+    let all: Vec<(Vec<Vec<String>>, Option<String>)> =
+        states.iter().map(|s| blocks_stacks(task, s)).collect();
+    let nblocks = task
+        .fact_atoms
+        .iter()
+        .filter(|(p, a)| p == "ontable" && a.len() == 1)
+        .count()
+        .max(1);
     let max_stacks = all.iter().map(|(st, _)| st.len()).max().unwrap_or(1).max(1);
     let (bw, bh) = (30.0, 20.0);
     let pw = max_stacks as f64 * (bw + 8.0) + 24.0;
@@ -213,13 +271,28 @@ pub fn blocks_svg(task: &Task, plan: &[usize]) -> Option<String> {
         "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{width:.0}\" height=\"{height:.0}\" viewBox=\"0 0 {width:.0} {height:.0}\" font-family=\"Helvetica, Arial, sans-serif\">"
     );
     let _ = writeln!(out, "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>");
-    let _ = writeln!(out, "<text x=\"10\" y=\"20\" font-size=\"13\">{}: a plan of {} steps, state by state</text>", esc(&task.problem), plan.len());
+    let _ = writeln!(
+        out,
+        "<text x=\"10\" y=\"20\" font-size=\"13\">{}: a plan of {} steps, state by state</text>",
+        esc(&task.problem),
+        plan.len()
+    );
     for (i, (stacks, held)) in all.iter().enumerate() {
         let x0 = 10.0 + (i % per_row) as f64 * pw;
         let y0 = 34.0 + (i / per_row) as f64 * ph;
         let floor = y0 + ph - 28.0;
-        let _ = writeln!(out, "<rect x=\"{x0:.1}\" y=\"{y0:.1}\" width=\"{:.1}\" height=\"{:.1}\" fill=\"none\" stroke=\"#cccccc\"/>", pw - 6.0, ph - 6.0);
-        let _ = writeln!(out, "<line x1=\"{:.1}\" y1=\"{floor:.1}\" x2=\"{:.1}\" y2=\"{floor:.1}\" stroke=\"#444\" stroke-width=\"2\"/>", x0 + 4.0, x0 + pw - 10.0);
+        let _ = writeln!(
+            out,
+            "<rect x=\"{x0:.1}\" y=\"{y0:.1}\" width=\"{:.1}\" height=\"{:.1}\" fill=\"none\" stroke=\"#cccccc\"/>",
+            pw - 6.0,
+            ph - 6.0
+        );
+        let _ = writeln!(
+            out,
+            "<line x1=\"{:.1}\" y1=\"{floor:.1}\" x2=\"{:.1}\" y2=\"{floor:.1}\" stroke=\"#444\" stroke-width=\"2\"/>",
+            x0 + 4.0,
+            x0 + pw - 10.0
+        );
         for (k, stack) in stacks.iter().enumerate() {
             let x = x0 + 10.0 + k as f64 * (bw + 8.0);
             for (j, b) in stack.iter().enumerate() {
@@ -244,8 +317,18 @@ pub fn blocks_svg(task: &Task, plan: &[usize]) -> Option<String> {
                 esc(b)
             );
         }
-        let label = if i < plan.len() { format!("then {}. {}", i + 1, task.operators[plan[i]].name) } else { "goal".to_string() };
-        let _ = writeln!(out, "<text x=\"{:.1}\" y=\"{:.1}\" font-size=\"10\">{}</text>", x0 + 6.0, floor + 16.0, esc(&label));
+        let label = if i < plan.len() {
+            format!("then {}. {}", i + 1, task.operators[plan[i]].name)
+        } else {
+            "goal".to_string()
+        };
+        let _ = writeln!(
+            out,
+            "<text x=\"{:.1}\" y=\"{:.1}\" font-size=\"10\">{}</text>",
+            x0 + 6.0,
+            floor + 16.0,
+            esc(&label)
+        );
     }
     out.push_str("</svg>\n");
     Some(out)

@@ -15,9 +15,9 @@
 //! in the task. Negative preconditions are ignored for reachability (the relaxation) and
 //! kept in the operators, except those on facts that are never reachable (always true).
 
+use crate::TampError;
 use crate::pddl::{CostExpr, Domain, Literal, Problem, Term};
 use crate::task::{Operator, Task};
-use crate::TampError;
 use std::collections::{HashMap, HashSet, VecDeque};
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -69,7 +69,9 @@ impl Grounder<'_> {
     }
 
     fn type_ok(&self, s: usize, p: usize, o: u32) -> bool {
-        self.schemas[s].params[p].iter().any(|&t| self.obj_is[t][o as usize])
+        self.schemas[s].params[p]
+            .iter()
+            .any(|&t| self.obj_is[t][o as usize])
     }
 
     fn process(&mut self, f: u32, triggers: &[Vec<(usize, usize)>]) {
@@ -81,7 +83,10 @@ impl Grounder<'_> {
         for &(s, j) in &triggers[pred as usize] {
             let schema = &self.schemas[s];
             let mut binding = vec![NONE; schema.params.len()];
-            if !self.unify(s, &schema.pos[j].args, &args, &mut binding).is_some() {
+            if self
+                .unify(s, &schema.pos[j].args, &args, &mut binding)
+                .is_none()
+            {
                 continue;
             }
             let mut matched = vec![false; schema.pos.len()];
@@ -128,7 +133,11 @@ impl Grounder<'_> {
             if matched[i] {
                 continue;
             }
-            let bound = a.args.iter().filter(|t| matches!(t, T::O(_)) || matches!(t, T::P(p) if binding[*p] != NONE)).count();
+            let bound = a
+                .args
+                .iter()
+                .filter(|t| matches!(t, T::O(_)) || matches!(t, T::P(p) if binding[*p] != NONE))
+                .count();
             if best.is_none_or(|(_, b)| bound > b) {
                 best = Some((i, bound));
             }
@@ -171,7 +180,10 @@ impl Grounder<'_> {
     fn complete(&mut self, s: usize, binding: &mut Vec<u32>, from: usize) {
         let schema = &self.schemas[s];
         if let Some(p) = (from..binding.len()).find(|&p| binding[p] == NONE) {
-            let mut objs: Vec<u32> = schema.params[p].iter().flat_map(|&t| self.type_objects[t].iter().copied()).collect();
+            let mut objs: Vec<u32> = schema.params[p]
+                .iter()
+                .flat_map(|&t| self.type_objects[t].iter().copied())
+                .collect();
             objs.sort_unstable();
             objs.dedup();
             for o in objs {
@@ -203,7 +215,11 @@ impl Grounder<'_> {
             return;
         }
         self.action_seen.insert(key.clone());
-        let adds: Vec<(u32, Vec<u32>)> = schema.add.iter().map(|a| (a.pred, a.args.iter().map(|&t| val(t)).collect())).collect();
+        let adds: Vec<(u32, Vec<u32>)> = schema
+            .add
+            .iter()
+            .map(|a| (a.pred, a.args.iter().map(|&t| val(t)).collect()))
+            .collect();
         self.actions.push(key);
         for (p, args) in adds {
             self.intern(p, args);
@@ -248,7 +264,11 @@ pub fn ground(domain: &Domain, problem: &Problem) -> Result<Task, TampError> {
             type_names.push(t.name.clone());
         }
     }
-    let type_index: HashMap<String, usize> = type_names.iter().enumerate().map(|(i, n)| (n.clone(), i)).collect();
+    let type_index: HashMap<String, usize> = type_names
+        .iter()
+        .enumerate()
+        .map(|(i, n)| (n.clone(), i))
+        .collect();
     let parents: Vec<Vec<usize>> = type_names
         .iter()
         .map(|n| {
@@ -283,12 +303,24 @@ pub fn ground(domain: &Domain, problem: &Problem) -> Result<Task, TampError> {
         }
         obj_is[0][o] = true;
     }
-    let type_objects: Vec<Vec<u32>> =
-        obj_is.iter().map(|row| row.iter().enumerate().filter(|(_, b)| **b).map(|(o, _)| o as u32).collect()).collect();
+    let type_objects: Vec<Vec<u32>> = obj_is
+        .iter()
+        .map(|row| {
+            row.iter()
+                .enumerate()
+                .filter(|(_, b)| **b)
+                .map(|(o, _)| o as u32)
+                .collect()
+        })
+        .collect();
 
     // Predicates.
     let pred_names: Vec<String> = domain.predicates.iter().map(|p| p.name.clone()).collect();
-    let pred_index: HashMap<&str, u32> = pred_names.iter().enumerate().map(|(i, n)| (n.as_str(), i as u32)).collect();
+    let pred_index: HashMap<&str, u32> = pred_names
+        .iter()
+        .enumerate()
+        .map(|(i, n)| (n.as_str(), i as u32))
+        .collect();
     let mut static_pred = vec![true; pred_names.len()];
     for a in &domain.actions {
         for e in a.add.iter().chain(a.del.iter()) {
@@ -299,13 +331,25 @@ pub fn ground(domain: &Domain, problem: &Problem) -> Result<Task, TampError> {
         Term::Param(i) => T::P(*i),
         Term::Object(n) => T::O(obj_index[n]),
     };
-    let catom = |a: &crate::pddl::Atom| CAtom { pred: pred_index[a.predicate.as_str()], args: a.args.iter().map(cterm).collect() };
+    let catom = |a: &crate::pddl::Atom| CAtom {
+        pred: pred_index[a.predicate.as_str()],
+        args: a.args.iter().map(cterm).collect(),
+    };
     let schemas: Vec<Schema> = domain
         .actions
         .iter()
         .map(|a| {
             let mut s = Schema {
-                params: a.params.iter().map(|p| p.types.iter().filter_map(|t| type_index.get(t).copied()).collect()).collect(),
+                params: a
+                    .params
+                    .iter()
+                    .map(|p| {
+                        p.types
+                            .iter()
+                            .filter_map(|t| type_index.get(t).copied())
+                            .collect()
+                    })
+                    .collect(),
                 pos: Vec::new(),
                 neg: Vec::new(),
                 eq: Vec::new(),
@@ -314,8 +358,14 @@ pub fn ground(domain: &Domain, problem: &Problem) -> Result<Task, TampError> {
             };
             for l in &a.precondition {
                 match l {
-                    Literal::Atom { positive: true, atom } => s.pos.push(catom(atom)),
-                    Literal::Atom { positive: false, atom } => s.neg.push(catom(atom)),
+                    Literal::Atom {
+                        positive: true,
+                        atom,
+                    } => s.pos.push(catom(atom)),
+                    Literal::Atom {
+                        positive: false,
+                        atom,
+                    } => s.neg.push(catom(atom)),
                     Literal::Equal { positive, a, b } => s.eq.push((*positive, cterm(a), cterm(b))),
                 }
             }
@@ -336,7 +386,10 @@ pub fn ground(domain: &Domain, problem: &Problem) -> Result<Task, TampError> {
         facts: Vec::new(),
         fact_id: HashMap::new(),
         by_pred: vec![Vec::new(); pred_names.len()],
-        by_arg: arity.iter().map(|&k| vec![vec![Vec::new(); obj_names.len()]; k]).collect(),
+        by_arg: arity
+            .iter()
+            .map(|&k| vec![vec![Vec::new(); obj_names.len()]; k])
+            .collect(),
         queue: VecDeque::new(),
         actions: Vec::new(),
         action_seen: HashSet::new(),
@@ -363,7 +416,9 @@ pub fn ground(domain: &Domain, problem: &Problem) -> Result<Task, TampError> {
     }
 
     // Keep the fluent facts, sorted.
-    let mut fluent: Vec<u32> = (0..g.facts.len() as u32).filter(|&f| !static_pred[g.facts[f as usize].0 as usize]).collect();
+    let mut fluent: Vec<u32> = (0..g.facts.len() as u32)
+        .filter(|&f| !static_pred[g.facts[f as usize].0 as usize])
+        .collect();
     fluent.sort_by(|&a, &b| g.facts[a as usize].cmp(&g.facts[b as usize]));
     let mut new_id: HashMap<(u32, Vec<u32>), u32> = HashMap::new();
     let mut facts = Vec::with_capacity(fluent.len());
@@ -371,7 +426,10 @@ pub fn ground(domain: &Domain, problem: &Problem) -> Result<Task, TampError> {
     for (i, &f) in fluent.iter().enumerate() {
         let (p, args) = &g.facts[f as usize];
         new_id.insert((*p, args.clone()), i as u32);
-        let names: Vec<String> = args.iter().map(|&o| obj_names[o as usize].clone()).collect();
+        let names: Vec<String> = args
+            .iter()
+            .map(|&o| obj_names[o as usize].clone())
+            .collect();
         facts.push(if names.is_empty() {
             format!("({})", pred_names[*p as usize])
         } else {
@@ -381,8 +439,16 @@ pub fn ground(domain: &Domain, problem: &Problem) -> Result<Task, TampError> {
     }
 
     let unit_cost = !problem.minimize_total_cost;
-    let fvalues: HashMap<(&str, Vec<u32>), u64> =
-        problem.function_values.iter().map(|(n, args, v)| ((n.as_str(), args.iter().map(|a| obj_index[a]).collect()), *v)).collect();
+    let fvalues: HashMap<(&str, Vec<u32>), u64> = problem
+        .function_values
+        .iter()
+        .map(|(n, args, v)| {
+            (
+                (n.as_str(), args.iter().map(|a| obj_index[a]).collect()),
+                *v,
+            )
+        })
+        .collect();
 
     let mut actions = std::mem::take(&mut g.actions);
     actions.sort();
@@ -402,11 +468,24 @@ pub fn ground(domain: &Domain, problem: &Problem) -> Result<Task, TampError> {
                     .collect(),
             )
         };
-        let mut pre: Vec<u32> = s.pos.iter().filter(|x| !static_pred[x.pred as usize]).map(|x| new_id[&inst(x)]).collect();
-        let mut pre_neg: Vec<u32> =
-            s.neg.iter().filter(|x| !static_pred[x.pred as usize]).filter_map(|x| new_id.get(&inst(x)).copied()).collect();
+        let mut pre: Vec<u32> = s
+            .pos
+            .iter()
+            .filter(|x| !static_pred[x.pred as usize])
+            .map(|x| new_id[&inst(x)])
+            .collect();
+        let mut pre_neg: Vec<u32> = s
+            .neg
+            .iter()
+            .filter(|x| !static_pred[x.pred as usize])
+            .filter_map(|x| new_id.get(&inst(x)).copied())
+            .collect();
         let mut add: Vec<u32> = s.add.iter().map(|x| new_id[&inst(x)]).collect();
-        let mut del: Vec<u32> = s.del.iter().filter_map(|x| new_id.get(&inst(x)).copied()).collect();
+        let mut del: Vec<u32> = s
+            .del
+            .iter()
+            .filter_map(|x| new_id.get(&inst(x)).copied())
+            .collect();
         for v in [&mut pre, &mut pre_neg, &mut add, &mut del] {
             v.sort_unstable();
             v.dedup();
@@ -432,7 +511,10 @@ pub fn ground(domain: &Domain, problem: &Problem) -> Result<Task, TampError> {
                     match fvalues.get(&(name.as_str(), key.clone())) {
                         Some(&v) => v,
                         None => {
-                            let names: Vec<&str> = key.iter().map(|&o| obj_names[o as usize].as_str()).collect();
+                            let names: Vec<&str> = key
+                                .iter()
+                                .map(|&o| obj_names[o as usize].as_str())
+                                .collect();
                             return Err(TampError::Parse {
                                 file: problem.file.clone(),
                                 line: 1,
@@ -451,15 +533,36 @@ pub fn ground(domain: &Domain, problem: &Problem) -> Result<Task, TampError> {
                 }
             }
         };
-        let names: Vec<&str> = binding.iter().map(|&o| obj_names[o as usize].as_str()).collect();
-        let name = if names.is_empty() { format!("({})", a.name) } else { format!("({} {})", a.name, names.join(" ")) };
-        operators.push(Operator { name, pre, pre_neg, add, del, cost });
+        let names: Vec<&str> = binding
+            .iter()
+            .map(|&o| obj_names[o as usize].as_str())
+            .collect();
+        let name = if names.is_empty() {
+            format!("({})", a.name)
+        } else {
+            format!("({} {})", a.name, names.join(" "))
+        };
+        operators.push(Operator {
+            name,
+            pre,
+            pre_neg,
+            add,
+            del,
+            cost,
+        });
     }
 
     let mut init: Vec<u32> = problem
         .init
         .iter()
-        .filter_map(|a| new_id.get(&(pred_index[a.predicate.as_str()], a.args.iter().map(|n| obj_index[n]).collect())).copied())
+        .filter_map(|a| {
+            new_id
+                .get(&(
+                    pred_index[a.predicate.as_str()],
+                    a.args.iter().map(|n| obj_index[n]).collect(),
+                ))
+                .copied()
+        })
         .collect();
     init.sort_unstable();
     init.dedup();

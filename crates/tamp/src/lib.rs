@@ -56,16 +56,23 @@ mod validate;
 pub use error::TampError;
 pub use ground::ground;
 pub use heuristic::{Heuristic, HeuristicKind};
-pub use sat::{dimacs, satplan, SatEncoding, SatParams, SatResult, SatStatus};
-pub use search::{search, Limits, SearchAlgorithm, SearchParams, SearchResult, SearchStats, SearchStatus};
+pub use sat::{SatEncoding, SatParams, SatResult, SatStatus, dimacs, satplan};
+pub use search::{
+    Limits, SearchAlgorithm, SearchParams, SearchResult, SearchStats, SearchStatus, search,
+};
 pub use task::{Operator, Task};
-pub use validate::{plan_indices, plan_steps, validate, validate_pddl, PlanReport};
+pub use validate::{PlanReport, plan_indices, plan_steps, validate, validate_pddl};
 
 /// Parses a domain and a problem and grounds them: the usual first step.
 ///
 /// # Errors
 /// Any parse or grounding error, naming the file, line and column.
-pub fn load(domain_text: &str, domain_file: &str, problem_text: &str, problem_file: &str) -> Result<Task, TampError> {
+pub fn load(
+    domain_text: &str,
+    domain_file: &str,
+    problem_text: &str,
+    problem_file: &str,
+) -> Result<Task, TampError> {
     let d = pddl::parse_domain(domain_text, domain_file)?;
     let p = pddl::parse_problem(problem_text, problem_file, &d)?;
     ground(&d, &p)

@@ -27,7 +27,7 @@
 
 use crate::search::{Limits, Termination};
 use crate::task::Task;
-use batsat::{lbool, Callbacks, Lit, SolverInterface, SolverOpts};
+use batsat::{Callbacks, Lit, SolverInterface, SolverOpts, lbool};
 use std::collections::HashSet;
 use std::fmt::Write as _;
 
@@ -53,7 +53,11 @@ pub struct SatParams {
 
 impl Default for SatParams {
     fn default() -> Self {
-        SatParams { encoding: SatEncoding::Sequential, max_steps: 200, limits: Limits::default() }
+        SatParams {
+            encoding: SatEncoding::Sequential,
+            max_steps: 200,
+            limits: Limits::default(),
+        }
     }
 }
 
@@ -124,7 +128,9 @@ impl<'t> Encoder<'t> {
             let mut changed = false;
             let mut newly = Vec::new();
             for (o, op) in task.operators.iter().enumerate() {
-                if op_level[o] == UNREACHED && op.pre.iter().all(|&p| fact_level[p as usize] <= level) {
+                if op_level[o] == UNREACHED
+                    && op.pre.iter().all(|&p| fact_level[p as usize] <= level)
+                {
                     op_level[o] = level;
                     for &e in &op.add {
                         if fact_level[e as usize] == UNREACHED {
@@ -191,7 +197,11 @@ impl<'t> Encoder<'t> {
         let mut mutex_set: HashSet<(u32, u32)> = HashSet::new();
         mutex_set.extend(mutex.iter().copied());
         for (o, op) in task.operators.iter().enumerate() {
-            let dead = op.pre.iter().enumerate().any(|(i, &p)| op.pre[i + 1..].iter().any(|&q| mutex_set.contains(&(p.min(q), p.max(q)))));
+            let dead = op.pre.iter().enumerate().any(|(i, &p)| {
+                op.pre[i + 1..]
+                    .iter()
+                    .any(|&q| mutex_set.contains(&(p.min(q), p.max(q))))
+            });
             if dead {
                 op_level[o] = UNREACHED;
             }
@@ -215,7 +225,11 @@ impl<'t> Encoder<'t> {
 
     /// The first horizon at which every goal fact can hold.
     fn lower_bound(&self) -> Option<usize> {
-        self.task.goal.iter().map(|&g| self.fact_level[g as usize]).try_fold(0usize, |m, l| (l != UNREACHED).then_some(m.max(l)))
+        self.task
+            .goal
+            .iter()
+            .map(|&g| self.fact_level[g as usize])
+            .try_fold(0usize, |m, l| (l != UNREACHED).then_some(m.max(l)))
     }
 
     fn add(&mut self, sink: &mut dyn Sink, lits: &[i32]) {
@@ -232,10 +246,10 @@ impl<'t> Encoder<'t> {
     fn layer0(&mut self, sink: &mut dyn Sink) {
         let nf = self.task.facts.len();
         let mut row = vec![0u32; nf];
-        for f in 0..nf {
+        for (f, v) in row.iter_mut().enumerate() {
             if self.fact_level[f] == 0 {
-                row[f] = self.var(sink);
-                self.add(sink, &[row[f] as i32]);
+                *v = self.var(sink);
+                self.add(sink, &[*v as i32]);
             }
         }
         self.fact_var.push(row);
@@ -262,8 +276,8 @@ impl<'t> Encoder<'t> {
         let cur = self.fact_var[t].clone();
         let task = self.task;
         // operator axioms
-        for o in 0..no {
-            let a = orow[o] as i32;
+        for (o, &av) in orow.iter().enumerate() {
+            let a = av as i32;
             if a == 0 {
                 continue;
             }
@@ -299,7 +313,12 @@ impl<'t> Encoder<'t> {
             if p0 != 0 {
                 lits.clear();
                 lits.extend([-p0, p1]);
-                lits.extend(self.deleters[f].iter().map(|&o| orow[o as usize] as i32).filter(|&v| v != 0));
+                lits.extend(
+                    self.deleters[f]
+                        .iter()
+                        .map(|&o| orow[o as usize] as i32)
+                        .filter(|&v| v != 0),
+                );
                 let c = lits.clone();
                 self.add(sink, &c);
             }
@@ -308,7 +327,12 @@ impl<'t> Encoder<'t> {
                 lits.push(p0);
             }
             lits.push(-p1);
-            lits.extend(self.adders[f].iter().map(|&o| orow[o as usize] as i32).filter(|&v| v != 0));
+            lits.extend(
+                self.adders[f]
+                    .iter()
+                    .map(|&o| orow[o as usize] as i32)
+                    .filter(|&v| v != 0),
+            );
             let c = lits.clone();
             self.add(sink, &c);
         }
@@ -322,7 +346,11 @@ impl<'t> Encoder<'t> {
         }
         self.mutex = mutex;
         // exclusion
-        let active: Vec<i32> = orow.iter().filter(|&&v| v != 0).map(|&v| v as i32).collect();
+        let active: Vec<i32> = orow
+            .iter()
+            .filter(|&&v| v != 0)
+            .map(|&v| v as i32)
+            .collect();
         match self.encoding {
             SatEncoding::Sequential => {
                 if active.len() <= 8 {
@@ -408,7 +436,11 @@ fn mutex_pairs(task: &Task) -> Vec<(u32, u32)> {
     loop {
         let mut changed = false;
         for op in ops {
-            if op.pre.iter().enumerate().any(|(i, &p)| op.pre[i + 1..].iter().any(|&q| get(&m, p as usize, q as usize))) {
+            if op.pre.iter().enumerate().any(|(i, &p)| {
+                op.pre[i + 1..]
+                    .iter()
+                    .any(|&q| get(&m, p as usize, q as usize))
+            }) {
                 continue; // not applicable while these invariants hold
             }
             for &p in &op.add {
@@ -503,16 +535,30 @@ pub fn satplan(task: &Task, params: &SatParams) -> SatResult {
     let term = Termination::start(params.limits);
     let mut solver = batsat::Solver::new(SolverOpts::default(), Deadline { term: term.clone() });
     let mut enc = Encoder::new(task, params.encoding);
-    let mut result =
-        SatResult { status: SatStatus::NoPlanWithin(params.max_steps), plan: Vec::new(), steps: 0, variables: 0, clauses: 0, solve_calls: 0 };
-    let bound = if task.goal_reachable { enc.lower_bound() } else { None };
+    let mut result = SatResult {
+        status: SatStatus::NoPlanWithin(params.max_steps),
+        plan: Vec::new(),
+        steps: 0,
+        variables: 0,
+        clauses: 0,
+        solve_calls: 0,
+    };
+    let bound = if task.goal_reachable {
+        enc.lower_bound()
+    } else {
+        None
+    };
     let Some(bound) = bound else {
         return result;
     };
-    enc.layer0(&mut BatSink { solver: &mut solver });
+    enc.layer0(&mut BatSink {
+        solver: &mut solver,
+    });
     for k in 0..=params.max_steps {
         while enc.layers <= k {
-            enc.next_layer(&mut BatSink { solver: &mut solver });
+            enc.next_layer(&mut BatSink {
+                solver: &mut solver,
+            });
         }
         result.variables = enc.vars;
         result.clauses = enc.clauses;
@@ -523,7 +569,9 @@ pub fn satplan(task: &Task, params: &SatParams) -> SatResult {
         if k < bound {
             continue;
         }
-        let Some(goal) = enc.goal_lits(k) else { continue };
+        let Some(goal) = enc.goal_lits(k) else {
+            continue;
+        };
         let assumptions: Vec<Lit> = goal.iter().map(|&l| lit(l)).collect();
         result.solve_calls += 1;
         let r = solver.solve_limited(&assumptions);
@@ -531,7 +579,9 @@ pub fn satplan(task: &Task, params: &SatParams) -> SatResult {
             let mut plan = Vec::new();
             for t in 0..k {
                 for (o, &v) in enc.op_var[t].iter().enumerate() {
-                    if v != 0 && solver.value_var(batsat::Var::unsafe_from_idx(v - 1)) == lbool::TRUE {
+                    if v != 0
+                        && solver.value_var(batsat::Var::unsafe_from_idx(v - 1)) == lbool::TRUE
+                    {
                         plan.push(o);
                     }
                 }
@@ -577,7 +627,10 @@ impl Sink for DimacsSink {
 /// lines naming each variable (`c fact@t ...`, `c op@t ...`), for an external solver.
 pub fn dimacs(task: &Task, k: usize, encoding: SatEncoding) -> String {
     let mut enc = Encoder::new(task, encoding);
-    let mut sink = DimacsSink { vars: 0, body: String::new() };
+    let mut sink = DimacsSink {
+        vars: 0,
+        body: String::new(),
+    };
     enc.layer0(&mut sink);
     while enc.layers <= k {
         enc.next_layer(&mut sink);
@@ -597,7 +650,11 @@ pub fn dimacs(task: &Task, k: usize, encoding: SatEncoding) -> String {
         }
     }
     let mut out = String::new();
-    let _ = writeln!(out, "c SATPlan encoding of {} / {}, horizon {k}, {:?}", task.domain, task.problem, encoding);
+    let _ = writeln!(
+        out,
+        "c SATPlan encoding of {} / {}, horizon {k}, {:?}",
+        task.domain, task.problem, encoding
+    );
     for (t, row) in enc.fact_var.iter().enumerate() {
         for (f, &v) in row.iter().enumerate() {
             if v != 0 {

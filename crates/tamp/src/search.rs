@@ -74,7 +74,11 @@ pub struct Termination {
 impl Termination {
     /// Starts the clock now.
     pub fn start(limits: Limits) -> Self {
-        Termination { limits, start: Instant::now(), start_clock: limits.clock.map_or(Duration::ZERO, |c| c()) }
+        Termination {
+            limits,
+            start: Instant::now(),
+            start_clock: limits.clock.map_or(Duration::ZERO, |c| c()),
+        }
     }
 
     /// Time used so far, on the chosen clock.
@@ -227,27 +231,37 @@ impl<'t> Space<'t> {
     fn insert(&mut self, s: &[u64], parent: u32, op: u32, g: u64) -> (u32, bool) {
         let (id, new) = self.reg.insert(s);
         if new {
-            self.nodes.push(Node { parent, op, g, h: UNKNOWN, closed: false });
+            self.nodes.push(Node {
+                parent,
+                op,
+                g,
+                h: UNKNOWN,
+                closed: false,
+            });
         }
-        if let Some(t) = &mut self.trace {
-            if parent != NO_PARENT && t.edges.len() < self.record {
-                t.edges.push((parent, id, op));
-            }
+        if let Some(t) = &mut self.trace
+            && parent != NO_PARENT
+            && t.edges.len() < self.record
+        {
+            t.edges.push((parent, id, op));
         }
         (id, new)
     }
 
     fn check(&self) -> bool {
-        self.stats.expanded % 64 == 0
-            && self.term.exceeded(self.stats.expanded, self.reg.bytes() + self.nodes.capacity() * std::mem::size_of::<Node>())
+        self.stats.expanded.is_multiple_of(64)
+            && self.term.exceeded(
+                self.stats.expanded,
+                self.reg.bytes() + self.nodes.capacity() * std::mem::size_of::<Node>(),
+            )
     }
 
     fn expanded(&mut self, id: u32) {
         self.stats.expanded += 1;
-        if let Some(t) = &mut self.trace {
-            if t.expanded.len() < self.record {
-                t.expanded.push(id);
-            }
+        if let Some(t) = &mut self.trace
+            && t.expanded.len() < self.record
+        {
+            t.expanded.push(id);
         }
     }
 
@@ -266,14 +280,28 @@ impl<'t> Space<'t> {
         }
         self.stats.states = self.reg.len();
         if let Some(t) = &mut self.trace {
-            let max_ref = t.edges.iter().flat_map(|e| [e.0, e.1]).chain(t.expanded.iter().copied()).chain(ids.iter().copied()).max();
+            let max_ref = t
+                .edges
+                .iter()
+                .flat_map(|e| [e.0, e.1])
+                .chain(t.expanded.iter().copied())
+                .chain(ids.iter().copied())
+                .max();
             let n = max_ref.map_or(0, |m| m as usize + 1);
             t.states = (0..n as u32).map(|i| self.reg.get(i).to_vec()).collect();
-            t.h = (0..n).map(|i| self.nodes.get(i).and_then(|n| (n.h < DEAD).then_some(n.h))).collect();
+            t.h = (0..n)
+                .map(|i| self.nodes.get(i).and_then(|n| (n.h < DEAD).then_some(n.h)))
+                .collect();
             t.plan_states = ids;
         }
         let cost = self.task.plan_cost(&plan);
-        SearchResult { status, plan, cost, stats: self.stats, trace: self.trace }
+        SearchResult {
+            status,
+            plan,
+            cost,
+            stats: self.stats,
+            trace: self.trace,
+        }
     }
 }
 
@@ -306,8 +334,18 @@ pub fn search(task: &Task, params: &SearchParams) -> SearchResult {
     match params.algorithm {
         SearchAlgorithm::Bfs => bfs(space, root),
         SearchAlgorithm::Astar => best_first(space, root, params.heuristic.build(task).as_mut(), 1),
-        SearchAlgorithm::WeightedAstar => best_first(space, root, params.heuristic.build(task).as_mut(), params.weight.max(1)),
-        SearchAlgorithm::Gbfs => gbfs(space, root, params.heuristic.build(task).as_mut(), params.preferred_operators),
+        SearchAlgorithm::WeightedAstar => best_first(
+            space,
+            root,
+            params.heuristic.build(task).as_mut(),
+            params.weight.max(1),
+        ),
+        SearchAlgorithm::Gbfs => gbfs(
+            space,
+            root,
+            params.heuristic.build(task).as_mut(),
+            params.preferred_operators,
+        ),
     }
 }
 
@@ -354,7 +392,9 @@ fn best_first(mut sp: Space, root: u32, h: &mut dyn Heuristic, weight: u64) -> S
     if h0 == DEAD {
         return sp.finish(SearchStatus::Unsolvable, None);
     }
-    let mut open: BinaryHeap<Reverse<(u64, u64, u64, u32, u64)>> = BinaryHeap::new();
+    // (f, h, insertion counter, state, g)
+    type Entry = Reverse<(u64, u64, u64, u32, u64)>;
+    let mut open: BinaryHeap<Entry> = BinaryHeap::new();
     let mut counter = 0u64;
     open.push(Reverse((weight * h0, h0, counter, root, 0)));
     let mut ops = Vec::new();
@@ -408,7 +448,8 @@ fn gbfs(mut sp: Space, root: u32, h: &mut dyn Heuristic, use_preferred: bool) ->
         return sp.finish(SearchStatus::Solved, Some(root));
     }
     // [regular, preferred]; each entry (key h, insertion counter, state)
-    let mut queues: [BinaryHeap<Reverse<(u64, u64, u32)>>; 2] = [BinaryHeap::new(), BinaryHeap::new()];
+    let mut queues: [BinaryHeap<Reverse<(u64, u64, u32)>>; 2] =
+        [BinaryHeap::new(), BinaryHeap::new()];
     let mut priority = [0i64; 2];
     let mut counter = 0u64;
     let mut best_h = u64::MAX;
@@ -424,7 +465,9 @@ fn gbfs(mut sp: Space, root: u32, h: &mut dyn Heuristic, use_preferred: bool) ->
             (false, false) => usize::from(priority[1] <= priority[0]),
         };
         priority[q] += 1;
-        let Some(Reverse((_, _, id))) = queues[q].pop() else { break };
+        let Some(Reverse((_, _, id))) = queues[q].pop() else {
+            break;
+        };
         if sp.nodes[id as usize].closed {
             continue;
         }

@@ -1,6 +1,6 @@
 //! State storage and successor generation for search over a ground [`Task`].
 
-use crate::task::{has, Task};
+use crate::task::{Task, has};
 
 const EMPTY: u64 = u64::MAX;
 
@@ -28,7 +28,12 @@ fn hash_words(s: &[u64]) -> u64 {
 impl StateRegistry {
     /// An empty registry for states of `words` words.
     pub fn new(words: usize) -> Self {
-        StateRegistry { words, data: Vec::new(), table: vec![EMPTY; 1024], len: 0 }
+        StateRegistry {
+            words,
+            data: Vec::new(),
+            table: vec![EMPTY; 1024],
+            len: 0,
+        }
     }
 
     /// The number of states stored.
@@ -161,7 +166,9 @@ impl SuccessorGenerator {
                 if let Some(ops) = self.by_trigger.get(f) {
                     for &o in ops {
                         let op = &task.operators[o as usize];
-                        if op.pre.iter().all(|&p| has(s, p)) && op.pre_neg.iter().all(|&p| !has(s, p)) {
+                        if op.pre.iter().all(|&p| has(s, p))
+                            && op.pre_neg.iter().all(|&p| !has(s, p))
+                        {
                             out.push(o);
                         }
                     }

@@ -120,7 +120,9 @@ impl Task {
 
     /// Is `s` a goal state?
     pub fn is_goal(&self, s: &[u64]) -> bool {
-        self.goal_reachable && self.goal.iter().all(|&f| has(s, f)) && self.goal_neg.iter().all(|&f| !has(s, f))
+        self.goal_reachable
+            && self.goal.iter().all(|&f| has(s, f))
+            && self.goal_neg.iter().all(|&f| !has(s, f))
     }
 
     /// The sum of the costs of `plan` (operator indices).
@@ -135,6 +137,9 @@ impl Task {
 
     /// The state's true facts as names, for display.
     pub fn describe_state(&self, s: &[u64]) -> Vec<&str> {
-        true_facts(s).filter(|&f| (f as usize) < self.facts.len()).map(|f| self.facts[f as usize].as_str()).collect()
+        true_facts(s)
+            .filter(|&f| (f as usize) < self.facts.len())
+            .map(|f| self.facts[f as usize].as_str())
+            .collect()
     }
 }

@@ -2,9 +2,9 @@
 //! PDDL domain and problem themselves (instantiating each step's schema, checking its
 //! argument types and its precondition against the set of true ground atoms).
 
+use crate::TampError;
 use crate::pddl::{CostExpr, Domain, Literal, PlanStep, Problem, Term};
 use crate::task::Task;
-use crate::TampError;
 use std::collections::{HashMap, HashSet};
 
 /// What a valid plan achieves.
@@ -24,26 +24,49 @@ pub struct PlanReport {
 pub fn validate(task: &Task, plan: &[usize]) -> Result<PlanReport, TampError> {
     let mut s = task.initial_state();
     for (i, &o) in plan.iter().enumerate() {
-        let op = task.operators.get(o).ok_or_else(|| TampError::Plan { step: i + 1, message: format!("no operator {o}") })?;
+        let op = task.operators.get(o).ok_or_else(|| TampError::Plan {
+            step: i + 1,
+            message: format!("no operator {o}"),
+        })?;
         if let Some(&f) = op.pre.iter().find(|&&f| !crate::task::has(&s, f)) {
             return Err(TampError::Plan {
                 step: i + 1,
-                message: format!("{}: precondition {} does not hold", op.name, task.facts[f as usize]),
+                message: format!(
+                    "{}: precondition {} does not hold",
+                    op.name, task.facts[f as usize]
+                ),
             });
         }
         if let Some(&f) = op.pre_neg.iter().find(|&&f| crate::task::has(&s, f)) {
             return Err(TampError::Plan {
                 step: i + 1,
-                message: format!("{}: negative precondition (not {}) does not hold", op.name, task.facts[f as usize]),
+                message: format!(
+                    "{}: negative precondition (not {}) does not hold",
+                    op.name, task.facts[f as usize]
+                ),
             });
         }
         task.apply(o, &mut s);
     }
     if !task.is_goal(&s) {
-        let missing: Vec<&str> = task.goal.iter().filter(|&&g| !crate::task::has(&s, g)).map(|&g| task.facts[g as usize].as_str()).collect();
-        return Err(TampError::Plan { step: plan.len(), message: format!("the goal does not hold at the end; missing: {}", missing.join(" ")) });
+        let missing: Vec<&str> = task
+            .goal
+            .iter()
+            .filter(|&&g| !crate::task::has(&s, g))
+            .map(|&g| task.facts[g as usize].as_str())
+            .collect();
+        return Err(TampError::Plan {
+            step: plan.len(),
+            message: format!(
+                "the goal does not hold at the end; missing: {}",
+                missing.join(" ")
+            ),
+        });
     }
-    Ok(PlanReport { length: plan.len(), cost: task.plan_cost(plan) })
+    Ok(PlanReport {
+        length: plan.len(),
+        cost: task.plan_cost(plan),
+    })
 }
 
 /// The operator indices of a plan read from a file, by name.
@@ -51,16 +74,31 @@ pub fn validate(task: &Task, plan: &[usize]) -> Result<PlanReport, TampError> {
 /// # Errors
 /// [`TampError::Plan`] when a step names no ground operator of the task.
 pub fn plan_indices(task: &Task, steps: &[PlanStep]) -> Result<Vec<usize>, TampError> {
-    let by_name: HashMap<&str, usize> = task.operators.iter().enumerate().map(|(i, o)| (o.name.as_str(), i)).collect();
+    let by_name: HashMap<&str, usize> = task
+        .operators
+        .iter()
+        .enumerate()
+        .map(|(i, o)| (o.name.as_str(), i))
+        .collect();
     steps
         .iter()
         .enumerate()
         .map(|(i, st)| {
-            let name = if st.args.is_empty() { format!("({})", st.action) } else { format!("({} {})", st.action, st.args.join(" ")) };
-            by_name.get(name.as_str()).copied().ok_or_else(|| TampError::Plan {
-                step: i + 1,
-                message: format!("{name} (line {}) is not an action reachable in this task", st.line),
-            })
+            let name = if st.args.is_empty() {
+                format!("({})", st.action)
+            } else {
+                format!("({} {})", st.action, st.args.join(" "))
+            };
+            by_name
+                .get(name.as_str())
+                .copied()
+                .ok_or_else(|| TampError::Plan {
+                    step: i + 1,
+                    message: format!(
+                        "{name} (line {}) is not an action reachable in this task",
+                        st.line
+                    ),
+                })
         })
         .collect()
 }
@@ -71,44 +109,77 @@ pub fn plan_indices(task: &Task, steps: &[PlanStep]) -> Result<Vec<usize>, TampE
 /// # Errors
 /// [`TampError::Plan`] naming the step and the reason: unknown action, wrong arity, an
 /// argument of the wrong type, a false precondition, or the goal unmet at the end.
-pub fn validate_pddl(domain: &Domain, problem: &Problem, steps: &[PlanStep]) -> Result<PlanReport, TampError> {
+pub fn validate_pddl(
+    domain: &Domain,
+    problem: &Problem,
+    steps: &[PlanStep],
+) -> Result<PlanReport, TampError> {
     // object -> all its types, with ancestors
     let mut parents: HashMap<&str, Vec<&str>> = HashMap::new();
     for t in &domain.types {
-        parents.entry(t.name.as_str()).or_default().extend(t.types.iter().map(String::as_str));
+        parents
+            .entry(t.name.as_str())
+            .or_default()
+            .extend(t.types.iter().map(String::as_str));
     }
     let mut obj_types: HashMap<&str, HashSet<&str>> = HashMap::new();
     for o in domain.constants.iter().chain(problem.objects.iter()) {
         let set = obj_types.entry(o.name.as_str()).or_default();
         let mut stack: Vec<&str> = o.types.iter().map(String::as_str).collect();
         while let Some(t) = stack.pop() {
-            if set.insert(t) {
-                if let Some(ps) = parents.get(t) {
-                    stack.extend(ps.iter().copied());
-                }
+            if set.insert(t)
+                && let Some(ps) = parents.get(t)
+            {
+                stack.extend(ps.iter().copied());
             }
         }
         set.insert("object");
     }
-    let mut state: HashSet<(String, Vec<String>)> = problem.init.iter().map(|a| (a.predicate.clone(), a.args.clone())).collect();
+    let mut state: HashSet<(String, Vec<String>)> = problem
+        .init
+        .iter()
+        .map(|a| (a.predicate.clone(), a.args.clone()))
+        .collect();
     let fvalues: HashMap<(&str, Vec<&str>), u64> = problem
         .function_values
         .iter()
         .map(|(n, a, v)| ((n.as_str(), a.iter().map(String::as_str).collect()), *v))
         .collect();
     let mut cost = 0u64;
-    let show = |p: &str, args: &[String]| if args.is_empty() { format!("({p})") } else { format!("({p} {})", args.join(" ")) };
+    let show = |p: &str, args: &[String]| {
+        if args.is_empty() {
+            format!("({p})")
+        } else {
+            format!("({p} {})", args.join(" "))
+        }
+    };
     for (i, st) in steps.iter().enumerate() {
-        let err = |message: String| TampError::Plan { step: i + 1, message };
+        let err = |message: String| TampError::Plan {
+            step: i + 1,
+            message,
+        };
         let here = show(&st.action, &st.args);
-        let a = domain.actions.iter().find(|a| a.name == st.action).ok_or_else(|| err(format!("{here}: unknown action")))?;
+        let a = domain
+            .actions
+            .iter()
+            .find(|a| a.name == st.action)
+            .ok_or_else(|| err(format!("{here}: unknown action")))?;
         if a.params.len() != st.args.len() {
-            return Err(err(format!("{here}: {} takes {} argument(s)", a.name, a.params.len())));
+            return Err(err(format!(
+                "{here}: {} takes {} argument(s)",
+                a.name,
+                a.params.len()
+            )));
         }
         for (p, arg) in a.params.iter().zip(&st.args) {
-            let ts = obj_types.get(arg.as_str()).ok_or_else(|| err(format!("{here}: unknown object {arg}")))?;
+            let ts = obj_types
+                .get(arg.as_str())
+                .ok_or_else(|| err(format!("{here}: unknown object {arg}")))?;
             if !p.types.iter().any(|t| ts.contains(t.as_str())) {
-                return Err(err(format!("{here}: {arg} is not of type {}", p.types.join("|"))));
+                return Err(err(format!(
+                    "{here}: {arg} is not of type {}",
+                    p.types.join("|")
+                )));
             }
         }
         let val = |t: &Term| -> String {
@@ -127,7 +198,11 @@ pub fn validate_pddl(domain: &Domain, problem: &Problem, steps: &[PlanStep]) -> 
                         return Err(err(format!("{here}: precondition {what} does not hold")));
                     }
                 }
-                Literal::Equal { positive, a: x, b: y } => {
+                Literal::Equal {
+                    positive,
+                    a: x,
+                    b: y,
+                } => {
                     if (val(x) == val(y)) != *positive {
                         return Err(err(format!("{here}: equality precondition does not hold")));
                     }
@@ -149,7 +224,9 @@ pub fn validate_pddl(domain: &Domain, problem: &Problem, steps: &[PlanStep]) -> 
                 Some(CostExpr::Function { name, args }) => {
                     let key: Vec<String> = args.iter().map(val).collect();
                     let key: Vec<&str> = key.iter().map(String::as_str).collect();
-                    *fvalues.get(&(name.as_str(), key)).ok_or_else(|| err(format!("{here}: no value for the cost function {name}")))?
+                    *fvalues.get(&(name.as_str(), key)).ok_or_else(|| {
+                        err(format!("{here}: no value for the cost function {name}"))
+                    })?
                 }
             }
         };
@@ -157,16 +234,32 @@ pub fn validate_pddl(domain: &Domain, problem: &Problem, steps: &[PlanStep]) -> 
     for l in &problem.goal {
         let ok = match l {
             Literal::Atom { positive, atom } => {
-                let args: Vec<String> = atom.args.iter().map(|t| if let Term::Object(o) = t { o.clone() } else { String::new() }).collect();
+                let args: Vec<String> = atom
+                    .args
+                    .iter()
+                    .map(|t| {
+                        if let Term::Object(o) = t {
+                            o.clone()
+                        } else {
+                            String::new()
+                        }
+                    })
+                    .collect();
                 state.contains(&(atom.predicate.clone(), args)) == *positive
             }
             Literal::Equal { positive, a, b } => (a == b) == *positive,
         };
         if !ok {
-            return Err(TampError::Plan { step: steps.len(), message: "the goal does not hold at the end of the plan".into() });
+            return Err(TampError::Plan {
+                step: steps.len(),
+                message: "the goal does not hold at the end of the plan".into(),
+            });
         }
     }
-    Ok(PlanReport { length: steps.len(), cost })
+    Ok(PlanReport {
+        length: steps.len(),
+        cost,
+    })
 }
 
 /// The plan as [`PlanStep`]s (for [`validate_pddl`] and for writing plan files).
@@ -178,7 +271,11 @@ pub fn plan_steps(task: &Task, plan: &[usize]) -> Vec<PlanStep> {
             let inner = name.trim_start_matches('(').trim_end_matches(')');
             let mut parts = inner.split_whitespace().map(str::to_string);
             let action = parts.next().unwrap_or_default();
-            PlanStep { action, args: parts.collect(), line: i as u32 + 1 }
+            PlanStep {
+                action,
+                args: parts.collect(),
+                line: i as u32 + 1,
+            }
         })
         .collect()
 }

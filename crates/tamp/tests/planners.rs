@@ -5,17 +5,37 @@ mod common;
 
 use common::{check_plan, load, load_from, optimal_rows};
 use piano_tamp::{
-    dimacs, satplan, search, HeuristicKind, Limits, SatEncoding, SatParams, SatStatus, SearchAlgorithm, SearchParams, SearchStatus,
+    HeuristicKind, Limits, SatEncoding, SatParams, SatStatus, SearchAlgorithm, SearchParams,
+    SearchStatus, dimacs, satplan, search,
 };
 use std::path::Path;
 
-fn run(t: &piano_tamp::Task, algorithm: SearchAlgorithm, heuristic: HeuristicKind) -> piano_tamp::SearchResult {
-    search(t, &SearchParams { algorithm, heuristic, ..Default::default() })
+fn run(
+    t: &piano_tamp::Task,
+    algorithm: SearchAlgorithm,
+    heuristic: HeuristicKind,
+) -> piano_tamp::SearchResult {
+    search(
+        t,
+        &SearchParams {
+            algorithm,
+            heuristic,
+            ..Default::default()
+        },
+    )
 }
 
 /// Problems whose optimal A* runs stay fast in the (lightly optimised) test profile.
 fn small(problem: &str) -> bool {
-    !["sokoban", "probLOGISTICS-4-0", "p03-pfile3", "driverlog,p03", "task02"].iter().any(|s| problem.contains(s))
+    ![
+        "sokoban",
+        "probLOGISTICS-4-0",
+        "p03-pfile3",
+        "driverlog,p03",
+        "task02",
+    ]
+    .iter()
+    .any(|s| problem.contains(s))
 }
 
 #[test]
@@ -25,8 +45,11 @@ fn astar_with_admissible_heuristics_finds_the_optimal_lengths() {
     for (dom, prob, optimal) in rows {
         let (d, p, t) = load(&dom, &prob);
         let key = format!("{dom},{prob}");
-        let heuristics: &[HeuristicKind] =
-            if small(&key) { &[HeuristicKind::LmCut, HeuristicKind::Hmax] } else { &[HeuristicKind::LmCut] };
+        let heuristics: &[HeuristicKind] = if small(&key) {
+            &[HeuristicKind::LmCut, HeuristicKind::Hmax]
+        } else {
+            &[HeuristicKind::LmCut]
+        };
         for &h in heuristics {
             let r = run(&t, SearchAlgorithm::Astar, h);
             assert_eq!(r.status, SearchStatus::Solved, "{key} {h:?}");
@@ -39,7 +62,10 @@ fn astar_with_admissible_heuristics_finds_the_optimal_lengths() {
 #[test]
 fn breadth_first_search_finds_the_optimal_lengths() {
     let rows = optimal_rows(&common::fixtures().join("optimal-lengths.csv"));
-    for (dom, prob, optimal) in rows.into_iter().filter(|r| r.2 <= 12 && !r.0.contains("driverlog") && !r.0.contains("depot")) {
+    for (dom, prob, optimal) in rows
+        .into_iter()
+        .filter(|r| r.2 <= 12 && !r.0.contains("driverlog") && !r.0.contains("depot"))
+    {
         let (d, p, t) = load(&dom, &prob);
         let r = run(&t, SearchAlgorithm::Bfs, HeuristicKind::Blind);
         assert_eq!(r.status, SearchStatus::Solved, "{dom} {prob}");
@@ -66,11 +92,25 @@ fn sequential_satplan_length_equals_the_optimal_length() {
 
 #[test]
 fn forall_step_satplan_plans_are_valid_and_need_no_more_steps() {
-    for (dom, prob, optimal) in [("blocksworld", "probBLOCKS-4-0.pddl", 6), ("gripper", "prob01.pddl", 11), ("logistics", "probLOGISTICS-4-0.pddl", 20)] {
+    for (dom, prob, optimal) in [
+        ("blocksworld", "probBLOCKS-4-0.pddl", 6),
+        ("gripper", "prob01.pddl", 11),
+        ("logistics", "probLOGISTICS-4-0.pddl", 20),
+    ] {
         let (d, p, t) = load(dom, prob);
-        let r = satplan(&t, &SatParams { encoding: SatEncoding::ForallStep, ..Default::default() });
+        let r = satplan(
+            &t,
+            &SatParams {
+                encoding: SatEncoding::ForallStep,
+                ..Default::default()
+            },
+        );
         assert_eq!(r.status, SatStatus::Solved, "{prob}");
-        assert!(r.steps <= optimal, "{prob}: {} parallel steps > {optimal}", r.steps);
+        assert!(
+            r.steps <= optimal,
+            "{prob}: {} parallel steps > {optimal}",
+            r.steps
+        );
         assert!(r.plan.len() >= optimal, "{prob}: shorter than optimal?");
         check_plan(&d, &p, &t, &r.plan);
     }
@@ -79,29 +119,46 @@ fn forall_step_satplan_plans_are_valid_and_need_no_more_steps() {
 #[test]
 fn satplan_reports_no_plan_within_the_horizon() {
     let (_, _, t) = load("blocksworld", "probBLOCKS-5-0.pddl");
-    let r = satplan(&t, &SatParams { max_steps: 11, ..Default::default() });
+    let r = satplan(
+        &t,
+        &SatParams {
+            max_steps: 11,
+            ..Default::default()
+        },
+    );
     assert_eq!(r.status, SatStatus::NoPlanWithin(11));
     assert!(r.plan.is_empty());
 }
 
 #[test]
 fn dimacs_output_is_satisfiable_exactly_from_the_optimal_horizon() {
-    use batsat::{lbool, BasicSolver, Lit, SolverInterface};
+    use batsat::{BasicSolver, Lit, SolverInterface, lbool};
     let (_, _, t) = load("blocksworld", "p00-sussman.pddl");
     for (k, want) in [(5, lbool::FALSE), (6, lbool::TRUE)] {
         let cnf = dimacs(&t, k, SatEncoding::Sequential);
         let header = cnf.lines().find(|l| l.starts_with("p cnf ")).unwrap();
-        let nums: Vec<usize> = header[6..].split_whitespace().map(|x| x.parse().unwrap()).collect();
+        let nums: Vec<usize> = header[6..]
+            .split_whitespace()
+            .map(|x| x.parse().unwrap())
+            .collect();
         let clauses: Vec<Vec<i32>> = cnf
             .lines()
             .filter(|l| !l.starts_with('c') && !l.starts_with('p'))
-            .map(|l| l.split_whitespace().map(|x| x.parse::<i32>().unwrap()).take_while(|&x| x != 0).collect())
+            .map(|l| {
+                l.split_whitespace()
+                    .map(|x| x.parse::<i32>().unwrap())
+                    .take_while(|&x| x != 0)
+                    .collect()
+            })
             .collect();
         assert_eq!(clauses.len(), nums[1], "clause count in the header");
         let mut s = BasicSolver::default();
         let vars: Vec<batsat::Var> = (0..nums[0]).map(|_| s.new_var_default()).collect();
         for c in clauses {
-            let mut lits: Vec<Lit> = c.iter().map(|&l| Lit::new(vars[l.unsigned_abs() as usize - 1], l > 0)).collect();
+            let mut lits: Vec<Lit> = c
+                .iter()
+                .map(|&l| Lit::new(vars[l.unsigned_abs() as usize - 1], l > 0))
+                .collect();
             s.add_clause_reuse(&mut lits);
         }
         assert_eq!(s.solve_limited(&[]), want, "horizon {k}");
@@ -111,7 +168,11 @@ fn dimacs_output_is_satisfiable_exactly_from_the_optimal_horizon() {
 #[test]
 fn greedy_and_weighted_searches_solve_every_fixture_with_valid_plans() {
     let root = common::fixtures();
-    let mut dirs: Vec<_> = std::fs::read_dir(&root).unwrap().map(|e| e.unwrap().path()).filter(|p| p.is_dir()).collect();
+    let mut dirs: Vec<_> = std::fs::read_dir(&root)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.is_dir())
+        .collect();
     dirs.sort();
     let mut solved = 0;
     for dir in dirs {
@@ -158,7 +219,10 @@ fn action_costs_are_read_and_optimal_searches_agree_on_the_cheapest_cost() {
     // Uniform-cost search (A* with the blind heuristic) is the reference for the optimal cost.
     let (d, p, t) = load("extra/elevators-opt08-costs", "p01.pddl");
     assert!(!t.unit_cost);
-    assert!(t.operators.iter().any(|o| o.cost > 1), "travel costs come from the function values");
+    assert!(
+        t.operators.iter().any(|o| o.cost > 1),
+        "travel costs come from the function values"
+    );
     let blind = run(&t, SearchAlgorithm::Astar, HeuristicKind::Blind);
     let lmcut = run(&t, SearchAlgorithm::Astar, HeuristicKind::LmCut);
     let hmax = run(&t, SearchAlgorithm::Astar, HeuristicKind::Hmax);
@@ -183,7 +247,10 @@ fn limits_stop_a_search_and_say_so() {
         &t,
         &SearchParams {
             algorithm: SearchAlgorithm::Bfs,
-            limits: Limits { max_expansions: Some(64), ..Default::default() },
+            limits: Limits {
+                max_expansions: Some(64),
+                ..Default::default()
+            },
             ..Default::default()
         },
     );
@@ -209,7 +276,10 @@ fn shared_benchmarks_opt_in() {
             &SearchParams {
                 algorithm: SearchAlgorithm::Astar,
                 heuristic: HeuristicKind::LmCut,
-                limits: Limits { max_expansions: Some(200_000), ..Default::default() },
+                limits: Limits {
+                    max_expansions: Some(200_000),
+                    ..Default::default()
+                },
                 ..Default::default()
             },
         );
@@ -217,6 +287,11 @@ fn shared_benchmarks_opt_in() {
             assert_eq!(r.plan.len(), optimal, "{dom} {prob}");
             check_plan(&d, &p, &t, &r.plan);
         }
-        println!("{dom} {prob}: gbfs {} astar-lmcut {:?} {}", g.plan.len(), r.status, r.plan.len());
+        println!(
+            "{dom} {prob}: gbfs {} astar-lmcut {:?} {}",
+            g.plan.len(),
+            r.status,
+            r.plan.len()
+        );
     }
 }

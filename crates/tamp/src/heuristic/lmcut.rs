@@ -1,7 +1,7 @@
 //! The LM-cut heuristic (Helmert and Domshlak 2009).
 
-use super::relaxed::{BucketQueue, Csr, INF};
 use super::Heuristic;
+use super::relaxed::{BucketQueue, Csr, INF};
 use crate::task::Task;
 
 /// LM-cut: repeatedly computes h_max, builds the justification graph (each operator's
@@ -49,11 +49,25 @@ impl<'t> LmCut<'t> {
         let top = n as u32;
         let bot = n as u32 + 1;
         let nf = n + 2;
-        let mut pre: Vec<Vec<u32>> = task.operators.iter().map(|o| if o.pre.is_empty() { vec![top] } else { o.pre.clone() }).collect();
+        let mut pre: Vec<Vec<u32>> = task
+            .operators
+            .iter()
+            .map(|o| {
+                if o.pre.is_empty() {
+                    vec![top]
+                } else {
+                    o.pre.clone()
+                }
+            })
+            .collect();
         let mut add: Vec<Vec<u32>> = task.operators.iter().map(|o| o.add.clone()).collect();
         let mut base_cost: Vec<u64> = task.operators.iter().map(|o| o.cost).collect();
         // the end operator
-        pre.push(if task.goal.is_empty() { vec![top] } else { task.goal.clone() });
+        pre.push(if task.goal.is_empty() {
+            vec![top]
+        } else {
+            task.goal.clone()
+        });
         add.push(vec![bot]);
         base_cost.push(0);
         let no = pre.len();
@@ -94,7 +108,10 @@ impl<'t> LmCut<'t> {
             *u = self.pre.row(o).len() as u32;
         }
         self.heap.clear();
-        for f in crate::task::true_facts(s).filter(|&f| (f as usize) < n).chain(std::iter::once(n as u32)) {
+        for f in crate::task::true_facts(s)
+            .filter(|&f| (f as usize) < n)
+            .chain(std::iter::once(n as u32))
+        {
             self.hmax[f as usize] = 0;
             self.heap.push(0, f);
         }
@@ -140,7 +157,9 @@ impl Heuristic for LmCut<'_> {
             self.stack.clear();
             self.stack.push(bot as u32);
             while let Some(f) = self.stack.pop() {
-                for k in self.achievers.row_start(f as usize)..self.achievers.row_start(f as usize + 1) {
+                for k in
+                    self.achievers.row_start(f as usize)..self.achievers.row_start(f as usize + 1)
+                {
                     let o = self.achievers.at(k) as usize;
                     if self.cost[o] == 0 && self.unsat[o] == 0 {
                         let p = self.pc[o] as usize;
@@ -155,7 +174,10 @@ impl Heuristic for LmCut<'_> {
             self.cut.clear();
             self.stack.clear();
             let n = self.nf - 2;
-            for f in crate::task::true_facts(s).filter(|&f| (f as usize) < n).chain(std::iter::once(n as u32)) {
+            for f in crate::task::true_facts(s)
+                .filter(|&f| (f as usize) < n)
+                .chain(std::iter::once(n as u32))
+            {
                 if self.zone[f as usize] == 0 {
                     self.zone[f as usize] = 2;
                     self.stack.push(f);
@@ -183,7 +205,12 @@ impl Heuristic for LmCut<'_> {
                     }
                 }
             }
-            let m = self.cut.iter().map(|&o| self.cost[o as usize]).min().unwrap_or(0);
+            let m = self
+                .cut
+                .iter()
+                .map(|&o| self.cost[o as usize])
+                .min()
+                .unwrap_or(0);
             debug_assert!(m > 0, "an LM-cut landmark has positive cost");
             if m == 0 {
                 break;

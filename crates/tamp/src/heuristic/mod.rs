@@ -45,13 +45,20 @@ pub struct Blind<'t> {
 impl<'t> Blind<'t> {
     /// The blind heuristic of `task`.
     pub fn new(task: &'t Task) -> Self {
-        Blind { task, min_cost: task.operators.iter().map(|o| o.cost).min().unwrap_or(0) }
+        Blind {
+            task,
+            min_cost: task.operators.iter().map(|o| o.cost).min().unwrap_or(0),
+        }
     }
 }
 
 impl Heuristic for Blind<'_> {
     fn evaluate(&mut self, s: &[u64]) -> Option<u64> {
-        Some(if self.task.is_goal(s) { 0 } else { self.min_cost })
+        Some(if self.task.is_goal(s) {
+            0
+        } else {
+            self.min_cost
+        })
     }
 
     fn name(&self) -> &'static str {
@@ -100,7 +107,10 @@ impl HeuristicKind {
 
     /// Is the heuristic admissible (so A* with it returns optimal plans)?
     pub fn admissible(self) -> bool {
-        matches!(self, HeuristicKind::Blind | HeuristicKind::Hmax | HeuristicKind::LmCut)
+        matches!(
+            self,
+            HeuristicKind::Blind | HeuristicKind::Hmax | HeuristicKind::LmCut
+        )
     }
 
     /// Builds the heuristic for `task`.

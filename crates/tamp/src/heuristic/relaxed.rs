@@ -1,7 +1,7 @@
 //! h_max, h_add and h_FF: one generalised Dijkstra over the delete relaxation.
 
 use super::Heuristic;
-use crate::task::{has, Task};
+use crate::task::{Task, has};
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
@@ -161,9 +161,13 @@ impl<'t> Relaxed<'t> {
             add: Csr::from_rows(&add),
             npre: task.operators.iter().map(|o| o.pre.len() as u32).collect(),
             cost: task.operators.iter().map(|o| o.cost).collect(),
-            no_pre: (0..no as u32).filter(|&o| task.operators[o as usize].pre.is_empty()).collect(),
+            no_pre: (0..no as u32)
+                .filter(|&o| task.operators[o as usize].pre.is_empty())
+                .collect(),
             goal: task.goal.clone(),
-            goal_mask: (0..nf as u32).map(|f| task.goal.binary_search(&f).is_ok()).collect(),
+            goal_mask: (0..nf as u32)
+                .map(|f| task.goal.binary_search(&f).is_ok())
+                .collect(),
             fact_cost: vec![INF; nf],
             supporter: vec![u32::MAX; nf],
             unsat: vec![0; no],
@@ -225,10 +229,17 @@ impl<'t> Relaxed<'t> {
                     return true;
                 }
             }
-            let (start, end) = (self.pre_of.start[f as usize] as usize, self.pre_of.start[f as usize + 1] as usize);
+            let (start, end) = (
+                self.pre_of.start[f as usize] as usize,
+                self.pre_of.start[f as usize + 1] as usize,
+            );
             for k in start..end {
                 let o = self.pre_of.data[k] as usize;
-                self.acc[o] = if max { self.acc[o].max(c) } else { self.acc[o].saturating_add(c) };
+                self.acc[o] = if max {
+                    self.acc[o].max(c)
+                } else {
+                    self.acc[o].saturating_add(c)
+                };
                 self.unsat[o] -= 1;
                 if self.unsat[o] == 0 {
                     let base = self.acc[o];
@@ -250,8 +261,19 @@ impl Heuristic for Relaxed<'_> {
             return None;
         }
         match self.kind {
-            RelaxedKind::Max => Some(self.goal.iter().map(|&g| self.fact_cost[g as usize]).max().unwrap_or(0)),
-            RelaxedKind::Add => Some(self.goal.iter().map(|&g| self.fact_cost[g as usize]).fold(0u64, |a, b| a.saturating_add(b))),
+            RelaxedKind::Max => Some(
+                self.goal
+                    .iter()
+                    .map(|&g| self.fact_cost[g as usize])
+                    .max()
+                    .unwrap_or(0),
+            ),
+            RelaxedKind::Add => Some(
+                self.goal
+                    .iter()
+                    .map(|&g| self.fact_cost[g as usize])
+                    .fold(0u64, |a, b| a.saturating_add(b)),
+            ),
             RelaxedKind::Ff => {
                 let mut h = 0u64;
                 self.stack.clear();

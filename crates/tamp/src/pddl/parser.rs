@@ -10,15 +10,28 @@ struct Ctx<'a> {
 
 impl Ctx<'_> {
     fn err(&self, pos: Pos, message: impl Into<String>) -> TampError {
-        TampError::Parse { file: self.file.to_string(), line: pos.line, column: pos.column, message: message.into() }
+        TampError::Parse {
+            file: self.file.to_string(),
+            line: pos.line,
+            column: pos.column,
+            message: message.into(),
+        }
     }
 
     fn unsupported(&self, pos: Pos, feature: impl Into<String>) -> TampError {
-        TampError::Unsupported { file: self.file.to_string(), line: pos.line, column: pos.column, feature: feature.into() }
+        TampError::Unsupported {
+            file: self.file.to_string(),
+            line: pos.line,
+            column: pos.column,
+            feature: feature.into(),
+        }
     }
 
     fn expected(&self, what: &str, found: &SExpr) -> TampError {
-        self.err(found.pos(), format!("expected {what}, found {}", found.describe()))
+        self.err(
+            found.pos(),
+            format!("expected {what}, found {}", found.describe()),
+        )
     }
 
     fn list<'e>(&self, e: &'e SExpr, what: &str) -> Result<&'e [SExpr], TampError> {
@@ -36,7 +49,9 @@ impl Ctx<'_> {
     fn header(&self, e: &SExpr, keyword: &str) -> Result<String, TampError> {
         let items = self.list(e, &format!("`({keyword} NAME)`"))?;
         match items {
-            [k, n] if k.atom() == Some(keyword) => Ok(self.name(n, &format!("a {keyword} name"))?.to_string()),
+            [k, n] if k.atom() == Some(keyword) => {
+                Ok(self.name(n, &format!("a {keyword} name"))?.to_string())
+            }
             _ => Err(self.expected(&format!("`({keyword} NAME)`"), e)),
         }
     }
@@ -50,14 +65,21 @@ impl Ctx<'_> {
             let it = &items[i];
             if it.atom() == Some("-") {
                 let Some(t) = items.get(i + 1) else {
-                    return Err(self.err(it.pos(), "expected a type after `-`, found the end of the list"));
+                    return Err(self.err(
+                        it.pos(),
+                        "expected a type after `-`, found the end of the list",
+                    ));
                 };
                 if pending.is_empty() {
                     return Err(self.err(it.pos(), "expected a name before `-`"));
                 }
                 let types = self.type_spec(t)?;
                 for (name, pos) in pending.drain(..) {
-                    out.push(TypedName { name, types: types.clone(), pos });
+                    out.push(TypedName {
+                        name,
+                        types: types.clone(),
+                        pos,
+                    });
                 }
                 i += 2;
                 continue;
@@ -65,7 +87,9 @@ impl Ctx<'_> {
             let what = if vars { "a variable `?name`" } else { "a name" };
             let s = it.atom().ok_or_else(|| self.expected(what, it))?;
             let name = if vars {
-                s.strip_prefix('?').filter(|n| !n.is_empty()).ok_or_else(|| self.expected(what, it))?
+                s.strip_prefix('?')
+                    .filter(|n| !n.is_empty())
+                    .ok_or_else(|| self.expected(what, it))?
             } else {
                 self.name(it, what)?
             };
@@ -73,7 +97,11 @@ impl Ctx<'_> {
             i += 1;
         }
         for (name, pos) in pending {
-            out.push(TypedName { name, types: vec!["object".into()], pos });
+            out.push(TypedName {
+                name,
+                types: vec!["object".into()],
+                pos,
+            });
         }
         Ok(out)
     }
@@ -85,7 +113,10 @@ impl Ctx<'_> {
                 if items.first().and_then(|h| h.atom()) != Some("either") || items.len() < 2 {
                     return Err(self.expected("a type name or `(either T ...)`", t));
                 }
-                items[1..].iter().map(|x| self.name(x, "a type name").map(str::to_string)).collect()
+                items[1..]
+                    .iter()
+                    .map(|x| self.name(x, "a type name").map(str::to_string))
+                    .collect()
             }
         }
     }
@@ -97,10 +128,14 @@ fn unsupported_construct(head: &str) -> Option<&'static str> {
         "or" => "disjunctive conditions `(or ...)` (:disjunctive-preconditions)",
         "imply" => "implications `(imply ...)` (:disjunctive-preconditions)",
         "exists" => "existential quantifiers `(exists ...)` (:existential-preconditions)",
-        "forall" => "universal quantifiers `(forall ...)` (:universal-preconditions / :conditional-effects)",
+        "forall" => {
+            "universal quantifiers `(forall ...)` (:universal-preconditions / :conditional-effects)"
+        }
         "when" => "conditional effects `(when ...)` (:conditional-effects)",
         "<" | ">" | "<=" | ">=" => "numeric conditions (:numeric-fluents)",
-        "assign" | "decrease" | "scale-up" | "scale-down" => "numeric effects other than `(increase (total-cost) ...)` (:numeric-fluents)",
+        "assign" | "decrease" | "scale-up" | "scale-down" => {
+            "numeric effects other than `(increase (total-cost) ...)` (:numeric-fluents)"
+        }
         "preference" => "preferences (:preferences)",
         _ => return None,
     })
@@ -116,9 +151,14 @@ pub fn parse_domain(text: &str, file: &str) -> Result<Domain, TampError> {
     let root = sexpr::read(text, file)?;
     let items = cx.list(&root, "`(define (domain NAME) ...)`")?;
     if items.first().and_then(|h| h.atom()) != Some("define") {
-        return Err(cx.expected("`(define (domain NAME) ...)`", items.first().unwrap_or(&root)));
+        return Err(cx.expected(
+            "`(define (domain NAME) ...)`",
+            items.first().unwrap_or(&root),
+        ));
     }
-    let Some(h) = items.get(1) else { return Err(cx.err(root.pos(), "expected `(domain NAME)` after `define`")) };
+    let Some(h) = items.get(1) else {
+        return Err(cx.err(root.pos(), "expected `(domain NAME)` after `define`"));
+    };
     let mut d = Domain {
         file: file.to_string(),
         name: cx.header(h, "domain")?,
@@ -149,7 +189,9 @@ pub fn parse_domain(text: &str, file: &str) -> Result<Domain, TampError> {
             ":predicates" => {
                 for p in rest {
                     let pl = cx.list(p, "a predicate declaration `(name ?x ...)`")?;
-                    let Some(n) = pl.first() else { return Err(cx.expected("a predicate declaration", p)) };
+                    let Some(n) = pl.first() else {
+                        return Err(cx.expected("a predicate declaration", p));
+                    };
                     let name = cx.name(n, "a predicate name")?.to_string();
                     let params = cx.typed_list(&pl[1..], true)?;
                     d.predicates.push(Predicate { name, params });
@@ -164,14 +206,19 @@ pub fn parse_domain(text: &str, file: &str) -> Result<Domain, TampError> {
                             Some("number") => {}
                             _ => {
                                 let at = rest.get(i + 1).unwrap_or(f);
-                                return Err(cx.unsupported(at.pos(), "functions of a type other than `number` (:object-fluents)"));
+                                return Err(cx.unsupported(
+                                    at.pos(),
+                                    "functions of a type other than `number` (:object-fluents)",
+                                ));
                             }
                         }
                         i += 2;
                         continue;
                     }
                     let fl = cx.list(f, "a function declaration `(name ?x ...)`")?;
-                    let Some(n) = fl.first() else { return Err(cx.expected("a function declaration", f)) };
+                    let Some(n) = fl.first() else {
+                        return Err(cx.expected("a function declaration", f));
+                    };
                     let name = cx.name(n, "a function name")?.to_string();
                     let params = cx.typed_list(&fl[1..], true)?;
                     d.functions.push((name, params.len()));
@@ -182,9 +229,20 @@ pub fn parse_domain(text: &str, file: &str) -> Result<Domain, TampError> {
                 let a = parse_action(&cx, section.pos(), rest, &d)?;
                 d.actions.push(a);
             }
-            ":derived" => return Err(cx.unsupported(section.pos(), "derived predicates `(:derived ...)` (:derived-predicates)")),
-            ":durative-action" => return Err(cx.unsupported(section.pos(), "durative actions (:durative-actions)")),
-            ":constraints" => return Err(cx.unsupported(section.pos(), "state trajectory constraints (:constraints)")),
+            ":derived" => {
+                return Err(cx.unsupported(
+                    section.pos(),
+                    "derived predicates `(:derived ...)` (:derived-predicates)",
+                ));
+            }
+            ":durative-action" => {
+                return Err(cx.unsupported(section.pos(), "durative actions (:durative-actions)"));
+            }
+            ":constraints" => {
+                return Err(
+                    cx.unsupported(section.pos(), "state trajectory constraints (:constraints)")
+                );
+            }
             _ => {
                 return Err(cx.expected(
                     "a domain section (:requirements, :types, :constants, :predicates, :functions, :action)",
@@ -200,7 +258,11 @@ pub fn parse_domain(text: &str, file: &str) -> Result<Domain, TampError> {
         for p in &t.types {
             let known = p == "object" || d.types.iter().any(|x| &x.name == p);
             if !known && !extra.iter().any(|x: &TypedName| &x.name == p) {
-                extra.push(TypedName { name: p.clone(), types: vec!["object".into()], pos: t.pos });
+                extra.push(TypedName {
+                    name: p.clone(),
+                    types: vec!["object".into()],
+                    pos: t.pos,
+                });
             }
         }
     }
@@ -231,17 +293,33 @@ pub fn parse_domain(text: &str, file: &str) -> Result<Domain, TampError> {
 }
 
 fn parse_action(cx: &Ctx, pos: Pos, rest: &[SExpr], d: &Domain) -> Result<ActionSchema, TampError> {
-    let Some(n) = rest.first() else { return Err(cx.err(pos, "expected an action name after `:action`")) };
+    let Some(n) = rest.first() else {
+        return Err(cx.err(pos, "expected an action name after `:action`"));
+    };
     let name = cx.name(n, "an action name")?.to_string();
-    let mut a = ActionSchema { name, params: Vec::new(), precondition: Vec::new(), add: Vec::new(), del: Vec::new(), cost: None, pos };
+    let mut a = ActionSchema {
+        name,
+        params: Vec::new(),
+        precondition: Vec::new(),
+        add: Vec::new(),
+        del: Vec::new(),
+        cost: None,
+        pos,
+    };
     let mut i = 1;
     while i < rest.len() {
         let key = &rest[i];
         let Some(value) = rest.get(i + 1) else {
-            return Err(cx.err(key.pos(), format!("expected a value after {}", key.describe())));
+            return Err(cx.err(
+                key.pos(),
+                format!("expected a value after {}", key.describe()),
+            ));
         };
         match key.atom() {
-            Some(":parameters") => a.params = cx.typed_list(cx.list(value, "a parameter list `(?x - type ...)`")?, true)?,
+            Some(":parameters") => {
+                a.params =
+                    cx.typed_list(cx.list(value, "a parameter list `(?x - type ...)`")?, true)?
+            }
             Some(":precondition") => {
                 let mut out = Vec::new();
                 condition_in(cx, value, &a.params, d, None, &mut out)?;
@@ -255,40 +333,78 @@ fn parse_action(cx: &Ctx, pos: Pos, rest: &[SExpr], d: &Domain) -> Result<Action
     Ok(a)
 }
 
-fn term(cx: &Ctx, e: &SExpr, params: &[TypedName], d: &Domain, objects: Option<&[TypedName]>) -> Result<Term, TampError> {
-    let s = e.atom().ok_or_else(|| cx.expected("a variable or object name", e))?;
+fn term(
+    cx: &Ctx,
+    e: &SExpr,
+    params: &[TypedName],
+    d: &Domain,
+    objects: Option<&[TypedName]>,
+) -> Result<Term, TampError> {
+    let s = e
+        .atom()
+        .ok_or_else(|| cx.expected("a variable or object name", e))?;
     if let Some(v) = s.strip_prefix('?') {
         return match params.iter().position(|p| p.name == v) {
             Some(i) => Ok(Term::Param(i)),
-            None => Err(cx.err(e.pos(), format!("unknown variable `?{v}` (not a parameter of this action)"))),
+            None => Err(cx.err(
+                e.pos(),
+                format!("unknown variable `?{v}` (not a parameter of this action)"),
+            )),
         };
     }
-    let known = d.constants.iter().any(|c| c.name == s) || objects.is_some_and(|os| os.iter().any(|o| o.name == s));
+    let known = d.constants.iter().any(|c| c.name == s)
+        || objects.is_some_and(|os| os.iter().any(|o| o.name == s));
     if !known {
-        let what = if objects.is_some() { "object or constant" } else { "constant" };
+        let what = if objects.is_some() {
+            "object or constant"
+        } else {
+            "constant"
+        };
         return Err(cx.err(e.pos(), format!("unknown {what} `{s}`")));
     }
     Ok(Term::Object(s.to_string()))
 }
 
-fn atom(cx: &Ctx, e: &SExpr, params: &[TypedName], d: &Domain, objects: Option<&[TypedName]>) -> Result<Atom, TampError> {
+fn atom(
+    cx: &Ctx,
+    e: &SExpr,
+    params: &[TypedName],
+    d: &Domain,
+    objects: Option<&[TypedName]>,
+) -> Result<Atom, TampError> {
     let items = cx.list(e, "an atom `(predicate ...)`")?;
-    let Some(h) = items.first() else { return Err(cx.expected("an atom `(predicate ...)`", e)) };
+    let Some(h) = items.first() else {
+        return Err(cx.expected("an atom `(predicate ...)`", e));
+    };
     let pred = cx.name(h, "a predicate name")?;
     let Some(decl) = d.predicates.iter().find(|p| p.name == pred) else {
         if d.functions.iter().any(|f| f.0 == pred) {
-            return Err(cx.unsupported(e.pos(), format!("the function `{pred}` used as a condition (:numeric-fluents)")));
+            return Err(cx.unsupported(
+                e.pos(),
+                format!("the function `{pred}` used as a condition (:numeric-fluents)"),
+            ));
         }
         return Err(cx.err(h.pos(), format!("unknown predicate `{pred}`")));
     };
     if decl.params.len() != items.len() - 1 {
         return Err(cx.err(
             e.pos(),
-            format!("predicate `{pred}` takes {} argument(s), found {}", decl.params.len(), items.len() - 1),
+            format!(
+                "predicate `{pred}` takes {} argument(s), found {}",
+                decl.params.len(),
+                items.len() - 1
+            ),
         ));
     }
-    let args = items[1..].iter().map(|x| term(cx, x, params, d, objects)).collect::<Result<_, _>>()?;
-    Ok(Atom { predicate: pred.to_string(), args, pos: e.pos() })
+    let args = items[1..]
+        .iter()
+        .map(|x| term(cx, x, params, d, objects))
+        .collect::<Result<_, _>>()?;
+    Ok(Atom {
+        predicate: pred.to_string(),
+        args,
+        pos: e.pos(),
+    })
 }
 
 /// A conjunction of literals; `objects` is `Some` in a problem's goal.
@@ -301,8 +417,12 @@ fn condition_in(
     out: &mut Vec<Literal>,
 ) -> Result<(), TampError> {
     let items = cx.list(e, "a condition")?;
-    let Some(h) = items.first() else { return Ok(()) }; // `()`: the empty conjunction
-    let head = h.atom().ok_or_else(|| cx.expected("a predicate name or `and`/`not`", h))?;
+    let Some(h) = items.first() else {
+        return Ok(());
+    }; // `()`: the empty conjunction
+    let head = h
+        .atom()
+        .ok_or_else(|| cx.expected("a predicate name or `and`/`not`", h))?;
     if let Some(what) = unsupported_construct(head) {
         return Err(cx.unsupported(e.pos(), what));
     }
@@ -313,7 +433,9 @@ fn condition_in(
             }
         }
         "not" => {
-            let [inner] = &items[1..] else { return Err(cx.err(e.pos(), "expected exactly one condition inside `(not ...)`")) };
+            let [inner] = &items[1..] else {
+                return Err(cx.err(e.pos(), "expected exactly one condition inside `(not ...)`"));
+            };
             let il = cx.list(inner, "an atom inside `(not ...)`")?;
             let ih = il.first().and_then(|x| x.atom());
             if let Some(what) = ih.and_then(unsupported_construct) {
@@ -322,31 +444,59 @@ fn condition_in(
             match ih {
                 Some("=") => out.push(equality(cx, inner, params, d, objects, false)?),
                 Some("and") | Some("not") => {
-                    return Err(cx.unsupported(inner.pos(), "negation of a compound condition (only `(not ATOM)` is supported)"));
+                    return Err(cx.unsupported(
+                        inner.pos(),
+                        "negation of a compound condition (only `(not ATOM)` is supported)",
+                    ));
                 }
-                _ => out.push(Literal::Atom { positive: false, atom: atom(cx, inner, params, d, objects)? }),
+                _ => out.push(Literal::Atom {
+                    positive: false,
+                    atom: atom(cx, inner, params, d, objects)?,
+                }),
             }
         }
         "=" => out.push(equality(cx, e, params, d, objects, true)?),
-        _ => out.push(Literal::Atom { positive: true, atom: atom(cx, e, params, d, objects)? }),
+        _ => out.push(Literal::Atom {
+            positive: true,
+            atom: atom(cx, e, params, d, objects)?,
+        }),
     }
     Ok(())
 }
 
-
-fn equality(cx: &Ctx, e: &SExpr, params: &[TypedName], d: &Domain, objects: Option<&[TypedName]>, positive: bool) -> Result<Literal, TampError> {
+fn equality(
+    cx: &Ctx,
+    e: &SExpr,
+    params: &[TypedName],
+    d: &Domain,
+    objects: Option<&[TypedName]>,
+    positive: bool,
+) -> Result<Literal, TampError> {
     let items = e.list().unwrap_or(&[]);
-    let [_, a, b] = items else { return Err(cx.err(e.pos(), "expected two terms in `(= A B)`")) };
+    let [_, a, b] = items else {
+        return Err(cx.err(e.pos(), "expected two terms in `(= A B)`"));
+    };
     if a.list().is_some() || b.list().is_some() {
-        return Err(cx.unsupported(e.pos(), "comparisons of numeric expressions (:numeric-fluents)"));
+        return Err(cx.unsupported(
+            e.pos(),
+            "comparisons of numeric expressions (:numeric-fluents)",
+        ));
     }
-    Ok(Literal::Equal { positive, a: term(cx, a, params, d, objects)?, b: term(cx, b, params, d, objects)? })
+    Ok(Literal::Equal {
+        positive,
+        a: term(cx, a, params, d, objects)?,
+        b: term(cx, b, params, d, objects)?,
+    })
 }
 
 fn effect(cx: &Ctx, e: &SExpr, a: &mut ActionSchema, d: &Domain) -> Result<(), TampError> {
     let items = cx.list(e, "an effect")?;
-    let Some(h) = items.first() else { return Ok(()) };
-    let head = h.atom().ok_or_else(|| cx.expected("a predicate name or `and`/`not`/`increase`", h))?;
+    let Some(h) = items.first() else {
+        return Ok(());
+    };
+    let head = h
+        .atom()
+        .ok_or_else(|| cx.expected("a predicate name or `and`/`not`/`increase`", h))?;
     if let Some(what) = unsupported_construct(head) {
         return Err(cx.unsupported(e.pos(), what));
     }
@@ -357,7 +507,9 @@ fn effect(cx: &Ctx, e: &SExpr, a: &mut ActionSchema, d: &Domain) -> Result<(), T
             }
         }
         "not" => {
-            let [inner] = &items[1..] else { return Err(cx.err(e.pos(), "expected exactly one atom inside `(not ...)`")) };
+            let [inner] = &items[1..] else {
+                return Err(cx.err(e.pos(), "expected exactly one atom inside `(not ...)`"));
+            };
             let at = atom(cx, inner, &a.params, d, None)?;
             a.del.push(at);
         }
@@ -365,12 +517,20 @@ fn effect(cx: &Ctx, e: &SExpr, a: &mut ActionSchema, d: &Domain) -> Result<(), T
             let [_, target, amount] = items else {
                 return Err(cx.err(e.pos(), "expected `(increase (total-cost) AMOUNT)`"));
             };
-            let is_total_cost = target.list().is_some_and(|t| t.len() == 1 && t[0].atom() == Some("total-cost"));
+            let is_total_cost = target
+                .list()
+                .is_some_and(|t| t.len() == 1 && t[0].atom() == Some("total-cost"));
             if !is_total_cost {
-                return Err(cx.unsupported(target.pos(), "numeric effects on fluents other than `total-cost` (:numeric-fluents)"));
+                return Err(cx.unsupported(
+                    target.pos(),
+                    "numeric effects on fluents other than `total-cost` (:numeric-fluents)",
+                ));
             }
             if a.cost.is_some() {
-                return Err(cx.err(e.pos(), "a second `(increase (total-cost) ...)` in one action"));
+                return Err(cx.err(
+                    e.pos(),
+                    "a second `(increase (total-cost) ...)` in one action",
+                ));
             }
             a.cost = Some(cost_expr(cx, amount, &a.params, d)?);
         }
@@ -385,27 +545,49 @@ fn effect(cx: &Ctx, e: &SExpr, a: &mut ActionSchema, d: &Domain) -> Result<(), T
 fn cost_expr(cx: &Ctx, e: &SExpr, params: &[TypedName], d: &Domain) -> Result<CostExpr, TampError> {
     match e {
         SExpr::Atom(s, p) => match s.parse::<f64>() {
-            Ok(v) if v >= 0.0 && v.fract() == 0.0 && v <= u32::MAX as f64 => Ok(CostExpr::Constant(v as u64)),
-            Ok(_) => Err(cx.unsupported(*p, format!("the cost `{s}`: only non-negative integer costs are supported"))),
+            Ok(v) if v >= 0.0 && v.fract() == 0.0 && v <= u32::MAX as f64 => {
+                Ok(CostExpr::Constant(v as u64))
+            }
+            Ok(_) => Err(cx.unsupported(
+                *p,
+                format!("the cost `{s}`: only non-negative integer costs are supported"),
+            )),
             Err(_) => Err(cx.expected("a number or a function term `(f ?x ...)`", e)),
         },
         SExpr::List(items, p) => {
-            let Some(h) = items.first() else { return Err(cx.expected("a function term", e)) };
+            let Some(h) = items.first() else {
+                return Err(cx.expected("a function term", e));
+            };
             let name = cx.name(h, "a function name")?;
             let Some(f) = d.functions.iter().find(|f| f.0 == name) else {
                 if unsupported_construct(name).is_some() || ["+", "-", "*", "/"].contains(&name) {
-                    return Err(cx.unsupported(*p, "arithmetic in cost expressions (:numeric-fluents)"));
+                    return Err(
+                        cx.unsupported(*p, "arithmetic in cost expressions (:numeric-fluents)")
+                    );
                 }
                 return Err(cx.err(h.pos(), format!("unknown function `{name}`")));
             };
             if f.1 != items.len() - 1 {
-                return Err(cx.err(*p, format!("function `{name}` takes {} argument(s), found {}", f.1, items.len() - 1)));
+                return Err(cx.err(
+                    *p,
+                    format!(
+                        "function `{name}` takes {} argument(s), found {}",
+                        f.1,
+                        items.len() - 1
+                    ),
+                ));
             }
             if name == "total-cost" {
                 return Err(cx.unsupported(*p, "`total-cost` inside a cost expression"));
             }
-            let args = items[1..].iter().map(|x| term(cx, x, params, d, None)).collect::<Result<_, _>>()?;
-            Ok(CostExpr::Function { name: name.to_string(), args })
+            let args = items[1..]
+                .iter()
+                .map(|x| term(cx, x, params, d, None))
+                .collect::<Result<_, _>>()?;
+            Ok(CostExpr::Function {
+                name: name.to_string(),
+                args,
+            })
         }
     }
 }
@@ -420,9 +602,14 @@ pub fn parse_problem(text: &str, file: &str, domain: &Domain) -> Result<Problem,
     let root = sexpr::read(text, file)?;
     let items = cx.list(&root, "`(define (problem NAME) ...)`")?;
     if items.first().and_then(|h| h.atom()) != Some("define") {
-        return Err(cx.expected("`(define (problem NAME) ...)`", items.first().unwrap_or(&root)));
+        return Err(cx.expected(
+            "`(define (problem NAME) ...)`",
+            items.first().unwrap_or(&root),
+        ));
     }
-    let Some(h) = items.get(1) else { return Err(cx.err(root.pos(), "expected `(problem NAME)` after `define`")) };
+    let Some(h) = items.get(1) else {
+        return Err(cx.err(root.pos(), "expected `(problem NAME)` after `define`"));
+    };
     let mut p = Problem {
         file: file.to_string(),
         name: cx.header(h, "problem")?,
@@ -440,10 +627,18 @@ pub fn parse_problem(text: &str, file: &str, domain: &Domain) -> Result<Problem,
         let rest = &parts[1.min(parts.len())..];
         match key {
             ":domain" => {
-                let [n] = rest else { return Err(cx.err(section.pos(), "expected `(:domain NAME)`")) };
+                let [n] = rest else {
+                    return Err(cx.err(section.pos(), "expected `(:domain NAME)`"));
+                };
                 p.domain = cx.name(n, "a domain name")?.to_string();
                 if p.domain != domain.name {
-                    return Err(cx.err(n.pos(), format!("the problem is for domain `{}`, but the domain file defines `{}`", p.domain, domain.name)));
+                    return Err(cx.err(
+                        n.pos(),
+                        format!(
+                            "the problem is for domain `{}`, but the domain file defines `{}`",
+                            p.domain, domain.name
+                        ),
+                    ));
                 }
             }
             ":requirements" => {}
@@ -452,7 +647,10 @@ pub fn parse_problem(text: &str, file: &str, domain: &Domain) -> Result<Problem,
                 for o in &p.objects {
                     for t in &o.types {
                         if t != "object" && !domain.types.iter().any(|x| &x.name == t) {
-                            return Err(cx.err(o.pos, format!("undeclared type `{t}` of object `{}`", o.name)));
+                            return Err(cx.err(
+                                o.pos,
+                                format!("undeclared type `{t}` of object `{}`", o.name),
+                            ));
                         }
                     }
                 }
@@ -463,7 +661,9 @@ pub fn parse_problem(text: &str, file: &str, domain: &Domain) -> Result<Problem,
                 }
             }
             ":goal" => {
-                let [g] = rest else { return Err(cx.err(section.pos(), "expected one condition in `(:goal ...)`")) };
+                let [g] = rest else {
+                    return Err(cx.err(section.pos(), "expected one condition in `(:goal ...)`"));
+                };
                 let objects = p.objects.clone();
                 condition_in(&cx, g, &[], domain, Some(&objects), &mut p.goal)?;
                 goal_seen = true;
@@ -471,13 +671,22 @@ pub fn parse_problem(text: &str, file: &str, domain: &Domain) -> Result<Problem,
             ":metric" => {
                 let ok = rest.len() == 2
                     && rest[0].atom() == Some("minimize")
-                    && rest[1].list().is_some_and(|t| t.len() == 1 && t[0].atom() == Some("total-cost"));
+                    && rest[1]
+                        .list()
+                        .is_some_and(|t| t.len() == 1 && t[0].atom() == Some("total-cost"));
                 if !ok {
-                    return Err(cx.unsupported(section.pos(), "metrics other than `(:metric minimize (total-cost))`"));
+                    return Err(cx.unsupported(
+                        section.pos(),
+                        "metrics other than `(:metric minimize (total-cost))`",
+                    ));
                 }
                 p.minimize_total_cost = true;
             }
-            ":constraints" => return Err(cx.unsupported(section.pos(), "state trajectory constraints (:constraints)")),
+            ":constraints" => {
+                return Err(
+                    cx.unsupported(section.pos(), "state trajectory constraints (:constraints)")
+                );
+            }
             _ => {
                 return Err(cx.expected(
                     "a problem section (:domain, :objects, :init, :goal, :metric)",
@@ -494,24 +703,52 @@ pub fn parse_problem(text: &str, file: &str, domain: &Domain) -> Result<Problem,
 
 fn init_entry(cx: &Ctx, f: &SExpr, d: &Domain, p: &mut Problem) -> Result<(), TampError> {
     let items = cx.list(f, "an initial atom `(predicate object ...)`")?;
-    let Some(h) = items.first() else { return Err(cx.expected("an initial atom", f)) };
-    let head = cx.name(h, "a predicate name or `=`").or_else(|e| if h.atom() == Some("=") { Ok("=") } else { Err(e) })?;
+    let Some(h) = items.first() else {
+        return Err(cx.expected("an initial atom", f));
+    };
+    let head = cx.name(h, "a predicate name or `=`").or_else(|e| {
+        if h.atom() == Some("=") {
+            Ok("=")
+        } else {
+            Err(e)
+        }
+    })?;
     if head == "=" {
-        let [_, fterm, value] = items else { return Err(cx.err(f.pos(), "expected `(= (FUNCTION ...) NUMBER)`")) };
+        let [_, fterm, value] = items else {
+            return Err(cx.err(f.pos(), "expected `(= (FUNCTION ...) NUMBER)`"));
+        };
         let fl = cx.list(fterm, "a function term `(f a ...)`")?;
-        let Some(fh) = fl.first() else { return Err(cx.expected("a function term", fterm)) };
+        let Some(fh) = fl.first() else {
+            return Err(cx.expected("a function term", fterm));
+        };
         let name = cx.name(fh, "a function name")?;
         let Some(decl) = d.functions.iter().find(|x| x.0 == name) else {
             return Err(cx.err(fh.pos(), format!("unknown function `{name}`")));
         };
         if decl.1 != fl.len() - 1 {
-            return Err(cx.err(fterm.pos(), format!("function `{name}` takes {} argument(s), found {}", decl.1, fl.len() - 1)));
+            return Err(cx.err(
+                fterm.pos(),
+                format!(
+                    "function `{name}` takes {} argument(s), found {}",
+                    decl.1,
+                    fl.len() - 1
+                ),
+            ));
         }
-        let v = value.atom().and_then(|s| s.parse::<f64>().ok()).ok_or_else(|| cx.expected("a number", value))?;
+        let v = value
+            .atom()
+            .and_then(|s| s.parse::<f64>().ok())
+            .ok_or_else(|| cx.expected("a number", value))?;
         if v < 0.0 || v.fract() != 0.0 || v > u32::MAX as f64 {
-            return Err(cx.unsupported(value.pos(), "only non-negative integer function values are supported"));
+            return Err(cx.unsupported(
+                value.pos(),
+                "only non-negative integer function values are supported",
+            ));
         }
-        let args = fl[1..].iter().map(|x| object_name(cx, x, d, p)).collect::<Result<_, _>>()?;
+        let args = fl[1..]
+            .iter()
+            .map(|x| object_name(cx, x, d, p))
+            .collect::<Result<_, _>>()?;
         p.function_values.push((name.to_string(), args, v as u64));
         return Ok(());
     }
@@ -522,10 +759,23 @@ fn init_entry(cx: &Ctx, f: &SExpr, d: &Domain, p: &mut Problem) -> Result<(), Ta
         return Err(cx.err(h.pos(), format!("unknown predicate `{head}`")));
     };
     if decl.params.len() != items.len() - 1 {
-        return Err(cx.err(f.pos(), format!("predicate `{head}` takes {} argument(s), found {}", decl.params.len(), items.len() - 1)));
+        return Err(cx.err(
+            f.pos(),
+            format!(
+                "predicate `{head}` takes {} argument(s), found {}",
+                decl.params.len(),
+                items.len() - 1
+            ),
+        ));
     }
-    let args = items[1..].iter().map(|x| object_name(cx, x, d, p)).collect::<Result<_, _>>()?;
-    p.init.push(GroundAtom { predicate: head.to_string(), args });
+    let args = items[1..]
+        .iter()
+        .map(|x| object_name(cx, x, d, p))
+        .collect::<Result<_, _>>()?;
+    p.init.push(GroundAtom {
+        predicate: head.to_string(),
+        args,
+    });
     Ok(())
 }
 
@@ -552,23 +802,50 @@ pub fn parse_plan(text: &str, file: &str) -> Result<Vec<PlanStep>, TampError> {
         }
         let lineno = i as u32 + 1;
         let e = sexpr::read(line, file).map_err(|err| match err {
-            TampError::Parse { file, column, message, .. } => TampError::Parse { file, line: lineno, column, message },
+            TampError::Parse {
+                file,
+                column,
+                message,
+                ..
+            } => TampError::Parse {
+                file,
+                line: lineno,
+                column,
+                message,
+            },
             other => other,
         })?;
-        let at = |pos: Pos| Pos { line: lineno, column: pos.column };
-        let items = e.list().ok_or_else(|| cx.err(at(e.pos()), "expected a ground action `(name object ...)`"))?;
+        let at = |pos: Pos| Pos {
+            line: lineno,
+            column: pos.column,
+        };
+        let items = e
+            .list()
+            .ok_or_else(|| cx.err(at(e.pos()), "expected a ground action `(name object ...)`"))?;
         let mut names = Vec::new();
         for x in items {
             match x.atom() {
                 Some(s) if !s.starts_with('?') => names.push(s.to_string()),
-                _ => return Err(cx.err(at(x.pos()), format!("expected an action or object name, found {}", x.describe()))),
+                _ => {
+                    return Err(cx.err(
+                        at(x.pos()),
+                        format!("expected an action or object name, found {}", x.describe()),
+                    ));
+                }
             }
         }
         if names.is_empty() {
-            return Err(cx.err(at(e.pos()), "expected a ground action `(name object ...)`, found `()`"));
+            return Err(cx.err(
+                at(e.pos()),
+                "expected a ground action `(name object ...)`, found `()`",
+            ));
         }
         let action = names.remove(0);
-        steps.push(PlanStep { action, args: names, line: lineno });
+        steps.push(PlanStep {
+            action,
+            args: names,
+            line: lineno,
+        });
     }
     Ok(steps)
 }

@@ -60,7 +60,12 @@ impl SExpr {
 
 /// Reads exactly one S-expression from `text` (anything but comments after it is an error).
 pub fn read(text: &str, file: &str) -> Result<SExpr, TampError> {
-    let mut reader = Reader { chars: text.chars().collect(), at: 0, pos: Pos { line: 1, column: 1 }, file };
+    let mut reader = Reader {
+        chars: text.chars().collect(),
+        at: 0,
+        pos: Pos { line: 1, column: 1 },
+        file,
+    };
     reader.skip_blank();
     if reader.peek().is_none() {
         return Err(reader.error(reader.pos, "expected `(`, found the end of the file".into()));
@@ -68,7 +73,10 @@ pub fn read(text: &str, file: &str) -> Result<SExpr, TampError> {
     let expr = reader.expr()?;
     reader.skip_blank();
     if reader.peek().is_some() {
-        return Err(reader.error(reader.pos, "expected the end of the file after the closing `)`".into()));
+        return Err(reader.error(
+            reader.pos,
+            "expected the end of the file after the closing `)`".into(),
+        ));
     }
     Ok(expr)
 }
@@ -115,7 +123,12 @@ impl Reader<'_> {
     }
 
     fn error(&self, pos: Pos, message: String) -> TampError {
-        TampError::Parse { file: self.file.to_string(), line: pos.line, column: pos.column, message }
+        TampError::Parse {
+            file: self.file.to_string(),
+            line: pos.line,
+            column: pos.column,
+            message,
+        }
     }
 
     fn expr(&mut self) -> Result<SExpr, TampError> {

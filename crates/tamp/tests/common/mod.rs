@@ -3,7 +3,7 @@
 #![allow(dead_code)]
 
 use piano_tamp::pddl::{self, Domain, Problem};
-use piano_tamp::{ground, plan_steps, validate, validate_pddl, Task};
+use piano_tamp::{Task, ground, plan_steps, validate, validate_pddl};
 use std::path::{Path, PathBuf};
 
 pub fn fixtures() -> PathBuf {
@@ -30,7 +30,8 @@ pub fn load(domain_dir: &str, problem: &str) -> (Domain, Problem, Task) {
 pub fn check_plan(d: &Domain, p: &Problem, t: &Task, plan: &[usize]) -> u64 {
     let r = validate(t, plan).unwrap_or_else(|e| panic!("{}: invalid plan: {e}", p.name));
     let steps = plan_steps(t, plan);
-    let r2 = validate_pddl(d, p, &steps).unwrap_or_else(|e| panic!("{}: PDDL validation failed: {e}", p.name));
+    let r2 = validate_pddl(d, p, &steps)
+        .unwrap_or_else(|e| panic!("{}: PDDL validation failed: {e}", p.name));
     assert_eq!(r.cost, r2.cost, "{}: ground and PDDL costs differ", p.name);
     assert_eq!(r.length, plan.len());
     r.cost
@@ -45,7 +46,11 @@ pub fn optimal_rows(csv: &Path) -> Vec<(String, String, usize)> {
         .filter(|l| !l.trim().is_empty())
         .map(|l| {
             let f: Vec<&str> = l.split(',').collect();
-            (f[0].to_string(), f[1].to_string(), f[2].trim().parse().unwrap())
+            (
+                f[0].to_string(),
+                f[1].to_string(),
+                f[2].trim().parse().unwrap(),
+            )
         })
         .collect()
 }

@@ -29,26 +29,46 @@ pub struct RelaxedOp {
 
 /// h_add (`sum = true`) or h_max (`sum = false`) of the state whose true facts are
 /// `state`, for the goal facts `goal`; `None` when a goal fact is unreachable.
-pub fn relaxed_cost(num_facts: usize, ops: &[RelaxedOp], state: &[usize], goal: &[usize], sum: bool) -> Option<u64> {
+pub fn relaxed_cost(
+    num_facts: usize,
+    ops: &[RelaxedOp],
+    state: &[usize],
+    goal: &[usize],
+    sum: bool,
+) -> Option<u64> {
     // Hint: keep `cost: Vec<Option<u64>>` with one entry per fact, set the state's facts
     // to Some(0), then sweep over `ops` until a sweep changes nothing.
-    todo!("relaxed cost of {} goals from {} facts over {} operators (sum = {sum}, {num_facts} facts)", goal.len(), state.len(), ops.len())
+    todo!(
+        "relaxed cost of {} goals from {} facts over {} operators (sum = {sum}, {num_facts} facts)",
+        goal.len(),
+        state.len(),
+        ops.len()
+    )
 }
 
 #[cfg(test)]
 mod tests {
-    use super::{relaxed_cost, RelaxedOp};
+    use super::{RelaxedOp, relaxed_cost};
     use piano_tamp::heuristic::{Heuristic, Relaxed, RelaxedKind};
-    use piano_tamp::{search, SearchAlgorithm, SearchParams, Task};
+    use piano_tamp::{SearchAlgorithm, SearchParams, Task, search};
 
     fn op(pre: &[usize], add: &[usize], cost: u64) -> RelaxedOp {
-        RelaxedOp { pre: pre.to_vec(), add: add.to_vec(), cost }
+        RelaxedOp {
+            pre: pre.to_vec(),
+            add: add.to_vec(),
+            cost,
+        }
     }
 
     /// Facts 0..5: from 0, reach 1 (cost 1) and 2 (cost 2); 3 needs both 1 and 2; 4 is
     /// out of reach.
     fn diamond() -> Vec<RelaxedOp> {
-        vec![op(&[0], &[1], 1), op(&[0], &[2], 2), op(&[1, 2], &[3], 1), op(&[4], &[0], 1)]
+        vec![
+            op(&[0], &[1], 1),
+            op(&[0], &[2], 2),
+            op(&[1, 2], &[3], 1),
+            op(&[4], &[0], 1),
+        ]
     }
 
     #[test]
@@ -72,14 +92,21 @@ mod tests {
     #[test]
     fn operators_without_preconditions_and_cheaper_detours() {
         // 0 -> 1 costs 10 directly, or 1 + 1 via 2; fact 3 comes for free-standing cost 4.
-        let ops = vec![op(&[0], &[1], 10), op(&[0], &[2], 1), op(&[2], &[1], 1), op(&[], &[3], 4)];
+        let ops = vec![
+            op(&[0], &[1], 10),
+            op(&[0], &[2], 1),
+            op(&[2], &[1], 1),
+            op(&[], &[3], 4),
+        ];
         assert_eq!(relaxed_cost(4, &ops, &[0], &[1], true), Some(2));
         assert_eq!(relaxed_cost(4, &ops, &[0], &[1, 3], true), Some(6));
         assert_eq!(relaxed_cost(4, &ops, &[0], &[1, 3], false), Some(4));
     }
 
     fn load(dir: &str, problem: &str) -> Task {
-        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/pddl").join(dir);
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../../fixtures/pddl")
+            .join(dir);
         let d = std::fs::read_to_string(root.join("domain.pddl")).unwrap();
         let p = std::fs::read_to_string(root.join(problem)).unwrap();
         piano_tamp::load(&d, "domain.pddl", &p, problem).unwrap()
@@ -87,21 +114,48 @@ mod tests {
 
     #[test]
     fn agrees_with_piano_along_plans_of_real_tasks() {
-        for (dir, problem) in [("blocksworld", "probBLOCKS-5-0.pddl"), ("gripper", "prob01.pddl"), ("logistics", "probLOGISTICS-4-0.pddl")] {
+        for (dir, problem) in [
+            ("blocksworld", "probBLOCKS-5-0.pddl"),
+            ("gripper", "prob01.pddl"),
+            ("logistics", "probLOGISTICS-4-0.pddl"),
+        ] {
             let task = load(dir, problem);
             let ops: Vec<RelaxedOp> = task
                 .operators
                 .iter()
-                .map(|o| op(&o.pre.iter().map(|&f| f as usize).collect::<Vec<_>>(), &o.add.iter().map(|&f| f as usize).collect::<Vec<_>>(), o.cost))
+                .map(|o| {
+                    op(
+                        &o.pre.iter().map(|&f| f as usize).collect::<Vec<_>>(),
+                        &o.add.iter().map(|&f| f as usize).collect::<Vec<_>>(),
+                        o.cost,
+                    )
+                })
                 .collect();
             let goal: Vec<usize> = task.goal.iter().map(|&f| f as usize).collect();
-            let plan = search(&task, &SearchParams { algorithm: SearchAlgorithm::Gbfs, ..Default::default() }).plan;
+            let plan = search(
+                &task,
+                &SearchParams {
+                    algorithm: SearchAlgorithm::Gbfs,
+                    ..Default::default()
+                },
+            )
+            .plan;
             let mut hadd = Relaxed::new(&task, RelaxedKind::Add);
             let mut hmax = Relaxed::new(&task, RelaxedKind::Max);
             for s in piano_tamp::draw::plan_states(&task, &plan) {
-                let facts: Vec<usize> = piano_tamp::task::true_facts(&s).map(|f| f as usize).collect();
-                assert_eq!(relaxed_cost(task.facts.len(), &ops, &facts, &goal, true), hadd.evaluate(&s), "{problem}: h_add");
-                assert_eq!(relaxed_cost(task.facts.len(), &ops, &facts, &goal, false), hmax.evaluate(&s), "{problem}: h_max");
+                let facts: Vec<usize> = piano_tamp::task::true_facts(&s)
+                    .map(|f| f as usize)
+                    .collect();
+                assert_eq!(
+                    relaxed_cost(task.facts.len(), &ops, &facts, &goal, true),
+                    hadd.evaluate(&s),
+                    "{problem}: h_add"
+                );
+                assert_eq!(
+                    relaxed_cost(task.facts.len(), &ops, &facts, &goal, false),
+                    hmax.evaluate(&s),
+                    "{problem}: h_max"
+                );
             }
         }
     }

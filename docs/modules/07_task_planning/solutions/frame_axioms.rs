@@ -31,7 +31,7 @@ pub fn frame_axioms(p_now: i32, p_next: i32, adders: &[i32], deleters: &[i32]) -
 #[cfg(test)]
 mod tests {
     use super::frame_axioms;
-    use batsat::{lbool, BasicSolver, Lit, SolverInterface, Var};
+    use batsat::{BasicSolver, Lit, SolverInterface, Var, lbool};
     use piano_tamp::Task;
 
     fn normal(mut clauses: Vec<Vec<i32>>) -> Vec<Vec<i32>> {
@@ -57,7 +57,9 @@ mod tests {
     }
 
     fn load(dir: &str, problem: &str) -> Task {
-        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/pddl").join(dir);
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../../fixtures/pddl")
+            .join(dir);
         let d = std::fs::read_to_string(root.join("domain.pddl")).unwrap();
         let p = std::fs::read_to_string(root.join(problem)).unwrap();
         piano_tamp::load(&d, "domain.pddl", &p, problem).unwrap()
@@ -93,15 +95,26 @@ mod tests {
                 }
             }
             for f in 0..nf {
-                let adders: Vec<i32> = (0..no).filter(|&o| task.operators[o].add.contains(&(f as u32))).map(|o| op(o, t)).collect();
-                let deleters: Vec<i32> = (0..no).filter(|&o| task.operators[o].del.contains(&(f as u32))).map(|o| op(o, t)).collect();
+                let adders: Vec<i32> = (0..no)
+                    .filter(|&o| task.operators[o].add.contains(&(f as u32)))
+                    .map(|o| op(o, t))
+                    .collect();
+                let deleters: Vec<i32> = (0..no)
+                    .filter(|&o| task.operators[o].del.contains(&(f as u32)))
+                    .map(|o| op(o, t))
+                    .collect();
                 clauses.extend(frame_axioms(fact(f, t), fact(f, t + 1), &adders, &deleters));
             }
         }
         let mut solver = BasicSolver::default();
-        let vars: Vec<Var> = (0..(k + 1) * nf + k * no).map(|_| solver.new_var_default()).collect();
+        let vars: Vec<Var> = (0..(k + 1) * nf + k * no)
+            .map(|_| solver.new_var_default())
+            .collect();
         for c in clauses {
-            let mut lits: Vec<Lit> = c.iter().map(|&l| Lit::new(vars[l.unsigned_abs() as usize - 1], l > 0)).collect();
+            let mut lits: Vec<Lit> = c
+                .iter()
+                .map(|&l| Lit::new(vars[l.unsigned_abs() as usize - 1], l > 0))
+                .collect();
             solver.add_clause_reuse(&mut lits);
         }
         if solver.solve_limited(&[]) != lbool::TRUE {
@@ -121,7 +134,10 @@ mod tests {
     #[test]
     fn with_frame_axioms_the_sussman_anomaly_needs_exactly_six_steps() {
         let task = load("blocksworld", "p00-sussman.pddl");
-        assert!(plan_with_horizon(&task, 5).is_none(), "without frame axioms facts change by magic: horizon 5 must be unsatisfiable");
+        assert!(
+            plan_with_horizon(&task, 5).is_none(),
+            "without frame axioms facts change by magic: horizon 5 must be unsatisfiable"
+        );
         let plan = plan_with_horizon(&task, 6).expect("horizon 6 is satisfiable");
         assert_eq!(plan.len(), 6);
         piano_tamp::validate(&task, &plan).expect("the plan read off the model is valid");
