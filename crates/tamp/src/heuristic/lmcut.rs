@@ -100,6 +100,57 @@ impl<'t> LmCut<'t> {
         }
     }
 
+    /// Brings h_max up to date after the costs of the cut's operators went down: only
+    /// values that can decrease are touched, in Dijkstra order from the cut's effects
+    /// (costs only decrease, so reachability and the other values stay as they are).
+    fn update_hmax(&mut self) {
+        self.heap.clear();
+        for i in 0..self.cut.len() {
+            let o = self.cut[i] as usize;
+            let val = self.hmax[self.pc[o] as usize]
+                .saturating_add(self.cost[o])
+                .min(INF);
+            for &e in self.add.row(o) {
+                if val < self.hmax[e as usize] {
+                    self.hmax[e as usize] = val;
+                    self.heap.push(val, e);
+                }
+            }
+        }
+        while let Some((c, f)) = self.heap.pop() {
+            if c > self.hmax[f as usize] {
+                continue;
+            }
+            for k in self.pre_of.row_start(f as usize)..self.pre_of.row_start(f as usize + 1) {
+                let o = self.pre_of.at(k) as usize;
+                if self.unsat[o] != 0 {
+                    continue;
+                }
+                // The costliest precondition (first one on ties) is the new choice.
+                let mut best = u32::MAX;
+                let mut bv = 0u64;
+                for &p in self.pre.row(o) {
+                    let v = self.hmax[p as usize];
+                    if best == u32::MAX || v > bv {
+                        best = p;
+                        bv = v;
+                    }
+                }
+                // Keep the old choice while it is still a costliest precondition.
+                if self.hmax[self.pc[o] as usize] < bv {
+                    self.pc[o] = best;
+                }
+                let val = bv.saturating_add(self.cost[o]).min(INF);
+                for &e in self.add.row(o) {
+                    if val < self.hmax[e as usize] {
+                        self.hmax[e as usize] = val;
+                        self.heap.push(val, e);
+                    }
+                }
+            }
+        }
+    }
+
     /// h_max under the current costs; also the precondition choice function.
     fn compute_hmax(&mut self, s: &[u64]) {
         let n = self.nf - 2;
@@ -219,7 +270,7 @@ impl Heuristic for LmCut<'_> {
             for &o in &self.cut {
                 self.cost[o as usize] -= m;
             }
-            self.compute_hmax(s);
+            self.update_hmax();
         }
         Some(h)
     }
