@@ -1,0 +1,352 @@
+//! α-vector value functions and policies, and their file format (SARSOP's `.policy`
+//! XML).
+//!
+//! A set Γ of α-vectors, each tagged with an action, represents the piecewise-linear
+//! convex value function `V(b) = max_{α∈Γ} α·b`; the policy does the action of the
+//! maximising vector. Every solver of this crate except POMCP produces one.
+//!
+//! ## File format
+//!
+//! The same XML that SARSOP's `pomdpsol` writes and `pomdpsim` reads, so policies move
+//! between the two programs in both directions:
+//!
+//! ```xml
+//! <?xml version="1.0" encoding="ISO-8859-1"?>
+//! <Policy version="0.1" type="value" model="tiger.95.POMDP" xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance" xsi:noNamespaceSchemaLocation="policyx.xsd">
+//! <AlphaVector vectorLength="2" numObsValue="1" numVectors="2">
+//! <Vector action="0" obsValue="0">19.3711 19.3711 </Vector>
+//! <SparseVector action="1" obsValue="0"><Entry>1 28.4</Entry></SparseVector>
+//! </AlphaVector> </Policy>
+//! ```
+//!
+//! `vectorLength` is the number of states, `action` a 0-based action index; a
+//! `SparseVector` lists only its non-zero entries. `obsValue` is SARSOP's index of the
+//! fully observed part of a factored (MOMDP) model; for a flat `.pomdp` model it is
+//! always 0 and `numObsValue` 1, and piano rejects anything else. piano writes dense
+//! vectors with every digit needed to read the same `f64` back.
+
+use crate::error::{Position, Result, UncertaintyError};
+use crate::pomdp::{Belief, Pomdp};
+use std::fmt::Write as _;
+
+/// One α-vector: the value of following some conditional plan that starts with
+/// `action`, as a linear function of the belief.
+#[derive(Clone, Debug, PartialEq)]
+pub struct AlphaVector {
+    /// The plan's first action.
+    pub action: usize,
+    /// The plan's value in each state.
+    pub values: Vec<f64>,
+}
+
+impl AlphaVector {
+    /// `α · b`.
+    #[inline]
+    pub fn dot(&self, b: &Belief) -> f64 {
+        b.dot(&self.values)
+    }
+}
+
+/// A set of α-vectors: a value function and the policy it induces.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct AlphaPolicy {
+    /// The vectors.
+    pub vectors: Vec<AlphaVector>,
+}
+
+impl AlphaPolicy {
+    /// A policy from vectors.
+    pub fn new(vectors: Vec<AlphaVector>) -> Self {
+        AlphaPolicy { vectors }
+    }
+
+    /// `max_α α·b` and the index of the maximising vector (`None` when empty).
+    pub fn best(&self, b: &Belief) -> Option<(usize, f64)> {
+        let mut best: Option<(usize, f64)> = None;
+        for (i, a) in self.vectors.iter().enumerate() {
+            let v = a.dot(b);
+            if best.is_none_or(|(_, bv)| v > bv) {
+                best = Some((i, v));
+            }
+        }
+        best
+    }
+
+    /// `V(b) = max_α α·b` (−∞ when empty).
+    pub fn value(&self, b: &Belief) -> f64 {
+        self.best(b).map_or(f64::NEG_INFINITY, |x| x.1)
+    }
+
+    /// The action of the maximising vector.
+    ///
+    /// # Panics
+    /// When the policy has no vectors.
+    pub fn action(&self, b: &Belief) -> usize {
+        self.vectors[self.best(b).expect("an empty policy has no action").0].action
+    }
+
+    /// Checks that the policy fits `pomdp` (vector lengths and action indices).
+    ///
+    /// # Errors
+    /// [`UncertaintyError::PolicyMismatch`] naming the first misfit.
+    pub fn check(&self, pomdp: &Pomdp) -> Result<()> {
+        if self.vectors.is_empty() {
+            return Err(UncertaintyError::PolicyMismatch("the policy has no vectors".into()));
+        }
+        for (i, v) in self.vectors.iter().enumerate() {
+            if v.values.len() != pomdp.num_states() {
+                return Err(UncertaintyError::PolicyMismatch(format!(
+                    "vector {i} has {} entries but the model has {} states",
+                    v.values.len(),
+                    pomdp.num_states()
+                )));
+            }
+            if v.action >= pomdp.num_actions() {
+                return Err(UncertaintyError::PolicyMismatch(format!(
+                    "vector {i} has action {} but the model has {} actions",
+                    v.action,
+                    pomdp.num_actions()
+                )));
+            }
+        }
+        Ok(())
+    }
+
+    /// The policy in SARSOP's XML format; `model` is written into the `model` attribute.
+    pub fn to_xml(&self, model: &str) -> String {
+        let n = self.vectors.first().map_or(0, |v| v.values.len());
+        let mut out = String::with_capacity(64 + self.vectors.len() * (n * 10 + 40));
+        out.push_str("<?xml version=\"1.0\" encoding=\"ISO-8859-1\"?>\n");
+        let _ = writeln!(
+            out,
+            "<Policy version=\"0.1\" type=\"value\" model=\"{}\" xmlns:xsi=\"http://www.w3.org/2001/XMLSchema-instance\" xsi:noNamespaceSchemaLocation=\"policyx.xsd\">",
+            xml_escape(model)
+        );
+        let _ = writeln!(out, "<AlphaVector vectorLength=\"{n}\" numObsValue=\"1\" numVectors=\"{}\">", self.vectors.len());
+        for v in &self.vectors {
+            let _ = write!(out, "<Vector action=\"{}\" obsValue=\"0\">", v.action);
+            for x in &v.values {
+                let _ = write!(out, "{x:?} ");
+            }
+            out.push_str("</Vector>\n");
+        }
+        out.push_str("</AlphaVector> </Policy>\n");
+        out
+    }
+
+    /// Reads SARSOP's XML policy format; `file` names the source in errors.
+    ///
+    /// # Errors
+    /// Malformed XML, a missing attribute, a vector of the wrong length, a number that
+    /// does not parse, or a factored (MOMDP) policy, each with line and column.
+    pub fn from_xml(text: &str, file: &str) -> Result<Self> {
+        let mut r = XmlReader { text, pos: 0, file };
+        let mut vectors = Vec::new();
+        let mut length: Option<usize> = None;
+        let mut declared: Option<usize> = None;
+        while let Some(tag) = r.next_tag()? {
+            match tag.name {
+                "AlphaVector" if !tag.closing => {
+                    length = Some(r.usize_attr(&tag, "vectorLength")?);
+                    declared = Some(r.usize_attr(&tag, "numVectors")?);
+                    if let Some(k) = tag.attr("numObsValue")
+                        && k.trim() != "1"
+                    {
+                        return Err(r.error(tag.at, "a factored (MOMDP) policy with numObsValue other than 1 does not fit a .pomdp model"));
+                    }
+                }
+                "Vector" | "SparseVector" if !tag.closing => {
+                    let Some(n) = length else {
+                        return Err(r.error(tag.at, "a vector before the <AlphaVector> element"));
+                    };
+                    let action = r.usize_attr(&tag, "action")?;
+                    if let Some(o) = tag.attr("obsValue")
+                        && o.trim() != "0"
+                    {
+                        return Err(r.error(tag.at, "obsValue other than 0 belongs to a factored (MOMDP) policy"));
+                    }
+                    let values = if tag.name == "Vector" {
+                        let (body, at) = r.body("Vector")?;
+                        let mut values = Vec::with_capacity(n);
+                        for (word, wat) in words(body, at) {
+                            values.push(word.parse::<f64>().map_err(|_| r.error(wat, format!("`{word}` is not a number")))?);
+                        }
+                        if values.len() != n {
+                            return Err(r.error(tag.at, format!("this vector has {} values but vectorLength is {n}", values.len())));
+                        }
+                        values
+                    } else {
+                        let mut values = vec![0.0; n];
+                        if !tag.self_closing {
+                            loop {
+                                let Some(entry) = r.next_tag()? else {
+                                    return Err(r.error(text.len(), "the file ends inside a <SparseVector>"));
+                                };
+                                if entry.name == "SparseVector" && entry.closing {
+                                    break;
+                                }
+                                if entry.name != "Entry" || entry.closing {
+                                    return Err(r.error(entry.at, format!("unexpected <{}> in a <SparseVector>", entry.name)));
+                                }
+                                let (body, at) = r.body("Entry")?;
+                                let w: Vec<(&str, usize)> = words(body, at).collect();
+                                if w.len() != 2 {
+                                    return Err(r.error(at, "an <Entry> holds a state index and a value"));
+                                }
+                                let i: usize = w[0].0.parse().map_err(|_| r.error(w[0].1, "not a state index"))?;
+                                if i >= n {
+                                    return Err(r.error(w[0].1, format!("state {i} is out of range (vectorLength {n})")));
+                                }
+                                values[i] = w[1].0.parse().map_err(|_| r.error(w[1].1, format!("`{}` is not a number", w[1].0)))?;
+                            }
+                        }
+                        values
+                    };
+                    vectors.push(AlphaVector { action, values });
+                }
+                _ => {}
+            }
+        }
+        if length.is_none() {
+            return Err(r.error(0, "no <AlphaVector> element: not a SARSOP policy file"));
+        }
+        if declared.is_some_and(|d| d != vectors.len()) {
+            return Err(r.error(0, format!("numVectors is {} but the file holds {} vectors", declared.unwrap(), vectors.len())));
+        }
+        Ok(AlphaPolicy { vectors })
+    }
+}
+
+fn xml_escape(s: &str) -> String {
+    s.replace('&', "&amp;").replace('"', "&quot;").replace('<', "&lt;").replace('>', "&gt;")
+}
+
+fn words(body: &str, at: usize) -> impl Iterator<Item = (&str, usize)> {
+    let base = body.as_ptr() as usize;
+    body.split_ascii_whitespace().map(move |w| (w, at + (w.as_ptr() as usize - base)))
+}
+
+struct Tag<'a> {
+    name: &'a str,
+    closing: bool,
+    self_closing: bool,
+    attrs: Vec<(&'a str, &'a str)>,
+    at: usize,
+}
+
+impl<'a> Tag<'a> {
+    fn attr(&self, key: &str) -> Option<&'a str> {
+        self.attrs.iter().find(|a| a.0 == key).map(|a| a.1)
+    }
+}
+
+struct XmlReader<'a> {
+    text: &'a str,
+    pos: usize,
+    file: &'a str,
+}
+
+impl<'a> XmlReader<'a> {
+    fn error(&self, at: usize, message: impl Into<String>) -> UncertaintyError {
+        let before = &self.text[..at.min(self.text.len())];
+        let line = before.matches('\n').count() + 1;
+        let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+        UncertaintyError::Parse { file: self.file.to_string(), position: Position { line, column }, message: message.into() }
+    }
+
+    /// The next element tag (skipping the XML declaration, comments and text).
+    fn next_tag(&mut self) -> Result<Option<Tag<'a>>> {
+        loop {
+            let Some(off) = self.text[self.pos..].find('<') else { return Ok(None) };
+            let at = self.pos + off;
+            let rest = &self.text[at..];
+            if rest.starts_with("<?") || rest.starts_with("<!") {
+                let end = if rest.starts_with("<!--") { rest.find("-->").map(|e| e + 3) } else { rest.find('>').map(|e| e + 1) };
+                let Some(end) = end else { return Err(self.error(at, "unterminated markup")) };
+                self.pos = at + end;
+                continue;
+            }
+            let Some(end) = rest.find('>') else { return Err(self.error(at, "unterminated tag")) };
+            let inner = &rest[1..end];
+            self.pos = at + end + 1;
+            let closing = inner.starts_with('/');
+            let self_closing = inner.ends_with('/');
+            let inner = inner.trim_start_matches('/').trim_end_matches('/');
+            let name_end = inner.find(|c: char| c.is_whitespace()).unwrap_or(inner.len());
+            let name = &inner[..name_end];
+            let mut attrs = Vec::new();
+            let mut s = &inner[name_end..];
+            loop {
+                s = s.trim_start();
+                if s.is_empty() {
+                    break;
+                }
+                let Some(eq) = s.find('=') else { return Err(self.error(at, format!("malformed attributes in <{name}>"))) };
+                let key = s[..eq].trim();
+                let v = s[eq + 1..].trim_start();
+                let quote = v.chars().next().filter(|c| *c == '"' || *c == '\'');
+                let Some(q) = quote else { return Err(self.error(at, format!("attribute `{key}` of <{name}> is not quoted"))) };
+                let Some(close) = v[1..].find(q) else { return Err(self.error(at, format!("attribute `{key}` of <{name}> is not closed"))) };
+                attrs.push((key, &v[1..1 + close]));
+                s = &v[close + 2..];
+            }
+            return Ok(Some(Tag { name, closing, self_closing, attrs, at }));
+        }
+    }
+
+    fn usize_attr(&self, tag: &Tag<'a>, key: &str) -> Result<usize> {
+        let v = tag.attr(key).ok_or_else(|| self.error(tag.at, format!("<{}> has no `{key}` attribute", tag.name)))?;
+        v.trim().parse().map_err(|_| self.error(tag.at, format!("`{key}=\"{v}\"` is not a whole number")))
+    }
+
+    /// The text up to the closing tag `</name>`, and its offset.
+    fn body(&mut self, name: &str) -> Result<(&'a str, usize)> {
+        let close = format!("</{name}>");
+        let start = self.pos;
+        let Some(off) = self.text[start..].find(&close) else {
+            return Err(self.error(start, format!("no closing </{name}>")));
+        };
+        self.pos = start + off + close.len();
+        Ok((&self.text[start..start + off], start))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn xml_round_trip_and_sarsop_files() {
+        let p = AlphaPolicy::new(vec![
+            AlphaVector { action: 1, values: vec![-81.59751, 28.4025] },
+            AlphaVector { action: 0, values: vec![0.1 + 0.2, 1e-300] },
+        ]);
+        let xml = p.to_xml("tiger & co");
+        assert!(xml.contains("model=\"tiger &amp; co\""));
+        assert_eq!(AlphaPolicy::from_xml(&xml, "p.policy").unwrap(), p);
+        let sarsop = r#"<?xml version="1.0" encoding="ISO-8859-1"?>
+<Policy version="0.1" type="value" model="x" xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance" xsi:noNamespaceSchemaLocation="policyx.xsd">
+<AlphaVector vectorLength="3" numObsValue="1" numVectors="2">
+<Vector action="2" obsValue="0">1 2.5 -3 </Vector>
+<SparseVector action="0" obsValue="0"><Entry>2 7.5</Entry></SparseVector>
+</AlphaVector> </Policy>"#;
+        let q = AlphaPolicy::from_xml(sarsop, "s.policy").unwrap();
+        assert_eq!(q.vectors[0].values, vec![1.0, 2.5, -3.0]);
+        assert_eq!(q.vectors[1].values, vec![0.0, 0.0, 7.5]);
+        assert_eq!(q.action(&Belief::point(2)), 0);
+        assert_eq!(q.action(&Belief::point(1)), 2);
+    }
+
+    #[test]
+    fn malformed_policies_are_located() {
+        let e = AlphaPolicy::from_xml("<AlphaVector vectorLength=\"2\" numVectors=\"1\">\n<Vector action=\"0\" obsValue=\"0\">1 x</Vector>", "p")
+            .unwrap_err()
+            .to_string();
+        assert!(e.starts_with("p:2:35: `x` is not a number"), "{e}");
+        let e = AlphaPolicy::from_xml("<AlphaVector vectorLength=\"2\" numVectors=\"1\">\n<Vector action=\"0\">1</Vector>", "p")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("p:2:1: this vector has 1 values but vectorLength is 2"), "{e}");
+        assert!(AlphaPolicy::from_xml("hello", "p").unwrap_err().to_string().contains("not a SARSOP policy"));
+    }
+}

@@ -1,0 +1,53 @@
+//! What the offline POMDP solvers return.
+
+use crate::error::{Result, UncertaintyError};
+use crate::pomdp::{AlphaPolicy, Pomdp};
+
+/// One sample of a solver's progress.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TracePoint {
+    /// Seconds since the solver started.
+    pub time_s: f64,
+    /// Lower bound at the initial belief, if the solver has one.
+    pub lower_bound: Option<f64>,
+    /// Upper bound at the initial belief, if the solver has one.
+    pub upper_bound: Option<f64>,
+    /// Iterations so far (the solver's unit).
+    pub iterations: usize,
+    /// α-vectors in the value function.
+    pub vectors: usize,
+}
+
+/// An offline solver's result: an α-vector policy and bounds on the optimal value at the
+/// initial belief.
+#[derive(Clone, Debug)]
+pub struct PomdpSolution {
+    /// The solver's name as the CLI spells it.
+    pub solver: &'static str,
+    /// The policy (for QMDP and FIB: one vector per action, an upper-bound value function
+    /// used greedily).
+    pub policy: AlphaPolicy,
+    /// A lower bound on V*(b₀): the value the policy's vectors guarantee.
+    pub lower_bound: Option<f64>,
+    /// An upper bound on V*(b₀).
+    pub upper_bound: Option<f64>,
+    /// Iterations done, in the solver's unit.
+    pub iterations: usize,
+    /// Whether the solver met its convergence test (rather than its budget).
+    pub converged: bool,
+    /// Progress over time (at least the first and the last point).
+    pub trace: Vec<TracePoint>,
+    /// Seconds spent.
+    pub time_s: f64,
+}
+
+/// Refuses models the offline solvers cannot bound: undiscounted ones.
+pub(crate) fn require_discount(pomdp: &Pomdp) -> Result<()> {
+    if pomdp.discount() < 1.0 {
+        Ok(())
+    } else {
+        Err(UncertaintyError::InvalidModel(
+            "the offline POMDP solvers need a discount below 1 (their bounds are R/(1−γ)); use POMCP for undiscounted models".into(),
+        ))
+    }
+}
