@@ -2,14 +2,17 @@
 
 use crate::BenchArgs;
 
+pub mod movingai;
 pub mod pddl;
 
 /// The suites this runner knows, with a one-line description each.
-pub const SUITES: &[(&str, &str)] = &[("pddl", "classical planning on PDDL domains, piano vs Fast Downward and pyperplan")];
+pub const SUITES: &[(&str, &str)] = &[
+    ("movingai", "grid search on Moving AI maps: piano A* and JPS vs the pathfinding crate's A*"),("pddl", "classical planning on PDDL domains, piano vs Fast Downward and pyperplan")];
 
 /// Runs the suite named in `args`.
 pub fn run(args: &BenchArgs) -> Result<(), String> {
     match args.suite.as_str() {
+        "movingai" => movingai::run(args),
         "pddl" => pddl::run(args),
         other => Err(format!(
             "unknown suite {other:?}; known suites: {}",

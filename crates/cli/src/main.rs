@@ -9,6 +9,9 @@
 //! piano plan SCENE [--planner NAME] [--time S] [--iterations N] [--seed N] [--json] [--svg FILE]
 //! piano cspace SCENE [--svg FILE]      draw the configuration space next to the workspace
 //! piano check FILE... | --all DIR     parse files and check their start and goal
+//! piano grid MAP [--scen FILE | --start X,Y --goal X,Y] [--algo astar|dijkstra|bfs|jps|wastar|dstar-lite] [--svg FILE] [--json]
+//! piano visgraph SCENE [--method auto|sweep|naive] [--json] [--svg FILE]
+//! piano bug SCENE --algo bug0|bug1|bug2|tangent [--svg FILE] [--json]
 //! piano pddl DOMAIN PROBLEM [--search astar|gbfs|bfs|wastar|sat] [--heuristic hff|hadd|hmax|lmcut|blind] [--json]
 //! ```
 
@@ -38,6 +41,12 @@ enum Command {
     Cspace(cmd::cspace::Args),
     /// Parse input files and check that their start and goal are valid.
     Check(cmd::check::Args),
+    /// Grid search on a Moving AI map: A*, Dijkstra, BFS, JPS, weighted A*, D* Lite.
+    Grid(cmd::grid::Args),
+    /// The visibility graph of a planar scene and its shortest path.
+    Visgraph(cmd::visgraph::Args),
+    /// Simulate a bug algorithm (Bug0, Bug1, Bug2, TangentBug) on a planar scene.
+    Bug(cmd::bug::Args),
     /// Classical planning on a PDDL domain and problem (search or SATPlan).
     Pddl(cmd::pddl::Args),
 }
@@ -49,6 +58,9 @@ fn main() -> ExitCode {
         Command::Plan(args) => cmd::plan::run(args),
         Command::Cspace(args) => cmd::cspace::run(args),
         Command::Check(args) => cmd::check::run(args),
+        Command::Grid(args) => cmd::grid::run(args),
+        Command::Visgraph(args) => cmd::visgraph::run(args),
+        Command::Bug(args) => cmd::bug::run(args),
         Command::Pddl(args) => cmd::pddl::run(args),
     };
     match result {

@@ -355,11 +355,12 @@ pub struct Scenario {
 }
 
 impl Scenario {
-    /// How close a computed length must be to [`Scenario::optimal`]: 1e-4, or half a unit
+    /// How close a computed length must be to [`Scenario::optimal`]: 1e-4, or one unit
     /// of the last printed digit when the file printed fewer than 4 decimals (some
-    /// scenario files print 6 significant digits, e.g. `1005.74`).
+    /// scenario files print 6 significant digits, truncated rather than rounded: the
+    /// optimum 378.764502 appears as `378.764`).
     pub fn tolerance(&self) -> f64 {
-        let printed = 0.5 * 10f64.powi(-(self.decimals as i32)) + 1e-9;
+        let printed = 10f64.powi(-(self.decimals as i32)) + 1e-9;
         printed.max(1e-4)
     }
 

@@ -70,6 +70,10 @@ fn kind_of(path: &std::path::Path) -> Option<&'static str> {
         Some("scene")
     } else if name.ends_with(".pddl") {
         Some("pddl")
+    } else if name.ends_with(".map.scen") {
+        Some("movingai-scen")
+    } else if name.ends_with(".map") {
+        Some("movingai-map")
     } else {
         None
     }
@@ -80,6 +84,8 @@ fn check_file(path: &std::path::Path) -> Result<Option<String>, CliError> {
     match kind_of(path) {
         Some("scene") => crate::cmd::plan::check_scene_file(path).map(Some),
         Some("pddl") => crate::cmd::pddl::check_pddl_file(path).map(Some),
+        Some("movingai-map") => crate::cmd::grid::check_map_file(path).map(Some),
+        Some("movingai-scen") => crate::cmd::grid::check_scen_file(path).map(Some),
         _ => Ok(None),
     }
 }

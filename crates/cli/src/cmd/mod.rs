@@ -1,7 +1,10 @@
 //! One module per subcommand. Each has an `Args` (clap) and a `run(Args)`.
 
+pub mod bug;
 pub mod check;
 pub mod cspace;
 pub mod demo;
+pub mod grid;
 pub mod plan;
 pub mod pddl;
+pub mod visgraph;

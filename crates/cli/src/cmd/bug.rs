@@ -1,0 +1,151 @@
+//! `piano bug`: simulate a bug algorithm on a planar scene.
+//!
+//! ```text
+//! piano bug SCENE --algo bug0|bug1|bug2|tangent [--side right|left] [--range R] [--step S]
+//!                 [--svg FILE] [--json]
+//! ```
+//!
+//! SCENE is a scene file (R2, point robot; a disc robot's obstacles are grown by its
+//! radius) or a visibility-graph JSON file. With `--json` one object: `reached`,
+//! `status`, `path_length`, `trace` (the driven polyline), `events` (hits and leaves), and
+//! the bounds `bug1_bound` (D + 1.5·Σ pᵢ) and `bug2_bound` (D + ½·Σ nᵢ pᵢ). Exit status 1
+//! when the goal was not reached.
+
+use crate::{CliError, Outcome};
+use piano_bug::{Algorithm, BugParams, EventKind, FollowSide, Run, World, simulate};
+use piano_geom::svg::{Style, Svg};
+use piano_geom::{Aabb2, Segment2};
+use serde_json::json;
+use std::path::PathBuf;
+
+/// Arguments of `piano bug`.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// A scene file or a visibility-graph JSON file.
+    pub scene: PathBuf,
+    /// The algorithm: bug0, bug1, bug2, tangent.
+    #[arg(long, default_value = "bug2")]
+    pub algo: String,
+    /// Follow boundaries with the obstacle on the robot's `right` (default) or `left`.
+    #[arg(long, default_value = "right")]
+    pub side: String,
+    /// TangentBug's sensor range.
+    #[arg(long, default_value_t = 2.0)]
+    pub range: f64,
+    /// TangentBug's step length.
+    #[arg(long, default_value_t = 0.05)]
+    pub step: f64,
+    /// Sides of the polygon that stands for a circle (circular obstacles, disc robots).
+    #[arg(long, default_value_t = 32)]
+    pub segments: usize,
+    /// Write a picture of the trace.
+    #[arg(long)]
+    pub svg: Option<PathBuf>,
+    /// Print one JSON object instead of text.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Runs `piano bug`.
+pub fn run(args: Args) -> Result<Outcome, CliError> {
+    let algorithm = match args.algo.as_str() {
+        "bug0" => Algorithm::Bug0,
+        "bug1" => Algorithm::Bug1,
+        "bug2" => Algorithm::Bug2,
+        "tangent" | "tangentbug" => Algorithm::TangentBug,
+        other => return Err(CliError::Input(format!("piano bug: unknown --algo {other:?} (bug0, bug1, bug2, tangent)"))),
+    };
+    let side = match args.side.as_str() {
+        "right" => FollowSide::Right,
+        "left" => FollowSide::Left,
+        other => return Err(CliError::Input(format!("piano bug: --side must be right or left, got {other:?}"))),
+    };
+    let file = args.scene.display().to_string();
+    let mut input = super::visgraph::load_planar(&args.scene, args.segments)?;
+    if let Some(r) = input.disc {
+        input.obstacles = piano_search::visgraph::grow_obstacles(&input.obstacles, r, args.segments)
+            .map_err(|e| CliError::Input(format!("{file}: {e}")))?;
+    }
+    let world = World::new(input.obstacles.clone()).map_err(|e| CliError::Input(format!("{file}: {e}")))?;
+    let params = BugParams {
+        side,
+        sensor_range: args.range,
+        step: args.step,
+        max_length: None,
+    };
+    let run = simulate(&world, input.start, input.goal, algorithm, &params)
+        .map_err(|e| CliError::Input(format!("{file}: {e}")))?;
+    let d = input.start.distance(input.goal);
+    let m = Segment2::new(input.start, input.goal);
+    let perimeters: Vec<f64> = world.obstacles().iter().map(|p| p.perimeter()).collect();
+    let crossings: Vec<usize> = world.obstacles().iter().map(|p| p.edges().filter(|e| e.intersects(&m)).count()).collect();
+    let bug1_bound = d + 1.5 * perimeters.iter().sum::<f64>();
+    let bug2_bound = d + 0.5 * crossings.iter().zip(&perimeters).map(|(&n, p)| n as f64 * p).sum::<f64>();
+    let reached = run.status == piano_bug::Status::Reached;
+    if let Some(svg_path) = &args.svg {
+        crate::error::write_text(svg_path, &picture(&world, &run, &input, &input.obstacles))?;
+    }
+    if args.json {
+        let events: Vec<_> = run
+            .events
+            .iter()
+            .map(|e| {
+                let (kind, obstacle) = match e.kind {
+                    EventKind::Hit { obstacle } => ("hit", Some(obstacle)),
+                    EventKind::Leave { obstacle } => ("leave", Some(obstacle)),
+                    EventKind::End => ("end", None),
+                };
+                json!({ "kind": kind, "obstacle": obstacle, "at": [e.at.x, e.at.y], "index": e.index })
+            })
+            .collect();
+        let out = json!({
+            "algorithm": algorithm.name(),
+            "reached": reached,
+            "status": run.status.name(),
+            "path_length": run.length,
+            "straight_distance": d,
+            "bug1_bound": bug1_bound,
+            "bug2_bound": bug2_bound,
+            "trace": run.trace.iter().map(|p| [p.x, p.y]).collect::<Vec<_>>(),
+            "events": events,
+        });
+        println!("{out}");
+    } else {
+        println!(
+            "{}: {} after {:.6} (straight distance {d:.6}; Bug1 bound {bug1_bound:.6}, Bug2 bound {bug2_bound:.6}), {} hits",
+            algorithm.name(),
+            run.status.name(),
+            run.length,
+            run.events.iter().filter(|e| matches!(e.kind, EventKind::Hit { .. })).count()
+        );
+    }
+    Ok(Outcome::from_found(reached))
+}
+
+fn picture(_world: &World, run: &Run, input: &super::visgraph::PlanarInput, obstacles: &[piano_geom::Polygon]) -> String {
+    let mut bounds = Aabb2::from_points(run.trace.iter().copied().chain([input.goal]));
+    for o in obstacles {
+        bounds = bounds.merged(&o.aabb());
+    }
+    if let Some(b) = input.bounds {
+        bounds = bounds.merged(&b);
+    }
+    let view = bounds.loosened(0.03 * bounds.extents().max_element().max(1.0));
+    let mut svg = Svg::with_header(view, 720.0, 26.0);
+    svg.caption(&format!("{}: {}, path length {:.3}", run.algorithm.name(), run.status.name(), run.length), 14.0);
+    for o in obstacles {
+        svg.polygon(o.vertices(), &Style::fill(piano_cli::draw::OBSTACLE));
+    }
+    svg.polyline(&[input.start, input.goal], &Style::stroke("#bbbbbb", 1.0));
+    svg.polyline(&run.trace, &Style::stroke(piano_cli::draw::PATH, 2.5));
+    for e in &run.events {
+        match e.kind {
+            EventKind::Hit { .. } => svg.dot(e.at, 4.0, &Style::fill("#e66101")),
+            EventKind::Leave { .. } => svg.dot(e.at, 4.0, &Style::fill("#5e3c99")),
+            EventKind::End => {}
+        }
+    }
+    svg.dot(input.start, 5.0, &Style::fill(piano_cli::draw::START));
+    svg.dot(input.goal, 5.0, &Style::fill(piano_cli::draw::GOAL));
+    svg.finish()
+}

@@ -1,0 +1,287 @@
+//! `piano grid`: search a Moving AI grid map, one query or every scenario of a `.scen`.
+//!
+//! ```text
+//! piano grid MAP [--scen FILE | --start X,Y --goal X,Y] [--algo astar|dijkstra|bfs|jps|wastar|dstar-lite]
+//!                [--weight W] [--four] [--sensor R] [--picture N] [--svg FILE] [--json]
+//! ```
+//!
+//! With `--json` one object: `map`, `algorithm`, `results` (per scenario: `start`,
+//! `goal`, `length`, `expected`, `expansions`), `scenarios`, `matches` (lengths within
+//! 1e-4 of the expected optimum, or the file's printed precision), `search_time_s`
+//! (searches only, the map already loaded). `dstar-lite` simulates a robot that starts
+//! knowing nothing and senses cells within `--sensor` cells: its `length` is the length it
+//! drove, which need not be optimal. The picture shows the expanded cells of one
+//! scenario (`--picture N`, default the last one) as a heat map in expansion order.
+
+use crate::{CliError, Outcome};
+use piano_geom::svg::{Style, Svg};
+use piano_geom::{Aabb2, Vec2};
+use piano_search::dstar_lite::navigate;
+use piano_search::grid::{
+    Connectivity, Grid, GridResult, GridSearcher, Heuristic, Scenario, check_scenarios, load_scenarios,
+};
+use serde_json::json;
+use std::path::PathBuf;
+use std::time::Instant;
+
+/// Arguments of `piano grid`.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// The Moving AI `.map` file.
+    pub map: PathBuf,
+    /// A `.map.scen` file: run every scenario in it.
+    #[arg(long)]
+    pub scen: Option<PathBuf>,
+    /// One query instead of a scenario file: start cell `X,Y`.
+    #[arg(long, value_parser = parse_cell)]
+    pub start: Option<(usize, usize)>,
+    /// Goal cell `X,Y` of the single query.
+    #[arg(long, value_parser = parse_cell)]
+    pub goal: Option<(usize, usize)>,
+    /// The search: astar, dijkstra, bfs, jps, wastar (weighted A*), dstar-lite.
+    #[arg(long, default_value = "astar")]
+    pub algo: String,
+    /// Weight of weighted A* (≥ 1).
+    #[arg(long, default_value_t = 2.0)]
+    pub weight: f64,
+    /// 4-connected moves (default: 8-connected without corner cutting, the Moving AI rules).
+    #[arg(long)]
+    pub four: bool,
+    /// D* Lite: the robot senses cells within this many cells (Chebyshev distance).
+    #[arg(long, default_value_t = 2)]
+    pub sensor: usize,
+    /// Which scenario (0-based) the picture shows (default: the last).
+    #[arg(long)]
+    pub picture: Option<usize>,
+    /// Write a picture of the expanded cells and the path.
+    #[arg(long)]
+    pub svg: Option<PathBuf>,
+    /// Print one JSON object instead of text.
+    #[arg(long)]
+    pub json: bool,
+}
+
+fn parse_cell(s: &str) -> Result<(usize, usize), String> {
+    let (x, y) = s.split_once(',').ok_or_else(|| format!("expected X,Y, got {s:?}"))?;
+    Ok((
+        x.trim().parse().map_err(|_| format!("bad x in {s:?}"))?,
+        y.trim().parse().map_err(|_| format!("bad y in {s:?}"))?,
+    ))
+}
+
+/// One query's outcome.
+struct Row {
+    start: (usize, usize),
+    goal: (usize, usize),
+    length: Option<f64>,
+    expected: Option<f64>,
+    matches: bool,
+    expansions: usize,
+    path: Vec<(usize, usize)>,
+    order: Vec<(usize, usize)>,
+}
+
+/// Checks `piano check` for `.map` files: parses the map.
+pub fn check_map_file(path: &std::path::Path) -> Result<String, CliError> {
+    let g = Grid::load_movingai(path).map_err(|e| CliError::Input(e.to_string()))?;
+    Ok(format!("{} x {} grid, {} free cells", g.width(), g.height(), g.free_count()))
+}
+
+/// `piano check` for `.map.scen` files: parses the scenarios and checks them against
+/// their map (found next to the file).
+pub fn check_scen_file(path: &std::path::Path) -> Result<String, CliError> {
+    let s = load_scenarios(path).map_err(|e| CliError::Input(e.to_string()))?;
+    let Some(map) = piano_search::grid::scenario_map_path(path, &s) else {
+        return Ok("no scenarios".into());
+    };
+    let g = Grid::load_movingai(&map).map_err(|e| CliError::Input(e.to_string()))?;
+    check_scenarios(&g, &s, path).map_err(|e| CliError::Input(e.to_string()))?;
+    Ok(format!("{} scenarios on {}", s.len(), map.display()))
+}
+
+/// Runs `piano grid`.
+pub fn run(args: Args) -> Result<Outcome, CliError> {
+    let input = |e: piano_search::SearchError| CliError::Input(e.to_string());
+    let grid = Grid::load_movingai(&args.map).map_err(input)?;
+    let scenarios: Vec<Scenario> = match (&args.scen, args.start, args.goal) {
+        (Some(scen), None, None) => {
+            let s = load_scenarios(scen).map_err(input)?;
+            check_scenarios(&grid, &s, scen).map_err(input)?;
+            s
+        }
+        (None, Some(start), Some(goal)) => vec![Scenario {
+            bucket: 0,
+            map: args.map.display().to_string(),
+            map_width: grid.width(),
+            map_height: grid.height(),
+            start,
+            goal,
+            optimal: f64::NAN,
+            decimals: 8,
+            line: 0,
+        }],
+        _ => {
+            return Err(CliError::Input(
+                "piano grid: give either --scen FILE or both --start X,Y and --goal X,Y".into(),
+            ));
+        }
+    };
+    let conn = if args.four { Connectivity::Four } else { Connectivity::Eight };
+    let algo = args.algo.as_str();
+    if !["astar", "dijkstra", "bfs", "jps", "wastar", "dstar-lite"].contains(&algo) {
+        return Err(CliError::Input(format!(
+            "piano grid: unknown --algo {algo:?} (astar, dijkstra, bfs, jps, wastar, dstar-lite)"
+        )));
+    }
+    if algo == "jps" && args.four {
+        return Err(CliError::Input("piano grid: jps needs 8-connected moves (drop --four)".into()));
+    }
+    if algo == "dstar-lite" && args.four {
+        return Err(CliError::Input("piano grid: dstar-lite uses 8-connected moves (drop --four)".into()));
+    }
+    let picture = args.picture.unwrap_or(scenarios.len().saturating_sub(1));
+    let mut searcher = GridSearcher::new(&grid);
+    let mut rows = Vec::with_capacity(scenarios.len());
+    let mut search_time = 0.0;
+    for (k, s) in scenarios.iter().enumerate() {
+        searcher.record_order = args.svg.is_some() && k == picture;
+        let t0 = Instant::now();
+        let (length, expansions, path, order) = if algo == "dstar-lite" {
+            let nav = navigate(&grid, s.start, s.goal, args.sensor).map_err(input)?;
+            let exp = nav.replans.iter().map(|r| r.expansions).sum();
+            (nav.reached.then_some(nav.length), exp, nav.path, Vec::new())
+        } else {
+            let r: GridResult = match algo {
+                "astar" => searcher.astar(&grid, s.start, s.goal, conn, Heuristic::natural(conn), 1.0),
+                "dijkstra" => searcher.astar(&grid, s.start, s.goal, conn, Heuristic::Zero, 1.0),
+                "wastar" => searcher.astar(&grid, s.start, s.goal, conn, Heuristic::natural(conn), args.weight),
+                "bfs" => searcher.bfs(&grid, s.start, s.goal, conn),
+                _ => searcher.jps(&grid, s.start, s.goal),
+            }
+            .map_err(input)?;
+            let len = r.cost();
+            (len, r.expansions, r.path.map(|p| p.cells).unwrap_or_default(), r.order)
+        };
+        search_time += t0.elapsed().as_secs_f64();
+        let expected = (!s.optimal.is_nan()).then_some(s.optimal);
+        rows.push(Row {
+            start: s.start,
+            goal: s.goal,
+            length,
+            expected,
+            matches: matches!((length, expected), (Some(l), Some(_)) if s.matches(l)),
+            expansions,
+            path,
+            order,
+        });
+    }
+    let found_all = rows.iter().all(|r| r.length.is_some());
+    let matches = rows.iter().filter(|r| r.matches).count();
+    if let Some(svg_path) = &args.svg {
+        if let Some(row) = rows.get(picture) {
+            crate::error::write_text(svg_path, &picture_of(&grid, row, algo))?;
+        }
+    }
+    if args.json {
+        let results: Vec<_> = rows
+            .iter()
+            .map(|r| {
+                json!({
+                    "start": [r.start.0, r.start.1],
+                    "goal": [r.goal.0, r.goal.1],
+                    "length": r.length,
+                    "expected": r.expected,
+                    "expansions": r.expansions,
+                })
+            })
+            .collect();
+        let out = json!({
+            "map": args.map.display().to_string(),
+            "algorithm": algo,
+            "connectivity": if args.four { 4 } else { 8 },
+            "results": results,
+            "scenarios": rows.len(),
+            "matches": matches,
+            "search_time_s": search_time,
+        });
+        println!("{out}");
+    } else {
+        for r in &rows {
+            println!(
+                "({}, {}) -> ({}, {}): length {}{} expansions {}",
+                r.start.0,
+                r.start.1,
+                r.goal.0,
+                r.goal.1,
+                r.length.map_or("none (unreachable)".into(), |l| format!("{l:.6}")),
+                r.expected.map_or(String::new(), |e| format!(" (expected {e})")),
+                r.expansions
+            );
+        }
+        println!(
+            "{algo}: {} scenarios, {matches} optimal lengths matched, search time {search_time:.4} s",
+            rows.len()
+        );
+    }
+    Ok(Outcome::from_found(found_all))
+}
+
+/// Expanded cells coloured by expansion rank (early: yellow, late: purple), blocked cells
+/// grey, the path in blue. Cells are merged into horizontal runs per colour.
+fn picture_of(grid: &Grid, row: &Row, algo: &str) -> String {
+    let (w, h) = (grid.width(), grid.height());
+    let view = Aabb2::new(Vec2::ZERO, Vec2::new(w as f64, h as f64));
+    let mut svg = Svg::with_header(view, 900.0_f64.min(40.0 + 8.0 * w as f64).max(300.0), 26.0);
+    svg.caption(
+        &format!(
+            "{algo}: ({}, {}) -> ({}, {}), length {}, {} expansions",
+            row.start.0,
+            row.start.1,
+            row.goal.0,
+            row.goal.1,
+            row.length.map_or("none".into(), |l| format!("{l:.3}")),
+            row.expansions
+        ),
+        14.0,
+    );
+    svg.rect(view, &Style::fill("#ffffff"));
+    // Heat: rank bucket of each cell (16 colours, viridis-like ramp).
+    const RAMP: [&str; 16] = [
+        "#fde725", "#d8e219", "#b0dd2f", "#89d548", "#65cb5e", "#46c06f", "#2eb37c", "#21a585",
+        "#1f978b", "#23898e", "#297b8e", "#2e6d8e", "#355e8d", "#3d4e8a", "#433d84", "#472a7a",
+    ];
+    let mut bucket = vec![u8::MAX; w * h];
+    let n = row.order.len().max(1);
+    for (i, &(x, y)) in row.order.iter().enumerate() {
+        bucket[y * w + x] = (i * 16 / n).min(15) as u8;
+    }
+    for y in 0..h {
+        let mut x = 0;
+        while x < w {
+            let blocked = !grid.is_free(x, y);
+            let b = bucket[y * w + x];
+            let mut x1 = x + 1;
+            while x1 < w && !grid.is_free(x1, y) == blocked && bucket[y * w + x1] == b {
+                x1 += 1;
+            }
+            let fill = if blocked { Some("#4d4d4d") } else if b != u8::MAX { Some(RAMP[b as usize]) } else { None };
+            if let Some(fill) = fill {
+                // Row y (downwards in the file) is drawn at world height h - y - 1.
+                let r = Aabb2::new(
+                    Vec2::new(x as f64, (h - y - 1) as f64),
+                    Vec2::new(x1 as f64, (h - y) as f64),
+                );
+                svg.rect(r, &Style::fill(fill));
+            }
+            x = x1;
+        }
+    }
+    let centre = |(x, y): (usize, usize)| Vec2::new(x as f64 + 0.5, (h - y) as f64 - 0.5);
+    if row.path.len() > 1 {
+        let pts: Vec<Vec2> = row.path.iter().map(|&c| centre(c)).collect();
+        svg.polyline(&pts, &Style::stroke("#2166ac", 2.0));
+    }
+    svg.dot(centre(row.start), 4.0, &Style::fill("#1a9850"));
+    svg.dot(centre(row.goal), 4.0, &Style::fill("#d73027"));
+    svg.finish()
+}
