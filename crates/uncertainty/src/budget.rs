@@ -5,22 +5,32 @@ use std::time::Instant;
 /// A solver's budget: a wall-clock limit, an iteration cap, or both (whichever comes
 /// first). Tests use iteration caps only, so that their results do not depend on the
 /// machine; benchmarks and the CLI use time limits.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default)]
 pub struct Budget {
     /// Seconds of wall-clock time.
     pub time_limit_s: Option<f64>,
     /// Iterations, in the solver's own unit (sweeps, backups, trials, expansions).
     pub max_iterations: Option<usize>,
+    /// A clock (seconds, from any origin) to measure time with instead of the wall
+    /// clock; the benchmark passes the thread's CPU time, so that limits and traces mean
+    /// CPU seconds as SARSOP's do.
+    pub clock: Option<fn() -> f64>,
 }
 
 impl Budget {
     /// A time limit only.
     pub fn seconds(s: f64) -> Self {
-        Budget { time_limit_s: Some(s), max_iterations: None }
+        Budget {
+            time_limit_s: Some(s),
+            ..Budget::default()
+        }
     }
     /// An iteration cap only.
     pub fn iterations(n: usize) -> Self {
-        Budget { time_limit_s: None, max_iterations: Some(n) }
+        Budget {
+            max_iterations: Some(n),
+            ..Budget::default()
+        }
     }
 }
 
@@ -28,21 +38,32 @@ impl Budget {
 #[derive(Clone, Debug)]
 pub struct Clock {
     start: Instant,
+    origin: f64,
     budget: Budget,
 }
 
 impl Clock {
     /// Starts the clock.
     pub fn start(budget: Budget) -> Self {
-        Clock { start: Instant::now(), budget }
+        Clock {
+            start: Instant::now(),
+            origin: budget.clock.map_or(0.0, |c| c()),
+            budget,
+        }
     }
     /// Seconds since the start.
     pub fn elapsed_s(&self) -> f64 {
-        self.start.elapsed().as_secs_f64()
+        match self.budget.clock {
+            Some(c) => c() - self.origin,
+            None => self.start.elapsed().as_secs_f64(),
+        }
     }
     /// Whether the budget is used up after `iterations` iterations.
     pub fn expired(&self, iterations: usize) -> bool {
         self.budget.max_iterations.is_some_and(|m| iterations >= m)
-            || self.budget.time_limit_s.is_some_and(|t| self.elapsed_s() >= t)
+            || self
+                .budget
+                .time_limit_s
+                .is_some_and(|t| self.elapsed_s() >= t)
     }
 }

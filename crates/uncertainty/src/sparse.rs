@@ -20,7 +20,12 @@ impl SparseMatrix {
     /// # Panics
     /// When a column is `>= cols` (callers validate indices first).
     pub fn from_rows(cols: usize, rows: impl IntoIterator<Item = Vec<(u32, f64)>>) -> Self {
-        let mut m = SparseMatrix { cols, start: vec![0], index: Vec::new(), value: Vec::new() };
+        let mut m = SparseMatrix {
+            cols,
+            start: vec![0],
+            index: Vec::new(),
+            value: Vec::new(),
+        };
         for mut row in rows {
             row.sort_by_key(|&(j, _)| j);
             let row_begin = m.index.len();
@@ -112,7 +117,14 @@ mod tests {
 
     #[test]
     fn rows_are_sorted_summed_and_zero_free() {
-        let m = SparseMatrix::from_rows(3, vec![vec![(2, 0.5), (0, 0.25), (2, 0.25)], vec![], vec![(1, 0.0), (0, 1.0)]]);
+        let m = SparseMatrix::from_rows(
+            3,
+            vec![
+                vec![(2, 0.5), (0, 0.25), (2, 0.25)],
+                vec![],
+                vec![(1, 0.0), (0, 1.0)],
+            ],
+        );
         assert_eq!(m.rows(), 3);
         assert_eq!(m.nnz(), 3);
         assert_eq!(m.row(0), (&[0u32, 2][..], &[0.25, 0.75][..]));

@@ -91,7 +91,9 @@ impl AlphaPolicy {
     /// [`UncertaintyError::PolicyMismatch`] naming the first misfit.
     pub fn check(&self, pomdp: &Pomdp) -> Result<()> {
         if self.vectors.is_empty() {
-            return Err(UncertaintyError::PolicyMismatch("the policy has no vectors".into()));
+            return Err(UncertaintyError::PolicyMismatch(
+                "the policy has no vectors".into(),
+            ));
         }
         for (i, v) in self.vectors.iter().enumerate() {
             if v.values.len() != pomdp.num_states() {
@@ -122,7 +124,11 @@ impl AlphaPolicy {
             "<Policy version=\"0.1\" type=\"value\" model=\"{}\" xmlns:xsi=\"http://www.w3.org/2001/XMLSchema-instance\" xsi:noNamespaceSchemaLocation=\"policyx.xsd\">",
             xml_escape(model)
         );
-        let _ = writeln!(out, "<AlphaVector vectorLength=\"{n}\" numObsValue=\"1\" numVectors=\"{}\">", self.vectors.len());
+        let _ = writeln!(
+            out,
+            "<AlphaVector vectorLength=\"{n}\" numObsValue=\"1\" numVectors=\"{}\">",
+            self.vectors.len()
+        );
         for v in &self.vectors {
             let _ = write!(out, "<Vector action=\"{}\" obsValue=\"0\">", v.action);
             for x in &v.values {
@@ -163,16 +169,29 @@ impl AlphaPolicy {
                     if let Some(o) = tag.attr("obsValue")
                         && o.trim() != "0"
                     {
-                        return Err(r.error(tag.at, "obsValue other than 0 belongs to a factored (MOMDP) policy"));
+                        return Err(r.error(
+                            tag.at,
+                            "obsValue other than 0 belongs to a factored (MOMDP) policy",
+                        ));
                     }
                     let values = if tag.name == "Vector" {
                         let (body, at) = r.body("Vector")?;
                         let mut values = Vec::with_capacity(n);
                         for (word, wat) in words(body, at) {
-                            values.push(word.parse::<f64>().map_err(|_| r.error(wat, format!("`{word}` is not a number")))?);
+                            values.push(
+                                word.parse::<f64>().map_err(|_| {
+                                    r.error(wat, format!("`{word}` is not a number"))
+                                })?,
+                            );
                         }
                         if values.len() != n {
-                            return Err(r.error(tag.at, format!("this vector has {} values but vectorLength is {n}", values.len())));
+                            return Err(r.error(
+                                tag.at,
+                                format!(
+                                    "this vector has {} values but vectorLength is {n}",
+                                    values.len()
+                                ),
+                            ));
                         }
                         values
                     } else {
@@ -180,24 +199,40 @@ impl AlphaPolicy {
                         if !tag.self_closing {
                             loop {
                                 let Some(entry) = r.next_tag()? else {
-                                    return Err(r.error(text.len(), "the file ends inside a <SparseVector>"));
+                                    return Err(r.error(
+                                        text.len(),
+                                        "the file ends inside a <SparseVector>",
+                                    ));
                                 };
                                 if entry.name == "SparseVector" && entry.closing {
                                     break;
                                 }
                                 if entry.name != "Entry" || entry.closing {
-                                    return Err(r.error(entry.at, format!("unexpected <{}> in a <SparseVector>", entry.name)));
+                                    return Err(r.error(
+                                        entry.at,
+                                        format!("unexpected <{}> in a <SparseVector>", entry.name),
+                                    ));
                                 }
                                 let (body, at) = r.body("Entry")?;
                                 let w: Vec<(&str, usize)> = words(body, at).collect();
                                 if w.len() != 2 {
-                                    return Err(r.error(at, "an <Entry> holds a state index and a value"));
+                                    return Err(
+                                        r.error(at, "an <Entry> holds a state index and a value")
+                                    );
                                 }
-                                let i: usize = w[0].0.parse().map_err(|_| r.error(w[0].1, "not a state index"))?;
+                                let i: usize = w[0]
+                                    .0
+                                    .parse()
+                                    .map_err(|_| r.error(w[0].1, "not a state index"))?;
                                 if i >= n {
-                                    return Err(r.error(w[0].1, format!("state {i} is out of range (vectorLength {n})")));
+                                    return Err(r.error(
+                                        w[0].1,
+                                        format!("state {i} is out of range (vectorLength {n})"),
+                                    ));
                                 }
-                                values[i] = w[1].0.parse().map_err(|_| r.error(w[1].1, format!("`{}` is not a number", w[1].0)))?;
+                                values[i] = w[1].0.parse().map_err(|_| {
+                                    r.error(w[1].1, format!("`{}` is not a number", w[1].0))
+                                })?;
                             }
                         }
                         values
@@ -211,19 +246,30 @@ impl AlphaPolicy {
             return Err(r.error(0, "no <AlphaVector> element: not a SARSOP policy file"));
         }
         if declared.is_some_and(|d| d != vectors.len()) {
-            return Err(r.error(0, format!("numVectors is {} but the file holds {} vectors", declared.unwrap(), vectors.len())));
+            return Err(r.error(
+                0,
+                format!(
+                    "numVectors is {} but the file holds {} vectors",
+                    declared.unwrap(),
+                    vectors.len()
+                ),
+            ));
         }
         Ok(AlphaPolicy { vectors })
     }
 }
 
 fn xml_escape(s: &str) -> String {
-    s.replace('&', "&amp;").replace('"', "&quot;").replace('<', "&lt;").replace('>', "&gt;")
+    s.replace('&', "&amp;")
+        .replace('"', "&quot;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
 }
 
 fn words(body: &str, at: usize) -> impl Iterator<Item = (&str, usize)> {
     let base = body.as_ptr() as usize;
-    body.split_ascii_whitespace().map(move |w| (w, at + (w.as_ptr() as usize - base)))
+    body.split_ascii_whitespace()
+        .map(move |w| (w, at + (w.as_ptr() as usize - base)))
 }
 
 struct Tag<'a> {
@@ -251,28 +297,44 @@ impl<'a> XmlReader<'a> {
         let before = &self.text[..at.min(self.text.len())];
         let line = before.matches('\n').count() + 1;
         let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
-        UncertaintyError::Parse { file: self.file.to_string(), position: Position { line, column }, message: message.into() }
+        UncertaintyError::Parse {
+            file: self.file.to_string(),
+            position: Position { line, column },
+            message: message.into(),
+        }
     }
 
     /// The next element tag (skipping the XML declaration, comments and text).
     fn next_tag(&mut self) -> Result<Option<Tag<'a>>> {
         loop {
-            let Some(off) = self.text[self.pos..].find('<') else { return Ok(None) };
+            let Some(off) = self.text[self.pos..].find('<') else {
+                return Ok(None);
+            };
             let at = self.pos + off;
             let rest = &self.text[at..];
             if rest.starts_with("<?") || rest.starts_with("<!") {
-                let end = if rest.starts_with("<!--") { rest.find("-->").map(|e| e + 3) } else { rest.find('>').map(|e| e + 1) };
-                let Some(end) = end else { return Err(self.error(at, "unterminated markup")) };
+                let end = if rest.starts_with("<!--") {
+                    rest.find("-->").map(|e| e + 3)
+                } else {
+                    rest.find('>').map(|e| e + 1)
+                };
+                let Some(end) = end else {
+                    return Err(self.error(at, "unterminated markup"));
+                };
                 self.pos = at + end;
                 continue;
             }
-            let Some(end) = rest.find('>') else { return Err(self.error(at, "unterminated tag")) };
+            let Some(end) = rest.find('>') else {
+                return Err(self.error(at, "unterminated tag"));
+            };
             let inner = &rest[1..end];
             self.pos = at + end + 1;
             let closing = inner.starts_with('/');
             let self_closing = inner.ends_with('/');
             let inner = inner.trim_start_matches('/').trim_end_matches('/');
-            let name_end = inner.find(|c: char| c.is_whitespace()).unwrap_or(inner.len());
+            let name_end = inner
+                .find(|c: char| c.is_whitespace())
+                .unwrap_or(inner.len());
             let name = &inner[..name_end];
             let mut attrs = Vec::new();
             let mut s = &inner[name_end..];
@@ -281,22 +343,42 @@ impl<'a> XmlReader<'a> {
                 if s.is_empty() {
                     break;
                 }
-                let Some(eq) = s.find('=') else { return Err(self.error(at, format!("malformed attributes in <{name}>"))) };
+                let Some(eq) = s.find('=') else {
+                    return Err(self.error(at, format!("malformed attributes in <{name}>")));
+                };
                 let key = s[..eq].trim();
                 let v = s[eq + 1..].trim_start();
                 let quote = v.chars().next().filter(|c| *c == '"' || *c == '\'');
-                let Some(q) = quote else { return Err(self.error(at, format!("attribute `{key}` of <{name}> is not quoted"))) };
-                let Some(close) = v[1..].find(q) else { return Err(self.error(at, format!("attribute `{key}` of <{name}> is not closed"))) };
+                let Some(q) = quote else {
+                    return Err(
+                        self.error(at, format!("attribute `{key}` of <{name}> is not quoted"))
+                    );
+                };
+                let Some(close) = v[1..].find(q) else {
+                    return Err(
+                        self.error(at, format!("attribute `{key}` of <{name}> is not closed"))
+                    );
+                };
                 attrs.push((key, &v[1..1 + close]));
                 s = &v[close + 2..];
             }
-            return Ok(Some(Tag { name, closing, self_closing, attrs, at }));
+            return Ok(Some(Tag {
+                name,
+                closing,
+                self_closing,
+                attrs,
+                at,
+            }));
         }
     }
 
     fn usize_attr(&self, tag: &Tag<'a>, key: &str) -> Result<usize> {
-        let v = tag.attr(key).ok_or_else(|| self.error(tag.at, format!("<{}> has no `{key}` attribute", tag.name)))?;
-        v.trim().parse().map_err(|_| self.error(tag.at, format!("`{key}=\"{v}\"` is not a whole number")))
+        let v = tag.attr(key).ok_or_else(|| {
+            self.error(tag.at, format!("<{}> has no `{key}` attribute", tag.name))
+        })?;
+        v.trim()
+            .parse()
+            .map_err(|_| self.error(tag.at, format!("`{key}=\"{v}\"` is not a whole number")))
     }
 
     /// The text up to the closing tag `</name>`, and its offset.
@@ -318,8 +400,14 @@ mod tests {
     #[test]
     fn xml_round_trip_and_sarsop_files() {
         let p = AlphaPolicy::new(vec![
-            AlphaVector { action: 1, values: vec![-81.59751, 28.4025] },
-            AlphaVector { action: 0, values: vec![0.1 + 0.2, 1e-300] },
+            AlphaVector {
+                action: 1,
+                values: vec![-81.59751, 28.4025],
+            },
+            AlphaVector {
+                action: 0,
+                values: vec![0.1 + 0.2, 1e-300],
+            },
         ]);
         let xml = p.to_xml("tiger & co");
         assert!(xml.contains("model=\"tiger &amp; co\""));
@@ -343,10 +431,21 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.starts_with("p:2:35: `x` is not a number"), "{e}");
-        let e = AlphaPolicy::from_xml("<AlphaVector vectorLength=\"2\" numVectors=\"1\">\n<Vector action=\"0\">1</Vector>", "p")
-            .unwrap_err()
-            .to_string();
-        assert!(e.contains("p:2:1: this vector has 1 values but vectorLength is 2"), "{e}");
-        assert!(AlphaPolicy::from_xml("hello", "p").unwrap_err().to_string().contains("not a SARSOP policy"));
+        let e = AlphaPolicy::from_xml(
+            "<AlphaVector vectorLength=\"2\" numVectors=\"1\">\n<Vector action=\"0\">1</Vector>",
+            "p",
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(
+            e.contains("p:2:1: this vector has 1 values but vectorLength is 2"),
+            "{e}"
+        );
+        assert!(
+            AlphaPolicy::from_xml("hello", "p")
+                .unwrap_err()
+                .to_string()
+                .contains("not a SARSOP policy")
+        );
     }
 }

@@ -39,7 +39,12 @@ impl PointBackup {
     ///
     /// Observations impossible at `b` take the vector that is best at `b` itself; any
     /// vector of Γ keeps the result a valid lower bound, and none changes its value at `b`.
-    pub(crate) fn backup(&mut self, pomdp: &Pomdp, b: &Belief, gamma: &[AlphaVector]) -> AlphaVector {
+    pub(crate) fn backup(
+        &mut self,
+        pomdp: &Pomdp,
+        b: &Belief,
+        gamma: &[AlphaVector],
+    ) -> AlphaVector {
         let default = best_at(gamma, b).0;
         let mut best_action = 0;
         let mut best_q = f64::NEG_INFINITY;
@@ -65,7 +70,13 @@ impl PointBackup {
     }
 
     /// `α(s) = R(s,a) + γ Σ_{s'} T(s,a,s') Σ_o O(a,s',o) Γ[choice[o]](s')`.
-    pub(crate) fn vector(&mut self, pomdp: &Pomdp, a: usize, choice: &[usize], gamma: &[AlphaVector]) -> AlphaVector {
+    pub(crate) fn vector(
+        &mut self,
+        pomdp: &Pomdp,
+        a: usize,
+        choice: &[usize],
+        gamma: &[AlphaVector],
+    ) -> AlphaVector {
         let obs = pomdp.observation_table(a);
         for (s2, f) in self.future.iter_mut().enumerate() {
             let (idx, val) = obs.row(s2);

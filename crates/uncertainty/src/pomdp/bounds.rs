@@ -21,7 +21,10 @@ pub struct BoundParams {
 
 impl Default for BoundParams {
     fn default() -> Self {
-        BoundParams { tolerance: 1e-6, max_iterations: 100_000 }
+        BoundParams {
+            tolerance: 1e-6,
+            max_iterations: 100_000,
+        }
     }
 }
 
@@ -39,26 +42,46 @@ pub struct BoundVectors {
 impl BoundVectors {
     /// `max_a vectors[a] · b`.
     pub fn value(&self, b: &crate::pomdp::Belief) -> f64 {
-        self.vectors.iter().map(|v| b.dot(v)).fold(f64::NEG_INFINITY, f64::max)
+        self.vectors
+            .iter()
+            .map(|v| b.dot(v))
+            .fold(f64::NEG_INFINITY, f64::max)
     }
 
     /// As an α-vector policy.
     pub fn to_policy(&self) -> AlphaPolicy {
-        AlphaPolicy::new(self.vectors.iter().enumerate().map(|(a, v)| AlphaVector { action: a, values: v.clone() }).collect())
+        AlphaPolicy::new(
+            self.vectors
+                .iter()
+                .enumerate()
+                .map(|(a, v)| AlphaVector {
+                    action: a,
+                    values: v.clone(),
+                })
+                .collect(),
+        )
     }
 }
 
 /// `R_max/(1−γ)` (at least 0 when some rows are terminal, where the value is 0).
 pub(crate) fn trivial_upper(pomdp: &Pomdp) -> f64 {
     let (_, hi) = pomdp.reward_range();
-    let hi = if pomdp.terminal_rows() > 0 { hi.max(0.0) } else { hi };
+    let hi = if pomdp.terminal_rows() > 0 {
+        hi.max(0.0)
+    } else {
+        hi
+    };
     hi / (1.0 - pomdp.discount())
 }
 
 /// `R_min/(1−γ)` (at most 0 when some rows are terminal).
 pub(crate) fn trivial_lower(pomdp: &Pomdp) -> f64 {
     let (lo, _) = pomdp.reward_range();
-    let lo = if pomdp.terminal_rows() > 0 { lo.min(0.0) } else { lo };
+    let lo = if pomdp.terminal_rows() > 0 {
+        lo.min(0.0)
+    } else {
+        lo
+    };
     lo / (1.0 - pomdp.discount())
 }
 
@@ -103,7 +126,11 @@ pub fn qmdp_vectors(pomdp: &Pomdp, params: &BoundParams) -> BoundVectors {
             break;
         }
     }
-    BoundVectors { vectors: q, iterations, last_change: change }
+    BoundVectors {
+        vectors: q,
+        iterations,
+        last_change: change,
+    }
 }
 
 /// The fast informed bound (Hauskrecht 2000): `α_a(s) = R(s, a) + γ Σ_o max_a' Σ_{s'}
@@ -119,7 +146,12 @@ pub fn qmdp_vectors(pomdp: &Pomdp, params: &BoundParams) -> BoundVectors {
 /// # References
 /// Hauskrecht, *JAIR* 13 (2000).
 pub fn fib_vectors(pomdp: &Pomdp, params: &BoundParams) -> BoundVectors {
-    let (ns, na, no, gamma) = (pomdp.num_states(), pomdp.num_actions(), pomdp.num_observations(), pomdp.discount());
+    let (ns, na, no, gamma) = (
+        pomdp.num_states(),
+        pomdp.num_actions(),
+        pomdp.num_observations(),
+        pomdp.discount(),
+    );
     let mut alpha = qmdp_vectors(pomdp, params).vectors;
     let mut acc = vec![0.0; no.max(1) * na];
     let mut touched: Vec<u32> = Vec::new();
@@ -170,7 +202,11 @@ pub fn fib_vectors(pomdp: &Pomdp, params: &BoundParams) -> BoundVectors {
             break;
         }
     }
-    BoundVectors { vectors: alpha, iterations, last_change: change }
+    BoundVectors {
+        vectors: alpha,
+        iterations,
+        last_change: change,
+    }
 }
 
 /// The blind policies' values: `α_a = R_a + γ T_a α_a` (always doing `a`), iterated up
@@ -211,7 +247,11 @@ pub fn blind_vectors(pomdp: &Pomdp, params: &BoundParams) -> BoundVectors {
             break;
         }
     }
-    BoundVectors { vectors: alpha, iterations, last_change: change }
+    BoundVectors {
+        vectors: alpha,
+        iterations,
+        last_change: change,
+    }
 }
 
 fn solution(
@@ -223,9 +263,19 @@ fn solution(
     clock: &Clock,
 ) -> PomdpSolution {
     let value = bv.value(pomdp.initial_belief());
-    let (lower_bound, upper_bound) = if upper { (None, Some(value)) } else { (Some(value), None) };
+    let (lower_bound, upper_bound) = if upper {
+        (None, Some(value))
+    } else {
+        (Some(value), None)
+    };
     let time_s = clock.elapsed_s();
-    let trace = vec![TracePoint { time_s, lower_bound, upper_bound, iterations: bv.iterations, vectors: bv.vectors.len() }];
+    let trace = vec![TracePoint {
+        time_s,
+        lower_bound,
+        upper_bound,
+        iterations: bv.iterations,
+        vectors: bv.vectors.len(),
+    }];
     PomdpSolution {
         solver: name,
         policy: bv.to_policy(),
@@ -290,7 +340,10 @@ mod tests {
     fn tiger_bounds_are_ordered_and_known() {
         let p = tiger();
         let b0 = p.initial_belief();
-        let params = BoundParams { tolerance: 1e-9, ..Default::default() };
+        let params = BoundParams {
+            tolerance: 1e-9,
+            ..Default::default()
+        };
         let q = qmdp_vectors(&p, &params);
         let f = fib_vectors(&p, &params);
         let l = blind_vectors(&p, &params);
@@ -298,13 +351,19 @@ mod tests {
         assert!((l.value(b0) + 20.0).abs() < 1e-6);
         // QMDP pretends the tiger will be seen after one step: then +10 every step.
         let listen_then_know: f64 = -1.0 + 0.95 * 200.0;
-        assert!((q.value(b0) - listen_then_know).abs() < 1e-6, "{}", q.value(b0));
+        assert!(
+            (q.value(b0) - listen_then_know).abs() < 1e-6,
+            "{}",
+            q.value(b0)
+        );
         // By symmetry FIB's listen value l solves l = −1 + γ(10 + γ l): l = 8.5 / 0.0975.
         let listen = 8.5 / 0.0975;
         assert!((f.value(b0) - listen).abs() < 1e-6, "{}", f.value(b0));
         // Its corner values max_a α_a(s) = 10 + γ l interpolate to 92.8205 at b₀: the
         // initial upper bound SARSOP's log prints for tiger.95 (92.8206).
-        let corner: f64 = (0..2).map(|s| 0.5 * f.vectors.iter().map(|v| v[s]).fold(f64::MIN, f64::max)).sum();
+        let corner: f64 = (0..2)
+            .map(|s| 0.5 * f.vectors.iter().map(|v| v[s]).fold(f64::MIN, f64::max))
+            .sum();
         assert!((corner - 92.8206).abs() < 1e-3, "{corner}");
         let v_star = 19.3716;
         assert!(l.value(b0) < v_star && v_star < f.value(b0) && f.value(b0) <= q.value(b0));

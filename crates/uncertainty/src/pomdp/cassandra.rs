@@ -29,8 +29,8 @@
 //! one pass even for RockSample(7,8)'s 12,545 states and 19,712 reward entries.
 
 use crate::error::{Position, Result, UncertaintyError};
-use crate::pomdp::model::{ModelOptions, RawPomdp, RewardSource, set_entry};
 use crate::pomdp::Pomdp;
+use crate::pomdp::model::{ModelOptions, RawPomdp, RewardSource, set_entry};
 use crate::sparse::SparseMatrix;
 use std::collections::HashMap;
 
@@ -62,15 +62,24 @@ pub fn read_pomdp_file(path: impl AsRef<std::path::Path>, options: &ModelOptions
 /// Reads a text file, decompressing it when it starts with the gzip magic bytes.
 pub(crate) fn read_text(path: &std::path::Path) -> Result<String> {
     use std::io::Read;
-    let io = |e| UncertaintyError::Io { path: path.display().to_string(), source: e };
+    let io = |e| UncertaintyError::Io {
+        path: path.display().to_string(),
+        source: e,
+    };
     let bytes = std::fs::read(path).map_err(io)?;
     if bytes.starts_with(&[0x1f, 0x8b]) {
         let mut text = String::new();
-        flate2::read::MultiGzDecoder::new(&bytes[..]).read_to_string(&mut text).map_err(io)?;
+        flate2::read::MultiGzDecoder::new(&bytes[..])
+            .read_to_string(&mut text)
+            .map_err(io)?;
         Ok(text)
     } else {
-        String::from_utf8(bytes)
-            .map_err(|e| io(std::io::Error::new(std::io::ErrorKind::InvalidData, e.to_string())))
+        String::from_utf8(bytes).map_err(|e| {
+            io(std::io::Error::new(
+                std::io::ErrorKind::InvalidData,
+                e.to_string(),
+            ))
+        })
     }
 }
 
@@ -92,8 +101,20 @@ struct Token<'a> {
     at: usize,
 }
 
-const KEYWORDS: &[&str] = &["discount", "values", "states", "actions", "observations", "start", "T", "O", "R"];
-const RESERVED: &[&str] = &["uniform", "identity", "include", "exclude", "reward", "cost"];
+const KEYWORDS: &[&str] = &[
+    "discount",
+    "values",
+    "states",
+    "actions",
+    "observations",
+    "start",
+    "T",
+    "O",
+    "R",
+];
+const RESERVED: &[&str] = &[
+    "uniform", "identity", "include", "exclude", "reward", "cost",
+];
 
 fn is_keyword(w: &str) -> bool {
     KEYWORDS.contains(&w)
@@ -127,7 +148,12 @@ impl<'a> Lexer<'a> {
             break;
         }
         let at = self.pos;
-        let mk = |tok| Token { tok, line: self.line, line_start: self.line_start, at };
+        let mk = |tok| Token {
+            tok,
+            line: self.line,
+            line_start: self.line_start,
+            at,
+        };
         if at >= b.len() {
             return Ok(mk(Tok::End));
         }
@@ -155,7 +181,9 @@ impl<'a> Lexer<'a> {
                 && (word.as_bytes()[1].is_ascii_digit() || word.as_bytes()[1] == b'.'));
         if numeric_start {
             return match word.parse::<f64>() {
-                Ok(v) if v.is_finite() => Ok(mk(Tok::Num(v, word.bytes().all(|c| c.is_ascii_digit())))),
+                Ok(v) if v.is_finite() => {
+                    Ok(mk(Tok::Num(v, word.bytes().all(|c| c.is_ascii_digit()))))
+                }
                 _ => Err((mk(Tok::Word(word)), format!("`{word}` is not a number"))),
             };
         }
@@ -182,7 +210,14 @@ pub(crate) struct RewardRules {
 }
 
 impl RewardRules {
-    fn push(&mut self, a: Option<u32>, s: Option<u32>, next: Option<u32>, obs: Option<u32>, value: f64) {
+    fn push(
+        &mut self,
+        a: Option<u32>,
+        s: Option<u32>,
+        next: Option<u32>,
+        obs: Option<u32>,
+        value: f64,
+    ) {
         let id = self.rules.len() as u32;
         self.rules.push(Rule { next, obs, value });
         self.buckets.entry((a, s)).or_default().push(id);
@@ -203,7 +238,10 @@ impl RewardRules {
             let ba = self.buckets.get(&(Some(a as u32), None)).unwrap_or(&empty);
             let bn = self.buckets.get(&(None, None)).unwrap_or(&empty);
             for (s, out_as) in out_a.iter_mut().enumerate() {
-                let bas = self.buckets.get(&(Some(a as u32), Some(s as u32))).unwrap_or(&empty);
+                let bas = self
+                    .buckets
+                    .get(&(Some(a as u32), Some(s as u32)))
+                    .unwrap_or(&empty);
                 let bs = self.buckets.get(&(None, Some(s as u32))).unwrap_or(&empty);
                 candidates.clear();
                 candidates.extend_from_slice(bas);
@@ -227,7 +265,9 @@ impl RewardRules {
                     *out_as = first.value * tval.iter().sum::<f64>();
                     continue;
                 }
-                let by_obs = candidates.iter().any(|&c| self.rules[c as usize].obs.is_some());
+                let by_obs = candidates
+                    .iter()
+                    .any(|&c| self.rules[c as usize].obs.is_some());
                 let mut total = 0.0;
                 for (&s2, &p) in tidx.iter().zip(tval) {
                     if by_obs {
@@ -310,10 +350,20 @@ struct Parser<'a> {
 impl<'a> Parser<'a> {
     fn new(text: &'a str, file: &'a str) -> Self {
         Parser {
-            lex: Lexer { text, bytes: text.as_bytes(), pos: 0, line: 1, line_start: 0 },
+            lex: Lexer {
+                text,
+                bytes: text.as_bytes(),
+                pos: 0,
+                line: 1,
+                line_start: 0,
+            },
             peeked: None,
             file,
-            raw: RawPomdp { file: file.to_string(), discount: f64::NAN, ..RawPomdp::default() },
+            raw: RawPomdp {
+                file: file.to_string(),
+                discount: f64::NAN,
+                ..RawPomdp::default()
+            },
             rules: RewardRules::default(),
             names: [HashMap::new(), HashMap::new(), HashMap::new()],
             declared: [false; 3],
@@ -324,11 +374,18 @@ impl<'a> Parser<'a> {
 
     fn position(&self, t: &Token<'_>) -> Position {
         let line_text = &self.lex.text[t.line_start..t.at];
-        Position { line: t.line, column: line_text.chars().count() + 1 }
+        Position {
+            line: t.line,
+            column: line_text.chars().count() + 1,
+        }
     }
 
     fn error(&self, t: &Token<'_>, message: impl Into<String>) -> UncertaintyError {
-        UncertaintyError::Parse { file: self.file.to_string(), position: self.position(t), message: message.into() }
+        UncertaintyError::Parse {
+            file: self.file.to_string(),
+            position: self.position(t),
+            message: message.into(),
+        }
     }
 
     fn next(&mut self) -> Result<Token<'a>> {
@@ -361,7 +418,13 @@ impl<'a> Parser<'a> {
         if t.tok == Tok::Colon {
             Ok(())
         } else {
-            Err(self.error(&t, format!("expected `:` after `{after}`, found {}", Self::describe(&t.tok))))
+            Err(self.error(
+                &t,
+                format!(
+                    "expected `:` after `{after}`, found {}",
+                    Self::describe(&t.tok)
+                ),
+            ))
         }
     }
 
@@ -388,7 +451,10 @@ impl<'a> Parser<'a> {
                         other => {
                             return Err(self.error(
                                 &v,
-                                format!("expected `reward` or `cost` after `values:`, found {}", Self::describe(&other)),
+                                format!(
+                                    "expected `reward` or `cost` after `values:`, found {}",
+                                    Self::describe(&other)
+                                ),
                             ));
                         }
                     }
@@ -431,7 +497,13 @@ impl<'a> Parser<'a> {
         let t = self.next()?;
         match t.tok {
             Tok::Num(v, _) => Ok((v, t)),
-            other => Err(self.error(&t, format!("expected {what} (a number), found {}", Self::describe(&other)))),
+            other => Err(self.error(
+                &t,
+                format!(
+                    "expected {what} (a number), found {}",
+                    Self::describe(&other)
+                ),
+            )),
         }
     }
 
@@ -441,7 +513,13 @@ impl<'a> Parser<'a> {
             return Err(self.error(at, format!("{}s are declared twice", kind.name())));
         }
         if self.allocated {
-            return Err(self.error(at, format!("{}s must be declared before the first T, O or R entry", kind.name())));
+            return Err(self.error(
+                at,
+                format!(
+                    "{}s must be declared before the first T, O or R entry",
+                    kind.name()
+                ),
+            ));
         }
         self.expect_colon(&format!("{}s", kind.name()))?;
         let t = self.peek()?;
@@ -450,12 +528,18 @@ impl<'a> Parser<'a> {
             Tok::Num(v, true) => {
                 self.next()?;
                 if v < 1.0 || v > u32::MAX as f64 / 2.0 {
-                    return Err(self.error(&t, format!("the number of {}s must be positive", kind.name())));
+                    return Err(self.error(
+                        &t,
+                        format!("the number of {}s must be positive", kind.name()),
+                    ));
                 }
                 names = (0..v as u64).map(|i| i.to_string()).collect();
             }
             Tok::Num(..) => {
-                return Err(self.error(&t, format!("the number of {}s must be a whole number", kind.name())));
+                return Err(self.error(
+                    &t,
+                    format!("the number of {}s must be a whole number", kind.name()),
+                ));
             }
             _ => loop {
                 let w = self.peek()?;
@@ -463,10 +547,17 @@ impl<'a> Parser<'a> {
                     Tok::Word(name) if !is_keyword(name) => {
                         self.next()?;
                         if RESERVED.contains(&name) {
-                            return Err(self.error(&w, format!("`{name}` is a reserved word and cannot name a {}", kind.name())));
+                            return Err(self.error(
+                                &w,
+                                format!(
+                                    "`{name}` is a reserved word and cannot name a {}",
+                                    kind.name()
+                                ),
+                            ));
                         }
                         if self.names[k].insert(name, names.len() as u32).is_some() {
-                            return Err(self.error(&w, format!("{} `{name}` is declared twice", kind.name())));
+                            return Err(self
+                                .error(&w, format!("{} `{name}` is declared twice", kind.name())));
                         }
                         names.push(name.to_string());
                     }
@@ -476,7 +567,10 @@ impl<'a> Parser<'a> {
         }
         if names.is_empty() {
             let w = self.peek()?;
-            return Err(self.error(&w, format!("expected a count or a list of {} names", kind.name())));
+            return Err(self.error(
+                &w,
+                format!("expected a count or a list of {} names", kind.name()),
+            ));
         }
         match kind {
             Kind::State => self.raw.states = names,
@@ -499,7 +593,10 @@ impl<'a> Parser<'a> {
         if self.declared[kind as usize] {
             Ok(())
         } else {
-            Err(self.error(at, format!("{}s must be declared before this line", kind.name())))
+            Err(self.error(
+                at,
+                format!("{}s must be declared before this line", kind.name()),
+            ))
         }
     }
 
@@ -517,19 +614,38 @@ impl<'a> Parser<'a> {
                 if (v as usize) < n {
                     Ok(Spec::One(v as u32))
                 } else {
-                    Err(self.error(t, format!("{} {v} is out of range (there are {n}, numbered from 0)", kind.name())))
+                    Err(self.error(
+                        t,
+                        format!(
+                            "{} {v} is out of range (there are {n}, numbered from 0)",
+                            kind.name()
+                        ),
+                    ))
                 }
             }
             Tok::Word(w) if !is_keyword(w) => {
                 if let Some(&i) = self.names[kind as usize].get(w) {
                     Ok(Spec::One(i))
                 } else if self.names[kind as usize].is_empty() {
-                    Err(self.error(t, format!("{}s were declared by count, so `{w}` is not one of them", kind.name())))
+                    Err(self.error(
+                        t,
+                        format!(
+                            "{}s were declared by count, so `{w}` is not one of them",
+                            kind.name()
+                        ),
+                    ))
                 } else {
                     Err(self.error(t, format!("unknown {} `{w}`", kind.name())))
                 }
             }
-            other => Err(self.error(t, format!("expected {} (a name, a number or `*`), found {}", kind.name(), Self::describe(&other)))),
+            other => Err(self.error(
+                t,
+                format!(
+                    "expected {} (a name, a number or `*`), found {}",
+                    kind.name(),
+                    Self::describe(&other)
+                ),
+            )),
         }
     }
 
@@ -561,14 +677,21 @@ impl<'a> Parser<'a> {
                 other => {
                     return Err(self.error(
                         &t,
-                        format!("{what} needs {count} numbers, found {} and then {}", out.len(), Self::describe(&other)),
+                        format!(
+                            "{what} needs {count} numbers, found {} and then {}",
+                            out.len(),
+                            Self::describe(&other)
+                        ),
                     ));
                 }
             }
         }
         let t = self.peek()?;
         if let Tok::Num(..) = t.tok {
-            return Err(self.error(&t, format!("{what} has more than the {count} numbers it needs")));
+            return Err(self.error(
+                &t,
+                format!("{what} has more than the {count} numbers it needs"),
+            ));
         }
         Ok(out)
     }
@@ -605,12 +728,22 @@ impl<'a> Parser<'a> {
             Tok::Word("include") => Some(true),
             Tok::Word("exclude") => Some(false),
             other => {
-                return Err(self.error(&t, format!("expected `:`, `include` or `exclude` after `start`, found {}", Self::describe(&other))));
+                return Err(self.error(
+                    &t,
+                    format!(
+                        "expected `:`, `include` or `exclude` after `start`, found {}",
+                        Self::describe(&other)
+                    ),
+                ));
             }
         };
         let mut row: Vec<(u32, f64)> = Vec::new();
         if let Some(include) = mode {
-            self.expect_colon(if include { "start include" } else { "start exclude" })?;
+            self.expect_colon(if include {
+                "start include"
+            } else {
+                "start exclude"
+            })?;
             let mut listed = vec![false; ns];
             let mut any = false;
             loop {
@@ -630,7 +763,9 @@ impl<'a> Parser<'a> {
                 let t = self.peek()?;
                 return Err(self.error(&t, "expected a list of states"));
             }
-            let chosen: Vec<u32> = (0..ns as u32).filter(|&s| listed[s as usize] == include).collect();
+            let chosen: Vec<u32> = (0..ns as u32)
+                .filter(|&s| listed[s as usize] == include)
+                .collect();
             if chosen.is_empty() {
                 return Err(self.error(at, "`start exclude` leaves no state"));
             }
@@ -669,12 +804,21 @@ impl<'a> Parser<'a> {
                     } else {
                         return Err(self.error(
                             &values[0].1,
-                            format!("the start distribution needs {ns} probabilities, found {}", values.len()),
+                            format!(
+                                "the start distribution needs {ns} probabilities, found {}",
+                                values.len()
+                            ),
                         ));
                     }
                 }
                 other => {
-                    return Err(self.error(&t, format!("expected a start distribution, `uniform` or a state, found {}", Self::describe(&other))));
+                    return Err(self.error(
+                        &t,
+                        format!(
+                            "expected a start distribution, `uniform` or a state, found {}",
+                            Self::describe(&other)
+                        ),
+                    ));
                 }
             }
         }
@@ -735,7 +879,11 @@ impl<'a> Parser<'a> {
                 match s2 {
                     Spec::One(j) => set_entry(row, j, p),
                     Spec::All => {
-                        *row = if p == 0.0 { Vec::new() } else { (0..ns as u32).map(|j| (j, p)).collect() };
+                        *row = if p == 0.0 {
+                            Vec::new()
+                        } else {
+                            (0..ns as u32).map(|j| (j, p)).collect()
+                        };
                     }
                 }
                 self.raw.t_pos[ai * ns + si] = pos;
@@ -793,7 +941,11 @@ impl<'a> Parser<'a> {
                 match ob {
                     Spec::One(j) => set_entry(row, j, p),
                     Spec::All => {
-                        *row = if p == 0.0 { Vec::new() } else { (0..no as u32).map(|j| (j, p)).collect() };
+                        *row = if p == 0.0 {
+                            Vec::new()
+                        } else {
+                            (0..no as u32).map(|j| (j, p)).collect()
+                        };
                     }
                 }
                 self.raw.o_pos[ai * ns + si] = pos;
@@ -838,7 +990,10 @@ impl<'a> Parser<'a> {
             // An MDP in this format: only `*` may stand for the observation.
             let t = self.next()?;
             if t.tok != Tok::Star {
-                return Err(self.error(&t, "the model has no observations, so this entry must end in `* value`"));
+                return Err(self.error(
+                    &t,
+                    "the model has no observations, so this entry must end in `* value`",
+                ));
             }
             None
         };
@@ -854,7 +1009,12 @@ impl<'a> Parser<'a> {
 }
 
 fn dense_row(values: &[f64]) -> Vec<(u32, f64)> {
-    values.iter().enumerate().filter(|e| *e.1 != 0.0).map(|(j, &v)| (j as u32, v)).collect()
+    values
+        .iter()
+        .enumerate()
+        .filter(|e| *e.1 != 0.0)
+        .map(|(j, &v)| (j as u32, v))
+        .collect()
 }
 
 #[cfg(test)]
@@ -894,13 +1054,16 @@ R:open-right : tiger-right : * : * -100
     }
 
     fn parse_err(text: &str) -> String {
-        parse(text).err().expect("the text must be rejected").to_string()
+        parse(text).expect_err("the text must be rejected").to_string()
     }
 
     #[test]
     fn tiger_reads_with_every_table() {
         let p = parse(TIGER).unwrap();
-        assert_eq!((p.num_states(), p.num_actions(), p.num_observations()), (2, 3, 2));
+        assert_eq!(
+            (p.num_states(), p.num_actions(), p.num_observations()),
+            (2, 3, 2)
+        );
         assert_eq!(p.discount(), 0.95);
         assert_eq!(p.transition_table(0).get(0, 0), 1.0);
         assert_eq!(p.transition_table(1).get(1, 0), 0.5);
@@ -972,21 +1135,39 @@ R: go : b
 
     #[test]
     fn errors_name_line_and_column() {
-        let e = parse_err("discount: 0.95\nstates: 2\nactions: 1\nobservations: 1\nT: 0 : 2 : 0 1.0\n");
-        assert!(e.starts_with("test.pomdp:5:8: state 2 is out of range"), "{e}");
-        let e = parse_err("discount: 0.95\nstates: a b\nactions: go\nobservations: 1\nT: go : c : a 1.0\n");
+        let e =
+            parse_err("discount: 0.95\nstates: 2\nactions: 1\nobservations: 1\nT: 0 : 2 : 0 1.0\n");
+        assert!(
+            e.starts_with("test.pomdp:5:8: state 2 is out of range"),
+            "{e}"
+        );
+        let e = parse_err(
+            "discount: 0.95\nstates: a b\nactions: go\nobservations: 1\nT: go : c : a 1.0\n",
+        );
         assert!(e.contains("test.pomdp:5:9: unknown state `c`"), "{e}");
-        let e = parse_err("discount: 0.95\nstates: 2\nactions: 1\nobservations: 1\nT: 0\n1 0\n0\nO: 0 uniform");
-        assert!(e.contains("test.pomdp:8:1: this transition matrix needs 4 numbers, found 3"), "{e}");
-        let e = parse_err("discount: 0.95\nstates: 2\nactions: 1\nobservations: 1\nT: 0 : 0 : 0 1.5\n");
+        let e = parse_err(
+            "discount: 0.95\nstates: 2\nactions: 1\nobservations: 1\nT: 0\n1 0\n0\nO: 0 uniform",
+        );
+        assert!(
+            e.contains("test.pomdp:8:1: this transition matrix needs 4 numbers, found 3"),
+            "{e}"
+        );
+        let e =
+            parse_err("discount: 0.95\nstates: 2\nactions: 1\nobservations: 1\nT: 0 : 0 : 0 1.5\n");
         assert!(e.contains("5:14: 1.5 is not a probability"), "{e}");
-        let e = parse_err("discount: 0.95 states: 2 actions: 1 observations: 1 T: 0 : 0 0.5 0.5 0.1");
-        assert!(e.contains("1:70: this transition row has more than the 2 numbers"), "{e}");
+        let e =
+            parse_err("discount: 0.95 states: 2 actions: 1 observations: 1 T: 0 : 0 0.5 0.5 0.1");
+        assert!(
+            e.contains("1:70: this transition row has more than the 2 numbers"),
+            "{e}"
+        );
         let e = parse_err("discount 0.95");
         assert!(e.contains("1:10: expected `:` after `discount`"), "{e}");
         let e = parse_err("states: 2 actions: 1 observations: 1 T: 0 identity O: 0 uniform");
         assert!(e.contains("no `discount:` line"), "{e}");
-        let e = parse_err("discount: 0.9 states: 2 actions: 1 observations: 1 T: 0 identity O: 0 uniform\nfoo");
+        let e = parse_err(
+            "discount: 0.9 states: 2 actions: 1 observations: 1 T: 0 identity O: 0 uniform\nfoo",
+        );
         assert!(e.contains("2:1: expected a declaration"), "{e}");
         let e = parse_err("discount: 0.9 states: a a");
         assert!(e.contains("state `a` is declared twice"), "{e}");
@@ -998,14 +1179,36 @@ R: go : b
     fn rows_that_do_not_sum_to_one_are_named() {
         let text = "discount: 0.9\nstates: a b\nactions: go\nobservations: x\nT: go : a : b 0.5\nT: go : b : b 1\nO: go uniform\n";
         let e = parse_err(text);
-        assert!(e.starts_with("test.pomdp:5:1: T: go : a sums to 0.5 instead of 1"), "{e}");
-        let repaired = parse_pomdp(text, "t", &ModelOptions { repair_rows: true, ..ModelOptions::default() }).unwrap();
+        assert!(
+            e.starts_with("test.pomdp:5:1: T: go : a sums to 0.5 instead of 1"),
+            "{e}"
+        );
+        let repaired = parse_pomdp(
+            text,
+            "t",
+            &ModelOptions {
+                repair_rows: true,
+                ..ModelOptions::default()
+            },
+        )
+        .unwrap();
         assert_eq!(repaired.transition_table(0).get(0, 1), 1.0);
         // An empty row: an error naming the row, or a terminal state when repairing.
         let text = "discount: 0.9\nstates: a b\nactions: go\nobservations: x\nT: go : a : b 1\nO: go uniform\n";
         let e = parse_err(text);
-        assert!(e.contains("T: go : b sums to 0 instead of 1") && e.contains("terminal"), "{e}");
-        let repaired = parse_pomdp(text, "t", &ModelOptions { repair_rows: true, ..ModelOptions::default() }).unwrap();
+        assert!(
+            e.contains("T: go : b sums to 0 instead of 1") && e.contains("terminal"),
+            "{e}"
+        );
+        let repaired = parse_pomdp(
+            text,
+            "t",
+            &ModelOptions {
+                repair_rows: true,
+                ..ModelOptions::default()
+            },
+        )
+        .unwrap();
         assert_eq!(repaired.terminal_rows(), 1);
         // Six-digit rounding is accepted and made exact.
         let p = parse("discount: 0.9 states: 3 actions: 1 observations: 1 T: 0 : 0 0.333333 0.333333 0.333333 T: 0 : 1 : 1 1 T: 0 : 2 : 2 1 O: 0 uniform").unwrap();
@@ -1017,7 +1220,10 @@ R: go : b
         let text = "discount: 0.9 states: 2 actions: 1 T: 0 identity R: 0 : 1 : * : * 1";
         let e = parse_err(text);
         assert!(e.contains("no observations"), "{e}");
-        let opts = ModelOptions { allow_no_observations: true, ..ModelOptions::default() };
+        let opts = ModelOptions {
+            allow_no_observations: true,
+            ..ModelOptions::default()
+        };
         let p = parse_pomdp(text, "m", &opts).unwrap();
         assert_eq!(p.reward(1, 0), 1.0);
         assert_eq!(p.num_observations(), 0);

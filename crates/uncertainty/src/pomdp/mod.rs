@@ -17,6 +17,7 @@ mod backup;
 mod belief;
 mod bounds;
 pub(crate) mod cassandra;
+pub mod draw;
 pub mod examples;
 mod model;
 mod pbvi;
@@ -27,11 +28,15 @@ mod solution;
 
 pub use alpha::{AlphaPolicy, AlphaVector};
 pub use belief::{Belief, BeliefUpdater, MIN_OBSERVATION_PROBABILITY, Successor};
-pub use bounds::{BoundParams, BoundVectors, blind, blind_vectors, fib, fib_vectors, qmdp, qmdp_vectors};
+pub use bounds::{
+    BoundParams, BoundVectors, blind, blind_vectors, fib, fib_vectors, qmdp, qmdp_vectors,
+};
 pub use cassandra::{parse_pomdp, read_pomdp_file};
 pub use model::{ModelOptions, Pomdp, PomdpBuilder};
 pub use pbvi::{PbviParams, PerseusParams, pbvi, perseus};
 pub use pomcp::{Pomcp, PomcpParams, Rollout};
 pub use sarsop::{SarsopParams, SarsopStats, sarsop};
-pub use simulate::{AlphaController, Controller, MonteCarloEstimate, SimulationParams, run_episode, simulate};
+pub use simulate::{
+    AlphaController, Controller, MonteCarloEstimate, SimulationParams, run_episode, simulate,
+};
 pub use solution::{PomdpSolution, TracePoint};

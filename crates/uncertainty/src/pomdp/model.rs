@@ -29,7 +29,11 @@ pub struct ModelOptions {
 
 impl Default for ModelOptions {
     fn default() -> Self {
-        ModelOptions { tolerance: 1e-4, repair_rows: false, allow_no_observations: false }
+        ModelOptions {
+            tolerance: 1e-4,
+            repair_rows: false,
+            allow_no_observations: false,
+        }
     }
 }
 
@@ -140,7 +144,9 @@ impl Pomdp {
     /// When `belief` has a state out of range.
     pub fn with_initial_belief(mut self, belief: Belief) -> Result<Self> {
         if belief.iter().any(|(s, _)| s >= self.num_states()) {
-            return Err(UncertaintyError::InvalidModel("initial belief names a state out of range".into()));
+            return Err(UncertaintyError::InvalidModel(
+                "initial belief names a state out of range".into(),
+            ));
         }
         self.initial = belief;
         Ok(self)
@@ -158,19 +164,29 @@ impl Pomdp {
     }
 
     /// Builds the model from validated raw rows; used by the reader and the builder.
-    pub(crate) fn from_raw(raw: RawPomdp, options: &ModelOptions, rewards: RewardSource<'_>) -> Result<Self> {
+    pub(crate) fn from_raw(
+        raw: RawPomdp,
+        options: &ModelOptions,
+        rewards: RewardSource<'_>,
+    ) -> Result<Self> {
         let ns = raw.states.len();
         let na = raw.actions.len();
         let no = raw.observations.len();
         let file = raw.file.clone();
         if ns == 0 {
-            return Err(UncertaintyError::InvalidModel(format!("{file}: the model has no states")));
+            return Err(UncertaintyError::InvalidModel(format!(
+                "{file}: the model has no states"
+            )));
         }
         if na == 0 {
-            return Err(UncertaintyError::InvalidModel(format!("{file}: the model has no actions")));
+            return Err(UncertaintyError::InvalidModel(format!(
+                "{file}: the model has no actions"
+            )));
         }
         if no == 0 && !options.allow_no_observations {
-            return Err(UncertaintyError::InvalidModel(format!("{file}: the model has no observations")));
+            return Err(UncertaintyError::InvalidModel(format!(
+                "{file}: the model has no observations"
+            )));
         }
         if !(raw.discount > 0.0 && raw.discount <= 1.0) {
             return Err(UncertaintyError::InvalidModel(format!(
@@ -209,7 +225,8 @@ impl Pomdp {
                 for s in 0..ns {
                     let k = a * ns + s;
                     let sum: f64 = o_rows[k].iter().fold(0.0, |acc, e| acc + e.1);
-                    if (sum - 1.0).abs() <= options.tolerance || (options.repair_rows && sum > 0.0) {
+                    if (sum - 1.0).abs() <= options.tolerance || (options.repair_rows && sum > 0.0)
+                    {
                         normalise(&mut o_rows[k], sum);
                     } else {
                         return Err(UncertaintyError::RowSum {
@@ -241,11 +258,13 @@ impl Pomdp {
         }
         let initial = Belief::from_pairs(start)?;
         let mut t_iter = t_rows.into_iter();
-        let transitions: Vec<SparseMatrix> =
-            (0..na).map(|_| SparseMatrix::from_rows(ns, t_iter.by_ref().take(ns))).collect();
+        let transitions: Vec<SparseMatrix> = (0..na)
+            .map(|_| SparseMatrix::from_rows(ns, t_iter.by_ref().take(ns)))
+            .collect();
         let mut o_iter = o_rows.into_iter();
-        let observation_tables: Vec<SparseMatrix> =
-            (0..na).map(|_| SparseMatrix::from_rows(no.max(1), o_iter.by_ref().take(ns))).collect();
+        let observation_tables: Vec<SparseMatrix> = (0..na)
+            .map(|_| SparseMatrix::from_rows(no.max(1), o_iter.by_ref().take(ns)))
+            .collect();
         let mut rewards = match rewards {
             RewardSource::Dense(r) => r,
             RewardSource::Rules(rules) => rules.expected(ns, na, &transitions, &observation_tables),
@@ -391,7 +410,9 @@ impl PomdpBuilder {
     fn check(&mut self, what: &str, index: usize, len: usize) -> bool {
         if index >= len {
             if self.error.is_none() {
-                self.error = Some(format!("{what} index {index} out of range (there are {len})"));
+                self.error = Some(format!(
+                    "{what} index {index} out of range (there are {len})"
+                ));
             }
             false
         } else {
@@ -402,9 +423,13 @@ impl PomdpBuilder {
     /// Sets `T(s, a, s') = p`.
     pub fn transition(&mut self, s: usize, a: usize, next: usize, p: f64) -> &mut Self {
         let (ns, na) = (self.raw.states.len(), self.raw.actions.len());
-        if self.check("state", s, ns) && self.check("action", a, na) && self.check("state", next, ns) {
+        if self.check("state", s, ns)
+            && self.check("action", a, na)
+            && self.check("state", next, ns)
+        {
             if !(0.0..=1.0).contains(&p) {
-                self.error.get_or_insert(format!("T({s}, {a}, {next}) = {p} is not a probability"));
+                self.error
+                    .get_or_insert(format!("T({s}, {a}, {next}) = {p} is not a probability"));
             }
             set_entry(&mut self.raw.t[a * ns + s], next as u32, p);
         }
@@ -413,10 +438,18 @@ impl PomdpBuilder {
 
     /// Sets `O(a, s', o) = p`.
     pub fn observation(&mut self, a: usize, next: usize, o: usize, p: f64) -> &mut Self {
-        let (ns, na, no) = (self.raw.states.len(), self.raw.actions.len(), self.raw.observations.len());
-        if self.check("action", a, na) && self.check("state", next, ns) && self.check("observation", o, no) {
+        let (ns, na, no) = (
+            self.raw.states.len(),
+            self.raw.actions.len(),
+            self.raw.observations.len(),
+        );
+        if self.check("action", a, na)
+            && self.check("state", next, ns)
+            && self.check("observation", o, no)
+        {
             if !(0.0..=1.0).contains(&p) {
-                self.error.get_or_insert(format!("O({a}, {next}, {o}) = {p} is not a probability"));
+                self.error
+                    .get_or_insert(format!("O({a}, {next}, {o}) = {p} is not a probability"));
             }
             set_entry(&mut self.raw.o[a * ns + next], o as u32, p);
         }
@@ -454,6 +487,10 @@ impl PomdpBuilder {
         if let Some(e) = &self.error {
             return Err(UncertaintyError::InvalidModel(e.clone()));
         }
-        Pomdp::from_raw(self.raw.clone(), &self.options, RewardSource::Dense(self.rewards.clone()))
+        Pomdp::from_raw(
+            self.raw.clone(),
+            &self.options,
+            RewardSource::Dense(self.rewards.clone()),
+        )
     }
 }

@@ -6,11 +6,13 @@ use crate::pomdp::backup::{PointBackup, best_at};
 use crate::pomdp::bounds::{BoundParams, blind_vectors};
 use crate::pomdp::simulate::sample_row;
 use crate::pomdp::solution::require_discount;
-use crate::pomdp::{AlphaPolicy, AlphaVector, Belief, BeliefUpdater, Pomdp, PomdpSolution, TracePoint};
+use crate::pomdp::{
+    AlphaPolicy, AlphaVector, Belief, BeliefUpdater, Pomdp, PomdpSolution, TracePoint,
+};
 use rand::{Rng, RngExt};
 
 /// Parameters of [`pbvi`].
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug)]
 pub struct PbviParams {
     /// Stops after this time or this many belief-set expansions.
     pub budget: Budget,
@@ -28,13 +30,21 @@ impl Default for PbviParams {
             budget: Budget::iterations(8),
             backups_per_expansion: 10,
             max_beliefs: 1000,
-            init: BoundParams { tolerance: 1e-4, max_iterations: 10_000 },
+            init: BoundParams {
+                tolerance: 1e-4,
+                max_iterations: 10_000,
+            },
         }
     }
 }
 
 fn blind_set(pomdp: &Pomdp, params: &BoundParams) -> Vec<AlphaVector> {
-    blind_vectors(pomdp, params).vectors.into_iter().enumerate().map(|(action, values)| AlphaVector { action, values }).collect()
+    blind_vectors(pomdp, params)
+        .vectors
+        .into_iter()
+        .enumerate()
+        .map(|(action, values)| AlphaVector { action, values })
+        .collect()
 }
 
 /// Draws a successor belief of `b` under `a` by simulating one step from a sampled state.
@@ -87,7 +97,11 @@ fn dedup(gamma: &mut Vec<AlphaVector>) {
 ///
 /// # Errors
 /// A model with discount 1.
-pub fn pbvi<R: Rng + ?Sized>(pomdp: &Pomdp, params: &PbviParams, rng: &mut R) -> Result<PomdpSolution> {
+pub fn pbvi<R: Rng + ?Sized>(
+    pomdp: &Pomdp,
+    params: &PbviParams,
+    rng: &mut R,
+) -> Result<PomdpSolution> {
     require_discount(pomdp)?;
     let clock = Clock::start(params.budget);
     let mut gamma = blind_set(pomdp, &params.init);
@@ -139,8 +153,14 @@ pub fn pbvi<R: Rng + ?Sized>(pomdp: &Pomdp, params: &PbviParams, rng: &mut R) ->
             for b in &beliefs {
                 let mut best: Option<(f64, Belief)> = None;
                 for a in 0..pomdp.num_actions() {
-                    let Some(c) = sample_successor(pomdp, &mut updater, b, a, rng) else { continue };
-                    let d = beliefs.iter().chain(added.iter()).map(|x: &Belief| x.l1_distance(&c)).fold(f64::INFINITY, f64::min);
+                    let Some(c) = sample_successor(pomdp, &mut updater, b, a, rng) else {
+                        continue;
+                    };
+                    let d = beliefs
+                        .iter()
+                        .chain(added.iter())
+                        .map(|x: &Belief| x.l1_distance(&c))
+                        .fold(f64::INFINITY, f64::min);
                     if d > 1e-9 && best.as_ref().is_none_or(|(bd, _)| d > *bd) {
                         best = Some((d, c));
                     }
@@ -157,7 +177,13 @@ pub fn pbvi<R: Rng + ?Sized>(pomdp: &Pomdp, params: &PbviParams, rng: &mut R) ->
     }
     let lb = lower_at(&gamma, &b0);
     let time_s = clock.elapsed_s();
-    trace.push(TracePoint { time_s, lower_bound: Some(lb), upper_bound: None, iterations: expansions, vectors: gamma.len() });
+    trace.push(TracePoint {
+        time_s,
+        lower_bound: Some(lb),
+        upper_bound: None,
+        iterations: expansions,
+        vectors: gamma.len(),
+    });
     Ok(PomdpSolution {
         solver: "pbvi",
         policy: AlphaPolicy::new(gamma),
@@ -171,7 +197,7 @@ pub fn pbvi<R: Rng + ?Sized>(pomdp: &Pomdp, params: &PbviParams, rng: &mut R) ->
 }
 
 /// Parameters of [`perseus`].
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug)]
 pub struct PerseusParams {
     /// Stops after this time or this many backup stages.
     pub budget: Budget,
@@ -192,7 +218,10 @@ impl Default for PerseusParams {
             beliefs: 1000,
             walk_length: 50,
             tolerance: 1e-6,
-            init: BoundParams { tolerance: 1e-4, max_iterations: 10_000 },
+            init: BoundParams {
+                tolerance: 1e-4,
+                max_iterations: 10_000,
+            },
         }
     }
 }
@@ -215,7 +244,11 @@ impl Default for PerseusParams {
 ///
 /// # Errors
 /// A model with discount 1.
-pub fn perseus<R: Rng + ?Sized>(pomdp: &Pomdp, params: &PerseusParams, rng: &mut R) -> Result<PomdpSolution> {
+pub fn perseus<R: Rng + ?Sized>(
+    pomdp: &Pomdp,
+    params: &PerseusParams,
+    rng: &mut R,
+) -> Result<PomdpSolution> {
     require_discount(pomdp)?;
     let clock = Clock::start(params.budget);
     let mut gamma = blind_set(pomdp, &params.init);
@@ -281,7 +314,11 @@ pub fn perseus<R: Rng + ?Sized>(pomdp: &Pomdp, params: &PerseusParams, rng: &mut
             }
         }
         dedup(&mut next);
-        let gain = beliefs.iter().zip(&values).map(|(b, v)| lower_at(&next, b) - v).fold(0.0, f64::max);
+        let gain = beliefs
+            .iter()
+            .zip(&values)
+            .map(|(b, v)| lower_at(&next, b) - v)
+            .fold(0.0, f64::max);
         gamma = next;
         trace.push(TracePoint {
             time_s: clock.elapsed_s(),
@@ -318,18 +355,42 @@ mod tests {
     fn pbvi_and_perseus_climb_towards_the_tiger_value_from_below() {
         let p = tiger();
         let v_star = 19.3711;
-        let s = pbvi(&p, &PbviParams { budget: Budget::iterations(20), ..Default::default() }, &mut seeded_rng(2)).unwrap();
+        let s = pbvi(
+            &p,
+            &PbviParams {
+                budget: Budget::iterations(20),
+                ..Default::default()
+            },
+            &mut seeded_rng(2),
+        )
+        .unwrap();
         let lb = s.lower_bound.unwrap();
         assert!(lb <= v_star + 1e-3 && lb > 19.0, "pbvi {lb}");
         let bounds: Vec<f64> = s.trace.iter().map(|t| t.lower_bound.unwrap()).collect();
         assert!(bounds.windows(2).all(|w| w[1] >= w[0] - 1e-9), "{bounds:?}");
-        let s = perseus(&p, &PerseusParams { budget: Budget::iterations(400), beliefs: 200, ..Default::default() }, &mut seeded_rng(2))
-            .unwrap();
+        let s = perseus(
+            &p,
+            &PerseusParams {
+                budget: Budget::iterations(400),
+                beliefs: 200,
+                ..Default::default()
+            },
+            &mut seeded_rng(2),
+        )
+        .unwrap();
         let lb = s.lower_bound.unwrap();
         assert!(lb <= v_star + 1e-3 && lb > 19.0, "perseus {lb}");
         // Reproducible.
-        let again = perseus(&p, &PerseusParams { budget: Budget::iterations(400), beliefs: 200, ..Default::default() }, &mut seeded_rng(2))
-            .unwrap();
+        let again = perseus(
+            &p,
+            &PerseusParams {
+                budget: Budget::iterations(400),
+                beliefs: 200,
+                ..Default::default()
+            },
+            &mut seeded_rng(2),
+        )
+        .unwrap();
         assert_eq!(again.lower_bound, s.lower_bound);
     }
 }

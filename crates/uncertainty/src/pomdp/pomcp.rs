@@ -121,19 +121,28 @@ impl<'p> Pomcp<'p> {
     pub fn new(pomdp: &'p Pomdp, params: PomcpParams) -> Self {
         let (lo, hi) = pomdp.reward_range();
         let c = params.exploration.unwrap_or((hi - lo).max(1e-9));
-        let bound = BoundParams { tolerance: 1e-6, max_iterations: 100_000 };
+        let bound = BoundParams {
+            tolerance: 1e-6,
+            max_iterations: 100_000,
+        };
         let (blind, mdp) = match params.rollout {
-            Rollout::Blind if pomdp.discount() < 1.0 => (blind_vectors(pomdp, &bound).vectors, Vec::new()),
+            Rollout::Blind if pomdp.discount() < 1.0 => {
+                (blind_vectors(pomdp, &bound).vectors, Vec::new())
+            }
             Rollout::Mdp if pomdp.discount() < 1.0 => {
                 let q = qmdp_vectors(pomdp, &bound).vectors;
-                let v = (0..pomdp.num_states()).map(|s| q.iter().map(|qa| qa[s]).fold(f64::NEG_INFINITY, f64::max)).collect();
+                let v = (0..pomdp.num_states())
+                    .map(|s| q.iter().map(|qa| qa[s]).fold(f64::NEG_INFINITY, f64::max))
+                    .collect();
                 (Vec::new(), v)
             }
             _ => (Vec::new(), Vec::new()),
         };
         let gamma = pomdp.discount();
         let mut depth_limit = 0;
-        while depth_limit < params.max_depth && gamma.powi(depth_limit as i32) >= params.horizon_epsilon {
+        while depth_limit < params.max_depth
+            && gamma.powi(depth_limit as i32) >= params.horizon_epsilon
+        {
             depth_limit += 1;
         }
         let mut p = Pomcp {
@@ -156,7 +165,11 @@ impl<'p> Pomcp<'p> {
     }
 
     fn new_node(&mut self) -> u32 {
-        self.nodes.push(HistoryNode { visits: 0, particles: Vec::new(), actions: Vec::new() });
+        self.nodes.push(HistoryNode {
+            visits: 0,
+            particles: Vec::new(),
+            actions: Vec::new(),
+        });
         (self.nodes.len() - 1) as u32
     }
 
@@ -218,8 +231,13 @@ impl<'p> Pomcp<'p> {
         }
         let na = self.pomdp.num_actions();
         if self.nodes[h as usize].actions.is_empty() {
-            self.nodes[h as usize].actions =
-                (0..na).map(|_| ActionNode { visits: 0, value: 0.0, children: Vec::new() }).collect();
+            self.nodes[h as usize].actions = (0..na)
+                .map(|_| ActionNode {
+                    visits: 0,
+                    value: 0.0,
+                    children: Vec::new(),
+                })
+                .collect();
             self.add_particle(h, depth, s, rng);
             self.nodes[h as usize].visits += 1;
             return self.rollout(s, depth, rng);
@@ -229,7 +247,11 @@ impl<'p> Pomcp<'p> {
         let mut a = 0;
         let mut best = f64::NEG_INFINITY;
         for (i, an) in node.actions.iter().enumerate() {
-            let u = if an.visits == 0 { f64::INFINITY } else { an.value + self.c * (log_n / an.visits as f64).sqrt() };
+            let u = if an.visits == 0 {
+                f64::INFINITY
+            } else {
+                an.value + self.c * (log_n / an.visits as f64).sqrt()
+            };
             if u > best {
                 best = u;
                 a = i;
@@ -239,11 +261,17 @@ impl<'p> Pomcp<'p> {
         let ret = match self.step(s, a, rng) {
             None => r,
             Some((s2, o)) => {
-                let child = match self.nodes[h as usize].actions[a].children.iter().find(|c| c.0 as usize == o) {
+                let child = match self.nodes[h as usize].actions[a]
+                    .children
+                    .iter()
+                    .find(|c| c.0 as usize == o)
+                {
                     Some(&(_, c)) => c,
                     None => {
                         let c = self.new_node();
-                        self.nodes[h as usize].actions[a].children.push((o as u32, c));
+                        self.nodes[h as usize].actions[a]
+                            .children
+                            .push((o as u32, c));
                         c
                     }
                 };
@@ -282,7 +310,11 @@ impl<'p> Pomcp<'p> {
                 }
             }
         }
-        let need = if self.nodes[root].particles.is_empty() { self.params.particles } else { self.params.min_particles };
+        let need = if self.nodes[root].particles.is_empty() {
+            self.params.particles
+        } else {
+            self.params.min_particles
+        };
         while self.nodes[root].particles.len() < need.max(1) && self.belief.support_len() > 0 {
             let s = self.belief.sample_state(rng);
             self.nodes[root].particles.push(s as u32);
@@ -292,7 +324,11 @@ impl<'p> Pomcp<'p> {
     /// The mean return of each action at the root after the last decision (`None` for
     /// actions never tried).
     pub fn root_values(&self) -> Vec<Option<f64>> {
-        self.nodes[self.root as usize].actions.iter().map(|a| (a.visits > 0).then_some(a.value)).collect()
+        self.nodes[self.root as usize]
+            .actions
+            .iter()
+            .map(|a| (a.visits > 0).then_some(a.value))
+            .collect()
     }
 }
 
@@ -341,14 +377,19 @@ impl Controller for Pomcp<'_> {
     }
 
     fn observe(&mut self, pomdp: &Pomdp, action: usize, observation: usize) {
-        if let Some((b, _)) = self.updater.update(pomdp, &self.belief, action, observation) {
+        if let Some((b, _)) = self
+            .updater
+            .update(pomdp, &self.belief, action, observation)
+        {
             self.belief = b;
         }
         let old = self.root;
-        let child = self.nodes[old as usize]
-            .actions
-            .get(action)
-            .and_then(|an| an.children.iter().find(|c| c.0 as usize == observation).map(|c| c.1));
+        let child = self.nodes[old as usize].actions.get(action).and_then(|an| {
+            an.children
+                .iter()
+                .find(|c| c.0 as usize == observation)
+                .map(|c| c.1)
+        });
         self.root = match child {
             Some(c) => c,
             None => self.new_node(),

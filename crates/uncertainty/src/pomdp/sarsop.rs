@@ -35,11 +35,13 @@ use crate::budget::{Budget, Clock};
 use crate::error::Result;
 use crate::pomdp::bounds::{BoundParams, blind_vectors, fib_vectors};
 use crate::pomdp::solution::require_discount;
-use crate::pomdp::{AlphaPolicy, AlphaVector, Belief, BeliefUpdater, Pomdp, PomdpSolution, Successor, TracePoint};
+use crate::pomdp::{
+    AlphaPolicy, AlphaVector, Belief, BeliefUpdater, Pomdp, PomdpSolution, Successor, TracePoint,
+};
 use std::collections::HashMap;
 
 /// Parameters of [`sarsop`].
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug)]
 pub struct SarsopParams {
     /// Stops after this time or this many trials.
     pub budget: Budget,
@@ -66,7 +68,10 @@ impl Default for SarsopParams {
             improvement_factor: 0.5,
             deep_sampling: true,
             max_depth: 1000,
-            init: BoundParams { tolerance: 1e-5, max_iterations: 100_000 },
+            init: BoundParams {
+                tolerance: 1e-5,
+                max_iterations: 100_000,
+            },
             trace_interval_s: 0.05,
         }
     }
@@ -237,10 +242,15 @@ impl<'p> Solver<'p> {
         let blind = blind_vectors(pomdp, &params.init);
         let fib = fib_vectors(pomdp, &params.init).vectors;
         let ns = pomdp.num_states();
-        let corner: Vec<f64> = (0..ns).map(|s| fib.iter().map(|v| v[s]).fold(f64::NEG_INFINITY, f64::max)).collect();
+        let corner: Vec<f64> = (0..ns)
+            .map(|s| fib.iter().map(|v| v[s]).fold(f64::NEG_INFINITY, f64::max))
+            .collect();
         let lo = corner.iter().copied().fold(f64::INFINITY, f64::min);
         let hi = corner.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-        let mut alphas = AlphaSet { slots: Vec::new(), live: Vec::new() };
+        let mut alphas = AlphaSet {
+            slots: Vec::new(),
+            live: Vec::new(),
+        };
         for (a, v) in blind.vectors.into_iter().enumerate() {
             alphas.push(a, v.into_boxed_slice());
         }
@@ -250,7 +260,14 @@ impl<'p> Solver<'p> {
             nodes: Vec::new(),
             index: HashMap::new(),
             alphas,
-            points: PointSet { start: vec![0], states: Vec::new(), probs: Vec::new(), delta: Vec::new(), alive: Vec::new(), live: Vec::new() },
+            points: PointSet {
+                start: vec![0],
+                states: Vec::new(),
+                probs: Vec::new(),
+                delta: Vec::new(),
+                alive: Vec::new(),
+                live: Vec::new(),
+            },
             corner,
             fib,
             bins: Bins::new(lo, hi, (ns as f64).log2()),
@@ -280,7 +297,11 @@ impl<'p> Solver<'p> {
         }
         let id = self.nodes.len() as u32;
         let corner_dot = b.dot(&self.corner);
-        let fib = self.fib.iter().map(|v| b.dot(v)).fold(f64::NEG_INFINITY, f64::max);
+        let fib = self
+            .fib
+            .iter()
+            .map(|v| b.dot(v))
+            .fold(f64::NEG_INFINITY, f64::max);
         self.nodes.push(Node {
             belief: b,
             corner_dot,
@@ -313,7 +334,11 @@ impl<'p> Solver<'p> {
             n.lb_seen = NONE;
         }
         let live = &self.alphas.live;
-        let from = if n.lb_seen == NONE { 0 } else { live.partition_point(|&a| a <= n.lb_seen) };
+        let from = if n.lb_seen == NONE {
+            0
+        } else {
+            live.partition_point(|&a| a <= n.lb_seen)
+        };
         if from < live.len() {
             for &a in &live[from..] {
                 let v = n.belief.dot(self.alphas.values(a));
@@ -325,7 +350,11 @@ impl<'p> Solver<'p> {
             n.lb_seen = *live.last().unwrap();
         }
         let live = &self.points.live;
-        let from = if n.ub_seen == NONE { 0 } else { live.partition_point(|&p| p <= n.ub_seen) };
+        let from = if n.ub_seen == NONE {
+            0
+        } else {
+            live.partition_point(|&p| p <= n.ub_seen)
+        };
         if from < live.len() {
             for (&s, &p) in n.belief.states().iter().zip(n.belief.probs()) {
                 self.dense[s as usize] = p;
@@ -363,7 +392,11 @@ impl<'p> Solver<'p> {
             let mut outcomes = Vec::with_capacity(succ.len());
             for s in succ.drain(..) {
                 let child = self.node(s.belief);
-                outcomes.push(Outcome { prob: s.probability, obs: s.observation as u32, child });
+                outcomes.push(Outcome {
+                    prob: s.probability,
+                    obs: s.observation as u32,
+                    child,
+                });
             }
             self.successors = succ;
             edges.push(ActionEdge {
@@ -575,20 +608,28 @@ impl<'p> Solver<'p> {
                 }
             }
             let chosen = &edge.outcomes[o_star];
-            let max_q_lb = actions.iter().map(|e| e.q_lb).fold(f64::NEG_INFINITY, f64::max);
-            let cur_target_lb = if depth == 0 { max_q_lb } else { max_q_lb.max(target_lb) };
+            let max_q_lb = actions
+                .iter()
+                .map(|e| e.q_lb)
+                .fold(f64::NEG_INFINITY, f64::max);
+            let cur_target_lb = if depth == 0 {
+                max_q_lb
+            } else {
+                max_q_lb.max(target_lb)
+            };
             let mut proceed = false;
             if self.params.deep_sampling {
-                let predicted = edge.reward + self.gamma * (other_lb + chosen.prob * self.predict(chosen.child));
+                let predicted = edge.reward
+                    + self.gamma * (other_lb + chosen.prob * self.predict(chosen.child));
                 proceed = predicted > cur_target_lb;
             }
-            if !proceed {
-                if excess <= 0.0 || edge.q_ub <= cur_target_ub {
-                    break;
-                }
+            if !proceed && (excess <= 0.0 || edge.q_ub <= cur_target_ub) {
+                break;
             }
-            let next_target_ub = ((cur_target_ub - edge.reward) / self.gamma - other_ub) / chosen.prob;
-            let next_target_lb = ((cur_target_lb - edge.reward) / self.gamma - other_lb) / chosen.prob;
+            let next_target_ub =
+                ((cur_target_ub - edge.reward) / self.gamma - other_ub) / chosen.prob;
+            let next_target_lb =
+                ((cur_target_lb - edge.reward) / self.gamma - other_lb) / chosen.prob;
             let child = chosen.child;
             path.push(id);
             id = child;
@@ -615,7 +656,7 @@ impl<'p> Solver<'p> {
     fn prune_alphas(&mut self) {
         let mut used = vec![false; self.alphas.slots.len()];
         for id in 0..self.nodes.len() as u32 {
-            if self.nodes[id as usize].actions.is_none() {
+            if id != 0 && self.nodes[id as usize].actions.is_none() {
                 continue;
             }
             self.refresh(id);
@@ -640,7 +681,10 @@ impl<'p> Solver<'p> {
     fn prune_points(&mut self) {
         let live = self.points.live.clone();
         for &p in &live {
-            let (a, b) = (self.points.start[p as usize], self.points.start[p as usize + 1]);
+            let (a, b) = (
+                self.points.start[p as usize],
+                self.points.start[p as usize + 1],
+            );
             for k in a..b {
                 self.dense[self.points.states[k] as usize] = self.points.probs[k];
             }
@@ -673,7 +717,10 @@ impl<'p> Solver<'p> {
                 .iter()
                 .map(|&id| {
                     let (a, v) = self.alphas.slots[id as usize].as_ref().unwrap();
-                    AlphaVector { action: *a as usize, values: v.to_vec() }
+                    AlphaVector {
+                        action: *a as usize,
+                        values: v.to_vec(),
+                    }
                 })
                 .collect(),
         )
@@ -748,10 +795,22 @@ pub fn sarsop(pomdp: &Pomdp, params: &SarsopParams) -> Result<(PomdpSolution, Sa
             });
         }
     }
+    // The returned policy keeps only vectors that are the best somewhere in the tree.
+    s.prune_alphas();
     let time_s = clock.elapsed_s();
     let (lb, ub) = (s.nodes[0].lb, s.nodes[0].ub);
-    trace.push(TracePoint { time_s, lower_bound: Some(lb), upper_bound: Some(ub), iterations: trials, vectors: s.alphas.live.len() });
-    let stats = SarsopStats { backups: s.backups, beliefs: s.nodes.len(), points: s.points.live.len() };
+    trace.push(TracePoint {
+        time_s,
+        lower_bound: Some(lb),
+        upper_bound: Some(ub),
+        iterations: trials,
+        vectors: s.alphas.live.len(),
+    });
+    let stats = SarsopStats {
+        backups: s.backups,
+        beliefs: s.nodes.len(),
+        points: s.points.live.len(),
+    };
     Ok((
         PomdpSolution {
             solver: "sarsop",

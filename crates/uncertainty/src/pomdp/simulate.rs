@@ -26,7 +26,11 @@ pub struct AlphaController<'p> {
 impl<'p> AlphaController<'p> {
     /// A controller for `pomdp` following `policy`.
     pub fn new(pomdp: &Pomdp, policy: &'p AlphaPolicy) -> Self {
-        AlphaController { policy, belief: pomdp.initial_belief().clone(), updater: BeliefUpdater::new(pomdp) }
+        AlphaController {
+            policy,
+            belief: pomdp.initial_belief().clone(),
+            updater: BeliefUpdater::new(pomdp),
+        }
     }
     /// The current belief.
     pub fn belief(&self) -> &Belief {
@@ -44,7 +48,10 @@ impl Controller for AlphaController<'_> {
     fn observe(&mut self, pomdp: &Pomdp, action: usize, observation: usize) {
         // An observation the model calls impossible cannot come from the simulator; keep
         // the belief if it ever does (a model read with repaired rows).
-        if let Some((b, _)) = self.updater.update(pomdp, &self.belief, action, observation) {
+        if let Some((b, _)) = self
+            .updater
+            .update(pomdp, &self.belief, action, observation)
+        {
             self.belief = b;
         }
     }
@@ -64,7 +71,11 @@ pub struct SimulationParams {
 
 impl Default for SimulationParams {
     fn default() -> Self {
-        SimulationParams { runs: 1000, steps: 100, seed: 1 }
+        SimulationParams {
+            runs: 1000,
+            steps: 100,
+            seed: 1,
+        }
     }
 }
 
@@ -90,11 +101,30 @@ impl MonteCarloEstimate {
     /// Summary statistics of `returns`.
     pub fn from_returns(returns: Vec<f64>, steps: usize) -> Self {
         let n = returns.len();
-        let mean = if n == 0 { 0.0 } else { returns.iter().sum::<f64>() / n as f64 };
-        let var = if n < 2 { 0.0 } else { returns.iter().map(|r| (r - mean).powi(2)).sum::<f64>() / (n - 1) as f64 };
+        let mean = if n == 0 {
+            0.0
+        } else {
+            returns.iter().sum::<f64>() / n as f64
+        };
+        let var = if n < 2 {
+            0.0
+        } else {
+            returns.iter().map(|r| (r - mean).powi(2)).sum::<f64>() / (n - 1) as f64
+        };
         let std_dev = var.sqrt();
-        let ci95 = if n == 0 { 0.0 } else { 1.96 * std_dev / (n as f64).sqrt() };
-        MonteCarloEstimate { mean, ci95, std_dev, runs: n, steps, returns }
+        let ci95 = if n == 0 {
+            0.0
+        } else {
+            1.96 * std_dev / (n as f64).sqrt()
+        };
+        MonteCarloEstimate {
+            mean,
+            ci95,
+            std_dev,
+            runs: n,
+            steps,
+            returns,
+        }
     }
 
     /// Whether `x` lies in `[mean − ci95, mean + ci95]`.
@@ -105,7 +135,8 @@ impl MonteCarloEstimate {
 
 /// Mixes a seed with a run index and a stream number (SplitMix64 finaliser).
 pub(crate) fn stream_seed(seed: u64, run: u64, stream: u64) -> u64 {
-    let mut z = seed ^ run.wrapping_mul(0x9e37_79b9_7f4a_7c15) ^ stream.wrapping_mul(0xd1b5_4a32_d192_ed03);
+    let mut z =
+        seed ^ run.wrapping_mul(0x9e37_79b9_7f4a_7c15) ^ stream.wrapping_mul(0xd1b5_4a32_d192_ed03);
     z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
     z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
     z ^ (z >> 31)
@@ -147,9 +178,13 @@ pub fn run_episode<C: Controller, R1: Rng + ?Sized, R2: Rng + ?Sized>(
         total += discount * pomdp.reward(s, a);
         discount *= gamma;
         let (idx, val) = pomdp.transition_table(a).row(s);
-        let Some(next) = sample_row(idx, val, world) else { break };
+        let Some(next) = sample_row(idx, val, world) else {
+            break;
+        };
         let (oidx, oval) = pomdp.observation_table(a).row(next);
-        let Some(o) = sample_row(oidx, oval, world) else { break };
+        let Some(o) = sample_row(oidx, oval, world) else {
+            break;
+        };
         controller.observe(pomdp, a, o);
         s = next;
     }
@@ -165,12 +200,22 @@ pub fn run_episode<C: Controller, R1: Rng + ?Sized, R2: Rng + ?Sized>(
 ///
 /// # Complexity
 /// `runs × steps` steps of the world plus the controller's own cost.
-pub fn simulate<C: Controller>(pomdp: &Pomdp, controller: &mut C, params: &SimulationParams) -> MonteCarloEstimate {
+pub fn simulate<C: Controller>(
+    pomdp: &Pomdp,
+    controller: &mut C,
+    params: &SimulationParams,
+) -> MonteCarloEstimate {
     let mut returns = Vec::with_capacity(params.runs);
     for run in 0..params.runs as u64 {
         let mut world = seeded_rng(stream_seed(params.seed, run, 0));
         let mut own = seeded_rng(stream_seed(params.seed, run, 1));
-        returns.push(run_episode(pomdp, controller, params.steps, &mut world, &mut own));
+        returns.push(run_episode(
+            pomdp,
+            controller,
+            params.steps,
+            &mut world,
+            &mut own,
+        ));
     }
     MonteCarloEstimate::from_returns(returns, params.steps)
 }
@@ -184,13 +229,32 @@ mod tests {
     #[test]
     fn always_listening_earns_its_exact_value() {
         let p = tiger();
-        let listen = AlphaPolicy::new(vec![AlphaVector { action: 0, values: vec![-20.0, -20.0] }]);
+        let listen = AlphaPolicy::new(vec![AlphaVector {
+            action: 0,
+            values: vec![-20.0, -20.0],
+        }]);
         let mut c = AlphaController::new(&p, &listen);
-        let est = simulate(&p, &mut c, &SimulationParams { runs: 20, steps: 50, seed: 4 });
+        let est = simulate(
+            &p,
+            &mut c,
+            &SimulationParams {
+                runs: 20,
+                steps: 50,
+                seed: 4,
+            },
+        );
         let want = -(1.0 - 0.95f64.powi(50)) / 0.05;
         assert!((est.mean - want).abs() < 1e-9);
         assert!(est.ci95 < 1e-9);
-        let again = simulate(&p, &mut c, &SimulationParams { runs: 20, steps: 50, seed: 4 });
+        let again = simulate(
+            &p,
+            &mut c,
+            &SimulationParams {
+                runs: 20,
+                steps: 50,
+                seed: 4,
+            },
+        );
         assert_eq!(est, again);
     }
 
