@@ -115,28 +115,52 @@ fn thread_cpu() -> Option<f64> {
 }
 
 /// One pass over all scenarios: (wall seconds, CPU seconds of this thread).
-fn run_pass(algo: &str, grid: &Grid, peer: &PeerGrid, searcher: &mut GridSearcher, scens: &[Scenario], out: &mut Vec<Outcome>) -> (f64, f64) {
+fn run_pass(
+    algo: &str,
+    grid: &Grid,
+    peer: &PeerGrid,
+    searcher: &mut GridSearcher,
+    scens: &[Scenario],
+    out: &mut Vec<Outcome>,
+) -> (f64, f64) {
     out.clear();
     out.reserve(scens.len());
     let c0 = thread_cpu();
     let t0 = Instant::now();
     match algo {
         "astar" | "dijkstra" => {
-            let h = if algo == "astar" { Heuristic::Octile } else { Heuristic::Zero };
+            let h = if algo == "astar" {
+                Heuristic::Octile
+            } else {
+                Heuristic::Zero
+            };
             for s in scens {
-                let r = searcher.astar(grid, s.start, s.goal, Connectivity::Eight, h, 1.0).expect("checked scenario");
-                out.push(Outcome { length: r.cost(), expansions: Some(r.expansions) });
+                let r = searcher
+                    .astar(grid, s.start, s.goal, Connectivity::Eight, h, 1.0)
+                    .expect("checked scenario");
+                out.push(Outcome {
+                    length: r.cost(),
+                    expansions: Some(r.expansions),
+                });
             }
         }
         "jps" => {
             for s in scens {
-                let r = searcher.jps(grid, s.start, s.goal).expect("checked scenario");
-                out.push(Outcome { length: r.cost(), expansions: Some(r.expansions) });
+                let r = searcher
+                    .jps(grid, s.start, s.goal)
+                    .expect("checked scenario");
+                out.push(Outcome {
+                    length: r.cost(),
+                    expansions: Some(r.expansions),
+                });
             }
         }
         _ => {
             for s in scens {
-                out.push(Outcome { length: peer_astar(peer, s), expansions: None });
+                out.push(Outcome {
+                    length: peer_astar(peer, s),
+                    expansions: None,
+                });
             }
         }
     }
@@ -157,7 +181,10 @@ struct MapResult {
 
 /// Runs the suite.
 pub fn run(args: &BenchArgs) -> Result<(), String> {
-    let data = args.data.clone().unwrap_or_else(|| PathBuf::from("fixtures/movingai"));
+    let data = args
+        .data
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("fixtures/movingai"));
     let algos: Vec<String> = if args.planners.is_empty() {
         ALGOS.iter().map(|s| s.to_string()).collect()
     } else {
@@ -165,24 +192,33 @@ pub fn run(args: &BenchArgs) -> Result<(), String> {
     };
     for a in &algos {
         if !["astar", "jps", "pathfinding", "dijkstra"].contains(&a.as_str()) {
-            return Err(format!("unknown planner {a:?}: use astar, jps, dijkstra, pathfinding"));
+            return Err(format!(
+                "unknown planner {a:?}: use astar, jps, dijkstra, pathfinding"
+            ));
         }
     }
     let mut scens = Vec::new();
     find_scens(&data, &mut scens)?;
     if !args.problems.is_empty() {
-        scens.retain(|p| args.problems.iter().any(|f| p.to_string_lossy().contains(f.as_str())));
+        scens.retain(|p| {
+            args.problems
+                .iter()
+                .any(|f| p.to_string_lossy().contains(f.as_str()))
+        });
     }
     if scens.is_empty() {
         return Err(format!("no .map.scen files under {}", data.display()));
     }
     let runs = args.runs.max(1);
-    let mut csv = String::from("map,algorithm,line,start_x,start_y,goal_x,goal_y,expected,length,match,expansions\n");
+    let mut csv = String::from(
+        "map,algorithm,line,start_x,start_y,goal_x,goal_y,expected,length,match,expansions\n",
+    );
     let mut results = Vec::new();
     let bar = progress((scens.len() * runs * algos.len()) as u64, "movingai");
     for scen in &scens {
         let scenarios = load_scenarios(scen).map_err(|e| e.to_string())?;
-        let map = scenario_map_path(scen, &scenarios).ok_or_else(|| format!("{}: no scenarios", scen.display()))?;
+        let map = scenario_map_path(scen, &scenarios)
+            .ok_or_else(|| format!("{}: no scenarios", scen.display()))?;
         let grid = Grid::load_movingai(&map).map_err(|e| e.to_string())?;
         check_scenarios(&grid, &scenarios, scen).map_err(|e| e.to_string())?;
         let peer = PeerGrid::new(&grid);
@@ -234,9 +270,19 @@ pub fn run(args: &BenchArgs) -> Result<(), String> {
                     o.expansions.map_or("".into(), |e| e.to_string())
                 );
             }
-            per_algo.push((a.clone(), median(&times[k]).unwrap_or(f64::NAN), matches, median(&exps), median(&walls[k]).unwrap_or(f64::NAN)));
+            per_algo.push((
+                a.clone(),
+                median(&times[k]).unwrap_or(f64::NAN),
+                matches,
+                median(&exps),
+                median(&walls[k]).unwrap_or(f64::NAN),
+            ));
         }
-        results.push(MapResult { name, scenarios: scenarios.len(), per_algo });
+        results.push(MapResult {
+            name,
+            scenarios: scenarios.len(),
+            per_algo,
+        });
     }
     bar.finish_and_clear();
     let out = args.out_dir();
@@ -244,7 +290,9 @@ pub fn run(args: &BenchArgs) -> Result<(), String> {
     let md = summary(&results, &algos, runs, &data);
     write_file(&out, "summary.md", &md)?;
     print!("{md}");
-    let all_optimal = results.iter().all(|m| m.per_algo.iter().all(|p| p.2 == m.scenarios));
+    let all_optimal = results
+        .iter()
+        .all(|m| m.per_algo.iter().all(|p| p.2 == m.scenarios));
     if all_optimal {
         Ok(())
     } else {
@@ -254,7 +302,12 @@ pub fn run(args: &BenchArgs) -> Result<(), String> {
 
 fn summary(results: &[MapResult], algos: &[String], runs: usize, data: &Path) -> String {
     let mut md = String::new();
-    let _ = writeln!(md, "# movingai: {} maps from {}\n", results.len(), data.display());
+    let _ = writeln!(
+        md,
+        "# movingai: {} maps from {}\n",
+        results.len(),
+        data.display()
+    );
     let _ = writeln!(md, "machine: {}", machine_description());
     let _ = writeln!(
         md,
@@ -325,10 +378,18 @@ fn summary(results: &[MapResult], algos: &[String], runs: usize, data: &Path) ->
         let _ = writeln!(md, "wall-clock total {a}: {:.3} s", wall_totals[k]);
     }
     if let (Some(p), Some(a)) = (idx("pathfinding"), idx("astar")) {
-        let _ = writeln!(md, "wall-clock ratio pathfinding ÷ astar: {:.1}×", wall_totals[p] / wall_totals[a]);
+        let _ = writeln!(
+            md,
+            "wall-clock ratio pathfinding ÷ astar: {:.1}×",
+            wall_totals[p] / wall_totals[a]
+        );
     }
     if let (Some(p), Some(j)) = (idx("pathfinding"), idx("jps")) {
-        let _ = writeln!(md, "wall-clock ratio pathfinding ÷ jps: {:.1}×", wall_totals[p] / wall_totals[j]);
+        let _ = writeln!(
+            md,
+            "wall-clock ratio pathfinding ÷ jps: {:.1}×",
+            wall_totals[p] / wall_totals[j]
+        );
     }
     md
 }

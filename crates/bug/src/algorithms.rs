@@ -1,7 +1,7 @@
 //! The four algorithms and the simulation loop.
 
-use crate::world::{BoundaryPos, FollowSide, World};
 use crate::BugError;
+use crate::world::{BoundaryPos, FollowSide, World};
 use piano_geom::{Segment2, Turn, Vec2, turn};
 
 /// Which bug algorithm to run.
@@ -161,7 +161,7 @@ impl Sim<'_> {
     }
 
     /// Motion to the goal: straight until contact. `Ok(None)` at the goal.
-    fn to_goal(&mut self) -> Option<BoundaryPos> {
+    fn drive_to_goal(&mut self) -> Option<BoundaryPos> {
         let x = self.here();
         match self.world.move_until_contact(x, self.goal) {
             None => {
@@ -171,7 +171,9 @@ impl Sim<'_> {
             Some((_, b)) => {
                 let p = self.world.point(b);
                 self.go(p);
-                self.event(EventKind::Hit { obstacle: b.obstacle });
+                self.event(EventKind::Hit {
+                    obstacle: b.obstacle,
+                });
                 Some(b)
             }
         }
@@ -204,7 +206,11 @@ fn pos_on_piece(world: &World, b: BoundaryPos, side: FollowSide, u: f64) -> Boun
     let p = from + (to - from) * u;
     let (a, c) = world.edge(b.obstacle, e);
     let len2 = (c - a).length_squared();
-    let t = if len2 > 0.0 { ((p - a).dot(c - a) / len2).clamp(0.0, 1.0) } else { 0.0 };
+    let t = if len2 > 0.0 {
+        ((p - a).dot(c - a) / len2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
     world.canonical(BoundaryPos { edge: e, t, ..b })
 }
 
@@ -235,13 +241,15 @@ pub fn simulate(
             message: format!("must be positive, got {}", params.step),
         });
     }
-    if !(params.sensor_range > 0.0) {
+    if params.sensor_range.is_nan() || params.sensor_range <= 0.0 {
         return Err(BugError::BadParameter {
             name: "sensor_range",
             message: format!("must be positive, got {}", params.sensor_range),
         });
     }
-    let perimeters: f64 = (0..world.obstacles().len()).map(|o| world.perimeter(o)).sum();
+    let perimeters: f64 = (0..world.obstacles().len())
+        .map(|o| world.perimeter(o))
+        .sum();
     let budget = params
         .max_length
         .unwrap_or(4.0 * (start.distance(goal) + 2.0 * perimeters) + 10.0);
@@ -265,7 +273,7 @@ pub fn simulate(
 fn bug0(sim: &mut Sim, side: FollowSide) -> Status {
     let mut hits: Vec<Vec2> = Vec::new();
     loop {
-        let Some(mut b) = sim.to_goal() else {
+        let Some(mut b) = sim.drive_to_goal() else {
             return Status::Reached;
         };
         let h = sim.world.point(b);
@@ -289,7 +297,9 @@ fn bug0(sim: &mut Sim, side: FollowSide) -> Status {
                 return Status::LoopDetected;
             }
             if !sim.world.enters(b, sim.goal) {
-                sim.event(EventKind::Leave { obstacle: b.obstacle });
+                sim.event(EventKind::Leave {
+                    obstacle: b.obstacle,
+                });
                 break;
             }
         }
@@ -297,7 +307,12 @@ fn bug0(sim: &mut Sim, side: FollowSide) -> Status {
 }
 
 /// Walks from `b` on `side` for `distance` along the boundary; returns the end position.
-fn walk_distance(sim: &mut Sim, mut b: BoundaryPos, side: FollowSide, mut distance: f64) -> BoundaryPos {
+fn walk_distance(
+    sim: &mut Sim,
+    mut b: BoundaryPos,
+    side: FollowSide,
+    mut distance: f64,
+) -> BoundaryPos {
     while distance > 1e-12 {
         let (from, to, end) = sim.world.walk(b, side);
         let len = from.distance(to);
@@ -316,7 +331,7 @@ fn walk_distance(sim: &mut Sim, mut b: BoundaryPos, side: FollowSide, mut distan
 
 fn bug1(sim: &mut Sim, side: FollowSide) -> Status {
     loop {
-        let Some(hit) = sim.to_goal() else {
+        let Some(hit) = sim.drive_to_goal() else {
             return Status::Reached;
         };
         let h = sim.world.point(hit);
@@ -327,7 +342,11 @@ fn bug1(sim: &mut Sim, side: FollowSide) -> Status {
         let mut b = hit;
         loop {
             let (from, to, end) = sim.world.walk(b, side);
-            let closing = if arc > 1e-9 { passes(from, to, h) } else { None };
+            let closing = if arc > 1e-9 {
+                passes(from, to, h)
+            } else {
+                None
+            };
             let stop_u = closing.unwrap_or(1.0);
             let piece_end = from + (to - from) * stop_u;
             let (c, _) = Segment2::new(from, piece_end).closest_point(sim.goal);
@@ -354,7 +373,9 @@ fn bug1(sim: &mut Sim, side: FollowSide) -> Status {
         if sim.world.enters(leave, sim.goal) {
             return Status::Unreachable;
         }
-        sim.event(EventKind::Leave { obstacle: hit.obstacle });
+        sim.event(EventKind::Leave {
+            obstacle: hit.obstacle,
+        });
         if sim.over_budget() {
             return Status::LimitReached;
         }
@@ -371,7 +392,7 @@ fn bug2(sim: &mut Sim, start: Vec2, side: FollowSide) -> Status {
             && p.y <= start.y.max(goal.y)
     };
     loop {
-        let Some(hit) = sim.to_goal() else {
+        let Some(hit) = sim.drive_to_goal() else {
             return Status::Reached;
         };
         let h = sim.world.point(hit);
@@ -381,7 +402,11 @@ fn bug2(sim: &mut Sim, start: Vec2, side: FollowSide) -> Status {
         let perimeter = sim.world.perimeter(hit.obstacle);
         'follow: loop {
             let (from, to, end) = sim.world.walk(b, side);
-            let closing = if arc > 1e-9 { passes(from, to, h) } else { None };
+            let closing = if arc > 1e-9 {
+                passes(from, to, h)
+            } else {
+                None
+            };
             // A crossing of the m-line strictly inside this piece.
             let d = to - from;
             let m = goal - start;
@@ -402,7 +427,9 @@ fn bug2(sim: &mut Sim, start: Vec2, side: FollowSide) -> Status {
             match (leave_u, closing) {
                 (Some(u), c) if c.is_none_or(|cu| u < cu) => {
                     sim.go(from + d * u);
-                    sim.event(EventKind::Leave { obstacle: hit.obstacle });
+                    sim.event(EventKind::Leave {
+                        obstacle: hit.obstacle,
+                    });
                     break 'follow;
                 }
                 (_, Some(cu)) => {
@@ -422,7 +449,9 @@ fn bug2(sim: &mut Sim, start: Vec2, side: FollowSide) -> Status {
             }
             // A corner on the m-line.
             if on_mline(to) && to.distance(goal) < dh - 1e-9 && !sim.world.enters(b, goal) {
-                sim.event(EventKind::Leave { obstacle: hit.obstacle });
+                sim.event(EventKind::Leave {
+                    obstacle: hit.obstacle,
+                });
                 break 'follow;
             }
         }
@@ -530,9 +559,17 @@ fn side_towards(world: &World, at: BoundaryPos, x: Vec2, goal: Vec2, o: Vec2) ->
 /// TangentBug's boundary following from `start` in steps, until a point the sensor
 /// vouches for is closer to the goal than every boundary point met (`Ok(that point)`),
 /// or the tour closes (`Err(Unreachable)`).
-fn follow_tangent(sim: &mut Sim, start: BoundaryPos, side: FollowSide, range: f64, step: f64) -> Result<Vec2, Status> {
+fn follow_tangent(
+    sim: &mut Sim,
+    start: BoundaryPos,
+    side: FollowSide,
+    range: f64,
+    step: f64,
+) -> Result<Vec2, Status> {
     let goal = sim.goal;
-    sim.event(EventKind::Hit { obstacle: start.obstacle });
+    sim.event(EventKind::Hit {
+        obstacle: start.obstacle,
+    });
     let perimeter = sim.world.perimeter(start.obstacle);
     let mut d_followed = sim.here().distance(goal);
     let mut arc = 0.0;
@@ -549,7 +586,11 @@ fn follow_tangent(sim: &mut Sim, start: BoundaryPos, side: FollowSide, range: f6
         let u = if len > step { step / len } else { 1.0 };
         let (q, _) = Segment2::new(from, from + (to - from) * u).closest_point(goal);
         d_followed = d_followed.min(q.distance(goal));
-        b = if u < 1.0 { pos_on_piece(sim.world, b, side, u) } else { end };
+        b = if u < 1.0 {
+            pos_on_piece(sim.world, b, side, u)
+        } else {
+            end
+        };
         let p = sim.world.point(b);
         sim.go(p);
         arc += len * u;
@@ -569,11 +610,13 @@ fn follow_tangent(sim: &mut Sim, start: BoundaryPos, side: FollowSide, range: f6
                 target = Some(o);
             }
         }
-        if let Some(t) = target {
-            if t.distance(goal) < d_followed - 1e-6 {
-                sim.event(EventKind::Leave { obstacle: start.obstacle });
-                return Ok(t);
-            }
+        if let Some(t) = target
+            && t.distance(goal) < d_followed - 1e-6
+        {
+            sim.event(EventKind::Leave {
+                obstacle: start.obstacle,
+            });
+            return Ok(t);
         }
     }
 }

@@ -141,7 +141,11 @@ impl World {
                 let s = Segment2::new(v[e], v[(e + 1) % n]);
                 let (q, t) = s.closest_point(p);
                 if q.distance(p) <= EPS {
-                    return Some(BoundaryPos { obstacle: o, edge: e, t });
+                    return Some(BoundaryPos {
+                        obstacle: o,
+                        edge: e,
+                        t,
+                    });
                 }
             }
         }
@@ -177,7 +181,7 @@ impl World {
                 let w = a - p;
                 let s = w.perp_dot(r) / denom; // along p→q
                 let t = w.perp_dot(d) / denom; // along the edge
-                if s <= EPS / d.length() || s > 1.0 || t < -1e-12 || t > 1.0 + 1e-12 {
+                if s <= EPS / d.length() || s > 1.0 || !(-1e-12..=1.0 + 1e-12).contains(&t) {
                     continue;
                 }
                 let pos = BoundaryPos {
@@ -226,10 +230,26 @@ impl World {
             FollowSide::Right => {
                 // Clockwise: towards vertex `edge` (t = 0); from a vertex, along the
                 // previous edge.
-                let (e, t) = if b.t <= 0.0 { ((b.edge + n - 1) % n, 1.0) } else { (b.edge, b.t) };
+                let (e, t) = if b.t <= 0.0 {
+                    ((b.edge + n - 1) % n, 1.0)
+                } else {
+                    (b.edge, b.t)
+                };
                 let from = self.point(BoundaryPos { t, edge: e, ..b });
-                let to = self.point(BoundaryPos { t: 0.0, edge: e, ..b });
-                (from, to, BoundaryPos { t: 0.0, edge: e, ..b })
+                let to = self.point(BoundaryPos {
+                    t: 0.0,
+                    edge: e,
+                    ..b
+                });
+                (
+                    from,
+                    to,
+                    BoundaryPos {
+                        t: 0.0,
+                        edge: e,
+                        ..b
+                    },
+                )
             }
             FollowSide::Left => {
                 let from = self.point(b);
@@ -268,7 +288,10 @@ impl World {
                     continue;
                 }
                 let (a, b) = (turn(p, w, u), turn(p, w, x));
-                let silhouette = !matches!((a, b), (Turn::Left, Turn::Right) | (Turn::Right, Turn::Left));
+                let silhouette = !matches!(
+                    (a, b),
+                    (Turn::Left, Turn::Right) | (Turn::Right, Turn::Left)
+                );
                 if silhouette && self.segment_free(p, w) {
                     out.push(w);
                 }

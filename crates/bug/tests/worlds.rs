@@ -8,13 +8,18 @@ use piano_geom::{Polygon, Segment2, Vec2, pose2};
 use std::path::Path;
 
 fn load(name: &str) -> (World, Vec2, Vec2) {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/bug").join(name);
-    let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../fixtures/bug")
+        .join(name);
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
     let pt = |p: &serde_json::Value| Vec2::new(p[0].as_f64().unwrap(), p[1].as_f64().unwrap());
     let mut polys = Vec::new();
     for o in v["obstacles"].as_array().unwrap() {
         match o["type"].as_str().unwrap() {
-            "polygon" => polys.push(Polygon::new(o["vertices"].as_array().unwrap().iter().map(pt).collect())),
+            "polygon" => polys.push(Polygon::new(
+                o["vertices"].as_array().unwrap().iter().map(pt).collect(),
+            )),
             "box" => {
                 let c = pt(&o["center"]);
                 let s = pt(&o["size"]) * 0.5;
@@ -41,7 +46,13 @@ fn assert_legal(world: &World, run: &Run) {
             let q = w[0] + (w[1] - w[0]) * (k as f64 / 20.0);
             if let Some(o) = world.inside(q) {
                 let depth = world.obstacles()[o].boundary_distance(q);
-                assert!(depth < 1e-7, "{:?}: {q:?} lies {depth} deep inside obstacle {o} ({:?} -> {:?})", run.algorithm, w[0], w[1]);
+                assert!(
+                    depth < 1e-7,
+                    "{:?}: {q:?} lies {depth} deep inside obstacle {o} ({:?} -> {:?})",
+                    run.algorithm,
+                    w[0],
+                    w[1]
+                );
             }
         }
     }
@@ -59,7 +70,12 @@ fn crossings(world: &World, s: Vec2, g: Vec2) -> Vec<usize> {
         .collect()
 }
 
-const ALL: [Algorithm; 4] = [Algorithm::Bug0, Algorithm::Bug1, Algorithm::Bug2, Algorithm::TangentBug];
+const ALL: [Algorithm; 4] = [
+    Algorithm::Bug0,
+    Algorithm::Bug1,
+    Algorithm::Bug2,
+    Algorithm::TangentBug,
+];
 
 #[test]
 fn bug0_is_trapped_where_bug1_and_bug2_are_not() {
@@ -78,27 +94,55 @@ fn bug0_is_trapped_where_bug1_and_bug2_are_not() {
 
 #[test]
 fn bounds_hold_on_every_fixture_and_both_sides() {
-    for name in ["bug0_trap.scene.json", "bug_field.scene.json", "bug_spiral.scene.json"] {
+    for name in [
+        "bug0_trap.scene.json",
+        "bug_field.scene.json",
+        "bug_spiral.scene.json",
+    ] {
         let (world, s, g) = load(name);
         let d = s.distance(g);
         let perims: Vec<f64> = world.obstacles().iter().map(|p| p.perimeter()).collect();
         let n = crossings(&world, s, g);
         let bug1_bound = d + 1.5 * perims.iter().sum::<f64>();
-        let bug2_bound = d + 0.5 * n.iter().zip(&perims).map(|(&k, p)| k as f64 * p).sum::<f64>();
+        let bug2_bound = d + 0.5
+            * n.iter()
+                .zip(&perims)
+                .map(|(&k, p)| k as f64 * p)
+                .sum::<f64>();
         for side in [FollowSide::Right, FollowSide::Left] {
-            let p = BugParams { side, ..BugParams::default() };
+            let p = BugParams {
+                side,
+                ..BugParams::default()
+            };
             let b1 = simulate(&world, s, g, Algorithm::Bug1, &p).unwrap();
             let b2 = simulate(&world, s, g, Algorithm::Bug2, &p).unwrap();
             let tb = simulate(&world, s, g, Algorithm::TangentBug, &p).unwrap();
             for r in [&b1, &b2, &tb] {
-                assert_eq!(r.status, Status::Reached, "{name} {side:?} {:?}", r.algorithm);
+                assert_eq!(
+                    r.status,
+                    Status::Reached,
+                    "{name} {side:?} {:?}",
+                    r.algorithm
+                );
                 assert_legal(&world, r);
                 assert!(r.length >= d - 1e-9);
             }
-            assert!(b1.length <= bug1_bound + 1e-9, "{name}: Bug1 {} > {bug1_bound}", b1.length);
-            assert!(b2.length <= bug2_bound + 1e-9, "{name}: Bug2 {} > {bug2_bound}", b2.length);
+            assert!(
+                b1.length <= bug1_bound + 1e-9,
+                "{name}: Bug1 {} > {bug1_bound}",
+                b1.length
+            );
+            assert!(
+                b2.length <= bug2_bound + 1e-9,
+                "{name}: Bug2 {} > {bug2_bound}",
+                b2.length
+            );
             // Bug1 tours each obstacle it meets: at least one full perimeter per hit.
-            let hits = b1.events.iter().filter(|e| matches!(e.kind, EventKind::Hit { .. })).count();
+            let hits = b1
+                .events
+                .iter()
+                .filter(|e| matches!(e.kind, EventKind::Hit { .. }))
+                .count();
             assert!(hits >= 1);
         }
     }
@@ -110,22 +154,44 @@ fn goal_inside_an_obstacle_is_unreachable() {
     let g = Vec2::new(4.0, 5.5); // the centre of the first box
     for a in ALL {
         let r = simulate(&world, s, g, a, &BugParams::default()).unwrap();
-        let want = if a == Algorithm::Bug0 { Status::LoopDetected } else { Status::Unreachable };
+        let want = if a == Algorithm::Bug0 {
+            Status::LoopDetected
+        } else {
+            Status::Unreachable
+        };
         assert_eq!(r.status, want, "{a:?}");
         assert_legal(&world, &r);
     }
     let (world, s, _) = load("bug_spiral.scene.json");
     let g = Vec2::new(2.5, 5.0); // inside the G's left wall
     for a in [Algorithm::Bug1, Algorithm::Bug2, Algorithm::TangentBug] {
-        assert_eq!(simulate(&world, s, g, a, &BugParams::default()).unwrap().status, Status::Unreachable, "{a:?}");
+        assert_eq!(
+            simulate(&world, s, g, a, &BugParams::default())
+                .unwrap()
+                .status,
+            Status::Unreachable,
+            "{a:?}"
+        );
     }
 }
 
 #[test]
 fn bad_input_is_an_error() {
     let (world, _, g) = load("bug_field.scene.json");
-    assert!(simulate(&world, Vec2::new(4.0, 5.0), g, Algorithm::Bug2, &BugParams::default()).is_err());
-    let p = BugParams { step: 0.0, ..BugParams::default() };
+    assert!(
+        simulate(
+            &world,
+            Vec2::new(4.0, 5.0),
+            g,
+            Algorithm::Bug2,
+            &BugParams::default()
+        )
+        .is_err()
+    );
+    let p = BugParams {
+        step: 0.0,
+        ..BugParams::default()
+    };
     assert!(simulate(&world, Vec2::ZERO, g, Algorithm::TangentBug, &p).is_err());
     let a = Polygon::rectangle(Vec2::ZERO, Vec2::ONE);
     let b = Polygon::rectangle(Vec2::new(1.0, 0.0), Vec2::new(2.0, 1.0));
@@ -138,5 +204,10 @@ fn tangent_bug_is_shorter_than_bug1_here() {
     let p = BugParams::default();
     let b1 = simulate(&world, s, g, Algorithm::Bug1, &p).unwrap();
     let tb = simulate(&world, s, g, Algorithm::TangentBug, &p).unwrap();
-    assert!(tb.length < b1.length, "TangentBug {} vs Bug1 {}", tb.length, b1.length);
+    assert!(
+        tb.length < b1.length,
+        "TangentBug {} vs Bug1 {}",
+        tb.length,
+        b1.length
+    );
 }

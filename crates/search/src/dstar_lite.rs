@@ -80,11 +80,24 @@ pub struct DStarLite {
     pub expansions: usize,
 }
 
-const OFFSETS: [(isize, isize); 8] = [(1, 0), (-1, 0), (0, 1), (0, -1), (1, 1), (1, -1), (-1, 1), (-1, -1)];
+const OFFSETS: [(isize, isize); 8] = [
+    (1, 0),
+    (-1, 0),
+    (0, 1),
+    (0, -1),
+    (1, 1),
+    (1, -1),
+    (-1, 1),
+    (-1, -1),
+];
 
 impl DStarLite {
     /// A planner from `start` to `goal` on the robot's current knowledge `known`.
-    pub fn new(known: Grid, start: (usize, usize), goal: (usize, usize)) -> Result<Self, SearchError> {
+    pub fn new(
+        known: Grid,
+        start: (usize, usize),
+        goal: (usize, usize),
+    ) -> Result<Self, SearchError> {
         for (what, (x, y)) in [("start", start), ("goal", goal)] {
             if !known.in_bounds(x, y) {
                 return Err(SearchError::OutOfBounds {
@@ -142,7 +155,10 @@ impl DStarLite {
 
     fn push(&mut self, s: usize, k: Key) {
         self.queued[s] = Some(k);
-        self.heap.push(Entry { key: k, cell: s as u32 });
+        self.heap.push(Entry {
+            key: k,
+            cell: s as u32,
+        });
     }
 
     /// The smallest valid key in the queue.
@@ -184,7 +200,8 @@ impl DStarLite {
         OFFSETS.iter().filter_map(move |&(dx, dy)| {
             let m = s as isize + dx + dy * pw;
             let (x, y) = (m % pw, m / pw);
-            (m >= 0 && m < n && x >= 1 && x < pw - 1 && y >= 1 && y < n / pw - 1).then_some(m as usize)
+            (m >= 0 && m < n && x >= 1 && x < pw - 1 && y >= 1 && y < n / pw - 1)
+                .then_some(m as usize)
         })
     }
 
@@ -210,8 +227,7 @@ impl DStarLite {
     /// expansions of this call.
     pub fn compute(&mut self) -> usize {
         let before = self.expansions;
-        loop {
-            let Some((k_old, u)) = self.top() else { break };
+        while let Some((k_old, u)) = self.top() {
             let ks = self.key(self.start);
             if !(k_old.less(ks) || self.rhs[self.start] != self.g[self.start]) {
                 break;
@@ -374,7 +390,11 @@ pub fn navigate(
     while d.position() != goal && path.len() < limit {
         let Some(next) = d.next_step() else { break };
         let here = d.position();
-        length += if next.0 != here.0 && next.1 != here.1 { SQRT2 } else { 1.0 };
+        length += if next.0 != here.0 && next.1 != here.1 {
+            SQRT2
+        } else {
+            1.0
+        };
         d.move_to(next);
         path.push(next);
         if sense(&mut d) {
@@ -402,15 +422,25 @@ mod tests {
 
     fn fresh_cost(known: &Grid, from: (usize, usize), goal: (usize, usize)) -> Option<f64> {
         let mut s = GridSearcher::new(known);
-        s.astar(known, from, goal, Connectivity::Eight, Heuristic::Octile, 1.0)
-            .ok()?
-            .cost()
+        s.astar(
+            known,
+            from,
+            goal,
+            Connectivity::Eight,
+            Heuristic::Octile,
+            1.0,
+        )
+        .ok()?
+        .cost()
     }
 
     fn maze() -> Grid {
         // Walls with gaps the robot only discovers on the way.
         Grid::from_fn(30, 20, |x, y| {
-            !((x == 8 && y < 16) || (x == 16 && y > 3) || (x == 23 && y < 17 && y != 9) || (y == 10 && (9..14).contains(&x)))
+            !((x == 8 && y < 16)
+                || (x == 16 && y > 3)
+                || (x == 23 && y < 17 && y != 9)
+                || (y == 10 && (9..14).contains(&x)))
         })
     }
 
@@ -432,7 +462,12 @@ mod tests {
                 if changed || steps == 0 {
                     d.compute();
                     let want = fresh_cost(d.known(), d.position(), (28, 18)).unwrap();
-                    assert!((d.cost_to_goal() - want).abs() < 1e-9, "at {:?}: D* Lite {} vs A* {want}", d.position(), d.cost_to_goal());
+                    assert!(
+                        (d.cost_to_goal() - want).abs() < 1e-9,
+                        "at {:?}: D* Lite {} vs A* {want}",
+                        d.position(),
+                        d.cost_to_goal()
+                    );
                     let plan = d.planned_path();
                     let len = d.known().path_length(&plan, Connectivity::Eight).unwrap();
                     assert!((len - want).abs() < 1e-9);
@@ -445,7 +480,10 @@ mod tests {
                 steps += 1;
             }
             assert_eq!(d.position(), (28, 18));
-            assert!(checks > 3, "the robot should have replanned (range {range})");
+            assert!(
+                checks > 3,
+                "the robot should have replanned (range {range})"
+            );
         }
     }
 
@@ -454,13 +492,19 @@ mod tests {
         let truth = maze();
         let nav = navigate(&truth, (1, 1), (28, 18), 2).unwrap();
         assert!(nav.reached);
-        let len = truth.path_length(&nav.path, Connectivity::Eight).expect("legal on the true map");
+        let len = truth
+            .path_length(&nav.path, Connectivity::Eight)
+            .expect("legal on the true map");
         assert!((len - nav.length).abs() < 1e-9);
         let opt = fresh_cost(&truth, (1, 1), (28, 18)).unwrap();
         assert!(nav.length >= opt - 1e-9);
         // Repairs are cheaper than the first search.
         let first = nav.replans[0].expansions;
-        let later: usize = nav.replans[1..].iter().map(|r| r.expansions).max().unwrap_or(0);
+        let later: usize = nav.replans[1..]
+            .iter()
+            .map(|r| r.expansions)
+            .max()
+            .unwrap_or(0);
         assert!(nav.replans.len() > 1 && later < 4 * first);
     }
 

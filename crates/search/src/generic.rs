@@ -673,7 +673,8 @@ mod tests {
     #[test]
     fn weighted_astar_respects_its_bound() {
         // Grid 30 × 30 with a wall; Euclidean h is admissible for 8-connected moves.
-        let free = |x: i32, y: i32| (0..30).contains(&x) && (0..30).contains(&y) && !(x == 15 && y < 25);
+        let free =
+            |x: i32, y: i32| (0..30).contains(&x) && (0..30).contains(&y) && !(x == 15 && y < 25);
         let succ = |&(x, y): &(i32, i32)| {
             let mut v = Vec::new();
             for dx in -1..=1 {

@@ -123,7 +123,11 @@ impl Grid {
     }
 
     /// A grid whose cell `(x, y)` is free when `is_free(x, y)`.
-    pub fn from_fn(width: usize, height: usize, mut is_free: impl FnMut(usize, usize) -> bool) -> Self {
+    pub fn from_fn(
+        width: usize,
+        height: usize,
+        mut is_free: impl FnMut(usize, usize) -> bool,
+    ) -> Self {
         let mut g = Self::new(width, height);
         for y in 0..height {
             for x in 0..width {
@@ -201,11 +205,7 @@ impl Grid {
         match (dx, dy) {
             (0, 0) => false,
             (0, _) | (_, 0) => true,
-            _ => {
-                conn == Connectivity::Eight
-                    && self.is_free(b.0, a.1)
-                    && self.is_free(a.0, b.1)
-            }
+            _ => conn == Connectivity::Eight && self.is_free(b.0, a.1) && self.is_free(a.0, b.1),
         }
     }
 
@@ -217,7 +217,11 @@ impl Grid {
             if !self.step_allowed(w[0], w[1], conn) {
                 return None;
             }
-            len += if w[0].0 != w[1].0 && w[0].1 != w[1].1 { SQRT2 } else { 1.0 };
+            len += if w[0].0 != w[1].0 && w[0].1 != w[1].1 {
+                SQRT2
+            } else {
+                1.0
+            };
         }
         Some(len)
     }
@@ -256,7 +260,10 @@ impl Grid {
             line,
             message,
         };
-        let mut lines = text.lines().enumerate().map(|(i, l)| (i + 1, l.trim_end_matches('\r')));
+        let mut lines = text
+            .lines()
+            .enumerate()
+            .map(|(i, l)| (i + 1, l.trim_end_matches('\r')));
         let mut header = |want: &str| -> Result<(usize, String), SearchError> {
             match lines.next() {
                 Some((n, l)) => {
@@ -271,7 +278,10 @@ impl Grid {
         };
         let (n, ty) = header("type")?;
         if ty != "octile" {
-            return Err(err(n, format!("unsupported map type {ty:?} (only `octile`)")));
+            return Err(err(
+                n,
+                format!("unsupported map type {ty:?} (only `octile`)"),
+            ));
         }
         let (n, h) = header("height")?;
         let height: usize = h
@@ -296,7 +306,10 @@ impl Grid {
             if row.len() != width {
                 return Err(err(
                     n,
-                    format!("row {y} has {} characters, the header says width {width}", row.len()),
+                    format!(
+                        "row {y} has {} characters, the header says width {width}",
+                        row.len()
+                    ),
                 ));
             }
             for (x, c) in row.bytes().enumerate() {
@@ -306,7 +319,11 @@ impl Grid {
                     other => {
                         return Err(err(
                             n,
-                            format!("column {}: unknown terrain character {:?}", x + 1, other as char),
+                            format!(
+                                "column {}: unknown terrain character {:?}",
+                                x + 1,
+                                other as char
+                            ),
                         ));
                     }
                 };
@@ -403,14 +420,24 @@ pub fn parse_scenarios(text: &str, file: &Path) -> Result<Vec<Scenario>, SearchE
             return Err(err(n, format!("expected 9 fields, found {}", f.len())));
         }
         let num = |k: usize, what: &str| -> Result<usize, SearchError> {
-            f[k].parse()
-                .map_err(|_| err(n, format!("field {} ({what}) {:?} is not a whole number", k + 1, f[k])))
+            f[k].parse().map_err(|_| {
+                err(
+                    n,
+                    format!("field {} ({what}) {:?} is not a whole number", k + 1, f[k]),
+                )
+            })
         };
-        let optimal: f64 = f[8]
-            .parse()
-            .map_err(|_| err(n, format!("field 9 (optimal length) {:?} is not a number", f[8])))?;
+        let optimal: f64 = f[8].parse().map_err(|_| {
+            err(
+                n,
+                format!("field 9 (optimal length) {:?} is not a number", f[8]),
+            )
+        })?;
         if !(optimal.is_finite() && optimal >= 0.0) {
-            return Err(err(n, format!("optimal length {optimal} is not a non-negative number")));
+            return Err(err(
+                n,
+                format!("optimal length {optimal} is not a non-negative number"),
+            ));
         }
         let s = Scenario {
             bucket: num(0, "bucket")?,
@@ -427,7 +454,10 @@ pub fn parse_scenarios(text: &str, file: &Path) -> Result<Vec<Scenario>, SearchE
             if x >= s.map_width || y >= s.map_height {
                 return Err(err(
                     n,
-                    format!("{what} ({x}, {y}) is outside the {} x {} map", s.map_width, s.map_height),
+                    format!(
+                        "{what} ({x}, {y}) is outside the {} x {} map",
+                        s.map_width, s.map_height
+                    ),
                 ));
             }
         }
@@ -457,7 +487,11 @@ pub fn scenario_map_path(scen_path: &Path, scenarios: &[Scenario]) -> Option<Pat
 }
 
 /// Checks that the scenarios fit the grid (same size, start and goal free).
-pub fn check_scenarios(grid: &Grid, scenarios: &[Scenario], scen_file: &Path) -> Result<(), SearchError> {
+pub fn check_scenarios(
+    grid: &Grid,
+    scenarios: &[Scenario],
+    scen_file: &Path,
+) -> Result<(), SearchError> {
     for s in scenarios {
         let err = |message: String| SearchError::Parse {
             file: scen_file.to_path_buf(),
@@ -784,16 +818,42 @@ impl GridSearcher {
         let t = grid.index(goal.0, goal.1);
         // A consistent heuristic gives monotone keys, so the radix heap can serve as the
         // open list; weighted A* and Manhattan-with-diagonals use the binary heap.
-        let monotone = weight == 1.0 && !(conn == Connectivity::Eight && heuristic == Heuristic::Manhattan);
+        let monotone =
+            weight == 1.0 && !(conn == Connectivity::Eight && heuristic == Heuristic::Manhattan);
         let mut radix = std::mem::take(&mut self.radix);
         let mut heap = std::mem::take(&mut self.heap);
         let r = match (conn, heuristic, monotone) {
             // The hot case gets its own monomorphised loop with the octile heuristic inlined.
-            (Connectivity::Eight, Heuristic::Octile, true) => self.run_astar::<true, _>(grid, s, t, 1.0, octile, &mut radix),
-            (Connectivity::Eight, h, true) => self.run_astar::<true, _>(grid, s, t, 1.0, move |dx, dy| h.eval(dx, dy), &mut radix),
-            (Connectivity::Four, h, true) => self.run_astar::<false, _>(grid, s, t, 1.0, move |dx, dy| h.eval(dx, dy), &mut radix),
-            (Connectivity::Eight, h, false) => self.run_astar::<true, _>(grid, s, t, weight, move |dx, dy| h.eval(dx, dy), &mut heap),
-            (Connectivity::Four, h, false) => self.run_astar::<false, _>(grid, s, t, weight, move |dx, dy| h.eval(dx, dy), &mut heap),
+            (Connectivity::Eight, Heuristic::Octile, true) => {
+                self.run_astar::<true, _>(grid, s, t, 1.0, octile, &mut radix)
+            }
+            (Connectivity::Eight, h, true) => {
+                self.run_astar::<true, _>(grid, s, t, 1.0, move |dx, dy| h.eval(dx, dy), &mut radix)
+            }
+            (Connectivity::Four, h, true) => self.run_astar::<false, _>(
+                grid,
+                s,
+                t,
+                1.0,
+                move |dx, dy| h.eval(dx, dy),
+                &mut radix,
+            ),
+            (Connectivity::Eight, h, false) => self.run_astar::<true, _>(
+                grid,
+                s,
+                t,
+                weight,
+                move |dx, dy| h.eval(dx, dy),
+                &mut heap,
+            ),
+            (Connectivity::Four, h, false) => self.run_astar::<false, _>(
+                grid,
+                s,
+                t,
+                weight,
+                move |dx, dy| h.eval(dx, dy),
+                &mut heap,
+            ),
         };
         self.radix = radix;
         self.heap = heap;
@@ -815,14 +875,20 @@ impl GridSearcher {
         let closed = reached + 1;
         let pw = grid.pw;
         let free = &grid.free[..];
-        let (tx, ty) = (((t as u32) % pw as u32) as f64, ((t as u32) / pw as u32) as f64);
+        let (tx, ty) = (
+            ((t as u32) % pw as u32) as f64,
+            ((t as u32) / pw as u32) as f64,
+        );
         let nodes = &mut self.nodes[..];
         nodes[s] = Node {
             g: 0.0,
             parent: u32::MAX,
             state: reached,
         };
-        let (sx, sy) = (((s as u32) % pw as u32) as f64, ((s as u32) / pw as u32) as f64);
+        let (sx, sy) = (
+            ((s as u32) % pw as u32) as f64,
+            ((s as u32) / pw as u32) as f64,
+        );
         open.push(weight * h(sx - tx, sy - ty), 0.0, s as u32);
         let mut expansions = 0usize;
         let mut order = Vec::new();
@@ -986,9 +1052,19 @@ mod tests {
             other => panic!("{other:?}"),
         }
         let short = "type octile\nheight 2\nwidth 3\nmap\n...\n..\n";
-        assert!(matches!(Grid::parse_movingai(short, f), Err(SearchError::Parse { line: 6, .. })));
-        let e = parse_scenarios("version 1\n0\ta.map\t3\t3\t0\t0\t1\tz\t1.0\n", Path::new("a.scen")).unwrap_err();
-        assert_eq!(e.to_string(), "a.scen:2: field 8 (goal y) \"z\" is not a whole number");
+        assert!(matches!(
+            Grid::parse_movingai(short, f),
+            Err(SearchError::Parse { line: 6, .. })
+        ));
+        let e = parse_scenarios(
+            "version 1\n0\ta.map\t3\t3\t0\t0\t1\tz\t1.0\n",
+            Path::new("a.scen"),
+        )
+        .unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "a.scen:2: field 8 (goal y) \"z\" is not a whole number"
+        );
         assert!(parse_scenarios("0 a.map 3 3 0 0 1 1 1\n", f).is_err());
     }
 
@@ -999,7 +1075,16 @@ mod tests {
         assert!(!g.step_allowed((0, 0), (1, 1), Connectivity::Eight));
         assert!(g.step_allowed((0, 0), (0, 1), Connectivity::Eight));
         let mut s = GridSearcher::new(&g);
-        let r = s.astar(&g, (0, 0), (1, 1), Connectivity::Eight, Heuristic::Octile, 1.0).unwrap();
+        let r = s
+            .astar(
+                &g,
+                (0, 0),
+                (1, 1),
+                Connectivity::Eight,
+                Heuristic::Octile,
+                1.0,
+            )
+            .unwrap();
         assert_eq!(r.cost(), Some(2.0));
         let j = s.jps(&g, (0, 0), (1, 1)).unwrap();
         assert_eq!(j.cost(), Some(2.0));
@@ -1012,27 +1097,63 @@ mod tests {
             g.set_free(2, y, false);
         }
         let mut s = GridSearcher::new(&g);
-        let r = s.astar(&g, (0, 0), (4, 4), Connectivity::Eight, Heuristic::Octile, 1.0).unwrap();
+        let r = s
+            .astar(
+                &g,
+                (0, 0),
+                (4, 4),
+                Connectivity::Eight,
+                Heuristic::Octile,
+                1.0,
+            )
+            .unwrap();
         assert!(r.path.is_none());
         assert_eq!(r.expansions, 10);
         assert!(s.jps(&g, (0, 0), (4, 4)).unwrap().path.is_none());
-        assert!(s.bfs(&g, (0, 0), (4, 4), Connectivity::Four).unwrap().path.is_none());
+        assert!(
+            s.bfs(&g, (0, 0), (4, 4), Connectivity::Four)
+                .unwrap()
+                .path
+                .is_none()
+        );
         assert_eq!(
-            s.astar(&g, (2, 2), (4, 4), Connectivity::Four, Heuristic::Manhattan, 1.0),
-            Err(SearchError::Blocked { what: "start", x: 2, y: 2 })
+            s.astar(
+                &g,
+                (2, 2),
+                (4, 4),
+                Connectivity::Four,
+                Heuristic::Manhattan,
+                1.0
+            ),
+            Err(SearchError::Blocked {
+                what: "start",
+                x: 2,
+                y: 2
+            })
         );
         assert!(matches!(
-            s.astar(&g, (0, 0), (9, 4), Connectivity::Four, Heuristic::Manhattan, 1.0),
+            s.astar(
+                &g,
+                (0, 0),
+                (9, 4),
+                Connectivity::Four,
+                Heuristic::Manhattan,
+                1.0
+            ),
             Err(SearchError::OutOfBounds { .. })
         ));
     }
 
     #[test]
     fn four_connected_and_heuristics_agree_with_dijkstra() {
-        let g = Grid::from_fn(20, 15, |x, y| (x * 7 + y * 3) % 5 != 0 || x == 0 || y == 0 || x == 19 || y == 14);
+        let g = Grid::from_fn(20, 15, |x, y| {
+            (x * 7 + y * 3) % 5 != 0 || x == 0 || y == 0 || x == 19 || y == 14
+        });
         let mut s = GridSearcher::new(&g);
         for conn in [Connectivity::Four, Connectivity::Eight] {
-            let d = s.astar(&g, (0, 0), (19, 14), conn, Heuristic::Zero, 1.0).unwrap();
+            let d = s
+                .astar(&g, (0, 0), (19, 14), conn, Heuristic::Zero, 1.0)
+                .unwrap();
             for h in [Heuristic::Euclidean, Heuristic::natural(conn)] {
                 let a = s.astar(&g, (0, 0), (19, 14), conn, h, 1.0).unwrap();
                 assert!((a.cost().unwrap() - d.cost().unwrap()).abs() < 1e-9);
@@ -1040,7 +1161,9 @@ mod tests {
                 let p = a.path.unwrap();
                 assert!((g.path_length(&p.cells, conn).unwrap() - p.cost).abs() < 1e-9);
             }
-            let w = s.astar(&g, (0, 0), (19, 14), conn, Heuristic::natural(conn), 2.0).unwrap();
+            let w = s
+                .astar(&g, (0, 0), (19, 14), conn, Heuristic::natural(conn), 2.0)
+                .unwrap();
             assert!(w.cost().unwrap() <= 2.0 * d.cost().unwrap() + 1e-9);
         }
         // Generic A* over the same grid agrees with the fast one.
@@ -1051,7 +1174,16 @@ mod tests {
             |&c| c == (19, 14),
         )
         .unwrap();
-        let fast = s.astar(&g, (0, 0), (19, 14), Connectivity::Eight, Heuristic::Octile, 1.0).unwrap();
+        let fast = s
+            .astar(
+                &g,
+                (0, 0),
+                (19, 14),
+                Connectivity::Eight,
+                Heuristic::Octile,
+                1.0,
+            )
+            .unwrap();
         assert!((generic.cost().unwrap() - fast.cost().unwrap()).abs() < 1e-9);
     }
 

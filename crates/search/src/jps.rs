@@ -64,7 +64,8 @@ impl Ctx<'_> {
             if c == self.goal {
                 return Some(c);
             }
-            if (self.f(c - pw) && !self.f(c - dx - pw)) || (self.f(c + pw) && !self.f(c - dx + pw)) {
+            if (self.f(c - pw) && !self.f(c - dx - pw)) || (self.f(c + pw) && !self.f(c - dx + pw))
+            {
                 return Some(c);
             }
         }
@@ -117,7 +118,16 @@ impl Ctx<'_> {
     }
 }
 
-const ALL: [(isize, isize); 8] = [(1, 0), (-1, 0), (0, 1), (0, -1), (1, 1), (1, -1), (-1, 1), (-1, -1)];
+const ALL: [(isize, isize); 8] = [
+    (1, 0),
+    (-1, 0),
+    (0, 1),
+    (0, -1),
+    (1, 1),
+    (1, -1),
+    (-1, 1),
+    (-1, -1),
+];
 
 impl GridSearcher {
     /// Jump point search from `start` to `goal` under the Moving AI rules (8-connected,
@@ -221,7 +231,11 @@ impl GridSearcher {
                 let (jx, jy) = ((j % pw) as f64, (j / pw) as f64);
                 let (cx, cy) = ((c % pw) as f64, (c / pw) as f64);
                 let steps = (jx - cx).abs().max((jy - cy).abs());
-                let ng = g + if dx != 0 && dy != 0 { steps * SQRT2 } else { steps };
+                let ng = g + if dx != 0 && dy != 0 {
+                    steps * SQRT2
+                } else {
+                    steps
+                };
                 let nd = &mut self.nodes[j];
                 if nd.state != reached {
                     if nd.state == closed {
@@ -272,7 +286,9 @@ mod tests {
     fn jps_equals_astar_on_random_grids() {
         let mut state = 12345u64;
         let mut next = move || {
-            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             (state >> 33) as usize
         };
         for density in [10, 25, 35] {
@@ -285,13 +301,17 @@ mod tests {
             for k in 0..200 {
                 let a = cells[next() % cells.len()];
                 let b = cells[(next() + k) % cells.len()];
-                let r = s.astar(&g, a, b, Connectivity::Eight, Heuristic::Octile, 1.0).unwrap();
+                let r = s
+                    .astar(&g, a, b, Connectivity::Eight, Heuristic::Octile, 1.0)
+                    .unwrap();
                 let j = s.jps(&g, a, b).unwrap();
                 match (r.cost(), j.cost()) {
                     (Some(x), Some(y)) => {
                         assert!((x - y).abs() < 1e-9, "{a:?} -> {b:?}: A* {x}, JPS {y}");
                         let p = j.path.unwrap();
-                        let len = g.path_length(&p.cells, Connectivity::Eight).expect("legal path");
+                        let len = g
+                            .path_length(&p.cells, Connectivity::Eight)
+                            .expect("legal path");
                         assert!((len - y).abs() < 1e-9);
                         assert_eq!((p.cells[0], *p.cells.last().unwrap()), (a, b));
                     }

@@ -176,11 +176,16 @@ fn enters_wedge(u: Vec2, v: Vec2, w: Vec2, q: Vec2) -> bool {
 
 /// `v` (collinear with `p`, `q`) lies strictly between them.
 fn strictly_between(p: Vec2, q: Vec2, v: Vec2) -> bool {
-    let on = v.x >= p.x.min(q.x) && v.x <= p.x.max(q.x) && v.y >= p.y.min(q.y) && v.y <= p.y.max(q.y);
+    let on =
+        v.x >= p.x.min(q.x) && v.x <= p.x.max(q.x) && v.y >= p.y.min(q.y) && v.y <= p.y.max(q.y);
     on && v != p && v != q
 }
 
-fn prepare(obstacles: &[Polygon], start: Vec2, goal: Vec2) -> Result<(Vec<Polygon>, Vec<NodeKind>), SearchError> {
+fn prepare(
+    obstacles: &[Polygon],
+    start: Vec2,
+    goal: Vec2,
+) -> Result<(Vec<Polygon>, Vec<NodeKind>), SearchError> {
     let mut polys = Vec::with_capacity(obstacles.len());
     for (k, p) in obstacles.iter().enumerate() {
         p.check_simple().map_err(|e| SearchError::BadPolygon {
@@ -196,7 +201,10 @@ fn prepare(obstacles: &[Polygon], start: Vec2, goal: Vec2) -> Result<(Vec<Polygo
                 message: format!("the {what} has a non-finite coordinate"),
             });
         }
-        if let Some(o) = polys.iter().position(|p| p.locate(pt) == PointLocation::Inside) {
+        if let Some(o) = polys
+            .iter()
+            .position(|p| p.locate(pt) == PointLocation::Inside)
+        {
             return Err(SearchError::InsideObstacle {
                 what,
                 x: pt.x,
@@ -208,7 +216,10 @@ fn prepare(obstacles: &[Polygon], start: Vec2, goal: Vec2) -> Result<(Vec<Polygo
     let mut kinds = vec![NodeKind::Start, NodeKind::Goal];
     for (o, p) in polys.iter().enumerate() {
         for v in 0..p.len() {
-            kinds.push(NodeKind::Vertex { obstacle: o, vertex: v });
+            kinds.push(NodeKind::Vertex {
+                obstacle: o,
+                vertex: v,
+            });
         }
     }
     Ok((polys, kinds))
@@ -222,7 +233,14 @@ fn scene<'a>(polys: &'a [Polygon], start: Vec2, goal: Vec2, kinds: &[NodeKind]) 
         let n = p.len();
         for (v, &pt) in p.vertices().iter().enumerate() {
             points.push(pt);
-            edges.push((o, v, pt, p.vertices()[(v + 1) % n], base + v, base + (v + 1) % n));
+            edges.push((
+                o,
+                v,
+                pt,
+                p.vertices()[(v + 1) % n],
+                base + v,
+                base + (v + 1) % n,
+            ));
         }
     }
     let mut incident = vec![Vec::new(); points.len()];
@@ -253,10 +271,11 @@ fn scene<'a>(polys: &'a [Polygon], start: Vec2, goal: Vec2, kinds: &[NodeKind]) 
                     incidences[i].push(Incidence::Edge(o, e));
                 }
             }
-            if let NodeKind::Vertex { obstacle, .. } = kinds[i] {
-                if obstacle != o && p.locate(pt) == PointLocation::Inside {
-                    usable[i] = false;
-                }
+            if let NodeKind::Vertex { obstacle, .. } = kinds[i]
+                && obstacle != o
+                && p.locate(pt) == PointLocation::Inside
+            {
+                usable[i] = false;
             }
         }
     }
@@ -283,7 +302,12 @@ impl VisibilityGraph {
     /// # Complexity
     /// O(n² log n) for [`Method::Sweep`], O(n³) for [`Method::Naive`], n the number of
     /// vertices; [`Method::Auto`] adds an O(n²) crossing check.
-    pub fn build(obstacles: &[Polygon], start: Vec2, goal: Vec2, method: Method) -> Result<Self, SearchError> {
+    pub fn build(
+        obstacles: &[Polygon],
+        start: Vec2,
+        goal: Vec2,
+        method: Method,
+    ) -> Result<Self, SearchError> {
         let (polys, kinds) = prepare(obstacles, start, goal)?;
         let sc = scene(&polys, start, goal, &kinds);
         let method = match method {
@@ -293,7 +317,9 @@ impl VisibilityGraph {
                 Some((a, b)) if method == Method::Sweep => {
                     return Err(SearchError::BadPolygon {
                         index: a,
-                        message: format!("its boundary crosses obstacle {b}'s; the sweep needs non-crossing obstacles (use the naive method)"),
+                        message: format!(
+                            "its boundary crosses obstacle {b}'s; the sweep needs non-crossing obstacles (use the naive method)"
+                        ),
                     });
                 }
                 Some(_) => Method::Naive,
@@ -508,10 +534,7 @@ impl Treap {
         };
         let m = self.merge(a, mid);
         self.root = self.merge(m, c);
-
     }
-
-
 
     /// The first key for which `beyond` holds (monotone: false then true).
     fn first_where(&mut self, beyond: &mut dyn FnMut(usize) -> bool) -> Option<usize> {
@@ -528,7 +551,13 @@ fn sweep_from(sc: &Scene, i: usize) -> Vec<usize> {
     let p = sc.points[i];
     let n = sc.points.len();
     // Angular order, counter-clockwise from the +x direction; ties by distance.
-    let half = |q: Vec2| -> u8 { if q.y > p.y || (q.y == p.y && q.x > p.x) { 0 } else { 1 } };
+    let half = |q: Vec2| -> u8 {
+        if q.y > p.y || (q.y == p.y && q.x > p.x) {
+            0
+        } else {
+            1
+        }
+    };
     let mut order: Vec<usize> = (0..n).filter(|&j| sc.points[j] != p).collect();
     order.sort_by(|&a, &b| {
         let (qa, qb) = (sc.points[a], sc.points[b]);
@@ -646,7 +675,11 @@ fn sweep_from(sc: &Scene, i: usize) -> Vec<usize> {
 fn closer_on_ray(p: Vec2, a: Vec2, b: Vec2) -> Ordering {
     let d = a - p;
     if d.x.abs() >= d.y.abs() {
-        if d.x > 0.0 { a.x.total_cmp(&b.x) } else { b.x.total_cmp(&a.x) }
+        if d.x > 0.0 {
+            a.x.total_cmp(&b.x)
+        } else {
+            b.x.total_cmp(&a.x)
+        }
     } else if d.y > 0.0 {
         a.y.total_cmp(&b.y)
     } else {
@@ -655,7 +688,12 @@ fn closer_on_ray(p: Vec2, a: Vec2, b: Vec2) -> Ordering {
 }
 
 /// Whether the nearest edge of the status cuts the ray `p → q` strictly before `q`.
-fn blocked_before(tree: &Treap, edges: &[(usize, usize, Vec2, Vec2, usize, usize)], q: Vec2, p: Vec2) -> bool {
+fn blocked_before(
+    tree: &Treap,
+    edges: &[(usize, usize, Vec2, Vec2, usize, usize)],
+    q: Vec2,
+    p: Vec2,
+) -> bool {
     match tree.first(tree.root) {
         Some(k) => {
             let (a, b) = (edges[k].2, edges[k].3);
@@ -702,7 +740,11 @@ fn blocked_beyond(
 /// the true shortest length by a factor that tends to 1 as `segments` grows. The point
 /// robot's visibility graph on the grown obstacles is then exact for that polygonal
 /// approximation.
-pub fn grow_obstacles(obstacles: &[Polygon], radius: f64, segments: usize) -> Result<Vec<Polygon>, SearchError> {
+pub fn grow_obstacles(
+    obstacles: &[Polygon],
+    radius: f64,
+    segments: usize,
+) -> Result<Vec<Polygon>, SearchError> {
     let n = segments.max(3);
     let r = radius / (std::f64::consts::PI / n as f64).cos();
     let disc = Polygon::new(
@@ -715,10 +757,12 @@ pub fn grow_obstacles(obstacles: &[Polygon], radius: f64, segments: usize) -> Re
     );
     let mut out = Vec::new();
     for (k, o) in obstacles.iter().enumerate() {
-        let pieces = o.convex_decomposition().map_err(|e| SearchError::BadPolygon {
-            index: k,
-            message: e.to_string(),
-        })?;
+        let pieces = o
+            .convex_decomposition()
+            .map_err(|e| SearchError::BadPolygon {
+                index: k,
+                message: e.to_string(),
+            })?;
         for piece in &pieces {
             out.push(piano_cspace::cobstacle::minkowski_sum_convex(piece, &disc));
         }
@@ -765,14 +809,22 @@ mod tests {
         let (g, _) = both(&boxes, v(-1.0, 1.0), v(7.0, 1.0));
         assert!(g.edges.contains(&(0, 1)));
         // A polygon with a straight (collinear) vertex, and a start on an edge.
-        let p = Polygon::new(vec![v(0.0, 0.0), v(2.0, 0.0), v(4.0, 0.0), v(4.0, 2.0), v(0.0, 2.0)]);
-        let (g, _) = both(&[p.clone()], v(3.0, 0.0), v(2.0, -3.0));
+        let p = Polygon::new(vec![
+            v(0.0, 0.0),
+            v(2.0, 0.0),
+            v(4.0, 0.0),
+            v(4.0, 2.0),
+            v(0.0, 2.0),
+        ]);
+        let (g, _) = both(std::slice::from_ref(&p), v(3.0, 0.0), v(2.0, -3.0));
         assert!(g.edges.contains(&(0, 1)));
         // From a start on the bottom edge, the top corners are not visible (the segment
         // would cross the interior), the bottom ones are (along the edge).
         let (g, _) = both(&[p], v(3.0, 0.0), v(3.0, 5.0));
         assert!(!g.edges.contains(&(0, 1)));
-        assert!(g.edges.contains(&(0, 2)) && g.edges.contains(&(0, 4)) && !g.edges.contains(&(0, 5)));
+        assert!(
+            g.edges.contains(&(0, 2)) && g.edges.contains(&(0, 4)) && !g.edges.contains(&(0, 5))
+        );
         let (_, len) = g.shortest_path().unwrap();
         assert!((len - (1.0 + 2.0 + 10f64.sqrt())).abs() < 1e-12);
     }
@@ -780,18 +832,37 @@ mod tests {
     #[test]
     fn through_a_reflex_vertex_into_the_interior() {
         // An L-shape; the segment from outside through the reflex corner enters it.
-        let l = Polygon::new(vec![v(0.0, 0.0), v(2.0, 0.0), v(2.0, 1.0), v(1.0, 1.0), v(1.0, 2.0), v(0.0, 2.0)]);
+        let l = Polygon::new(vec![
+            v(0.0, 0.0),
+            v(2.0, 0.0),
+            v(2.0, 1.0),
+            v(1.0, 1.0),
+            v(1.0, 2.0),
+            v(0.0, 2.0),
+        ]);
         let (g, _) = both(&[l], v(3.0, 3.0), v(-1.0, -1.0));
         assert!(!g.edges.contains(&(0, 1)));
-        let (g2, _) = both(&[Polygon::rectangle(v(0.0, 0.0), v(1.0, 1.0))], v(2.0, 2.0), v(-1.0, -1.0));
-        assert!(!g2.edges.contains(&(0, 1)), "through a convex corner, across the interior");
+        let (g2, _) = both(
+            &[Polygon::rectangle(v(0.0, 0.0), v(1.0, 1.0))],
+            v(2.0, 2.0),
+            v(-1.0, -1.0),
+        );
+        assert!(
+            !g2.edges.contains(&(0, 1)),
+            "through a convex corner, across the interior"
+        );
     }
 
     #[test]
     fn errors() {
         let sq = Polygon::rectangle(v(0.0, 0.0), v(2.0, 2.0));
         assert!(matches!(
-            VisibilityGraph::build(&[sq.clone()], v(1.0, 1.0), v(5.0, 5.0), Method::Auto),
+            VisibilityGraph::build(
+                std::slice::from_ref(&sq),
+                v(1.0, 1.0),
+                v(5.0, 5.0),
+                Method::Auto
+            ),
             Err(SearchError::InsideObstacle { what: "start", .. })
         ));
         let bow = Polygon::new(vec![v(0.0, 0.0), v(2.0, 2.0), v(2.0, 0.0), v(0.0, 2.0)]);
@@ -800,8 +871,17 @@ mod tests {
             Err(SearchError::BadPolygon { index: 0, .. })
         ));
         let other = Polygon::rectangle(v(1.0, 1.0), v(3.0, 3.0));
-        assert!(VisibilityGraph::build(&[sq.clone(), other.clone()], v(-1.0, 1.0), v(5.0, 5.0), Method::Sweep).is_err());
-        let auto = VisibilityGraph::build(&[sq, other], v(-1.0, 1.0), v(5.0, 5.0), Method::Auto).unwrap();
+        assert!(
+            VisibilityGraph::build(
+                &[sq.clone(), other.clone()],
+                v(-1.0, 1.0),
+                v(5.0, 5.0),
+                Method::Sweep
+            )
+            .is_err()
+        );
+        let auto =
+            VisibilityGraph::build(&[sq, other], v(-1.0, 1.0), v(5.0, 5.0), Method::Auto).unwrap();
         assert_eq!(auto.method, Method::Naive);
         // Four walls that only touch at their ends leave zero-width slits, and a path may
         // slide along boundaries: the "enclosure" is open (the path squeezes between two

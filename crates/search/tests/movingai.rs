@@ -27,26 +27,59 @@ fn check_all(grid: &Grid, scenarios: &[Scenario], name: &str, dijkstra: bool) {
     let mut s = GridSearcher::new(grid);
     for sc in scenarios {
         let a = s
-            .astar(grid, sc.start, sc.goal, Connectivity::Eight, Heuristic::Octile, 1.0)
+            .astar(
+                grid,
+                sc.start,
+                sc.goal,
+                Connectivity::Eight,
+                Heuristic::Octile,
+                1.0,
+            )
             .unwrap();
         let len = a.cost().unwrap_or(f64::NAN);
-        assert!(sc.matches(len), "{name}:{}: A* {len} vs {}", sc.line, sc.optimal);
+        assert!(
+            sc.matches(len),
+            "{name}:{}: A* {len} vs {}",
+            sc.line,
+            sc.optimal
+        );
         let p = a.path.unwrap();
-        let replay = grid.path_length(&p.cells, Connectivity::Eight).expect("legal path");
+        let replay = grid
+            .path_length(&p.cells, Connectivity::Eight)
+            .expect("legal path");
         assert!((replay - len).abs() < 1e-9);
         let j = s.jps(grid, sc.start, sc.goal).unwrap();
         let jl = j.cost().unwrap_or(f64::NAN);
-        assert!(sc.matches(jl), "{name}:{}: JPS {jl} vs {}", sc.line, sc.optimal);
+        assert!(
+            sc.matches(jl),
+            "{name}:{}: JPS {jl} vs {}",
+            sc.line,
+            sc.optimal
+        );
         let jp = j.path.unwrap();
-        let replay = grid.path_length(&jp.cells, Connectivity::Eight).expect("legal JPS path");
+        let replay = grid
+            .path_length(&jp.cells, Connectivity::Eight)
+            .expect("legal JPS path");
         assert!((replay - jl).abs() < 1e-6);
         assert!(j.expansions <= a.expansions.max(1));
         if dijkstra {
             let d = s
-                .astar(grid, sc.start, sc.goal, Connectivity::Eight, Heuristic::Zero, 1.0)
+                .astar(
+                    grid,
+                    sc.start,
+                    sc.goal,
+                    Connectivity::Eight,
+                    Heuristic::Zero,
+                    1.0,
+                )
                 .unwrap();
             let dl = d.cost().unwrap();
-            assert!(sc.matches(dl), "{name}:{}: Dijkstra {dl} vs {}", sc.line, sc.optimal);
+            assert!(
+                sc.matches(dl),
+                "{name}:{}: Dijkstra {dl} vs {}",
+                sc.line,
+                sc.optimal
+            );
             assert!(d.expansions >= a.expansions);
         }
     }
@@ -71,17 +104,28 @@ fn weighted_astar_is_within_its_bound_and_bfs_is_legal() {
     let mut s = GridSearcher::new(&grid);
     for sc in scenarios.iter().step_by(7) {
         let w = s
-            .astar(&grid, sc.start, sc.goal, Connectivity::Eight, Heuristic::Octile, 1.5)
+            .astar(
+                &grid,
+                sc.start,
+                sc.goal,
+                Connectivity::Eight,
+                Heuristic::Octile,
+                1.5,
+            )
             .unwrap();
         assert!(w.cost().unwrap() <= 1.5 * sc.optimal + sc.tolerance());
         assert!(w.cost().unwrap() >= sc.optimal - sc.tolerance());
-        let b = s.bfs(&grid, sc.start, sc.goal, Connectivity::Eight).unwrap();
+        let b = s
+            .bfs(&grid, sc.start, sc.goal, Connectivity::Eight)
+            .unwrap();
         assert!(b.cost().unwrap() >= sc.optimal - sc.tolerance());
     }
 }
 
 fn find_scens(dir: &Path, out: &mut Vec<PathBuf>) {
-    let Ok(rd) = std::fs::read_dir(dir) else { return };
+    let Ok(rd) = std::fs::read_dir(dir) else {
+        return;
+    };
     let mut entries: Vec<PathBuf> = rd.filter_map(|e| e.ok().map(|e| e.path())).collect();
     entries.sort();
     for p in entries {
@@ -101,7 +145,11 @@ fn opt_in_full_moving_ai_set() {
     };
     let mut scens = Vec::new();
     find_scens(Path::new(&dir), &mut scens);
-    assert!(!scens.is_empty(), "no .map.scen under {}", Path::new(&dir).display());
+    assert!(
+        !scens.is_empty(),
+        "no .map.scen under {}",
+        Path::new(&dir).display()
+    );
     for scen in scens {
         let (grid, scenarios) = load(&scen);
         check_all(&grid, &scenarios, &scen.display().to_string(), false);

@@ -8,8 +8,11 @@ use proptest::prelude::*;
 use std::path::Path;
 
 fn load(name: &str) -> (Vec<Polygon>, Vec2, Vec2, f64) {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/visgraph").join(name);
-    let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../fixtures/visgraph")
+        .join(name);
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
     let pt = |p: &serde_json::Value| Vec2::new(p[0].as_f64().unwrap(), p[1].as_f64().unwrap());
     let obstacles = v["obstacles"]
         .as_array()
@@ -17,16 +20,31 @@ fn load(name: &str) -> (Vec<Polygon>, Vec2, Vec2, f64) {
         .iter()
         .map(|poly| Polygon::new(poly.as_array().unwrap().iter().map(pt).collect()))
         .collect();
-    (obstacles, pt(&v["start"]), pt(&v["goal"]), v["length"].as_f64().unwrap())
+    (
+        obstacles,
+        pt(&v["start"]),
+        pt(&v["goal"]),
+        v["length"].as_f64().unwrap(),
+    )
 }
 
 #[test]
 fn fixture_scenes_match_the_reference_lengths() {
-    for name in ["mixed.json", "square.json", "two_blocks.json", "u_trap.json", "visible.json"] {
+    for name in [
+        "mixed.json",
+        "square.json",
+        "two_blocks.json",
+        "u_trap.json",
+        "visible.json",
+    ] {
         let (obs, s, g, want) = load(name);
         let naive = VisibilityGraph::build(&obs, s, g, Method::Naive).unwrap();
         let sweep = VisibilityGraph::build(&obs, s, g, Method::Auto).unwrap();
-        assert_eq!(sweep.method, Method::Sweep, "{name}: obstacles do not cross");
+        assert_eq!(
+            sweep.method,
+            Method::Sweep,
+            "{name}: obstacles do not cross"
+        );
         assert_eq!(naive.edges, sweep.edges, "{name}");
         let (_, len) = sweep.shortest_path().unwrap();
         assert!((len - want).abs() < 1e-9, "{name}: {len} vs {want}");

@@ -53,20 +53,30 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
         "bug1" => Algorithm::Bug1,
         "bug2" => Algorithm::Bug2,
         "tangent" | "tangentbug" => Algorithm::TangentBug,
-        other => return Err(CliError::Input(format!("piano bug: unknown --algo {other:?} (bug0, bug1, bug2, tangent)"))),
+        other => {
+            return Err(CliError::Input(format!(
+                "piano bug: unknown --algo {other:?} (bug0, bug1, bug2, tangent)"
+            )));
+        }
     };
     let side = match args.side.as_str() {
         "right" => FollowSide::Right,
         "left" => FollowSide::Left,
-        other => return Err(CliError::Input(format!("piano bug: --side must be right or left, got {other:?}"))),
+        other => {
+            return Err(CliError::Input(format!(
+                "piano bug: --side must be right or left, got {other:?}"
+            )));
+        }
     };
     let file = args.scene.display().to_string();
     let mut input = super::visgraph::load_planar(&args.scene, args.segments)?;
     if let Some(r) = input.disc {
-        input.obstacles = piano_search::visgraph::grow_obstacles(&input.obstacles, r, args.segments)
-            .map_err(|e| CliError::Input(format!("{file}: {e}")))?;
+        input.obstacles =
+            piano_search::visgraph::grow_obstacles(&input.obstacles, r, args.segments)
+                .map_err(|e| CliError::Input(format!("{file}: {e}")))?;
     }
-    let world = World::new(input.obstacles.clone()).map_err(|e| CliError::Input(format!("{file}: {e}")))?;
+    let world =
+        World::new(input.obstacles.clone()).map_err(|e| CliError::Input(format!("{file}: {e}")))?;
     let params = BugParams {
         side,
         sensor_range: args.range,
@@ -78,9 +88,18 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
     let d = input.start.distance(input.goal);
     let m = Segment2::new(input.start, input.goal);
     let perimeters: Vec<f64> = world.obstacles().iter().map(|p| p.perimeter()).collect();
-    let crossings: Vec<usize> = world.obstacles().iter().map(|p| p.edges().filter(|e| e.intersects(&m)).count()).collect();
+    let crossings: Vec<usize> = world
+        .obstacles()
+        .iter()
+        .map(|p| p.edges().filter(|e| e.intersects(&m)).count())
+        .collect();
     let bug1_bound = d + 1.5 * perimeters.iter().sum::<f64>();
-    let bug2_bound = d + 0.5 * crossings.iter().zip(&perimeters).map(|(&n, p)| n as f64 * p).sum::<f64>();
+    let bug2_bound = d + 0.5
+        * crossings
+            .iter()
+            .zip(&perimeters)
+            .map(|(&n, p)| n as f64 * p)
+            .sum::<f64>();
     let reached = run.status == piano_bug::Status::Reached;
     if let Some(svg_path) = &args.svg {
         crate::error::write_text(svg_path, &picture(&world, &run, &input, &input.obstacles))?;
@@ -116,13 +135,21 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
             algorithm.name(),
             run.status.name(),
             run.length,
-            run.events.iter().filter(|e| matches!(e.kind, EventKind::Hit { .. })).count()
+            run.events
+                .iter()
+                .filter(|e| matches!(e.kind, EventKind::Hit { .. }))
+                .count()
         );
     }
     Ok(Outcome::from_found(reached))
 }
 
-fn picture(_world: &World, run: &Run, input: &super::visgraph::PlanarInput, obstacles: &[piano_geom::Polygon]) -> String {
+fn picture(
+    _world: &World,
+    run: &Run,
+    input: &super::visgraph::PlanarInput,
+    obstacles: &[piano_geom::Polygon],
+) -> String {
     let mut bounds = Aabb2::from_points(run.trace.iter().copied().chain([input.goal]));
     for o in obstacles {
         bounds = bounds.merged(&o.aabb());
@@ -132,7 +159,15 @@ fn picture(_world: &World, run: &Run, input: &super::visgraph::PlanarInput, obst
     }
     let view = bounds.loosened(0.03 * bounds.extents().max_element().max(1.0));
     let mut svg = Svg::with_header(view, 720.0, 26.0);
-    svg.caption(&format!("{}: {}, path length {:.3}", run.algorithm.name(), run.status.name(), run.length), 14.0);
+    svg.caption(
+        &format!(
+            "{}: {}, path length {:.3}",
+            run.algorithm.name(),
+            run.status.name(),
+            run.length
+        ),
+        14.0,
+    );
     for o in obstacles {
         svg.polygon(o.vertices(), &Style::fill(piano_cli::draw::OBSTACLE));
     }

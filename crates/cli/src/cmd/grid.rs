@@ -18,7 +18,8 @@ use piano_geom::svg::{Style, Svg};
 use piano_geom::{Aabb2, Vec2};
 use piano_search::dstar_lite::navigate;
 use piano_search::grid::{
-    Connectivity, Grid, GridResult, GridSearcher, Heuristic, Scenario, check_scenarios, load_scenarios,
+    Connectivity, Grid, GridResult, GridSearcher, Heuristic, Scenario, check_scenarios,
+    load_scenarios,
 };
 use serde_json::json;
 use std::path::PathBuf;
@@ -62,7 +63,9 @@ pub struct Args {
 }
 
 fn parse_cell(s: &str) -> Result<(usize, usize), String> {
-    let (x, y) = s.split_once(',').ok_or_else(|| format!("expected X,Y, got {s:?}"))?;
+    let (x, y) = s
+        .split_once(',')
+        .ok_or_else(|| format!("expected X,Y, got {s:?}"))?;
     Ok((
         x.trim().parse().map_err(|_| format!("bad x in {s:?}"))?,
         y.trim().parse().map_err(|_| format!("bad y in {s:?}"))?,
@@ -84,7 +87,12 @@ struct Row {
 /// Checks `piano check` for `.map` files: parses the map.
 pub fn check_map_file(path: &std::path::Path) -> Result<String, CliError> {
     let g = Grid::load_movingai(path).map_err(|e| CliError::Input(e.to_string()))?;
-    Ok(format!("{} x {} grid, {} free cells", g.width(), g.height(), g.free_count()))
+    Ok(format!(
+        "{} x {} grid, {} free cells",
+        g.width(),
+        g.height(),
+        g.free_count()
+    ))
 }
 
 /// `piano check` for `.map.scen` files: parses the scenarios and checks them against
@@ -126,7 +134,11 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
             ));
         }
     };
-    let conn = if args.four { Connectivity::Four } else { Connectivity::Eight };
+    let conn = if args.four {
+        Connectivity::Four
+    } else {
+        Connectivity::Eight
+    };
     let algo = args.algo.as_str();
     if !["astar", "dijkstra", "bfs", "jps", "wastar", "dstar-lite"].contains(&algo) {
         return Err(CliError::Input(format!(
@@ -134,10 +146,14 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
         )));
     }
     if algo == "jps" && args.four {
-        return Err(CliError::Input("piano grid: jps needs 8-connected moves (drop --four)".into()));
+        return Err(CliError::Input(
+            "piano grid: jps needs 8-connected moves (drop --four)".into(),
+        ));
     }
     if algo == "dstar-lite" && args.four {
-        return Err(CliError::Input("piano grid: dstar-lite uses 8-connected moves (drop --four)".into()));
+        return Err(CliError::Input(
+            "piano grid: dstar-lite uses 8-connected moves (drop --four)".into(),
+        ));
     }
     let picture = args.picture.unwrap_or(scenarios.len().saturating_sub(1));
     let mut searcher = GridSearcher::new(&grid);
@@ -152,15 +168,29 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
             (nav.reached.then_some(nav.length), exp, nav.path, Vec::new())
         } else {
             let r: GridResult = match algo {
-                "astar" => searcher.astar(&grid, s.start, s.goal, conn, Heuristic::natural(conn), 1.0),
+                "astar" => {
+                    searcher.astar(&grid, s.start, s.goal, conn, Heuristic::natural(conn), 1.0)
+                }
                 "dijkstra" => searcher.astar(&grid, s.start, s.goal, conn, Heuristic::Zero, 1.0),
-                "wastar" => searcher.astar(&grid, s.start, s.goal, conn, Heuristic::natural(conn), args.weight),
+                "wastar" => searcher.astar(
+                    &grid,
+                    s.start,
+                    s.goal,
+                    conn,
+                    Heuristic::natural(conn),
+                    args.weight,
+                ),
                 "bfs" => searcher.bfs(&grid, s.start, s.goal, conn),
                 _ => searcher.jps(&grid, s.start, s.goal),
             }
             .map_err(input)?;
             let len = r.cost();
-            (len, r.expansions, r.path.map(|p| p.cells).unwrap_or_default(), r.order)
+            (
+                len,
+                r.expansions,
+                r.path.map(|p| p.cells).unwrap_or_default(),
+                r.order,
+            )
         };
         search_time += t0.elapsed().as_secs_f64();
         let expected = (!s.optimal.is_nan()).then_some(s.optimal);
@@ -177,10 +207,10 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
     }
     let found_all = rows.iter().all(|r| r.length.is_some());
     let matches = rows.iter().filter(|r| r.matches).count();
-    if let Some(svg_path) = &args.svg {
-        if let Some(row) = rows.get(picture) {
-            crate::error::write_text(svg_path, &picture_of(&grid, row, algo))?;
-        }
+    if let Some(svg_path) = &args.svg
+        && let Some(row) = rows.get(picture)
+    {
+        crate::error::write_text(svg_path, &picture_of(&grid, row, algo))?;
     }
     if args.json {
         let results: Vec<_> = rows
@@ -213,8 +243,10 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
                 r.start.1,
                 r.goal.0,
                 r.goal.1,
-                r.length.map_or("none (unreachable)".into(), |l| format!("{l:.6}")),
-                r.expected.map_or(String::new(), |e| format!(" (expected {e})")),
+                r.length
+                    .map_or("none (unreachable)".into(), |l| format!("{l:.6}")),
+                r.expected
+                    .map_or(String::new(), |e| format!(" (expected {e})")),
                 r.expansions
             );
         }
@@ -261,10 +293,16 @@ fn picture_of(grid: &Grid, row: &Row, algo: &str) -> String {
             let blocked = !grid.is_free(x, y);
             let b = bucket[y * w + x];
             let mut x1 = x + 1;
-            while x1 < w && !grid.is_free(x1, y) == blocked && bucket[y * w + x1] == b {
+            while x1 < w && grid.is_free(x1, y) != blocked && bucket[y * w + x1] == b {
                 x1 += 1;
             }
-            let fill = if blocked { Some("#4d4d4d") } else if b != u8::MAX { Some(RAMP[b as usize]) } else { None };
+            let fill = if blocked {
+                Some("#4d4d4d")
+            } else if b != u8::MAX {
+                Some(RAMP[b as usize])
+            } else {
+                None
+            };
             if let Some(fill) = fill {
                 // Row y (downwards in the file) is drawn at world height h - y - 1.
                 let r = Aabb2::new(

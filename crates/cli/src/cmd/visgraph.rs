@@ -59,7 +59,10 @@ pub struct PlanarInput {
 
 /// Reads a scene file (R2, point or disc robot) or a visibility-graph JSON file.
 pub fn load_planar(path: &Path, segments: usize) -> Result<PlanarInput, CliError> {
-    let name = path.file_name().map(|n| n.to_string_lossy().to_lowercase()).unwrap_or_default();
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().to_lowercase())
+        .unwrap_or_default();
     if name.ends_with(".scene.json") {
         let scene = Scene::load(path).map_err(|e| CliError::Input(e.to_string()))?;
         if scene.kind != SpaceKind::R2 {
@@ -72,10 +75,18 @@ pub fn load_planar(path: &Path, segments: usize) -> Result<PlanarInput, CliError
         let disc = match &scene.robot {
             Robot::Point(_) => None,
             Robot::Disc(d) => Some(d.radius),
-            _ => return Err(CliError::Input(format!("{}: robot: needs a point or disc robot", path.display()))),
+            _ => {
+                return Err(CliError::Input(format!(
+                    "{}: robot: needs a point or disc robot",
+                    path.display()
+                )));
+            }
         };
         let Workspace::Planar(world) = &scene.workspace else {
-            return Err(CliError::Input(format!("{}: needs a planar workspace", path.display())));
+            return Err(CliError::Input(format!(
+                "{}: needs a planar workspace",
+                path.display()
+            )));
         };
         let mut notes = Vec::new();
         let mut obstacles = Vec::new();
@@ -83,7 +94,9 @@ pub fn load_planar(path: &Path, segments: usize) -> Result<PlanarInput, CliError
             match o.shape.to_polygon() {
                 Some(p) => obstacles.push(p),
                 None => {
-                    notes.push(format!("obstacle {i} is a circle: replaced by its circumscribed {segments}-gon"));
+                    notes.push(format!(
+                        "obstacle {i} is a circle: replaced by its circumscribed {segments}-gon"
+                    ));
                     obstacles.push(o.shape.to_polygon_approx(segments));
                 }
             }
@@ -101,25 +114,45 @@ pub fn load_planar(path: &Path, segments: usize) -> Result<PlanarInput, CliError
     } else {
         let text = crate::error::read_text(path)?;
         let value: serde_json::Value = serde_json::from_str(&text).map_err(|e| {
-            CliError::Input(format!("{}: line {} column {}: {e}", path.display(), e.line(), e.column()))
+            CliError::Input(format!(
+                "{}: line {} column {}: {e}",
+                path.display(),
+                e.line(),
+                e.column()
+            ))
         })?;
         let field = |k: &str| -> Result<&serde_json::Value, CliError> {
-            value.get(k).ok_or_else(|| CliError::Input(format!("{}: missing field `{k}`", path.display())))
+            value
+                .get(k)
+                .ok_or_else(|| CliError::Input(format!("{}: missing field `{k}`", path.display())))
         };
         let point = |v: &serde_json::Value, what: &str| -> Result<Vec2, CliError> {
-            match (v.get(0).and_then(|x| x.as_f64()), v.get(1).and_then(|x| x.as_f64()), v.as_array().map(|a| a.len())) {
+            match (
+                v.get(0).and_then(|x| x.as_f64()),
+                v.get(1).and_then(|x| x.as_f64()),
+                v.as_array().map(|a| a.len()),
+            ) {
                 (Some(x), Some(y), Some(2)) => Ok(Vec2::new(x, y)),
-                _ => Err(CliError::Input(format!("{}: {what}: expected [x, y]", path.display()))),
+                _ => Err(CliError::Input(format!(
+                    "{}: {what}: expected [x, y]",
+                    path.display()
+                ))),
             }
         };
         let mut obstacles = Vec::new();
-        let list = field("obstacles")?
-            .as_array()
-            .ok_or_else(|| CliError::Input(format!("{}: obstacles: expected a list of polygons", path.display())))?;
+        let list = field("obstacles")?.as_array().ok_or_else(|| {
+            CliError::Input(format!(
+                "{}: obstacles: expected a list of polygons",
+                path.display()
+            ))
+        })?;
         for (i, poly) in list.iter().enumerate() {
-            let pts = poly
-                .as_array()
-                .ok_or_else(|| CliError::Input(format!("{}: obstacles[{i}]: expected a list of [x, y]", path.display())))?;
+            let pts = poly.as_array().ok_or_else(|| {
+                CliError::Input(format!(
+                    "{}: obstacles[{i}]: expected a list of [x, y]",
+                    path.display()
+                ))
+            })?;
             let mut vs = Vec::new();
             for (j, p) in pts.iter().enumerate() {
                 vs.push(point(p, &format!("obstacles[{i}][{j}]"))?);
@@ -144,7 +177,11 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
         "auto" => Method::Auto,
         "sweep" => Method::Sweep,
         "naive" => Method::Naive,
-        other => return Err(CliError::Input(format!("piano visgraph: unknown --method {other:?} (auto, sweep, naive)"))),
+        other => {
+            return Err(CliError::Input(format!(
+                "piano visgraph: unknown --method {other:?} (auto, sweep, naive)"
+            )));
+        }
     };
     let mut input = load_planar(&args.scene, args.segments)?;
     let file = args.scene.display().to_string();
@@ -189,7 +226,12 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
         );
         match &best {
             Some((path, len)) => {
-                println!("shortest path length {len:.9}{}", input.expected.map_or(String::new(), |e| format!(" (expected {e})")));
+                println!(
+                    "shortest path length {len:.9}{}",
+                    input
+                        .expected
+                        .map_or(String::new(), |e| format!(" (expected {e})"))
+                );
                 let pts: Vec<String> = path.iter().map(|p| format!("({}, {})", p.x, p.y)).collect();
                 println!("path: {}", pts.join(" -> "));
             }
@@ -199,7 +241,12 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
     Ok(Outcome::from_found(best.is_some()))
 }
 
-fn picture(vg: &VisibilityGraph, original: &[Polygon], input: &PlanarInput, best: Option<&(Vec<Vec2>, f64)>) -> String {
+fn picture(
+    vg: &VisibilityGraph,
+    original: &[Polygon],
+    input: &PlanarInput,
+    best: Option<&(Vec<Vec2>, f64)>,
+) -> String {
     let mut bounds = Aabb2::from_points(vg.points.iter().copied());
     if let Some(b) = input.bounds {
         bounds = bounds.merged(&b);
@@ -208,8 +255,16 @@ fn picture(vg: &VisibilityGraph, original: &[Polygon], input: &PlanarInput, best
     let mut svg = Svg::with_header(view, 720.0, 26.0);
     svg.caption(
         &match best {
-            Some((_, l)) => format!("visibility graph: {} vertices, {} edges, shortest path {l:.4}", vg.points.len(), vg.edges.len()),
-            None => format!("visibility graph: {} vertices, {} edges, goal unreachable", vg.points.len(), vg.edges.len()),
+            Some((_, l)) => format!(
+                "visibility graph: {} vertices, {} edges, shortest path {l:.4}",
+                vg.points.len(),
+                vg.edges.len()
+            ),
+            None => format!(
+                "visibility graph: {} vertices, {} edges, goal unreachable",
+                vg.points.len(),
+                vg.edges.len()
+            ),
         },
         14.0,
     );
@@ -221,7 +276,11 @@ fn picture(vg: &VisibilityGraph, original: &[Polygon], input: &PlanarInput, best
     for p in original {
         svg.polygon(p.vertices(), &Style::fill(piano_cli::draw::OBSTACLE));
     }
-    let segs: Vec<(Vec2, Vec2)> = vg.edges.iter().map(|&(i, j)| (vg.points[i], vg.points[j])).collect();
+    let segs: Vec<(Vec2, Vec2)> = vg
+        .edges
+        .iter()
+        .map(|&(i, j)| (vg.points[i], vg.points[j]))
+        .collect();
     svg.segments(&segs, &Style::stroke("#9ecae1", 0.8));
     if let Some((path, _)) = best {
         svg.polyline(path, &Style::stroke(piano_cli::draw::PATH, 3.0));
