@@ -4,6 +4,7 @@ use crate::BenchArgs;
 
 pub mod movingai;
 pub mod pddl;
+pub mod pomdp;
 
 /// The suites this runner knows, with a one-line description each.
 pub const SUITES: &[(&str, &str)] = &[
@@ -14,6 +15,7 @@ pub fn run(args: &BenchArgs) -> Result<(), String> {
     match args.suite.as_str() {
         "movingai" => movingai::run(args),
         "pddl" => pddl::run(args),
+        "pomdp" => pomdp::run(args),
         other => Err(format!(
             "unknown suite {other:?}; known suites: {}",
             SUITES.iter().map(|(n, d)| format!("\n  {n:<12} {d}")).collect::<String>()

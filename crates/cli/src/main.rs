@@ -49,6 +49,10 @@ enum Command {
     Bug(cmd::bug::Args),
     /// Classical planning on a PDDL domain and problem (search or SATPlan).
     Pddl(cmd::pddl::Args),
+    /// Solve a POMDP (.pomdp file) and simulate its policy.
+    Pomdp(cmd::pomdp::Args),
+    /// Solve an MDP (JSON or Cassandra format): values and policy.
+    Mdp(cmd::mdp::Args),
 }
 
 fn main() -> ExitCode {
@@ -62,6 +66,8 @@ fn main() -> ExitCode {
         Command::Visgraph(args) => cmd::visgraph::run(args),
         Command::Bug(args) => cmd::bug::run(args),
         Command::Pddl(args) => cmd::pddl::run(args),
+        Command::Pomdp(args) => cmd::pomdp::run(args),
+        Command::Mdp(args) => cmd::mdp::run(args),
     };
     match result {
         Ok(outcome) => outcome.exit_code(),

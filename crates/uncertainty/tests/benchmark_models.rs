@@ -42,14 +42,34 @@ fn every_shared_model_reads_with_its_published_size() {
     ];
     for &(file, ns, na, no) in expect {
         let t = std::time::Instant::now();
-        let p = read_pomdp_file(dir.join(file), &ModelOptions::default()).unwrap_or_else(|e| panic!("{e}"));
-        println!("{file}: {} states, {} actions, {} observations, read in {:.2?}", p.num_states(), p.num_actions(), p.num_observations(), t.elapsed());
-        assert_eq!((p.num_states(), p.num_actions(), p.num_observations()), (ns, na, no), "{file}");
+        let p = read_pomdp_file(dir.join(file), &ModelOptions::default())
+            .unwrap_or_else(|e| panic!("{e}"));
+        println!(
+            "{file}: {} states, {} actions, {} observations, read in {:.2?}",
+            p.num_states(),
+            p.num_actions(),
+            p.num_observations(),
+            t.elapsed()
+        );
+        assert_eq!(
+            (p.num_states(), p.num_actions(), p.num_observations()),
+            (ns, na, no),
+            "{file}"
+        );
     }
     // mini-hall2's goal state has no transition rows: rejected by default, terminal when repaired.
     let mini = dir.join("pomdp-org/mini-hall2.pomdp");
-    let e = read_pomdp_file(&mini, &ModelOptions::default()).unwrap_err().to_string();
+    let e = read_pomdp_file(&mini, &ModelOptions::default())
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("T: 0 : 12 sums to 0"), "{e}");
-    let p = read_pomdp_file(&mini, &ModelOptions { repair_rows: true, ..ModelOptions::default() }).unwrap();
+    let p = read_pomdp_file(
+        &mini,
+        &ModelOptions {
+            repair_rows: true,
+            ..ModelOptions::default()
+        },
+    )
+    .unwrap();
     assert_eq!(p.terminal_rows(), 3);
 }

@@ -4,13 +4,16 @@
 
 use piano_uncertainty::Budget;
 use piano_uncertainty::pomdp::{
-    AlphaController, AlphaPolicy, BoundParams, ModelOptions, PbviParams, PerseusParams, Pomcp, PomcpParams, Pomdp, Rollout,
-    SarsopParams, SimulationParams, blind, fib, pbvi, perseus, qmdp, read_pomdp_file, sarsop, simulate,
+    AlphaController, AlphaPolicy, BoundParams, ModelOptions, PbviParams, PerseusParams, Pomcp,
+    PomcpParams, Pomdp, Rollout, SarsopParams, SimulationParams, blind, fib, pbvi, perseus, qmdp,
+    read_pomdp_file, sarsop, simulate,
 };
 use std::path::PathBuf;
 
 fn fixture(name: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/pomdp").join(name)
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../fixtures/pomdp")
+        .join(name)
 }
 
 fn model(name: &str) -> Pomdp {
@@ -31,9 +34,18 @@ const REFERENCE: &[(&str, f64, f64)] = &[
 const PRINTED: f64 = 5e-4;
 
 fn solve(p: &Pomdp, gap: f64) -> (f64, f64, AlphaPolicy, bool) {
-    let params = SarsopParams { budget: Budget::iterations(20_000), target_gap: gap, ..SarsopParams::default() };
+    let params = SarsopParams {
+        budget: Budget::iterations(20_000),
+        target_gap: gap,
+        ..SarsopParams::default()
+    };
     let (s, _) = sarsop(p, &params).unwrap();
-    (s.lower_bound.unwrap(), s.upper_bound.unwrap(), s.policy, s.converged)
+    (
+        s.lower_bound.unwrap(),
+        s.upper_bound.unwrap(),
+        s.policy,
+        s.converged,
+    )
 }
 
 #[test]
@@ -44,9 +56,15 @@ fn bounded_solver_brackets_sarsop_on_the_classic_models() {
         assert!(converged, "{file}: gap {} not closed", ub - lb);
         assert!(ub - lb <= 1e-2, "{file}: gap {}", ub - lb);
         // V* lies in both intervals, so they must overlap.
-        assert!(lb <= ref_ub + PRINTED && ub >= ref_lb - PRINTED, "{file}: [{lb}, {ub}] vs SARSOP [{ref_lb}, {ref_ub}]");
+        assert!(
+            lb <= ref_ub + PRINTED && ub >= ref_lb - PRINTED,
+            "{file}: [{lb}, {ub}] vs SARSOP [{ref_lb}, {ref_ub}]"
+        );
         // The policy's vectors guarantee the lower bound.
-        assert!((policy.value(p.initial_belief()) - lb).abs() < 1e-9, "{file}");
+        assert!(
+            (policy.value(p.initial_belief()) - lb).abs() < 1e-9,
+            "{file}"
+        );
     }
 }
 
@@ -68,7 +86,10 @@ fn cheap_bounds_are_ordered_around_the_reference() {
         let f = fib(&p, &params).unwrap().upper_bound.unwrap();
         let b = blind(&p, &params).unwrap().lower_bound.unwrap();
         assert!(b <= ref_ub + PRINTED, "{file}: blind {b}");
-        assert!(f >= ref_lb - PRINTED && f <= q + 1e-9, "{file}: fib {f} qmdp {q}");
+        assert!(
+            f >= ref_lb - PRINTED && f <= q + 1e-9,
+            "{file}: fib {f} qmdp {q}"
+        );
     }
 }
 
@@ -76,11 +97,26 @@ fn cheap_bounds_are_ordered_around_the_reference() {
 fn point_based_lower_bounds_stay_below_the_reference() {
     for &(file, _, ref_ub) in &REFERENCE[..3] {
         let p = model(file);
-        let params = PbviParams { budget: Budget::iterations(10), backups_per_expansion: 5, max_beliefs: 200, ..Default::default() };
-        let lb = pbvi(&p, &params, &mut piano_cspace::seeded_rng(1)).unwrap().lower_bound.unwrap();
+        let params = PbviParams {
+            budget: Budget::iterations(10),
+            backups_per_expansion: 5,
+            max_beliefs: 200,
+            ..Default::default()
+        };
+        let lb = pbvi(&p, &params, &mut piano_cspace::seeded_rng(1))
+            .unwrap()
+            .lower_bound
+            .unwrap();
         assert!(lb <= ref_ub + PRINTED, "{file}: pbvi {lb}");
-        let params = PerseusParams { budget: Budget::iterations(60), beliefs: 300, ..Default::default() };
-        let lb = perseus(&p, &params, &mut piano_cspace::seeded_rng(1)).unwrap().lower_bound.unwrap();
+        let params = PerseusParams {
+            budget: Budget::iterations(60),
+            beliefs: 300,
+            ..Default::default()
+        };
+        let lb = perseus(&p, &params, &mut piano_cspace::seeded_rng(1))
+            .unwrap()
+            .lower_bound
+            .unwrap();
         assert!(lb <= ref_ub + PRINTED, "{file}: perseus {lb}");
     }
 }
@@ -90,7 +126,11 @@ fn pomcp_on_tiger_earns_what_the_optimal_policy_earns() {
     let p = model("tiger.95.POMDP");
     let (_, _, optimal, _) = solve(&p, 1e-3);
     // The same 200 episodes of 20 steps (the world's random streams are shared).
-    let sim = SimulationParams { runs: 200, steps: 20, seed: 11 };
+    let sim = SimulationParams {
+        runs: 200,
+        steps: 20,
+        seed: 11,
+    };
     let best = simulate(&p, &mut AlphaController::new(&p, &optimal), &sim);
     // 1000 simulations per step, leaves valued by the MDP (a fully observable rollout),
     // UCB constant 30 (about a quarter of Tiger's reward range of 110).
@@ -127,9 +167,21 @@ fn compressed_models_read_like_plain_ones() {
 #[test]
 fn mini_hall2_is_rejected_by_default_and_terminal_when_repaired() {
     let path = fixture("mini-hall2.pomdp");
-    let e = read_pomdp_file(&path, &ModelOptions::default()).unwrap_err().to_string();
-    assert!(e.contains("mini-hall2.pomdp") && e.contains("T: 0 : 12 sums to 0"), "{e}");
-    let p = read_pomdp_file(&path, &ModelOptions { repair_rows: true, ..ModelOptions::default() }).unwrap();
+    let e = read_pomdp_file(&path, &ModelOptions::default())
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("mini-hall2.pomdp") && e.contains("T: 0 : 12 sums to 0"),
+        "{e}"
+    );
+    let p = read_pomdp_file(
+        &path,
+        &ModelOptions {
+            repair_rows: true,
+            ..ModelOptions::default()
+        },
+    )
+    .unwrap();
     assert_eq!(p.terminal_rows(), 3);
     // Reaching the goal (state 12) pays 1 once and ends the episode: the value is below 1.
     let (lb, ub, _, _) = solve(&p, 1e-3);

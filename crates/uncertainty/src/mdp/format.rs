@@ -103,25 +103,51 @@ impl MdpModel {
 pub fn parse_mdp_json(text: &str, file: &str) -> Result<MdpModel> {
     let f: MdpFile = serde_json::from_str(text).map_err(|e| UncertaintyError::Parse {
         file: file.to_string(),
-        position: Position { line: e.line(), column: e.column() },
-        message: e.to_string().split(" at line ").next().unwrap_or("").to_string(),
+        position: Position {
+            line: e.line(),
+            column: e.column(),
+        },
+        message: e
+            .to_string()
+            .split(" at line ")
+            .next()
+            .unwrap_or("")
+            .to_string(),
     })?;
     let invalid = |m: String| UncertaintyError::InvalidModel(format!("{file}: {m}"));
     if let Some(g) = f.grid {
         if !f.states.is_empty() || !f.actions.is_empty() || !f.transitions.is_empty() {
-            return Err(invalid("a grid file has no states, actions or transitions fields".into()));
+            return Err(invalid(
+                "a grid file has no states, actions or transitions fields".into(),
+            ));
         }
         let mut terminals = Vec::new();
         for (k, v) in &g.terminals {
             let mut chars = k.chars();
             match (chars.next(), chars.next()) {
                 (Some(c), None) if !matches!(c, '.' | '#' | 'S') => terminals.push((c, *v)),
-                _ => return Err(invalid(format!("grid.terminals: `{k}` must be one character other than `.`, `#` and `S`"))),
+                _ => {
+                    return Err(invalid(format!(
+                        "grid.terminals: `{k}` must be one character other than `.`, `#` and `S`"
+                    )));
+                }
             }
         }
         let rows: Vec<&str> = g.rows.iter().map(|s| s.as_str()).collect();
-        let grid = GridWorld::from_rows(&rows, &terminals, g.success_probability, g.step_reward, f.discount)
-            .map_err(|e| invalid(e.to_string().trim_start_matches("invalid model: ").to_string()))?;
+        let grid = GridWorld::from_rows(
+            &rows,
+            &terminals,
+            g.success_probability,
+            g.step_reward,
+            f.discount,
+        )
+        .map_err(|e| {
+            invalid(
+                e.to_string()
+                    .trim_start_matches("invalid model: ")
+                    .to_string(),
+            )
+        })?;
         let mdp = grid.to_mdp();
         return Ok(MdpModel::Grid(grid, mdp));
     }
@@ -139,7 +165,9 @@ pub fn parse_mdp_json(text: &str, file: &str) -> Result<MdpModel> {
     let mut transitions = Vec::with_capacity(f.transitions.len());
     for (i, t) in f.transitions.iter().enumerate() {
         let look = |m: &HashMap<String, usize>, name: &str, field: &str, what: &str| {
-            m.get(name).copied().ok_or_else(|| invalid(format!("transitions[{i}].{field}: unknown {what} `{name}`")))
+            m.get(name).copied().ok_or_else(|| {
+                invalid(format!("transitions[{i}].{field}: unknown {what} `{name}`"))
+            })
         };
         transitions.push(Transition {
             from: look(&si, &t.from, "from", "state")?,
@@ -149,8 +177,13 @@ pub fn parse_mdp_json(text: &str, file: &str) -> Result<MdpModel> {
             reward: t.reward,
         });
     }
-    let mdp = Mdp::new(f.states, f.actions, &transitions, f.discount)
-        .map_err(|e| invalid(e.to_string().trim_start_matches("invalid model: ").to_string()))?;
+    let mdp = Mdp::new(f.states, f.actions, &transitions, f.discount).map_err(|e| {
+        invalid(
+            e.to_string()
+                .trim_start_matches("invalid model: ")
+                .to_string(),
+        )
+    })?;
     Ok(MdpModel::Explicit(mdp))
 }
 
@@ -174,8 +207,13 @@ pub fn parse_mdp(text: &str, file: &str) -> Result<MdpModel> {
     if text.trim_start().starts_with('{') {
         parse_mdp_json(text, file)
     } else {
-        let options = ModelOptions { allow_no_observations: true, ..ModelOptions::default() };
-        Ok(MdpModel::Explicit(parse_pomdp(text, file, &options)?.to_mdp()))
+        let options = ModelOptions {
+            allow_no_observations: true,
+            ..ModelOptions::default()
+        };
+        Ok(MdpModel::Explicit(
+            parse_pomdp(text, file, &options)?.to_mdp(),
+        ))
     }
 }
 
@@ -193,7 +231,13 @@ mod tests {
             { "from": "low", "action": "work", "to": "low", "probability": 0.3, "reward": -1 },
             { "from": "high", "action": "wait", "to": "high", "probability": 1.0, "reward": 2 } ] }"#;
         let m = parse_mdp_json(text, "m.json").unwrap();
-        let sol = value_iteration(m.mdp(), &ValueIterationParams { epsilon: 1e-9, ..Default::default() });
+        let sol = value_iteration(
+            m.mdp(),
+            &ValueIterationParams {
+                epsilon: 1e-9,
+                ..Default::default()
+            },
+        );
         // high: 2 / (1 − 0.9) = 20; low: working pays off.
         assert!((sol.values[1] - 20.0).abs() < 1e-6);
         assert_eq!(sol.policy[0], Some(1));
@@ -201,14 +245,18 @@ mod tests {
 
         let grid = r#"{ "discount": 1.0, "grid": { "rows": ["...+", ".#.-", "S..."],
             "terminals": { "+": 1.0, "-": -1.0 }, "success_probability": 0.8, "step_reward": -0.04 } }"#;
-        let MdpModel::Grid(g, gm) = parse_mdp_json(grid, "g.json").unwrap() else { panic!("a grid") };
+        let MdpModel::Grid(g, gm) = parse_mdp_json(grid, "g.json").unwrap() else {
+            panic!("a grid")
+        };
         assert_eq!(g, GridWorld::russell_norvig());
         assert_eq!(gm.mdp.num_states(), 12);
     }
 
     #[test]
     fn errors_name_the_field_or_the_position() {
-        let e = parse_mdp_json("{ \"discount\": 0.9,\n  \"sates\": [] }", "m.json").unwrap_err().to_string();
+        let e = parse_mdp_json("{ \"discount\": 0.9,\n  \"sates\": [] }", "m.json")
+            .unwrap_err()
+            .to_string();
         assert!(e.starts_with("m.json:2:"), "{e}");
         assert!(e.contains("unknown field `sates`"), "{e}");
         let e = parse_mdp_json(
@@ -229,8 +277,18 @@ mod tests {
 
     #[test]
     fn cassandra_text_without_observations() {
-        let m = parse_mdp("discount: 0.5 states: 2 actions: 1 T: 0 identity R: 0 : 1 : * : * 1", "x.mdp").unwrap();
-        let sol = value_iteration(m.mdp(), &ValueIterationParams { epsilon: 1e-10, ..Default::default() });
+        let m = parse_mdp(
+            "discount: 0.5 states: 2 actions: 1 T: 0 identity R: 0 : 1 : * : * 1",
+            "x.mdp",
+        )
+        .unwrap();
+        let sol = value_iteration(
+            m.mdp(),
+            &ValueIterationParams {
+                epsilon: 1e-10,
+                ..Default::default()
+            },
+        );
         assert!((sol.values[1] - 2.0).abs() < 1e-8);
     }
 }

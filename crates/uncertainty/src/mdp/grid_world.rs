@@ -18,7 +18,12 @@ pub enum Cell {
 }
 
 /// The four moves, in action order.
-pub const MOVES: [(&str, i64, i64); 4] = [("north", 0, -1), ("east", 1, 0), ("south", 0, 1), ("west", -1, 0)];
+pub const MOVES: [(&str, i64, i64); 4] = [
+    ("north", 0, -1),
+    ("east", 1, 0),
+    ("south", 0, 1),
+    ("west", -1, 0),
+];
 
 /// A grid world with slip: the robot moves as commanded with probability
 /// `success_probability` and slides to either side (perpendicular to the command) with
@@ -62,8 +67,14 @@ impl GridWorld {
     /// Russell & Norvig's 4×3 world (AIMA Figure 17.1): a wall at (2,2), +1 at (4,3),
     /// −1 at (4,2), slip 0.8, step reward −0.04, no discount, start (1,1).
     pub fn russell_norvig() -> Self {
-        GridWorld::from_rows(&["...+", ".#.-", "S..."], &[('+', 1.0), ('-', -1.0)], 0.8, -0.04, 1.0)
-            .expect("the 4x3 layout is valid")
+        GridWorld::from_rows(
+            &["...+", ".#.-", "S..."],
+            &[('+', 1.0), ('-', -1.0)],
+            0.8,
+            -0.04,
+            1.0,
+        )
+        .expect("the 4x3 layout is valid")
     }
 
     /// A grid from text rows (top row first): `.` free, `#` wall, `S` the start (free);
@@ -82,7 +93,9 @@ impl GridWorld {
         let height = rows.len();
         let width = rows.first().map_or(0, |r| r.chars().count());
         if width == 0 || height == 0 {
-            return Err(UncertaintyError::InvalidModel("grid.rows: the grid is empty".into()));
+            return Err(UncertaintyError::InvalidModel(
+                "grid.rows: the grid is empty".into(),
+            ));
         }
         if !(0.0..=1.0).contains(&success_probability) {
             return Err(UncertaintyError::InvalidModel(format!(
@@ -90,7 +103,9 @@ impl GridWorld {
             )));
         }
         if !(discount > 0.0 && discount <= 1.0) {
-            return Err(UncertaintyError::InvalidModel(format!("discount {discount} is not in (0, 1]")));
+            return Err(UncertaintyError::InvalidModel(format!(
+                "discount {discount} is not in (0, 1]"
+            )));
         }
         let mut cells = Vec::with_capacity(width * height);
         let mut start = None;
@@ -123,7 +138,15 @@ impl GridWorld {
                 });
             }
         }
-        Ok(GridWorld { width, height, cells, success_probability, step_reward, discount, start })
+        Ok(GridWorld {
+            width,
+            height,
+            cells,
+            success_probability,
+            step_reward,
+            discount,
+            start,
+        })
     }
 
     /// The cell at `(column, row)` counted from the top-left.
@@ -145,14 +168,22 @@ impl GridWorld {
             return index;
         }
         let next = nr as usize * self.width + nc as usize;
-        if self.cells[next] == Cell::Wall { index } else { next }
+        if self.cells[next] == Cell::Wall {
+            index
+        } else {
+            next
+        }
     }
 
     /// The outcomes `(cell, probability)` of commanding `dir` in a free cell, merged.
     pub fn move_outcomes(&self, index: usize, dir: usize) -> Vec<(usize, f64)> {
         let slip = (1.0 - self.success_probability) / 2.0;
         let mut out: Vec<(usize, f64)> = Vec::with_capacity(3);
-        for (d, p) in [(dir, self.success_probability), ((dir + 1) % 4, slip), ((dir + 3) % 4, slip)] {
+        for (d, p) in [
+            (dir, self.success_probability),
+            ((dir + 1) % 4, slip),
+            ((dir + 3) % 4, slip),
+        ] {
             if p == 0.0 {
                 continue;
             }
@@ -189,12 +220,24 @@ impl GridWorld {
             for a in 0..4 {
                 match *c {
                     Cell::Terminal(reward) => {
-                        transitions.push(Transition { from: s, action: a, to: done, probability: 1.0, reward });
+                        transitions.push(Transition {
+                            from: s,
+                            action: a,
+                            to: done,
+                            probability: 1.0,
+                            reward,
+                        });
                     }
                     Cell::Free => {
                         for (n, p) in self.move_outcomes(i, a) {
                             let to = state_of_cell[n].expect("moves end in open cells");
-                            transitions.push(Transition { from: s, action: a, to, probability: p, reward: self.step_reward });
+                            transitions.push(Transition {
+                                from: s,
+                                action: a,
+                                to,
+                                probability: p,
+                                reward: self.step_reward,
+                            });
                         }
                     }
                     Cell::Wall => {}
@@ -202,38 +245,64 @@ impl GridWorld {
             }
         }
         let actions = MOVES.iter().map(|m| m.0.to_string()).collect();
-        let mdp = Mdp::new(names, actions, &transitions, self.discount).expect("a grid world is a valid MDP");
-        GridMdp { mdp, cell_of_state, state_of_cell }
+        let mdp = Mdp::new(names, actions, &transitions, self.discount)
+            .expect("a grid world is a valid MDP");
+        GridMdp {
+            mdp,
+            cell_of_state,
+            state_of_cell,
+        }
     }
 
     /// An SVG picture: walls dark, terminal cells green or red with their reward, every
     /// free cell shaded by its value with the value printed and the policy's move as an
-    /// arrow. `values` and `policy` are indexed by the states of [`GridWorld::to_mdp`].
-    pub fn policy_svg(&self, grid_mdp: &GridMdp, values: &[f64], policy: &[Option<usize>], title: &str) -> String {
+    /// arrow. `values` and `policy` are indexed by the states of [`GridWorld::to_mdp`]; a
+    /// NaN value marks a cell the solver never looked at (drawn grey, without a value).
+    pub fn policy_svg(
+        &self,
+        grid_mdp: &GridMdp,
+        values: &[f64],
+        policy: &[Option<usize>],
+        title: &str,
+    ) -> String {
         let cell = 80.0;
         let margin = 30.0;
-        let (w, h) = (self.width as f64 * cell + 2.0 * margin, self.height as f64 * cell + 2.0 * margin + 20.0);
+        let w = (self.width as f64 * cell + 2.0 * margin)
+            .max(2.0 * margin + 7.5 * title.chars().count() as f64);
+        let h = self.height as f64 * cell + 2.0 * margin + 20.0;
         let free_values: Vec<f64> = (0..self.cells.len())
             .filter(|&i| self.cells[i] == Cell::Free)
             .filter_map(|i| grid_mdp.state_of_cell[i].map(|s| values[s]))
+            .filter(|v| !v.is_nan())
             .collect();
         let lo = free_values.iter().copied().fold(f64::INFINITY, f64::min);
-        let hi = free_values.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let hi = free_values
+            .iter()
+            .copied()
+            .fold(f64::NEG_INFINITY, f64::max);
         let mut out = String::new();
         let _ = writeln!(
             out,
             r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}" font-family="sans-serif">"#
         );
         let _ = writeln!(out, r#"<rect width="{w}" height="{h}" fill="white"/>"#);
-        let _ = writeln!(out, r#"<text x="{margin}" y="20" font-size="14">{}</text>"#, escape(title));
+        let _ = writeln!(
+            out,
+            r#"<text x="{margin}" y="20" font-size="14">{}</text>"#,
+            escape(title)
+        );
         for (i, c) in self.cells.iter().enumerate() {
             let (col, row) = (i % self.width, i / self.width);
-            let (x, y) = (margin + col as f64 * cell, margin + 10.0 + row as f64 * cell);
+            let (x, y) = (
+                margin + col as f64 * cell,
+                margin + 10.0 + row as f64 * cell,
+            );
             let s = grid_mdp.state_of_cell[i];
             let fill = match *c {
                 Cell::Wall => "#444444".to_string(),
                 Cell::Terminal(r) if r >= 0.0 => "#7fc97f".to_string(),
                 Cell::Terminal(_) => "#f0027f".to_string(),
+                Cell::Free if s.is_some_and(|s| values[s].is_nan()) => "#eeeeee".to_string(),
                 Cell::Free => {
                     let v = s.map_or(0.0, |s| values[s]);
                     let t = if hi > lo { (v - lo) / (hi - lo) } else { 1.0 };
@@ -257,7 +326,7 @@ impl GridWorld {
                     );
                 }
                 Cell::Free => {
-                    if let Some(s) = s {
+                    if let Some(s) = s.filter(|&s| !values[s].is_nan()) {
                         let _ = writeln!(
                             out,
                             r#"<text x="{cx}" y="{}" font-size="13" text-anchor="middle">{:.3}</text>"#,
@@ -291,7 +360,12 @@ impl GridWorld {
                 Cell::Wall => {}
             }
             if Some((col, row)) == self.start {
-                let _ = writeln!(out, r#"<text x="{}" y="{}" font-size="11">start</text>"#, x + 4.0, y + 13.0);
+                let _ = writeln!(
+                    out,
+                    r#"<text x="{}" y="{}" font-size="11">start</text>"#,
+                    x + 4.0,
+                    y + 13.0
+                );
             }
         }
         for col in 0..self.width {
@@ -318,11 +392,17 @@ impl GridWorld {
 }
 
 fn format_reward(r: f64) -> String {
-    if r > 0.0 { format!("+{r}") } else { format!("{r}") }
+    if r > 0.0 {
+        format!("+{r}")
+    } else {
+        format!("{r}")
+    }
 }
 
 pub(crate) fn escape(s: &str) -> String {
-    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;")
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
 }
 
 /// The grid as a stochastic shortest-path problem: reaching any terminal cell is the
@@ -364,7 +444,11 @@ impl ShortestPathProblem for GridWorld {
                 best = best.min((tc - c).abs() + (tr - r).abs());
             }
         }
-        if best == i64::MAX { 0.0 } else { best as f64 * (-self.step_reward).max(0.0) }
+        if best == i64::MAX {
+            0.0
+        } else {
+            best as f64 * (-self.step_reward).max(0.0)
+        }
     }
 }
 
@@ -372,8 +456,8 @@ impl ShortestPathProblem for GridWorld {
 mod tests {
     use super::*;
     use crate::mdp::{
-        ModifiedPolicyIterationParams, PolicyIterationParams, ValueIterationParams, modified_policy_iteration,
-        policy_iteration, value_iteration,
+        ModifiedPolicyIterationParams, PolicyIterationParams, ValueIterationParams,
+        modified_policy_iteration, policy_iteration, value_iteration,
     };
 
     /// AIMA (3rd ed.) Figure 17.3: the utilities of the 4×3 world with R = −0.04, γ = 1.
@@ -399,15 +483,31 @@ mod tests {
         let grid = GridWorld::russell_norvig();
         let g = grid.to_mdp();
         assert_eq!(g.mdp.num_states(), 12); // 11 cells and `done`
-        let vi = value_iteration(&g.mdp, &ValueIterationParams { epsilon: 1e-9, ..Default::default() });
+        let vi = value_iteration(
+            &g.mdp,
+            &ValueIterationParams {
+                epsilon: 1e-9,
+                ..Default::default()
+            },
+        );
         assert!(vi.converged);
         let pi = policy_iteration(&g.mdp, &PolicyIterationParams::default()).unwrap();
         assert!(pi.converged);
-        let mpi = modified_policy_iteration(&g.mdp, &ModifiedPolicyIterationParams { epsilon: 1e-9, ..Default::default() }).unwrap();
+        let mpi = modified_policy_iteration(
+            &g.mdp,
+            &ModifiedPolicyIterationParams {
+                epsilon: 1e-9,
+                ..Default::default()
+            },
+        )
+        .unwrap();
         for (name, want) in TEXTBOOK {
             for (solver, sol) in [("vi", &vi), ("pi", &pi), ("mpi", &mpi)] {
                 let got = value_of(&g, &sol.values, name);
-                assert!((got - want).abs() < 5e-4, "{solver} {name}: {got:.4} vs the textbook's {want}");
+                assert!(
+                    (got - want).abs() < 5e-4,
+                    "{solver} {name}: {got:.4} vs the textbook's {want}"
+                );
             }
         }
         assert_eq!(value_of(&g, &vi.values, "(4,3)"), 1.0);
@@ -428,10 +528,23 @@ mod tests {
 
     #[test]
     fn discounted_grid_bounds_hold() {
-        let grid = GridWorld::from_rows(&["...+", ".#.-", "S..."], &[('+', 1.0), ('-', -1.0)], 0.8, -0.04, 0.9).unwrap();
+        let grid = GridWorld::from_rows(
+            &["...+", ".#.-", "S..."],
+            &[('+', 1.0), ('-', -1.0)],
+            0.8,
+            -0.04,
+            0.9,
+        )
+        .unwrap();
         let g = grid.to_mdp();
         let exact = policy_iteration(&g.mdp, &PolicyIterationParams::default()).unwrap();
-        let rough = value_iteration(&g.mdp, &ValueIterationParams { epsilon: 0.05, ..Default::default() });
+        let rough = value_iteration(
+            &g.mdp,
+            &ValueIterationParams {
+                epsilon: 0.05,
+                ..Default::default()
+            },
+        );
         let bound = rough.value_error_bound.unwrap();
         for s in 0..g.mdp.num_states() {
             assert!((rough.values[s] - exact.values[s]).abs() <= bound + 1e-12);
@@ -452,7 +565,9 @@ mod tests {
     #[test]
     fn layouts_are_checked() {
         assert!(GridWorld::from_rows(&["..", "."], &[], 0.8, -1.0, 1.0).is_err());
-        let e = GridWorld::from_rows(&[".x"], &[], 0.8, -1.0, 1.0).unwrap_err().to_string();
+        let e = GridWorld::from_rows(&[".x"], &[], 0.8, -1.0, 1.0)
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("grid.rows[0]") && e.contains("`x`"), "{e}");
     }
 }

@@ -46,7 +46,11 @@ pub struct LrtdpParams {
 
 impl Default for LrtdpParams {
     fn default() -> Self {
-        LrtdpParams { epsilon: 1e-6, max_trials: 1_000_000, max_depth: 100_000 }
+        LrtdpParams {
+            epsilon: 1e-6,
+            max_trials: 1_000_000,
+            max_depth: 100_000,
+        }
     }
 }
 
@@ -88,6 +92,9 @@ impl<S: Clone + Eq + Hash> LrtdpSolution<S> {
     }
 }
 
+/// One action's cost and its outcomes `(state id, probability)`.
+type ActionOutcomes = (f64, Vec<(u32, f64)>);
+
 struct Search<'p, P: ShortestPathProblem> {
     problem: &'p P,
     states: Vec<P::State>,
@@ -96,7 +103,7 @@ struct Search<'p, P: ShortestPathProblem> {
     solved: Vec<bool>,
     goal: Vec<bool>,
     /// Per expanded state: per action, its outcomes `(state id, probability)` and cost.
-    succ: Vec<Option<Vec<(f64, Vec<(u32, f64)>)>>>,
+    succ: Vec<Option<Vec<ActionOutcomes>>>,
     scratch: Vec<(P::State, f64)>,
     expanded: usize,
 }
@@ -110,7 +117,8 @@ impl<P: ShortestPathProblem> Search<'_, P> {
         let goal = self.problem.is_goal(s);
         self.states.push(s.clone());
         self.index.insert(s.clone(), i);
-        self.value.push(if goal { 0.0 } else { self.problem.heuristic(s) });
+        self.value
+            .push(if goal { 0.0 } else { self.problem.heuristic(s) });
         self.solved.push(goal);
         self.goal.push(goal);
         self.succ.push(None);
@@ -144,7 +152,11 @@ impl<P: ShortestPathProblem> Search<'_, P> {
         self.expand(i);
         let mut best = (f64::INFINITY, None);
         for (a, (cost, list)) in self.succ[i].as_ref().unwrap().iter().enumerate() {
-            let q = cost + list.iter().map(|&(j, p)| p * self.value[j as usize]).sum::<f64>();
+            let q = cost
+                + list
+                    .iter()
+                    .map(|&(j, p)| p * self.value[j as usize])
+                    .sum::<f64>();
             if q < best.0 {
                 best = (q, Some(a));
             }
@@ -211,7 +223,11 @@ impl<P: ShortestPathProblem> Search<'_, P> {
 /// # References
 /// Barto, Bradtke & Singh, *Artificial Intelligence* 72 (1995) (RTDP); Bonet & Geffner,
 /// ICAPS 2003 (labelling).
-pub fn lrtdp<P: ShortestPathProblem, R: Rng + ?Sized>(problem: &P, params: &LrtdpParams, rng: &mut R) -> LrtdpSolution<P::State> {
+pub fn lrtdp<P: ShortestPathProblem, R: Rng + ?Sized>(
+    problem: &P,
+    params: &LrtdpParams,
+    rng: &mut R,
+) -> LrtdpSolution<P::State> {
     let mut search = Search {
         problem,
         states: Vec::new(),
@@ -303,17 +319,46 @@ mod tests {
     fn lrtdp_matches_value_iteration_on_a_maze_and_visits_fewer_states() {
         let grid = maze();
         let g = grid.to_mdp();
-        let vi = value_iteration(&g.mdp, &ValueIterationParams { epsilon: 1e-10, ..Default::default() });
+        let vi = value_iteration(
+            &g.mdp,
+            &ValueIterationParams {
+                epsilon: 1e-10,
+                ..Default::default()
+            },
+        );
         let start = grid.initial_state();
         let want = -vi.values[g.state_of_cell[start].unwrap()];
         let mut rng = piano_cspace::seeded_rng(1);
-        let sol = lrtdp(&grid, &LrtdpParams { epsilon: 1e-8, ..Default::default() }, &mut rng);
+        let sol = lrtdp(
+            &grid,
+            &LrtdpParams {
+                epsilon: 1e-8,
+                ..Default::default()
+            },
+            &mut rng,
+        );
         assert!(sol.converged());
-        assert!((sol.initial_cost() - want).abs() < 1e-5, "LRTDP {} vs VI {want}", sol.initial_cost());
-        assert!(sol.expanded < g.mdp.num_states(), "expanded {} of {}", sol.expanded, g.mdp.num_states());
+        assert!(
+            (sol.initial_cost() - want).abs() < 1e-5,
+            "LRTDP {} vs VI {want}",
+            sol.initial_cost()
+        );
+        assert!(
+            sol.expanded < g.mdp.num_states(),
+            "expanded {} of {}",
+            sol.expanded,
+            g.mdp.num_states()
+        );
         // Same seed, same search.
         let mut rng = piano_cspace::seeded_rng(1);
-        let again = lrtdp(&grid, &LrtdpParams { epsilon: 1e-8, ..Default::default() }, &mut rng);
+        let again = lrtdp(
+            &grid,
+            &LrtdpParams {
+                epsilon: 1e-8,
+                ..Default::default()
+            },
+            &mut rng,
+        );
         assert_eq!(again.trials, sol.trials);
         assert_eq!(again.initial_cost(), sol.initial_cost());
         // The greedy action at the start is one of value iteration's optimal ones.

@@ -2,7 +2,7 @@
 //! iteration, modified policy iteration, labelled RTDP, and the course's grid world.
 
 mod format;
-mod grid_world;
+pub(crate) mod grid_world;
 mod lrtdp;
 mod model;
 mod policy_iteration;
@@ -13,7 +13,7 @@ pub use grid_world::{Cell, GridMdp, GridWorld, MOVES};
 pub use lrtdp::{LrtdpParams, LrtdpSolution, ShortestPathProblem, lrtdp};
 pub use model::{Mdp, ROW_TOLERANCE, Transition};
 pub use policy_iteration::{
-    ModifiedPolicyIterationParams, PolicyIterationParams, evaluate_policy, modified_policy_iteration, policy_iteration,
-    proper_policy,
+    ModifiedPolicyIterationParams, PolicyIterationParams, evaluate_policy,
+    modified_policy_iteration, policy_iteration, proper_policy,
 };
 pub use value_iteration::{MdpSolution, ValueIterationParams, residual_bounds, value_iteration};

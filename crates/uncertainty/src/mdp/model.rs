@@ -48,19 +48,30 @@ impl Mdp {
     /// # Errors
     /// An index out of range, a probability outside [0, 1], a row that does not sum to
     /// one, or a discount outside (0, 1].
-    pub fn new(states: Vec<String>, actions: Vec<String>, transitions: &[Transition], discount: f64) -> Result<Self> {
+    pub fn new(
+        states: Vec<String>,
+        actions: Vec<String>,
+        transitions: &[Transition],
+        discount: f64,
+    ) -> Result<Self> {
         let (ns, na) = (states.len(), actions.len());
         if ns == 0 || na == 0 {
-            return Err(UncertaintyError::InvalidModel("an MDP needs at least one state and one action".into()));
+            return Err(UncertaintyError::InvalidModel(
+                "an MDP needs at least one state and one action".into(),
+            ));
         }
         if !(discount > 0.0 && discount <= 1.0) {
-            return Err(UncertaintyError::InvalidModel(format!("discount {discount} is not in (0, 1]")));
+            return Err(UncertaintyError::InvalidModel(format!(
+                "discount {discount} is not in (0, 1]"
+            )));
         }
         let mut rows: Vec<Vec<(u32, f64)>> = vec![Vec::new(); ns * na];
         let mut rewards = vec![vec![0.0; ns]; na];
         for (i, t) in transitions.iter().enumerate() {
             if t.from >= ns || t.to >= ns || t.action >= na {
-                return Err(UncertaintyError::InvalidModel(format!("transition {i}: index out of range")));
+                return Err(UncertaintyError::InvalidModel(format!(
+                    "transition {i}: index out of range"
+                )));
             }
             if !(0.0..=1.0).contains(&t.probability) {
                 return Err(UncertaintyError::InvalidModel(format!(
@@ -69,7 +80,10 @@ impl Mdp {
                 )));
             }
             if !t.reward.is_finite() {
-                return Err(UncertaintyError::InvalidModel(format!("transition {i}: reward {} is not finite", t.reward)));
+                return Err(UncertaintyError::InvalidModel(format!(
+                    "transition {i}: reward {} is not finite",
+                    t.reward
+                )));
             }
             rows[t.action * ns + t.from].push((t.to as u32, t.probability));
             rewards[t.action][t.from] += t.probability * t.reward;
@@ -86,9 +100,20 @@ impl Mdp {
             }
         }
         let mut it = rows.into_iter();
-        let transitions: Vec<SparseMatrix> = (0..na).map(|_| SparseMatrix::from_rows(ns, it.by_ref().take(ns))).collect();
-        let terminal = (0..ns).map(|s| (0..na).all(|a| transitions[a].row(s).0.is_empty())).collect();
-        Ok(Mdp { states, actions, transitions, rewards, terminal, discount })
+        let transitions: Vec<SparseMatrix> = (0..na)
+            .map(|_| SparseMatrix::from_rows(ns, it.by_ref().take(ns)))
+            .collect();
+        let terminal = (0..ns)
+            .map(|s| (0..na).all(|a| transitions[a].row(s).0.is_empty()))
+            .collect();
+        Ok(Mdp {
+            states,
+            actions,
+            transitions,
+            rewards,
+            terminal,
+            discount,
+        })
     }
 
     /// Builds from checked parts (the POMDP's underlying MDP).
@@ -100,8 +125,17 @@ impl Mdp {
         discount: f64,
     ) -> Self {
         let ns = states.len();
-        let terminal = (0..ns).map(|s| transitions.iter().all(|t| t.row(s).0.is_empty())).collect();
-        Mdp { states, actions, transitions, rewards, terminal, discount }
+        let terminal = (0..ns)
+            .map(|s| transitions.iter().all(|t| t.row(s).0.is_empty()))
+            .collect();
+        Mdp {
+            states,
+            actions,
+            transitions,
+            rewards,
+            terminal,
+            discount,
+        }
     }
 
     /// Number of states.
@@ -173,6 +207,8 @@ impl Mdp {
 
     /// The greedy policy with respect to `values` (`None` at terminal states).
     pub fn greedy_policy(&self, values: &[f64]) -> Vec<Option<usize>> {
-        (0..self.num_states()).map(|s| self.backup(s, values).1).collect()
+        (0..self.num_states())
+            .map(|s| self.backup(s, values).1)
+            .collect()
     }
 }

@@ -2,8 +2,8 @@
 //! evaluation).
 
 use crate::error::{Result, UncertaintyError};
-use crate::mdp::value_iteration::{MdpSolution, residual_bounds};
 use crate::mdp::Mdp;
+use crate::mdp::value_iteration::{MdpSolution, residual_bounds};
 
 /// Parameters of [`policy_iteration`].
 #[derive(Clone, Debug, PartialEq)]
@@ -23,7 +23,12 @@ pub struct PolicyIterationParams {
 
 impl Default for PolicyIterationParams {
     fn default() -> Self {
-        PolicyIterationParams { max_iterations: 10_000, initial: None, exact_limit: 2_000, evaluation_tolerance: 1e-12 }
+        PolicyIterationParams {
+            max_iterations: 10_000,
+            initial: None,
+            exact_limit: 2_000,
+            evaluation_tolerance: 1e-12,
+        }
     }
 }
 
@@ -95,7 +100,9 @@ pub fn evaluate_policy(mdp: &Mdp, policy: &[Option<usize>]) -> Result<Vec<f64>> 
         }
     }
     for col in 0..n {
-        let pivot = (col..n).max_by(|&i, &j| a[i * n + col].abs().total_cmp(&a[j * n + col].abs())).unwrap();
+        let pivot = (col..n)
+            .max_by(|&i, &j| a[i * n + col].abs().total_cmp(&a[j * n + col].abs()))
+            .unwrap();
         if a[pivot * n + col].abs() < 1e-12 {
             return Err(UncertaintyError::Singular(format!(
                 "the policy's evaluation has no unique solution (near state `{}`): with discount 1 it never reaches a terminal state",
@@ -141,10 +148,14 @@ fn check_policy(mdp: &Mdp, policy: &[Option<usize>]) -> Result<()> {
     for (s, p) in policy.iter().enumerate() {
         match *p {
             Some(a) if a >= mdp.num_actions() || !mdp.is_available(s, a) => {
-                return Err(UncertaintyError::PolicyMismatch(format!("action {a} is not available in state {s}")));
+                return Err(UncertaintyError::PolicyMismatch(format!(
+                    "action {a} is not available in state {s}"
+                )));
             }
             None if !mdp.is_terminal(s) => {
-                return Err(UncertaintyError::PolicyMismatch(format!("no action for non-terminal state {s}")));
+                return Err(UncertaintyError::PolicyMismatch(format!(
+                    "no action for non-terminal state {s}"
+                )));
             }
             _ => {}
         }
@@ -168,7 +179,12 @@ fn partial_evaluation(mdp: &Mdp, policy: &[Option<usize>], v: &mut [f64], sweeps
     change
 }
 
-fn iterative_evaluation(mdp: &Mdp, policy: &[Option<usize>], v: &mut [f64], tolerance: f64) -> Result<()> {
+fn iterative_evaluation(
+    mdp: &Mdp,
+    policy: &[Option<usize>],
+    v: &mut [f64],
+    tolerance: f64,
+) -> Result<()> {
     for _ in 0..1_000_000 {
         let change = partial_evaluation(mdp, policy, v, 1);
         if !change.is_finite() || v.iter().any(|x| x.abs() > 1e15) {
@@ -183,7 +199,9 @@ fn iterative_evaluation(mdp: &Mdp, policy: &[Option<usize>], v: &mut [f64], tole
 
 /// `‖B V − V‖∞`.
 fn bellman_residual(mdp: &Mdp, v: &[f64]) -> f64 {
-    (0..v.len()).map(|s| (mdp.backup(s, v).0 - v[s]).abs()).fold(0.0, f64::max)
+    (0..v.len())
+        .map(|s| (mdp.backup(s, v).0 - v[s]).abs())
+        .fold(0.0, f64::max)
 }
 
 /// Howard's policy iteration: evaluate the policy, make it greedy, until it is stable.
@@ -214,12 +232,12 @@ pub fn policy_iteration(mdp: &Mdp, params: &PolicyIterationParams) -> Result<Mdp
             iterative_evaluation(mdp, &policy, &mut v, params.evaluation_tolerance)?;
         }
         stable = true;
-        for s in 0..n {
-            let Some(current) = policy[s] else { continue };
+        for (s, action) in policy.iter_mut().enumerate() {
+            let Some(current) = *action else { continue };
             let q_current = mdp.q_value(s, current, &v);
             let (q_best, best) = mdp.backup(s, &v);
             if q_best > q_current + 1e-10 * (1.0 + q_current.abs()) {
-                policy[s] = best;
+                *action = best;
                 stable = false;
             }
         }
@@ -229,7 +247,15 @@ pub fn policy_iteration(mdp: &Mdp, params: &PolicyIterationParams) -> Result<Mdp
     }
     let residual = bellman_residual(mdp, &v);
     let (value_error_bound, policy_loss_bound) = residual_bounds(mdp.discount(), residual);
-    Ok(MdpSolution { values: v, policy, iterations, residual, value_error_bound, policy_loss_bound, converged: stable })
+    Ok(MdpSolution {
+        values: v,
+        policy,
+        iterations,
+        residual,
+        value_error_bound,
+        policy_loss_bound,
+        converged: stable,
+    })
 }
 
 /// Parameters of [`modified_policy_iteration`].
@@ -246,7 +272,11 @@ pub struct ModifiedPolicyIterationParams {
 
 impl Default for ModifiedPolicyIterationParams {
     fn default() -> Self {
-        ModifiedPolicyIterationParams { epsilon: 1e-6, sweeps: 20, max_iterations: 100_000 }
+        ModifiedPolicyIterationParams {
+            epsilon: 1e-6,
+            sweeps: 20,
+            max_iterations: 100_000,
+        }
     }
 }
 
@@ -264,10 +294,17 @@ impl Default for ModifiedPolicyIterationParams {
 ///
 /// # References
 /// Puterman & Shin, *Management Science* 24 (1978); Puterman (1994), §6.5.
-pub fn modified_policy_iteration(mdp: &Mdp, params: &ModifiedPolicyIterationParams) -> Result<MdpSolution> {
+pub fn modified_policy_iteration(
+    mdp: &Mdp,
+    params: &ModifiedPolicyIterationParams,
+) -> Result<MdpSolution> {
     let n = mdp.num_states();
     let gamma = mdp.discount();
-    let threshold = if gamma < 1.0 { params.epsilon * (1.0 - gamma) / (2.0 * gamma) } else { params.epsilon };
+    let threshold = if gamma < 1.0 {
+        params.epsilon * (1.0 - gamma) / (2.0 * gamma)
+    } else {
+        params.epsilon
+    };
     let mut v = if gamma < 1.0 {
         let mut min_r = f64::INFINITY;
         for s in 0..n {
@@ -277,8 +314,14 @@ pub fn modified_policy_iteration(mdp: &Mdp, params: &ModifiedPolicyIterationPara
                 }
             }
         }
-        let base = if min_r.is_finite() { min_r.min(0.0) / (1.0 - gamma) } else { 0.0 };
-        (0..n).map(|s| if mdp.is_terminal(s) { 0.0 } else { base }).collect()
+        let base = if min_r.is_finite() {
+            min_r.min(0.0) / (1.0 - gamma)
+        } else {
+            0.0
+        };
+        (0..n)
+            .map(|s| if mdp.is_terminal(s) { 0.0 } else { base })
+            .collect()
     } else {
         let mut v = vec![0.0; n];
         iterative_evaluation(mdp, &proper_policy(mdp), &mut v, 1e-9)?;
@@ -305,5 +348,13 @@ pub fn modified_policy_iteration(mdp: &Mdp, params: &ModifiedPolicyIterationPara
     }
     let converged = residual < threshold;
     let (value_error_bound, policy_loss_bound) = residual_bounds(gamma, residual);
-    Ok(MdpSolution { policy: mdp.greedy_policy(&v), values: v, iterations, residual, value_error_bound, policy_loss_bound, converged })
+    Ok(MdpSolution {
+        policy: mdp.greedy_policy(&v),
+        values: v,
+        iterations,
+        residual,
+        value_error_bound,
+        policy_loss_bound,
+        converged,
+    })
 }

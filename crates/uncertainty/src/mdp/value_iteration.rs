@@ -16,7 +16,10 @@ pub struct ValueIterationParams {
 
 impl Default for ValueIterationParams {
     fn default() -> Self {
-        ValueIterationParams { epsilon: 1e-6, max_iterations: 100_000 }
+        ValueIterationParams {
+            epsilon: 1e-6,
+            max_iterations: 100_000,
+        }
     }
 }
 
@@ -72,7 +75,11 @@ pub fn residual_bounds(discount: f64, residual: f64) -> (Option<f64>, Option<f64
 pub fn value_iteration(mdp: &Mdp, params: &ValueIterationParams) -> MdpSolution {
     let n = mdp.num_states();
     let gamma = mdp.discount();
-    let threshold = if gamma < 1.0 { params.epsilon * (1.0 - gamma) / (2.0 * gamma) } else { params.epsilon };
+    let threshold = if gamma < 1.0 {
+        params.epsilon * (1.0 - gamma) / (2.0 * gamma)
+    } else {
+        params.epsilon
+    };
     let mut v = vec![0.0; n];
     let mut next = vec![0.0; n];
     let mut residual = f64::INFINITY;

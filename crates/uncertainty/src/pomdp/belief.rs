@@ -28,10 +28,14 @@ impl Belief {
         let mut b = Belief::default();
         for (s, p) in pairs {
             if !(p.is_finite() && p >= 0.0) {
-                return Err(UncertaintyError::InvalidModel(format!("belief probability {p} of state {s}")));
+                return Err(UncertaintyError::InvalidModel(format!(
+                    "belief probability {p} of state {s}"
+                )));
             }
             if b.states.last() == Some(&s) {
-                return Err(UncertaintyError::InvalidModel(format!("belief lists state {s} twice")));
+                return Err(UncertaintyError::InvalidModel(format!(
+                    "belief lists state {s} twice"
+                )));
             }
             if p > 0.0 {
                 b.states.push(s);
@@ -55,12 +59,18 @@ impl Belief {
 
     /// Certainty of state `s`.
     pub fn point(s: usize) -> Self {
-        Belief { states: vec![s as u32], probs: vec![1.0] }
+        Belief {
+            states: vec![s as u32],
+            probs: vec![1.0],
+        }
     }
 
     /// The uniform belief over `n` states.
     pub fn uniform(n: usize) -> Self {
-        Belief { states: (0..n as u32).collect(), probs: vec![1.0 / n as f64; n] }
+        Belief {
+            states: (0..n as u32).collect(),
+            probs: vec![1.0 / n as f64; n],
+        }
     }
 
     /// Builds from sorted parallel vectors (crate-internal: callers guarantee order).
@@ -85,7 +95,10 @@ impl Belief {
 
     /// `(state, probability)` pairs in increasing state order.
     pub fn iter(&self) -> impl Iterator<Item = (usize, f64)> + '_ {
-        self.states.iter().zip(&self.probs).map(|(&s, &p)| (s as usize, p))
+        self.states
+            .iter()
+            .zip(&self.probs)
+            .map(|(&s, &p)| (s as usize, p))
     }
 
     /// The probability of state `s`.
@@ -143,7 +156,12 @@ impl Belief {
 
     /// The entropy in bits.
     pub fn entropy(&self) -> f64 {
-        -self.probs.iter().filter(|&&p| p > 0.0).map(|&p| p * p.log2()).sum::<f64>()
+        -self
+            .probs
+            .iter()
+            .filter(|&&p| p > 0.0)
+            .map(|&p| p * p.log2())
+            .sum::<f64>()
     }
 
     /// A state drawn from the belief.
@@ -156,7 +174,10 @@ impl Belief {
             }
             u -= p;
         }
-        *self.states.last().expect("an empty belief has no state to sample") as usize
+        *self
+            .states
+            .last()
+            .expect("an empty belief has no state to sample") as usize
     }
 
     /// A hash of the exact contents (used to merge identical beliefs).
@@ -238,14 +259,24 @@ impl BeliefUpdater {
     /// below one when some of `b`'s states are terminal under `a`).
     pub fn predict_states(&mut self, pomdp: &Pomdp, b: &Belief, a: usize) -> Belief {
         self.predict(pomdp, b, a);
-        let probs = self.touched.iter().map(|&s| self.dense[s as usize]).collect();
+        let probs = self
+            .touched
+            .iter()
+            .map(|&s| self.dense[s as usize])
+            .collect();
         let out = Belief::from_sorted(self.touched.clone(), probs);
         self.clear();
         out
     }
 
     /// `τ(b, a, o)` and `P(o | b, a)`, or `None` when the observation is impossible.
-    pub fn update(&mut self, pomdp: &Pomdp, b: &Belief, a: usize, o: usize) -> Option<(Belief, f64)> {
+    pub fn update(
+        &mut self,
+        pomdp: &Pomdp,
+        b: &Belief,
+        a: usize,
+        o: usize,
+    ) -> Option<(Belief, f64)> {
         self.predict(pomdp, b, a);
         let obs = pomdp.observation_table(a);
         let mut states = Vec::new();
@@ -296,7 +327,11 @@ impl BeliefUpdater {
             if total > MIN_OBSERVATION_PROBABILITY {
                 let states = list.iter().map(|e| e.0).collect();
                 let probs = list.iter().map(|e| e.1 / total).collect();
-                out.push(Successor { observation: o as usize, probability: total, belief: Belief::from_sorted(states, probs) });
+                out.push(Successor {
+                    observation: o as usize,
+                    probability: total,
+                    belief: Belief::from_sorted(states, probs),
+                });
             }
             list.clear();
         }

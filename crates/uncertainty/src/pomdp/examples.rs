@@ -22,7 +22,10 @@ pub fn tiger() -> Pomdp {
         b.observation(0, s, s, 0.85).observation(0, s, 1 - s, 0.15);
         b.reward(s, 0, -1.0);
     }
-    b.reward(0, 1, -100.0).reward(1, 1, 10.0).reward(0, 2, 10.0).reward(1, 2, -100.0);
+    b.reward(0, 1, -100.0)
+        .reward(1, 1, 10.0)
+        .reward(0, 2, 10.0)
+        .reward(1, 2, -100.0);
     b.initial(&[(0, 0.5), (1, 0.5)]);
     b.build().expect("the tiger model is valid")
 }

@@ -1,0 +1,395 @@
+//! `piano pomdp`: solve a POMDP in Cassandra's `.pomdp` format and simulate the policy.
+//!
+//! ```text
+//! piano pomdp MODEL [--solver qmdp|fib|blind|pbvi|perseus|sarsop|pomcp] [--time SECONDS]
+//!             [--iterations N] [--simulate RUNS] [--steps N] [--seed N] [--json]
+//!             [--save-policy FILE] [--policy FILE] [--svg FILE] [--repair-rows]
+//!             [--target-gap G] [--simulations N] [--exploration C] [--rollout mdp|blind|uniform]
+//! ```
+//!
+//! With `--json` one object: `solver`, `lower_bound` and `upper_bound` at the initial
+//! belief (`null` where the solver has none), `time_s` (solver time), `simulated`
+//! (`mean`, `ci95`, `runs`, `steps`; `null` without `--simulate`), plus `model`,
+//! `iterations`, `converged` and `vectors`. `--policy FILE` skips solving and simulates a
+//! saved policy (SARSOP's `.policy` XML); its bound is the value its vectors claim at b₀.
+
+use crate::error::{read_text, write_text};
+use crate::{CliError, Outcome};
+use piano_uncertainty::Budget;
+use piano_uncertainty::pomdp::{
+    AlphaController, AlphaPolicy, BoundParams, ModelOptions, MonteCarloEstimate, PbviParams,
+    PerseusParams, Pomcp, PomcpParams, Pomdp, PomdpSolution, Rollout, SarsopParams,
+    SimulationParams, TracePoint, blind, draw, fib, pbvi, perseus, qmdp, read_pomdp_file, sarsop,
+    simulate,
+};
+use std::path::PathBuf;
+use std::time::Instant;
+
+/// Arguments of `piano pomdp`.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// The model, in Cassandra's .pomdp format (gzip-compressed files are unpacked).
+    pub model: PathBuf,
+    /// Solver: qmdp, fib, blind, pbvi, perseus, sarsop or pomcp.
+    #[arg(long, default_value = "sarsop")]
+    pub solver: String,
+    /// Solver time limit in seconds (POMCP: per decision, on top of --simulations).
+    #[arg(long)]
+    pub time: Option<f64>,
+    /// Iteration cap: trials (sarsop), expansions (pbvi), stages (perseus), sweeps (qmdp, fib, blind).
+    #[arg(long)]
+    pub iterations: Option<usize>,
+    /// Simulate the policy for this many episodes (0: no simulation).
+    #[arg(long, default_value_t = 0)]
+    pub simulate: usize,
+    /// Steps per simulated episode.
+    #[arg(long, default_value_t = 100)]
+    pub steps: usize,
+    /// Seed of the randomised solvers and of the simulation.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Print one JSON object on stdout.
+    #[arg(long)]
+    pub json: bool,
+    /// Write the policy in SARSOP's .policy XML format.
+    #[arg(long)]
+    pub save_policy: Option<PathBuf>,
+    /// Do not solve: load this .policy file and simulate it.
+    #[arg(long)]
+    pub policy: Option<PathBuf>,
+    /// Write an SVG: bounds over time, and for two-state models the α-vectors.
+    #[arg(long)]
+    pub svg: Option<PathBuf>,
+    /// Rescale rows that do not sum to 1 and make states with empty transition rows terminal.
+    #[arg(long)]
+    pub repair_rows: bool,
+    /// sarsop: stop when the gap at the initial belief is at most this.
+    #[arg(long, default_value_t = 1e-3)]
+    pub target_gap: f64,
+    /// pomcp: simulations per decision.
+    #[arg(long, default_value_t = 1000)]
+    pub simulations: usize,
+    /// pomcp: UCB exploration constant (default: the reward range).
+    #[arg(long)]
+    pub exploration: Option<f64>,
+    /// pomcp: leaf values from `mdp` (fully observable policy), `blind` or `uniform` rollouts.
+    #[arg(long, default_value = "mdp")]
+    pub rollout: String,
+}
+
+fn input(e: piano_uncertainty::UncertaintyError) -> CliError {
+    CliError::Input(e.to_string())
+}
+
+/// The offline solvers' default time limit, in seconds.
+const DEFAULT_TIME: f64 = 10.0;
+
+fn budget(args: &Args) -> Budget {
+    Budget {
+        time_limit_s: Some(args.time.unwrap_or(DEFAULT_TIME)),
+        max_iterations: args.iterations,
+        clock: None,
+    }
+}
+
+fn solve(args: &Args, pomdp: &Pomdp) -> Result<PomdpSolution, CliError> {
+    let bound = BoundParams {
+        max_iterations: args.iterations.unwrap_or(100_000),
+        ..BoundParams::default()
+    };
+    let mut rng = piano_cspace::seeded_rng(args.seed);
+    let solution = match args.solver.as_str() {
+        "qmdp" => qmdp(pomdp, &bound),
+        "fib" => fib(pomdp, &bound),
+        "blind" => blind(pomdp, &bound),
+        "pbvi" => {
+            let budget = Budget {
+                max_iterations: Some(args.iterations.unwrap_or(usize::MAX)),
+                ..budget(args)
+            };
+            pbvi(
+                pomdp,
+                &PbviParams {
+                    budget,
+                    ..PbviParams::default()
+                },
+                &mut rng,
+            )
+        }
+        "perseus" => {
+            let budget = Budget {
+                max_iterations: Some(args.iterations.unwrap_or(usize::MAX)),
+                ..budget(args)
+            };
+            perseus(
+                pomdp,
+                &PerseusParams {
+                    budget,
+                    ..PerseusParams::default()
+                },
+                &mut rng,
+            )
+        }
+        "sarsop" | "hsvi" => sarsop(
+            pomdp,
+            &SarsopParams {
+                budget: budget(args),
+                target_gap: args.target_gap,
+                ..SarsopParams::default()
+            },
+        )
+        .map(|(s, _)| s),
+        other => {
+            return Err(CliError::Input(format!(
+                "unknown solver `{other}`; known: qmdp, fib, blind, pbvi, perseus, sarsop, pomcp"
+            )));
+        }
+    };
+    solution.map_err(input)
+}
+
+fn estimate_json(e: &Option<MonteCarloEstimate>) -> serde_json::Value {
+    match e {
+        Some(e) => {
+            serde_json::json!({"mean": e.mean, "ci95": e.ci95, "runs": e.runs, "steps": e.steps})
+        }
+        None => serde_json::Value::Null,
+    }
+}
+
+/// Runs `piano pomdp`.
+pub fn run(args: Args) -> Result<Outcome, CliError> {
+    let options = ModelOptions {
+        repair_rows: args.repair_rows,
+        ..ModelOptions::default()
+    };
+    let pomdp = read_pomdp_file(&args.model, &options).map_err(input)?;
+    let model_name = args.model.display().to_string();
+    let sim = SimulationParams {
+        runs: args.simulate,
+        steps: args.steps,
+        seed: args.seed,
+    };
+
+    if args.solver == "pomcp" {
+        if args.policy.is_some() || args.save_policy.is_some() {
+            return Err(CliError::Input(
+                "pomcp is an online planner: it has no policy to load or save".into(),
+            ));
+        }
+        let rollout = match args.rollout.as_str() {
+            "mdp" => Rollout::Mdp,
+            "blind" => Rollout::Blind,
+            "uniform" => Rollout::Uniform,
+            other => {
+                return Err(CliError::Input(format!(
+                    "unknown rollout `{other}`; known: mdp, blind, uniform"
+                )));
+            }
+        };
+        let params = PomcpParams {
+            simulations: args.simulations,
+            time_per_move_s: args.time,
+            exploration: args.exploration,
+            rollout,
+            ..PomcpParams::default()
+        };
+        let t0 = Instant::now();
+        let runs = if args.simulate == 0 { 1 } else { args.simulate };
+        let mut pomcp = Pomcp::new(&pomdp, params);
+        let estimate = simulate(&pomdp, &mut pomcp, &SimulationParams { runs, ..sim });
+        let time_s = t0.elapsed().as_secs_f64();
+        if args.json {
+            println!(
+                "{}",
+                serde_json::json!({
+                    "solver": "pomcp", "model": model_name, "lower_bound": null, "upper_bound": null,
+                    "time_s": time_s, "iterations": args.simulations, "converged": null, "vectors": null,
+                    "simulated": estimate_json(&Some(estimate)),
+                })
+            );
+        } else {
+            println!(
+                "{model_name}: {} states, {} actions, {} observations, discount {}",
+                pomdp.num_states(),
+                pomdp.num_actions(),
+                pomdp.num_observations(),
+                pomdp.discount()
+            );
+            println!(
+                "pomcp ({} simulations per step): {runs} episodes of {} steps in {time_s:.2} s",
+                args.simulations, args.steps
+            );
+            println!(
+                "mean discounted reward {:.4} ± {:.4} (95%)",
+                estimate.mean, estimate.ci95
+            );
+        }
+        return Ok(Outcome::Success);
+    }
+
+    let (solver, policy, lower, upper, iterations, converged, trace, time_s) = match &args.policy {
+        Some(file) => {
+            let policy = AlphaPolicy::from_xml(&read_text(file)?, &file.display().to_string())
+                .map_err(input)?;
+            policy
+                .check(&pomdp)
+                .map_err(|e| CliError::Input(format!("{}: {e}", file.display())))?;
+            let lb = policy.value(pomdp.initial_belief());
+            (
+                "policy",
+                policy,
+                Some(lb),
+                None,
+                0,
+                None,
+                Vec::<TracePoint>::new(),
+                0.0,
+            )
+        }
+        None => {
+            let s = solve(&args, &pomdp)?;
+            (
+                s.solver,
+                s.policy,
+                s.lower_bound,
+                s.upper_bound,
+                s.iterations,
+                Some(s.converged),
+                s.trace,
+                s.time_s,
+            )
+        }
+    };
+    if let Some(path) = &args.save_policy {
+        write_text(path, &policy.to_xml(&model_name))?;
+    }
+    let estimate = if args.simulate > 0 {
+        let mut c = AlphaController::new(&pomdp, &policy);
+        Some(simulate(&pomdp, &mut c, &sim))
+    } else {
+        None
+    };
+    if let Some(path) = &args.svg {
+        let title = format!(
+            "{} — {solver}",
+            args.model
+                .file_name()
+                .map(|f| f.to_string_lossy().into_owned())
+                .unwrap_or_default()
+        );
+        let svg = match draw::alpha_vectors_svg(&pomdp, &policy, &title) {
+            Some(svg) if trace.len() <= 2 || args.policy.is_some() => svg,
+            Some(svg) => {
+                // Both pictures, side by side.
+                let bounds = draw::bounds_svg(&[(solver, &trace)], &title);
+                side_by_side(&svg, &bounds)
+            }
+            None => draw::bounds_svg(&[(solver, &trace)], &title),
+        };
+        write_text(path, &svg)?;
+    }
+    if args.json {
+        println!(
+            "{}",
+            serde_json::json!({
+                "solver": solver, "model": model_name, "lower_bound": lower, "upper_bound": upper,
+                "time_s": time_s, "iterations": iterations, "converged": converged,
+                "vectors": policy.vectors.len(), "simulated": estimate_json(&estimate),
+            })
+        );
+    } else {
+        println!(
+            "{model_name}: {} states, {} actions, {} observations, discount {}",
+            pomdp.num_states(),
+            pomdp.num_actions(),
+            pomdp.num_observations(),
+            pomdp.discount()
+        );
+        let show = |v: Option<f64>| v.map_or("none".to_string(), |x| format!("{x:.6}"));
+        println!(
+            "{solver}: lower bound {}, upper bound {} at the initial belief; {} vectors, {iterations} iterations, {time_s:.3} s{}",
+            show(lower),
+            show(upper),
+            policy.vectors.len(),
+            if converged == Some(true) {
+                ", converged"
+            } else {
+                ""
+            }
+        );
+        if let Some(e) = &estimate {
+            println!(
+                "simulated: mean discounted reward {:.4} ± {:.4} (95%, {} episodes of {} steps)",
+                e.mean, e.ci95, e.runs, e.steps
+            );
+        }
+    }
+    Ok(Outcome::Success)
+}
+
+/// Two SVG documents next to each other in one.
+fn side_by_side(a: &str, b: &str) -> String {
+    fn size(svg: &str) -> (f64, f64) {
+        let get = |k: &str| {
+            svg.split(&format!("{k}=\""))
+                .nth(1)
+                .and_then(|r| r.split('"').next())
+                .and_then(|v| v.parse().ok())
+                .unwrap_or(0.0)
+        };
+        (get("width"), get("height"))
+    }
+    let (wa, ha) = size(a);
+    let (wb, hb) = size(b);
+    let (w, h) = (wa + wb, ha.max(hb));
+    let place = |s: &str, x: f64| s.replacen("<svg ", &format!("<svg x=\"{x}\" "), 1);
+    format!(
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w}\" height=\"{h}\" viewBox=\"0 0 {w} {h}\">\n{}{}</svg>\n",
+        place(a, 0.0),
+        place(b, wa)
+    )
+}
+
+/// `piano check` on a `.pomdp` file: reads it strictly; a model that is valid only with
+/// repaired rows (like `mini-hall2`) passes with a note.
+pub fn check_pomdp_file(path: &std::path::Path) -> Result<String, CliError> {
+    let describe = |p: &Pomdp| {
+        format!(
+            "POMDP, {} states, {} actions, {} observations, discount {}",
+            p.num_states(),
+            p.num_actions(),
+            p.num_observations(),
+            p.discount()
+        )
+    };
+    match read_pomdp_file(path, &ModelOptions::default()) {
+        Ok(p) => Ok(describe(&p)),
+        Err(strict @ piano_uncertainty::UncertaintyError::RowSum { .. }) => {
+            let p = read_pomdp_file(
+                path,
+                &ModelOptions {
+                    repair_rows: true,
+                    ..ModelOptions::default()
+                },
+            )
+            .map_err(input)?;
+            Ok(format!(
+                "{} (valid with --repair-rows: {} terminal rows; strictly: {strict})",
+                describe(&p),
+                p.terminal_rows()
+            ))
+        }
+        Err(e) => Err(input(e)),
+    }
+}
+
+/// `piano check` on a `.policy` file: an α-vector policy in SARSOP's XML format.
+pub fn check_policy_file(path: &std::path::Path) -> Result<String, CliError> {
+    let p = AlphaPolicy::from_xml(&read_text(path)?, &path.display().to_string()).map_err(input)?;
+    let n = p.vectors.first().map_or(0, |v| v.values.len());
+    Ok(format!(
+        "α-vector policy, {} vectors over {n} states",
+        p.vectors.len()
+    ))
+}
