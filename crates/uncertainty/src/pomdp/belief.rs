@@ -124,8 +124,33 @@ impl Belief {
     }
 
     /// `Σ_s b(s) v(s)`.
+    ///
+    /// When the support is a run of consecutive states (as in RockSample, where the
+    /// robot's position is known and only the rocks are uncertain) the product runs over
+    /// two contiguous slices, which the compiler vectorises.
     #[inline]
     pub fn dot(&self, v: &[f64]) -> f64 {
+        let n = self.states.len();
+        if n == 0 {
+            return 0.0;
+        }
+        let first = self.states[0] as usize;
+        if self.states[n - 1] as usize - first + 1 == n {
+            let values = &v[first..first + n];
+            let mut acc = [0.0f64; 4];
+            let mut chunks_p = self.probs.chunks_exact(4);
+            let mut chunks_v = values.chunks_exact(4);
+            for (p, x) in (&mut chunks_p).zip(&mut chunks_v) {
+                for k in 0..4 {
+                    acc[k] += p[k] * x[k];
+                }
+            }
+            let mut sum = (acc[0] + acc[1]) + (acc[2] + acc[3]);
+            for (p, x) in chunks_p.remainder().iter().zip(chunks_v.remainder()) {
+                sum += p * x;
+            }
+            return sum;
+        }
         let mut sum = 0.0;
         for (&s, &p) in self.states.iter().zip(&self.probs) {
             sum += p * v[s as usize];

@@ -1054,7 +1054,9 @@ R:open-right : tiger-right : * : * -100
     }
 
     fn parse_err(text: &str) -> String {
-        parse(text).expect_err("the text must be rejected").to_string()
+        parse(text)
+            .expect_err("the text must be rejected")
+            .to_string()
     }
 
     #[test]

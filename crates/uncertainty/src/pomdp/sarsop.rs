@@ -326,6 +326,17 @@ impl<'p> Solver<'p> {
     /// Brings a node's cached bounds up to date with the vectors and points added since
     /// it last looked.
     fn refresh(&mut self, id: u32) {
+        self.refresh_lower(id);
+        self.refresh_upper(id);
+        let n = &mut self.nodes[id as usize];
+        if n.ub < n.lb {
+            // Both are valid bounds; they can cross only by rounding.
+            n.ub = n.lb;
+        }
+    }
+
+    #[inline(never)]
+    fn refresh_lower(&mut self, id: u32) {
         let n = &mut self.nodes[id as usize];
         if n.lb_alpha != NONE && self.alphas.slots[n.lb_alpha as usize].is_none() {
             // Its best vector was pruned: look again at all the vectors in use.
@@ -349,6 +360,11 @@ impl<'p> Solver<'p> {
             }
             n.lb_seen = *live.last().unwrap();
         }
+    }
+
+    #[inline(never)]
+    fn refresh_upper(&mut self, id: u32) {
+        let n = &mut self.nodes[id as usize];
         let live = &self.points.live;
         let from = if n.ub_seen == NONE {
             0
@@ -372,10 +388,6 @@ impl<'p> Solver<'p> {
             n.ub_term = best;
             n.ub_seen = *live.last().unwrap();
             n.ub = n.fib.min(n.corner_dot + best);
-        }
-        if n.ub < n.lb {
-            // Both are valid bounds; they can cross only by rounding.
-            n.ub = n.lb;
         }
     }
 
