@@ -62,7 +62,9 @@ pub struct BenchArgs {
 impl BenchArgs {
     /// The output folder for this suite.
     pub fn out_dir(&self) -> PathBuf {
-        self.out.clone().unwrap_or_else(|| PathBuf::from("bench-results").join(&self.suite))
+        self.out
+            .clone()
+            .unwrap_or_else(|| PathBuf::from("bench-results").join(&self.suite))
     }
 }
 

@@ -32,7 +32,13 @@ pub fn quartiles(values: &[f64]) -> Option<Quartiles> {
         let hi = x.ceil() as usize;
         v[lo] + (v[hi] - v[lo]) * (x - lo as f64)
     };
-    Some(Quartiles { min: v[0], q1: at(0.25), median: at(0.5), q3: at(0.75), max: v[v.len() - 1] })
+    Some(Quartiles {
+        min: v[0],
+        q1: at(0.25),
+        median: at(0.5),
+        q3: at(0.75),
+        max: v[v.len() - 1],
+    })
 }
 
 /// The median of `values`, `None` when empty.
@@ -42,14 +48,23 @@ pub fn median(values: &[f64]) -> Option<f64> {
 
 /// Escapes a CSV field (quotes it when it holds a comma, quote or newline).
 pub fn csv_field(s: &str) -> String {
-    if s.contains([',', '"', '\n']) { format!("\"{}\"", s.replace('"', "\"\"")) } else { s.to_string() }
+    if s.contains([',', '"', '\n']) {
+        format!("\"{}\"", s.replace('"', "\"\""))
+    } else {
+        s.to_string()
+    }
 }
 
 /// A Markdown table from a header and rows.
 pub fn markdown_table(header: &[&str], rows: &[Vec<String>]) -> String {
     let mut out = String::new();
     writeln!(out, "| {} |", header.join(" | ")).unwrap();
-    writeln!(out, "|{}|", header.iter().map(|_| "---").collect::<Vec<_>>().join("|")).unwrap();
+    writeln!(
+        out,
+        "|{}|",
+        header.iter().map(|_| "---").collect::<Vec<_>>().join("|")
+    )
+    .unwrap();
     for r in rows {
         writeln!(out, "| {} |", r.join(" | ")).unwrap();
     }
@@ -60,12 +75,26 @@ pub fn markdown_table(header: &[&str], rows: &[Vec<String>]) -> String {
 pub fn machine_description() -> String {
     let cpu = std::fs::read_to_string("/proc/cpuinfo")
         .ok()
-        .and_then(|s| s.lines().find(|l| l.starts_with("model name")).map(|l| l.split(':').nth(1).unwrap_or("").trim().to_string()))
+        .and_then(|s| {
+            s.lines()
+                .find(|l| l.starts_with("model name"))
+                .map(|l| l.split(':').nth(1).unwrap_or("").trim().to_string())
+        })
         .unwrap_or_else(|| "unknown CPU".into());
-    let cores = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
+    let cores = std::thread::available_parallelism()
+        .map(|n| n.get())
+        .unwrap_or(1);
     let load = std::fs::read_to_string("/proc/loadavg").unwrap_or_default();
-    let load = load.split_whitespace().take(3).collect::<Vec<_>>().join(" ");
-    format!("{cpu}, {cores} cores, load average {load}, {} {}", std::env::consts::OS, std::env::consts::ARCH)
+    let load = load
+        .split_whitespace()
+        .take(3)
+        .collect::<Vec<_>>()
+        .join(" ");
+    format!(
+        "{cpu}, {cores} cores, load average {load}, {} {}",
+        std::env::consts::OS,
+        std::env::consts::ARCH
+    )
 }
 
 /// Creates the folder (and parents) and writes `name` in it.
@@ -85,8 +114,10 @@ pub fn progress(total: u64, label: &str) -> indicatif::ProgressBar {
         indicatif::ProgressBar::new(total)
     };
     bar.set_style(
-        indicatif::ProgressStyle::with_template("{prefix} [{elapsed_precise}] {wide_bar} {pos}/{len} {msg}")
-            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        indicatif::ProgressStyle::with_template(
+            "{prefix} [{elapsed_precise}] {wide_bar} {pos}/{len} {msg}",
+        )
+        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
     );
     bar.set_prefix(label.to_string());
     bar
@@ -99,9 +130,18 @@ mod tests {
     #[test]
     fn quartiles_of_a_small_sample() {
         let q = quartiles(&[4.0, 1.0, 3.0, 2.0, 5.0]).unwrap();
-        assert_eq!((q.min, q.q1, q.median, q.q3, q.max), (1.0, 2.0, 3.0, 4.0, 5.0));
+        assert_eq!(
+            (q.min, q.q1, q.median, q.q3, q.max),
+            (1.0, 2.0, 3.0, 4.0, 5.0)
+        );
         assert_eq!(median(&[1.0, 2.0]), Some(1.5));
         assert_eq!(median(&[]), None);
         assert_eq!(csv_field("a,b"), "\"a,b\"");
     }
+}
+
+/// CPU seconds used by the calling thread so far (for timings on a loaded machine).
+pub fn thread_cpu_seconds() -> f64 {
+    let t = rustix::time::clock_gettime(rustix::time::ClockId::ThreadCPUTime);
+    t.tv_sec as f64 + t.tv_nsec as f64 * 1e-9
 }

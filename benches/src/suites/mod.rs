@@ -2,23 +2,57 @@
 
 use crate::BenchArgs;
 
+pub mod geometric;
 pub mod movingai;
+pub mod omplapp;
 pub mod pddl;
 pub mod pomdp;
+pub mod scenes;
+pub mod visgraph;
 
 /// The suites this runner knows, with a one-line description each.
 pub const SUITES: &[(&str, &str)] = &[
-    ("movingai", "grid search on Moving AI maps: piano A* and JPS vs the pathfinding crate's A*"),("pddl", "classical planning on PDDL domains, piano vs Fast Downward and pyperplan")];
+    (
+        "omplapp",
+        "OMPL.app rigid-body problems (--data DIR), optionally side by side with OMPL (--peer ompl_bench)",
+    ),
+    (
+        "scenes",
+        "the project's scene fixtures with the geometric planners",
+    ),
+    (
+        "movingai",
+        "grid search on Moving AI maps: piano A* and JPS vs the pathfinding crate's A*",
+    ),
+    (
+        "visgraph",
+        "visibility graphs: Lee's sweep vs the naive builder, reference lengths",
+    ),
+    (
+        "pddl",
+        "classical planning on PDDL domains, piano vs Fast Downward and pyperplan",
+    ),
+    (
+        "pomdp",
+        "POMDP solvers on the standard models: bounds over time, simulated reward, optionally vs SARSOP (--peer DIR)",
+    ),
+];
 
 /// Runs the suite named in `args`.
 pub fn run(args: &BenchArgs) -> Result<(), String> {
     match args.suite.as_str() {
+        "omplapp" => omplapp::run(args),
+        "scenes" => scenes::run(args),
         "movingai" => movingai::run(args),
+        "visgraph" => visgraph::run(args),
         "pddl" => pddl::run(args),
         "pomdp" => pomdp::run(args),
         other => Err(format!(
             "unknown suite {other:?}; known suites: {}",
-            SUITES.iter().map(|(n, d)| format!("\n  {n:<12} {d}")).collect::<String>()
+            SUITES
+                .iter()
+                .map(|(n, d)| format!("\n  {n:<12} {d}"))
+                .collect::<String>()
         )),
     }
 }

@@ -563,7 +563,8 @@ fn summary(
                     if ra.cpu_s < rb.cpu_s {
                         faster += 1;
                     }
-                    ratios.push(rb.cpu_s / ra.cpu_s.max(1e-6));
+                    // Times below 1 ms are counted as 1 ms: the ratio is a lower bound there.
+                    ratios.push(rb.cpu_s / ra.cpu_s.max(1e-3));
                 }
                 _ => t_mine += args.time_limit,
             }
@@ -607,7 +608,7 @@ fn summary(
         ];
         for m in &maps {
             row.push(match m.get(&k) {
-                Some(r) if r.solved => format!("{} / {:.3}", r.length.unwrap_or(0), r.cpu_s),
+                Some(r) if r.solved => format!("{} / {:.4}", r.length.unwrap_or(0), r.cpu_s),
                 Some(r) => r.status.clone(),
                 None => "-".into(),
             });

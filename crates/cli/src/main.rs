@@ -13,6 +13,8 @@
 //! piano visgraph SCENE [--method auto|sweep|naive] [--json] [--svg FILE]
 //! piano bug SCENE --algo bug0|bug1|bug2|tangent [--svg FILE] [--json]
 //! piano pddl DOMAIN PROBLEM [--search astar|gbfs|bfs|wastar|sat] [--heuristic hff|hadd|hmax|lmcut|blind] [--json]
+//! piano pomdp MODEL [--solver qmdp|fib|blind|pbvi|perseus|sarsop|pomcp] [--time S] [--simulate RUNS] [--json]
+//! piano mdp MODEL [--solver vi|pi|mpi|lrtdp] [--json] [--svg FILE]
 //! ```
 
 mod cmd;
@@ -97,6 +99,10 @@ impl Outcome {
 
     /// `Success` when `found`, else `NotFound`.
     pub fn from_found(found: bool) -> Self {
-        if found { Outcome::Success } else { Outcome::NotFound }
+        if found {
+            Outcome::Success
+        } else {
+            Outcome::NotFound
+        }
     }
 }

@@ -199,7 +199,7 @@ fn independent_valid(scene: &Scene, q: &[Real]) -> bool {
 /// finer resolution with the independent checker.
 fn plan_and_recheck<S: StateSpace + Clone + 'static>(scene: &Scene, problem: PlanningProblem<S>) {
     let run = || {
-        let mut planner = make_planner::<S>("rrt-connect").unwrap();
+        let mut planner = make_planner::<S>("rrt-connect", &[]).unwrap();
         let outcome = planner.solve(
             &problem,
             &mut Termination::iterations(200_000),

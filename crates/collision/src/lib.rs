@@ -36,6 +36,8 @@
 //! ```
 
 pub mod mesh;
+pub mod mesh_bvh;
+pub mod omplapp;
 pub mod robot;
 pub mod scene;
 mod world2;

@@ -10,6 +10,7 @@
 //! | [`SphereRobot`] | R³ | a point or a ball |
 //! | [`MeshRobot`] | SE(2) (planar) or SE(3) | a triangle mesh |
 
+use crate::mesh_bvh::MeshBvh;
 use crate::world2::polygon_shape;
 use crate::{CollisionError, TriangleMesh, World2, World3};
 use parry2d_f64::shape::{
@@ -340,13 +341,20 @@ pub struct MeshRobot {
     /// The robot's mesh in its own frame.
     pub mesh: Arc<TriangleMesh>,
     shape: Shared3,
+    tree: Arc<MeshBvh>,
 }
 
 impl MeshRobot {
     /// A mesh robot among these obstacles.
     pub fn new(world: Arc<World3>, mesh: Arc<TriangleMesh>) -> Result<Self, CollisionError> {
         let shape = Shared3::new(mesh.to_parry()?);
-        Ok(Self { world, mesh, shape })
+        let tree = Arc::new(MeshBvh::new(&mesh));
+        Ok(Self {
+            world,
+            mesh,
+            shape,
+            tree,
+        })
     }
 
     /// The placement of the mesh at a planar configuration.
@@ -358,6 +366,14 @@ impl MeshRobot {
     /// Whether the mesh placed at `pose` is collision-free.
     #[inline]
     pub fn is_valid_at(&self, pose: &Pose3) -> bool {
+        !self
+            .world
+            .intersects_mesh(pose, &self.tree, self.shape.as_ref())
+    }
+
+    /// The same check through parry's generic composite-shape query (slower; kept as a
+    /// cross-check of the fast path).
+    pub fn is_valid_at_parry(&self, pose: &Pose3) -> bool {
         !self.world.intersects(pose, self.shape.as_ref())
     }
 }

@@ -3,6 +3,7 @@
 
 use crate::CollisionError;
 use crate::mesh::TriangleMesh;
+use crate::mesh_bvh::MeshBvh;
 use parry3d_f64::bounding_volume::Aabb;
 use parry3d_f64::partitioning::{Bvh, BvhBuildStrategy};
 use parry3d_f64::query;
@@ -129,6 +130,8 @@ pub struct Obstacle3 {
     pub shape: Shape3,
     parry: SharedShape,
     pose: Pose3,
+    /// For meshes: the tree used by mesh-against-mesh queries.
+    bvh: Option<Arc<MeshBvh>>,
 }
 
 impl Obstacle3 {
@@ -152,7 +155,16 @@ impl World3 {
         let mut obstacles = Vec::with_capacity(shapes.len());
         for shape in shapes {
             let (parry, pose) = parry_shape3(&shape)?;
-            obstacles.push(Obstacle3 { shape, parry, pose });
+            let bvh = match &shape {
+                Shape3::Mesh(m) => Some(Arc::new(MeshBvh::new(m))),
+                _ => None,
+            };
+            obstacles.push(Obstacle3 {
+                shape,
+                parry,
+                pose,
+                bvh,
+            });
         }
         let aabbs: Vec<Aabb> = obstacles
             .iter()
@@ -187,6 +199,27 @@ impl World3 {
             query::intersection_test(pose, shape, &o.pose, o.parry.as_ref())
                 .map(|r| r.intersecting)
                 .unwrap_or(true)
+        })
+    }
+
+    /// Whether a triangle mesh (its tree `mesh`, its parry shape `shape`) placed at `pose`
+    /// touches any obstacle: mesh obstacles by the fast tree-against-tree descent, the
+    /// others through parry.
+    #[inline]
+    pub fn intersects_mesh(&self, pose: &Pose3, mesh: &MeshBvh, shape: &dyn Shape) -> bool {
+        if self.obstacles.is_empty() {
+            return false;
+        }
+        let aabb = shape.compute_aabb(pose);
+        self.bvh.intersect_aabb(&aabb).any(|i| {
+            let o = &self.obstacles[i as usize];
+            match &o.bvh {
+                // World meshes are stored in world coordinates (identity pose).
+                Some(tree) => mesh.intersects(pose, tree),
+                None => query::intersection_test(pose, shape, &o.pose, o.parry.as_ref())
+                    .map(|r| r.intersecting)
+                    .unwrap_or(true),
+            }
         })
     }
 

@@ -56,7 +56,9 @@ pub use polygon::{Orientation, PointLocation, Polygon, PolygonError, convex_hull
 pub use pose::{pose2, pose3};
 pub use predicates::{Turn, orient2d, turn};
 pub use segment::{Segment2, SegmentIntersection, point_segment_distance3};
-pub use triangle::{Triangle3, triangles_intersect};
+pub use triangle::{
+    PreparedTriangle, Triangle3, prepared_triangles_intersect, triangles_intersect,
+};
 
 /// The scalar type of all of piano's geometry.
 pub type Real = f64;

@@ -131,7 +131,10 @@ impl Svg {
 
     /// Writes a caption in the header band (drawn on top of everything, on white).
     pub fn caption(&mut self, text: &str, size_px: Real) {
-        let escaped = text.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;");
+        let escaped = text
+            .replace('&', "&amp;")
+            .replace('<', "&lt;")
+            .replace('>', "&gt;");
         self.caption = format!(
             "<rect width=\"{}\" height=\"{}\" fill=\"white\"/>\n<text x=\"{}\" y=\"{}\" font-family=\"sans-serif\" font-size=\"{}\" fill=\"#222222\">{escaped}</text>\n",
             num(self.width),

@@ -38,6 +38,42 @@ impl Triangle3 {
     }
 }
 
+/// A triangle with its plane and bounding box precomputed, for repeated tests against
+/// many other triangles (the collision inner loop).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PreparedTriangle {
+    /// The corners.
+    pub vertices: [Vec3; 3],
+    /// `(b − a) × (c − a)`.
+    pub normal: Vec3,
+    /// `−normal · a`: the plane is `normal · x + offset = 0`.
+    pub offset: Real,
+    /// The tolerance below which a signed plane distance counts as zero.
+    pub epsilon: Real,
+    /// Bounding box, lower corner.
+    pub min: Vec3,
+    /// Bounding box, upper corner.
+    pub max: Vec3,
+}
+
+impl PreparedTriangle {
+    /// Prepares a triangle.
+    #[inline]
+    pub fn new(vertices: [Vec3; 3]) -> Self {
+        let [a, b, c] = vertices;
+        let normal = (b - a).cross(c - a);
+        let scale = normal.length() * (a.abs().max(b.abs()).max(c.abs()).max_element() + 1.0);
+        Self {
+            vertices,
+            normal,
+            offset: -normal.dot(a),
+            epsilon: 1e-12 * scale,
+            min: a.min(b).min(c),
+            max: a.max(b).max(c),
+        }
+    }
+}
+
 /// Whether two closed triangles share a point (Möller's interval-overlap test, with a
 /// 2D edge test for the coplanar case).
 ///
@@ -49,42 +85,56 @@ impl Triangle3 {
 /// # References
 /// T. Möller, "A fast triangle-triangle intersection test", Journal of Graphics Tools 2(2), 1997.
 pub fn triangles_intersect(t1: &Triangle3, t2: &Triangle3) -> bool {
-    let [v0, v1, v2] = t1.vertices;
-    let [u0, u1, u2] = t2.vertices;
-    if !t1.aabb().intersects(&t2.aabb()) {
+    prepared_triangles_intersect(
+        &PreparedTriangle::new(t1.vertices),
+        &PreparedTriangle::new(t2.vertices),
+    )
+}
+
+/// [`triangles_intersect`] on prepared triangles (planes and boxes computed once).
+#[inline]
+pub fn prepared_triangles_intersect(p1: &PreparedTriangle, p2: &PreparedTriangle) -> bool {
+    if p1.min.cmpgt(p2.max).any() || p2.min.cmpgt(p1.max).any() {
         return false;
     }
-    // Plane of t1.
-    let n1 = (v1 - v0).cross(v2 - v0);
-    let n2 = (u1 - u0).cross(u2 - u0);
+    let [v0, v1, v2] = p1.vertices;
+    let [u0, u1, u2] = p2.vertices;
+    let (n1, n2) = (p1.normal, p2.normal);
     if n1.length_squared() == 0.0 || n2.length_squared() == 0.0 {
-        return degenerate_intersect(t1, t2);
+        return degenerate_intersect(
+            &Triangle3 {
+                vertices: p1.vertices,
+            },
+            &Triangle3 {
+                vertices: p2.vertices,
+            },
+        );
     }
-    let d1 = -n1.dot(v0);
-    let scale1 = n1.length() * (v0.abs().max(v1.abs()).max(v2.abs()).max_element() + 1.0);
-    let eps1 = 1e-12 * scale1;
     let snap = |x: Real, eps: Real| if x.abs() < eps { 0.0 } else { x };
     let du = [
-        snap(n1.dot(u0) + d1, eps1),
-        snap(n1.dot(u1) + d1, eps1),
-        snap(n1.dot(u2) + d1, eps1),
+        snap(n1.dot(u0) + p1.offset, p1.epsilon),
+        snap(n1.dot(u1) + p1.offset, p1.epsilon),
+        snap(n1.dot(u2) + p1.offset, p1.epsilon),
     ];
     if (du[0] > 0.0 && du[1] > 0.0 && du[2] > 0.0) || (du[0] < 0.0 && du[1] < 0.0 && du[2] < 0.0) {
         return false;
     }
-    let d2 = -n2.dot(u0);
-    let scale2 = n2.length() * (u0.abs().max(u1.abs()).max(u2.abs()).max_element() + 1.0);
-    let eps2 = 1e-12 * scale2;
     let dv = [
-        snap(n2.dot(v0) + d2, eps2),
-        snap(n2.dot(v1) + d2, eps2),
-        snap(n2.dot(v2) + d2, eps2),
+        snap(n2.dot(v0) + p2.offset, p2.epsilon),
+        snap(n2.dot(v1) + p2.offset, p2.epsilon),
+        snap(n2.dot(v2) + p2.offset, p2.epsilon),
     ];
     if (dv[0] > 0.0 && dv[1] > 0.0 && dv[2] > 0.0) || (dv[0] < 0.0 && dv[1] < 0.0 && dv[2] < 0.0) {
         return false;
     }
+    let t1 = Triangle3 {
+        vertices: p1.vertices,
+    };
+    let t2 = Triangle3 {
+        vertices: p2.vertices,
+    };
     if du.iter().all(|&d| d == 0.0) || dv.iter().all(|&d| d == 0.0) {
-        return coplanar_intersect(n1, t1, t2);
+        return coplanar_intersect(n1, &t1, &t2);
     }
     // Intersection line direction; project onto its largest axis.
     let dir = n1.cross(n2);
@@ -93,35 +143,38 @@ pub fn triangles_intersect(t1: &Triangle3, t2: &Triangle3) -> bool {
     let pu = [u0[axis], u1[axis], u2[axis]];
     let (a0, a1) = match interval(pv, dv) {
         Some(i) => i,
-        None => return coplanar_intersect(n1, t1, t2),
+        None => return coplanar_intersect(n1, &t1, &t2),
     };
     let (b0, b1) = match interval(pu, du) {
         Some(i) => i,
-        None => return coplanar_intersect(n1, t1, t2),
+        None => return coplanar_intersect(n1, &t1, &t2),
     };
     a0 <= b1 && b0 <= a1
 }
 
 /// The interval that a triangle (projected values `p`, signed plane distances `d`)
 /// covers on the intersection line.
+#[inline]
 fn interval(p: [Real; 3], d: [Real; 3]) -> Option<(Real, Real)> {
-    let mut ts: Vec<Real> = Vec::with_capacity(3);
+    let mut lo = Real::INFINITY;
+    let mut hi = Real::NEG_INFINITY;
+    let mut any = false;
     for i in 0..3 {
         let j = (i + 1) % 3;
         if d[i] == 0.0 {
-            ts.push(p[i]);
+            lo = lo.min(p[i]);
+            hi = hi.max(p[i]);
+            any = true;
         }
         if (d[i] > 0.0 && d[j] < 0.0) || (d[i] < 0.0 && d[j] > 0.0) {
             let t = d[i] / (d[i] - d[j]);
-            ts.push(p[i] + (p[j] - p[i]) * t);
+            let x = p[i] + (p[j] - p[i]) * t;
+            lo = lo.min(x);
+            hi = hi.max(x);
+            any = true;
         }
     }
-    if ts.is_empty() {
-        return None;
-    }
-    let lo = ts.iter().copied().fold(Real::INFINITY, Real::min);
-    let hi = ts.iter().copied().fold(Real::NEG_INFINITY, Real::max);
-    Some((lo, hi))
+    any.then_some((lo, hi))
 }
 
 fn project(n: Vec3, p: Vec3) -> Vec2 {

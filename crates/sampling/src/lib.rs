@@ -34,12 +34,22 @@
 //! assert!(outcome.status.is_exact());
 //! ```
 
+mod est;
+pub mod gnat;
 pub mod nn;
+pub mod pdf;
 pub mod planner;
+pub mod prm;
+mod rrt;
 mod rrt_connect;
 pub mod sampler;
+pub mod simplify;
 mod termination;
+pub mod tree;
 
+pub use est::{BiEst, Est, EstParams, EstWeight};
 pub use planner::{Planner, PlannerGraph, PlannerOutcome, PlannerStats, PlannerStatus};
+pub use prm::{LazyPrm, Prm, PrmParams, RoadmapFile};
+pub use rrt::{Rrt, RrtParams};
 pub use rrt_connect::{RrtConnect, RrtConnectParams};
 pub use termination::Termination;

@@ -132,7 +132,8 @@ impl<S: StateSpace> NearestNeighbors<S> for LinearNearest<S> {
     }
 }
 
-/// The nearest-neighbour structure planners use unless told otherwise.
+/// The nearest-neighbour structure planners use unless told otherwise: a GNAT, exact
+/// in every space's metric.
 pub fn default_nearest<S: StateSpace + 'static>() -> Box<dyn NearestNeighbors<S>> {
-    Box::new(LinearNearest::<S>::new())
+    Box::new(crate::gnat::Gnat::<S>::default())
 }

@@ -21,6 +21,7 @@ use crate::planner::{
     Planner, PlannerGraph, PlannerOutcome, PlannerStats, PlannerStatus, check_start_and_goal,
 };
 use crate::sampler::{Sampler, UniformSampler};
+use crate::tree::Tree;
 use piano_cspace::problem::PlanningProblem;
 use piano_cspace::validity::SpaceInformation;
 use piano_cspace::{Real, Rng, StateSpace};
@@ -31,48 +32,6 @@ pub struct RrtConnectParams {
     /// The longest motion added in one step; `None` means OMPL's default,
     /// 0.2 × the space's maximum extent.
     pub range: Option<Real>,
-}
-
-/// A tree of states: parent links and a nearest-neighbour index.
-pub(crate) struct Tree<S: StateSpace> {
-    pub states: Vec<S::State>,
-    pub parents: Vec<Option<usize>>,
-    pub nn: Box<dyn NearestNeighbors<S>>,
-}
-
-impl<S: StateSpace> Tree<S> {
-    pub fn new(nn: Box<dyn NearestNeighbors<S>>) -> Self {
-        Self {
-            states: Vec::new(),
-            parents: Vec::new(),
-            nn,
-        }
-    }
-
-    pub fn add(&mut self, space: &S, state: S::State, parent: Option<usize>) -> usize {
-        let id = self.states.len();
-        self.nn.add(space, state.clone(), id);
-        self.states.push(state);
-        self.parents.push(parent);
-        id
-    }
-
-    /// The states from the root to `id`.
-    pub fn path_to(&self, mut id: usize) -> Vec<S::State> {
-        let mut out = vec![self.states[id].clone()];
-        while let Some(p) = self.parents[id] {
-            out.push(self.states[p].clone());
-            id = p;
-        }
-        out.reverse();
-        out
-    }
-
-    pub fn clear(&mut self) {
-        self.states.clear();
-        self.parents.clear();
-        self.nn.clear();
-    }
 }
 
 /// What one EXTEND step did.
@@ -263,14 +222,7 @@ impl<S: StateSpace + 'static> Planner<S> for RrtConnect<S> {
     fn graph(&self) -> PlannerGraph<S::State> {
         let mut g = PlannerGraph::default();
         for (label, tree) in self.trees.iter().enumerate() {
-            let base = g.states.len();
-            for (i, s) in tree.states.iter().enumerate() {
-                g.states.push(s.clone());
-                g.labels.push(label as u32);
-                if let Some(p) = tree.parents[i] {
-                    g.edges.push((base + p, base + i));
-                }
-            }
+            tree.append_to(&mut g, label as u32);
         }
         g
     }

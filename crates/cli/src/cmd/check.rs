@@ -70,16 +70,16 @@ fn kind_of(path: &std::path::Path) -> Option<&'static str> {
         Some("scene")
     } else if name.ends_with(".pddl") {
         Some("pddl")
+    } else if name.ends_with(".map.scen") {
+        Some("movingai-scen")
+    } else if name.ends_with(".map") {
+        Some("movingai-map")
     } else if name.ends_with(".pomdp") || name.ends_with(".pomdp.gz") {
         Some("pomdp")
     } else if name.ends_with(".mdp.json") {
         Some("mdp")
     } else if name.ends_with(".policy") {
         Some("policy")
-    } else if name.ends_with(".map.scen") {
-        Some("movingai-scen")
-    } else if name.ends_with(".map") {
-        Some("movingai-map")
     } else {
         None
     }
@@ -90,11 +90,11 @@ fn check_file(path: &std::path::Path) -> Result<Option<String>, CliError> {
     match kind_of(path) {
         Some("scene") => crate::cmd::plan::check_scene_file(path).map(Some),
         Some("pddl") => crate::cmd::pddl::check_pddl_file(path).map(Some),
+        Some("movingai-map") => crate::cmd::grid::check_map_file(path).map(Some),
+        Some("movingai-scen") => crate::cmd::grid::check_scen_file(path).map(Some),
         Some("pomdp") => crate::cmd::pomdp::check_pomdp_file(path).map(Some),
         Some("mdp") => crate::cmd::mdp::check_mdp_file(path).map(Some),
         Some("policy") => crate::cmd::pomdp::check_policy_file(path).map(Some),
-        Some("movingai-map") => crate::cmd::grid::check_map_file(path).map(Some),
-        Some("movingai-scen") => crate::cmd::grid::check_scen_file(path).map(Some),
         _ => Ok(None),
     }
 }

@@ -35,6 +35,8 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
         json: args.json,
         svg: Some(args.svg.clone()),
         goal_tolerance: None,
+        params: vec![],
+        sampler: None,
     };
     super::plan::plan_scene(&scene, &plan)
 }

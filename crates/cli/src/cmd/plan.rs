@@ -3,7 +3,8 @@
 use crate::error::write_text;
 use crate::{CliError, Outcome};
 use piano_cli::draw::{self, ChainView, DiscView, PlanPicture, PolygonView, SceneView, TopView};
-use piano_cli::planners::make_planner;
+use piano_cli::planners::{PlannerSetup, make_planner_with, ompl_name};
+use piano_collision::omplapp::{OmplAppProblem, OmplSpace};
 use piano_collision::scene::{MAX_JOINTS, Robot, Scene, SpaceKind, Workspace};
 use piano_cspace::problem::PlanningProblem;
 use piano_cspace::{Real, StateSpace, seeded_rng};
@@ -39,6 +40,20 @@ pub struct Args {
     /// Override the scene's goal tolerance.
     #[arg(long = "goal-tolerance")]
     pub goal_tolerance: Option<Real>,
+    /// A planner parameter, OMPL's name: `--param range=10` (repeatable). For a .cfg,
+    /// the cfg's own `[planner]` settings apply first.
+    #[arg(long = "param", value_parser = parse_param)]
+    pub params: Vec<(String, String)>,
+    /// The valid-state sampler for PRM, Lazy PRM, EST and BiEST: uniform, gaussian,
+    /// bridge_test, obstacle_based, max_clearance (a .cfg's `sampler` applies by default).
+    #[arg(long)]
+    pub sampler: Option<String>,
+}
+
+fn parse_param(s: &str) -> Result<(String, String), String> {
+    s.split_once('=')
+        .map(|(k, v)| (k.trim().to_string(), v.trim().to_string()))
+        .ok_or_else(|| format!("expected key=value, got {s:?}"))
 }
 
 /// The JSON `piano plan --json` prints.
@@ -61,6 +76,9 @@ struct PlanReport {
 
 /// Runs `piano plan`.
 pub fn run(args: Args) -> Result<Outcome, CliError> {
+    if args.scene.extension().is_some_and(|e| e == "cfg") {
+        return plan_cfg(&args);
+    }
     let mut scene = Scene::load(&args.scene).map_err(|e| CliError::Input(e.to_string()))?;
     if let Some(t) = args.goal_tolerance {
         if !(t >= 0.0 && t.is_finite()) {
@@ -137,6 +155,63 @@ pub fn plan_scene(scene: &Scene, args: &Args) -> Result<Outcome, CliError> {
     }
 }
 
+/// Plans on an OMPL.app `.cfg` problem.
+fn plan_cfg(args: &Args) -> Result<Outcome, CliError> {
+    let problem = OmplAppProblem::load(&args.scene).map_err(|e| CliError::Input(e.to_string()))?;
+    if let Some(control) = &problem.control {
+        return Err(CliError::Input(format!(
+            "{}: a control problem ({control}); geometric planners cannot drive a car",
+            problem.source
+        )));
+    }
+    let mut params: Vec<(String, String)> = problem
+        .planners
+        .iter()
+        .filter(|(n, _)| *n == ompl_name(&args.planner))
+        .flat_map(|(_, ps)| ps.iter().filter(|(k, _)| k != "name").cloned())
+        .collect();
+    params.extend(args.params.iter().cloned());
+    let sampler = args
+        .sampler
+        .clone()
+        .or_else(|| (problem.sampler != "uniform").then(|| problem.sampler.clone()));
+    let args = Args {
+        params,
+        sampler,
+        ..args.clone()
+    };
+    let tolerance = args.goal_tolerance.unwrap_or(problem.goal_threshold);
+    let view = TopView::mesh(&problem.robot, &problem.bounds_min, &problem.bounds_max);
+    let label = SceneLabel {
+        name: problem.name.clone(),
+        source: problem.source.clone(),
+    };
+    match problem.space {
+        OmplSpace::SE2 => {
+            let p = problem
+                .se2_problem()
+                .expect("an SE(2) cfg")
+                .with_goal_tolerance(tolerance);
+            run_planner(p, &view, &label, &args)
+        }
+        OmplSpace::SE3 => {
+            let p = problem
+                .se3_problem()
+                .expect("an SE(3) cfg")
+                .with_goal_tolerance(tolerance);
+            run_planner(p, &view, &label, &args)
+        }
+    }
+}
+
+/// How a problem is named in output.
+pub struct SceneLabel {
+    /// Display name.
+    pub name: String,
+    /// The file it came from.
+    pub source: String,
+}
+
 fn bounds2(scene: &Scene) -> Aabb2 {
     Aabb2::new(
         piano_geom::Vec2::new(scene.bounds_min[0], scene.bounds_min[1]),
@@ -170,7 +245,24 @@ fn plan_problem<S: StateSpace + 'static>(
     scene: &Scene,
     args: &Args,
 ) -> Result<Outcome, CliError> {
-    let mut planner = make_planner::<S>(&args.planner).map_err(CliError::Input)?;
+    let label = SceneLabel {
+        name: scene.name.clone(),
+        source: scene.source.clone(),
+    };
+    run_planner(problem, view, &label, args)
+}
+
+fn run_planner<S: StateSpace + 'static>(
+    problem: PlanningProblem<S>,
+    view: &dyn SceneView<S>,
+    scene: &SceneLabel,
+    args: &Args,
+) -> Result<Outcome, CliError> {
+    let setup = PlannerSetup {
+        params: args.params.clone(),
+        sampler: args.sampler.clone(),
+    };
+    let mut planner = make_planner_with::<S>(&args.planner, &setup).map_err(CliError::Input)?;
     let mut termination = termination_of(args.time, args.iterations)?;
     let mut rng = seeded_rng(args.seed);
     let clock = Instant::now();

@@ -1,0 +1,479 @@
+//! OMPL.app's rigid-body problem files (`.cfg`), read with OMPL.app's exact semantics.
+//!
+//! A `.cfg` is an INI file (`boost::program_options` style: `[section]`, `key = value`,
+//! `#` comments). piano reads the `[problem]` section (meshes, start, goal, volume bounds,
+//! goal threshold, sampler, objective, control), the `[benchmark]` section and the
+//! `[planner]` section (planner names and their `name.param=value` settings).
+//!
+//! The semantics follow OMPL.app (see the benchmark folder's README):
+//! * the robot mesh is moved so that its reference point — the mean of its vertices as
+//!   OMPL.app's importer computes it — sits at its frame's origin: a robot vertex `v`
+//!   at state `(t, R)` is at `R·(v − c) + t`. That mean cannot be recomputed from a
+//!   deduplicated mesh, so it is read from `problems.json` (`robot_centre`) next to the
+//!   cfg's folder;
+//! * 2D problems move a 3D mesh in the plane z = 0, rotating about +z (SE(2)); 3D problems
+//!   are SE(3) with the rotation given as axis–angle;
+//! * states outside the `volume` bounds are invalid; validity is mesh against mesh.
+//!
+//! OMPL.app names COLLADA files (`.dae`); piano reads the Wavefront `.obj` of the same name
+//! next to it (the benchmark folder carries both).
+
+use crate::robot::MeshRobot;
+use crate::{CollisionError, Shape3, TriangleMesh, World3};
+use piano_cspace::problem::{Goal, PlanningProblem};
+use piano_cspace::validity::SpaceInformation;
+use piano_cspace::{Real, SE2Space, SE3Space, Se2, Se3};
+use piano_geom::{Quat, Vec3};
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+/// A mistake in a `.cfg` file (or a missing file it needs).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{file}{}: {message}", line.map(|l| format!(":{l}")).unwrap_or_default())]
+pub struct CfgError {
+    /// The file.
+    pub file: String,
+    /// The 1-based line, when the mistake is on one.
+    pub line: Option<usize>,
+    /// What is wrong.
+    pub message: String,
+}
+
+/// The parsed INI: `section.key` → (value, line).
+#[derive(Clone, Debug, Default)]
+pub struct CfgFile {
+    /// Every setting as `section.key`.
+    pub values: BTreeMap<String, (String, usize)>,
+    /// The `[planner]` section's planner instances, in order: (name, parameters).
+    pub planners: Vec<(String, Vec<(String, String)>)>,
+}
+
+impl CfgFile {
+    /// Parses INI text.
+    pub fn parse(text: &str, file: &str) -> Result<Self, CfgError> {
+        let mut out = CfgFile::default();
+        let mut section = String::new();
+        for (i, raw) in text.lines().enumerate() {
+            let line = i + 1;
+            let l = raw.split('#').next().unwrap_or("").trim();
+            if l.is_empty() {
+                continue;
+            }
+            if let Some(rest) = l.strip_prefix('[') {
+                let Some(name) = rest.strip_suffix(']') else {
+                    return Err(CfgError {
+                        file: file.into(),
+                        line: Some(line),
+                        message: format!("expected `[section]`, got {l:?}"),
+                    });
+                };
+                section = name.trim().to_string();
+                continue;
+            }
+            let Some((key, value)) = l.split_once('=') else {
+                return Err(CfgError {
+                    file: file.into(),
+                    line: Some(line),
+                    message: format!("expected `key = value`, got {l:?}"),
+                });
+            };
+            let (key, value) = (key.trim().to_string(), value.trim().to_string());
+            if section == "planner" {
+                match key.split_once('.') {
+                    None => out.planners.push((key, Vec::new())),
+                    Some((planner, param)) => {
+                        match out.planners.iter_mut().rev().find(|(n, _)| *n == planner) {
+                            Some((_, params)) => params.push((param.to_string(), value)),
+                            None => {
+                                return Err(CfgError {
+                                    file: file.into(),
+                                    line: Some(line),
+                                    message: format!(
+                                        "parameter {key:?} for planner {planner:?}, which is not declared above it"
+                                    ),
+                                });
+                            }
+                        }
+                    }
+                }
+            } else {
+                out.values.insert(format!("{section}.{key}"), (value, line));
+            }
+        }
+        Ok(out)
+    }
+
+    /// A raw value.
+    pub fn get(&self, key: &str) -> Option<&str> {
+        self.values.get(key).map(|(v, _)| v.as_str())
+    }
+
+    fn number(&self, key: &str, file: &str) -> Result<Option<Real>, CfgError> {
+        match self.values.get(key) {
+            None => Ok(None),
+            Some((v, line)) if v.is_empty() => {
+                let _ = line;
+                Ok(None)
+            }
+            Some((v, line)) => v
+                .parse::<Real>()
+                .ok()
+                .filter(|x| x.is_finite())
+                .map(Some)
+                .ok_or_else(|| CfgError {
+                    file: file.into(),
+                    line: Some(*line),
+                    message: format!("{key}: expected a number, got {v:?}"),
+                }),
+        }
+    }
+
+    fn required(&self, key: &str, file: &str) -> Result<Real, CfgError> {
+        self.number(key, file)?.ok_or_else(|| CfgError {
+            file: file.into(),
+            line: None,
+            message: format!("missing key {key}"),
+        })
+    }
+}
+
+/// The space of an OMPL.app problem.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum OmplSpace {
+    /// A planar problem (3D meshes, SE(2) motion).
+    SE2,
+    /// A spatial problem.
+    SE3,
+}
+
+/// An OMPL.app problem, loaded.
+#[derive(Clone)]
+pub struct OmplAppProblem {
+    /// `problem.name`.
+    pub name: String,
+    /// The cfg file.
+    pub source: String,
+    /// SE(2) or SE(3).
+    pub space: OmplSpace,
+    /// Position bounds (2 or 3 values each).
+    pub bounds_min: Vec<Real>,
+    /// Position bounds.
+    pub bounds_max: Vec<Real>,
+    /// The robot (its mesh already shifted by the reference point) among the world mesh.
+    pub robot: MeshRobot,
+    /// Start: `[x, y, yaw]` or `[x, y, z, qx, qy, qz, qw]`.
+    pub start: Vec<Real>,
+    /// Goal, as `start`.
+    pub goal: Vec<Real>,
+    /// `problem.threshold` (default 1e-6).
+    pub goal_threshold: Real,
+    /// `problem.sampler` (`uniform` when absent).
+    pub sampler: String,
+    /// `problem.objective`, if any.
+    pub objective: Option<String>,
+    /// `problem.control` (`kinematic_car`, `dynamic_car`) for control problems.
+    pub control: Option<String>,
+    /// `benchmark.time_limit`, if given.
+    pub time_limit: Option<Real>,
+    /// `benchmark.run_count`, if given.
+    pub run_count: Option<usize>,
+    /// The `[planner]` instances and their parameters.
+    pub planners: Vec<(String, Vec<(String, String)>)>,
+    /// The reference point subtracted from the robot's vertices.
+    pub robot_centre: Vec3,
+}
+
+fn find_mesh(cfg_dir: &Path, name: &str) -> Option<PathBuf> {
+    let obj = Path::new(name).with_extension("obj");
+    [cfg_dir.join(&obj), cfg_dir.join("..").join(&obj)]
+        .into_iter()
+        .find(|p| p.exists())
+}
+
+/// Looks up `robot_centre` for a cfg in `problems.json` (in the cfg's folder or its parent).
+fn robot_centre(cfg_path: &Path, name: &str, robot: &str) -> Result<Vec3, CfgError> {
+    let file = cfg_path.display().to_string();
+    let dir = cfg_path.parent().unwrap_or(Path::new("."));
+    let candidates = [
+        dir.join("problems.json"),
+        dir.join("..").join("problems.json"),
+    ];
+    let Some(json_path) = candidates.iter().find(|p| p.exists()) else {
+        return Err(CfgError {
+            file,
+            line: None,
+            message: "problems.json (with OMPL.app's robot reference points) not found next to the cfg's folder; \
+                      OMPL.app's reference point (the mean of assimp's vertex list) cannot be recomputed from the .obj"
+                .into(),
+        });
+    };
+    let text = std::fs::read_to_string(json_path).map_err(|e| CfgError {
+        file: json_path.display().to_string(),
+        line: None,
+        message: e.to_string(),
+    })?;
+    let entries: Vec<serde_json::Value> = serde_json::from_str(&text).map_err(|e| CfgError {
+        file: json_path.display().to_string(),
+        line: Some(e.line()),
+        message: e.to_string(),
+    })?;
+    let stem = cfg_path
+        .file_name()
+        .map(|f| f.to_string_lossy().to_string())
+        .unwrap_or_default();
+    let robot_stem = Path::new(robot)
+        .file_stem()
+        .map(|s| s.to_string_lossy().to_string())
+        .unwrap_or_default();
+    let entry = entries
+        .iter()
+        .find(|e| {
+            e["cfg"].as_str().is_some_and(|c| c.ends_with(&stem))
+                && e["name"].as_str() == Some(name)
+        })
+        .or_else(|| {
+            entries
+                .iter()
+                .find(|e| e["robot"].as_str().is_some_and(|r| r.contains(&robot_stem)))
+        });
+    let Some(c) = entry.and_then(|e| e["robot_centre"].as_array()) else {
+        return Err(CfgError {
+            file,
+            line: None,
+            message: format!("no robot_centre for {stem} in {}", json_path.display()),
+        });
+    };
+    let v: Vec<Real> = c.iter().filter_map(|x| x.as_f64()).collect();
+    if v.len() != 3 {
+        return Err(CfgError {
+            file,
+            line: None,
+            message: "robot_centre must have three numbers".into(),
+        });
+    }
+    Ok(Vec3::new(v[0], v[1], v[2]))
+}
+
+impl OmplAppProblem {
+    /// Loads a cfg and its meshes.
+    pub fn load(path: &Path) -> Result<Self, CfgError> {
+        let file = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|e| CfgError {
+            file: file.clone(),
+            line: None,
+            message: format!("cannot read: {e}"),
+        })?;
+        let cfg = CfgFile::parse(&text, &file)?;
+        let err = |message: String| CfgError {
+            file: file.clone(),
+            line: None,
+            message,
+        };
+        let name = cfg.get("problem.name").unwrap_or("unnamed").to_string();
+        let robot_name = cfg
+            .get("problem.robot")
+            .ok_or_else(|| err("missing key problem.robot".into()))?
+            .to_string();
+        let world_name = cfg
+            .get("problem.world")
+            .ok_or_else(|| err("missing key problem.world".into()))?
+            .to_string();
+        let dir = path.parent().unwrap_or(Path::new("."));
+        let mesh = |n: &str| -> Result<TriangleMesh, CfgError> {
+            let p = find_mesh(dir, n).ok_or_else(|| {
+                err(format!(
+                    "mesh {n:?}: its .obj conversion was not found next to the cfg"
+                ))
+            })?;
+            TriangleMesh::load_obj(&p).map_err(|e| err(e.to_string()))
+        };
+        let is_3d = cfg.values.contains_key("problem.start.z");
+        let space = if is_3d {
+            OmplSpace::SE3
+        } else {
+            OmplSpace::SE2
+        };
+        let mut centre = robot_centre(path, &name, &robot_name)?;
+        if space == OmplSpace::SE2 {
+            centre.z = 0.0;
+        }
+        let robot_mesh = Arc::new(mesh(&robot_name)?.translated(-centre));
+        let world_mesh = Arc::new(mesh(&world_name)?);
+        let axes: &[&str] = if is_3d { &["x", "y", "z"] } else { &["x", "y"] };
+        let mut bounds_min = Vec::new();
+        let mut bounds_max = Vec::new();
+        for a in axes {
+            match (
+                cfg.number(&format!("problem.volume.min.{a}"), &file)?,
+                cfg.number(&format!("problem.volume.max.{a}"), &file)?,
+            ) {
+                (Some(lo), Some(hi)) => {
+                    bounds_min.push(lo);
+                    bounds_max.push(hi);
+                }
+                _ => {
+                    // OMPL.app infers missing bounds from the environment's bounding box.
+                    let b = world_mesh.aabb();
+                    let k = match *a {
+                        "x" => 0,
+                        "y" => 1,
+                        _ => 2,
+                    };
+                    bounds_min.push(b.min.to_array()[k]);
+                    bounds_max.push(b.max.to_array()[k]);
+                }
+            }
+        }
+        let state = |prefix: &str| -> Result<Vec<Real>, CfgError> {
+            let x = cfg.required(&format!("problem.{prefix}.x"), &file)?;
+            let y = cfg.required(&format!("problem.{prefix}.y"), &file)?;
+            let theta = cfg
+                .number(&format!("problem.{prefix}.theta"), &file)?
+                .unwrap_or(0.0);
+            if !is_3d {
+                return Ok(vec![x, y, theta]);
+            }
+            let z = cfg.required(&format!("problem.{prefix}.z"), &file)?;
+            let axis = Vec3::new(
+                cfg.number(&format!("problem.{prefix}.axis.x"), &file)?
+                    .unwrap_or(1.0),
+                cfg.number(&format!("problem.{prefix}.axis.y"), &file)?
+                    .unwrap_or(0.0),
+                cfg.number(&format!("problem.{prefix}.axis.z"), &file)?
+                    .unwrap_or(0.0),
+            );
+            let q = if axis.length() > 0.0 {
+                Quat::from_axis_angle(axis.normalize(), theta)
+            } else {
+                Quat::IDENTITY
+            };
+            Ok(vec![x, y, z, q.x, q.y, q.z, q.w])
+        };
+        let world =
+            Arc::new(World3::new(vec![Shape3::Mesh(world_mesh)]).map_err(|e| err(e.to_string()))?);
+        let robot =
+            MeshRobot::new(world, robot_mesh).map_err(|e: CollisionError| err(e.to_string()))?;
+        Ok(Self {
+            name,
+            source: file.clone(),
+            space,
+            bounds_min,
+            bounds_max,
+            robot,
+            start: state("start")?,
+            goal: state("goal")?,
+            goal_threshold: cfg.number("problem.threshold", &file)?.unwrap_or(1e-6),
+            sampler: cfg
+                .get("problem.sampler")
+                .filter(|s| !s.is_empty())
+                .unwrap_or("uniform")
+                .to_string(),
+            objective: cfg
+                .get("problem.objective")
+                .filter(|s| !s.is_empty())
+                .map(str::to_string),
+            control: cfg
+                .get("problem.control")
+                .filter(|s| !s.is_empty())
+                .map(str::to_string),
+            time_limit: cfg.number("benchmark.time_limit", &file)?,
+            run_count: cfg
+                .number("benchmark.run_count", &file)?
+                .map(|x| x as usize),
+            planners: cfg.planners.clone(),
+            robot_centre: centre,
+        })
+    }
+
+    /// A planner parameter set in the cfg (`rrt.range=10` gives `param("rrt", "range")`).
+    pub fn param(&self, planner: &str, key: &str) -> Option<&str> {
+        self.planners
+            .iter()
+            .find(|(n, _)| n == planner)
+            .and_then(|(_, ps)| ps.iter().find(|(k, _)| k == key).map(|(_, v)| v.as_str()))
+    }
+
+    /// The SE(2) planning problem (OMPL's weights: rotation 0.5; resolution 1%).
+    pub fn se2_problem(&self) -> Option<PlanningProblem<SE2Space>> {
+        if self.space != OmplSpace::SE2 {
+            return None;
+        }
+        let space = SE2Space::try_new(
+            [self.bounds_min[0], self.bounds_min[1]],
+            [self.bounds_max[0], self.bounds_max[1]],
+            0.5,
+        )
+        .ok()?;
+        let si = Arc::new(SpaceInformation::new(space, Arc::new(self.robot.clone())));
+        Some(PlanningProblem {
+            si,
+            start: Se2::new(self.start[0], self.start[1], self.start[2]),
+            goal: Goal::State {
+                state: Se2::new(self.goal[0], self.goal[1], self.goal[2]),
+                tolerance: self.goal_threshold,
+            },
+        })
+    }
+
+    /// The SE(3) planning problem (OMPL's weights: rotation 1; resolution 1%).
+    pub fn se3_problem(&self) -> Option<PlanningProblem<SE3Space>> {
+        if self.space != OmplSpace::SE3 {
+            return None;
+        }
+        let b = |v: &Vec<Real>| [v[0], v[1], v[2]];
+        let space = SE3Space::try_new(b(&self.bounds_min), b(&self.bounds_max), 1.0).ok()?;
+        let si = Arc::new(SpaceInformation::new(space, Arc::new(self.robot.clone())));
+        let state = |v: &Vec<Real>| {
+            Se3::new(
+                Vec3::new(v[0], v[1], v[2]),
+                Quat::from_xyzw(v[3], v[4], v[5], v[6]),
+            )
+        };
+        Some(PlanningProblem {
+            si,
+            start: state(&self.start),
+            goal: Goal::State {
+                state: state(&self.goal),
+                tolerance: self.goal_threshold,
+            },
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ini_sections_planners_and_errors() {
+        let text =
+            "[problem]\nname = X # comment\nstart.x = 1.5\n\n[planner]\nrrt=\nrrt.range=10\nest=\n";
+        let cfg = CfgFile::parse(text, "x.cfg").unwrap();
+        assert_eq!(cfg.get("problem.name"), Some("X"));
+        assert_eq!(
+            cfg.planners,
+            vec![
+                (
+                    "rrt".to_string(),
+                    vec![("range".to_string(), "10".to_string())]
+                ),
+                ("est".to_string(), vec![])
+            ]
+        );
+        let e = CfgFile::parse("[problem]\nname\n", "y.cfg").unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "y.cfg:2: expected `key = value`, got \"name\""
+        );
+        let e = CfgFile::parse("[planner]\nrrt.range=3\n", "z.cfg").unwrap_err();
+        assert!(e.to_string().contains("not declared above"));
+        let cfg = CfgFile::parse("[problem]\nstart.x = abc\n", "w.cfg").unwrap();
+        assert_eq!(
+            cfg.number("problem.start.x", "w.cfg")
+                .unwrap_err()
+                .to_string(),
+            "w.cfg:2: problem.start.x: expected a number, got \"abc\""
+        );
+    }
+}

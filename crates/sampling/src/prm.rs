@@ -1,0 +1,730 @@
+//! PRM and Lazy PRM: probabilistic roadmaps.
+//!
+//! # PRM
+//! Sample valid states (milestones) and connect each new one to its nearest milestones
+//! (the `k` nearest, or all within a radius) by motions the validator accepts; connected
+//! components are tracked by union–find. A query adds its start and goal as milestones and
+//! succeeds once both lie in one component; the path is the roadmap's shortest by A*.
+//! The roadmap persists between queries (multi-query planning), grows only when needed,
+//! and can be saved and loaded. As in OMPL, growth alternates with expansion: random
+//! bounce walks from milestones in sparsely connected parts of the roadmap.
+//!
+//! # Lazy PRM
+//! Milestones and edges are added *without* checking them. When the lazy roadmap holds a
+//! start–goal path, its milestones and then its edges are checked; what fails is deleted
+//! and the search is repeated. Checks are spent only on what a candidate path needs.
+//!
+//! # Guarantees
+//! Probabilistically complete. With the k-nearest or fixed-radius rules here, not
+//! asymptotically optimal (PRM* in piano-optimal scales them with n).
+//!
+//! # References
+//! L. E. Kavraki, P. Švestka, J.-C. Latombe, M. H. Overmars, "Probabilistic roadmaps for
+//! path planning in high-dimensional configuration spaces", IEEE T-RA 12(4), 1996.
+//! R. Bohlin and L. E. Kavraki, "Path planning using lazy PRM", ICRA 2000.
+
+use crate::Termination;
+use crate::nn::NearestNeighbors;
+use crate::pdf::WeightedSampler;
+use crate::planner::{
+    Planner, PlannerGraph, PlannerOutcome, PlannerStats, PlannerStatus, check_start_and_goal,
+};
+use crate::sampler::{Sampler, UniformSampler, UniformValidSampler, uniform01};
+use piano_cspace::problem::PlanningProblem;
+use piano_cspace::validity::{MotionCheck, SpaceInformation};
+use piano_cspace::{CspaceError, Real, Rng, StateSpace};
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
+
+/// Parameters of [`Prm`] and [`LazyPrm`], with OMPL's names and defaults.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct PrmParams {
+    /// Connect each new milestone to this many nearest milestones (OMPL: 10).
+    pub max_nearest_neighbors: usize,
+    /// When set, connect to every milestone within this distance instead.
+    pub connection_radius: Option<Real>,
+    /// Step length of the expansion's random bounce walks; `None`: 0.2 × maximum extent.
+    pub range: Option<Real>,
+}
+
+impl Default for PrmParams {
+    fn default() -> Self {
+        Self {
+            max_nearest_neighbors: 10,
+            connection_radius: None,
+            range: None,
+        }
+    }
+}
+
+/// Union–find with path halving and union by size.
+#[derive(Clone, Debug, Default)]
+pub struct UnionFind {
+    parent: Vec<u32>,
+    size: Vec<u32>,
+}
+
+impl UnionFind {
+    /// Adds a singleton set; returns its element.
+    pub fn push(&mut self) -> usize {
+        self.parent.push(self.parent.len() as u32);
+        self.size.push(1);
+        self.parent.len() - 1
+    }
+
+    /// The representative of `x`'s set.
+    pub fn find(&mut self, mut x: usize) -> usize {
+        while self.parent[x] as usize != x {
+            let grand = self.parent[self.parent[x] as usize];
+            self.parent[x] = grand;
+            x = grand as usize;
+        }
+        x
+    }
+
+    /// Merges the sets of `a` and `b`; whether they were different.
+    pub fn union(&mut self, a: usize, b: usize) -> bool {
+        let (mut ra, mut rb) = (self.find(a), self.find(b));
+        if ra == rb {
+            return false;
+        }
+        if self.size[ra] < self.size[rb] {
+            std::mem::swap(&mut ra, &mut rb);
+        }
+        self.parent[rb] = ra as u32;
+        self.size[ra] += self.size[rb];
+        true
+    }
+
+    /// Removes everything.
+    pub fn clear(&mut self) {
+        self.parent.clear();
+        self.size.clear();
+    }
+}
+
+/// A roadmap as written to and read from disk: states as coordinates, edges as index pairs.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct RoadmapFile {
+    /// The space's name, checked on loading.
+    pub space: String,
+    /// The milestones.
+    pub states: Vec<Vec<Real>>,
+    /// The edges (each once, `a < b`).
+    pub edges: Vec<(usize, usize)>,
+}
+
+/// Why a roadmap file cannot be loaded.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum RoadmapError {
+    /// The file is for another space.
+    #[error("the roadmap is for space {found}, this planner plans in {expected}")]
+    WrongSpace {
+        /// The planner's space.
+        expected: String,
+        /// The file's space.
+        found: String,
+    },
+    /// A state cannot be read.
+    #[error("state {index}: {source}")]
+    BadState {
+        /// Which state.
+        index: usize,
+        /// Why.
+        source: CspaceError,
+    },
+    /// An edge names a state that does not exist.
+    #[error("edge {index} refers to state {state}, but there are {count} states")]
+    BadEdge {
+        /// Which edge.
+        index: usize,
+        /// The missing state.
+        state: usize,
+        /// How many there are.
+        count: usize,
+    },
+}
+
+/// The roadmap data shared by PRM and Lazy PRM.
+struct Roadmap<S: StateSpace> {
+    states: Vec<S::State>,
+    adjacency: Vec<Vec<(u32, Real)>>,
+    nn: Box<dyn NearestNeighbors<S>>,
+    edges: usize,
+}
+
+impl<S: StateSpace> Roadmap<S> {
+    fn new(nn: Box<dyn NearestNeighbors<S>>) -> Self {
+        Self {
+            states: Vec::new(),
+            adjacency: Vec::new(),
+            nn,
+            edges: 0,
+        }
+    }
+
+    fn clear(&mut self) {
+        self.states.clear();
+        self.adjacency.clear();
+        self.nn.clear();
+        self.edges = 0;
+    }
+
+    fn add_state(&mut self, space: &S, s: S::State) -> usize {
+        let id = self.states.len();
+        self.nn.add(space, s.clone(), id);
+        self.states.push(s);
+        self.adjacency.push(Vec::new());
+        id
+    }
+
+    fn add_edge(&mut self, a: usize, b: usize, cost: Real) {
+        self.adjacency[a].push((b as u32, cost));
+        self.adjacency[b].push((a as u32, cost));
+        self.edges += 1;
+    }
+
+    fn remove_edge(&mut self, a: usize, b: usize) {
+        let before = self.adjacency[a].len();
+        self.adjacency[a].retain(|&(x, _)| x as usize != b);
+        self.adjacency[b].retain(|&(x, _)| x as usize != a);
+        if self.adjacency[a].len() < before {
+            self.edges -= 1;
+        }
+    }
+
+    fn neighbours(
+        &self,
+        space: &S,
+        s: &S::State,
+        params: &PrmParams,
+        out: &mut Vec<(usize, Real)>,
+    ) {
+        match params.connection_radius {
+            Some(r) => self.nn.within_radius(space, s, r, out),
+            None => self
+                .nn
+                .k_nearest(space, s, params.max_nearest_neighbors, out),
+        }
+    }
+
+    /// A* from `from` to `to` over edges `usable`, heuristic the metric distance to `to`.
+    fn shortest_path(
+        &self,
+        space: &S,
+        from: usize,
+        to: usize,
+        usable_vertex: &dyn Fn(usize) -> bool,
+    ) -> Option<Vec<usize>> {
+        let n = self.states.len();
+        let mut g = vec![Real::INFINITY; n];
+        let mut parent = vec![u32::MAX; n];
+        let mut closed = vec![false; n];
+        let h = |i: usize| space.distance(&self.states[i], &self.states[to]);
+        let key = |x: Real| Reverse(x.to_bits());
+        let mut open = BinaryHeap::new();
+        g[from] = 0.0;
+        open.push((key(h(from)), Reverse(from)));
+        while let Some((_, Reverse(u))) = open.pop() {
+            if closed[u] {
+                continue;
+            }
+            if u == to {
+                let mut path = vec![to];
+                let mut x = to;
+                while x != from {
+                    x = parent[x] as usize;
+                    path.push(x);
+                }
+                path.reverse();
+                return Some(path);
+            }
+            closed[u] = true;
+            for &(v, c) in &self.adjacency[u] {
+                let v = v as usize;
+                if closed[v] || !usable_vertex(v) {
+                    continue;
+                }
+                let ng = g[u] + c;
+                if ng < g[v] {
+                    g[v] = ng;
+                    parent[v] = u as u32;
+                    // Costs are non-negative, so their bit patterns order like the values.
+                    open.push((key(ng + h(v)), Reverse(v)));
+                }
+            }
+        }
+        None
+    }
+
+    fn graph(&self, labels: impl FnMut(usize) -> u32) -> PlannerGraph<S::State> {
+        let mut g = PlannerGraph::default();
+        g.states = self.states.clone();
+        g.labels = (0..self.states.len()).map(labels).collect();
+        for (a, adj) in self.adjacency.iter().enumerate() {
+            for &(b, _) in adj {
+                if a < b as usize {
+                    g.edges.push((a, b as usize));
+                }
+            }
+        }
+        g
+    }
+
+    fn to_file(&self, space: &S) -> RoadmapFile {
+        let g = self.graph(|_| 0);
+        RoadmapFile {
+            space: space.name(),
+            states: self.states.iter().map(|s| space.coordinates(s)).collect(),
+            edges: g.edges,
+        }
+    }
+}
+
+/// The multi-query PRM planner.
+pub struct Prm<S: StateSpace> {
+    /// The parameters.
+    pub params: PrmParams,
+    sampler: Box<dyn Sampler<S>>,
+    roadmap: Roadmap<S>,
+    components: UnionFind,
+    expansion: WeightedSampler,
+    iterations: u64,
+}
+
+impl<S: StateSpace + 'static> Prm<S> {
+    /// A planner with these parameters, uniform valid sampling and the default nearest neighbours.
+    pub fn new(params: PrmParams) -> Self {
+        Self::with_parts(
+            params,
+            Box::new(UniformValidSampler::default()),
+            crate::nn::default_nearest::<S>(),
+        )
+    }
+
+    /// A planner with its own milestone sampler and nearest-neighbour structure.
+    pub fn with_parts(
+        params: PrmParams,
+        sampler: Box<dyn Sampler<S>>,
+        nn: Box<dyn NearestNeighbors<S>>,
+    ) -> Self {
+        Self {
+            params,
+            sampler,
+            roadmap: Roadmap::new(nn),
+            components: UnionFind::default(),
+            expansion: WeightedSampler::new(),
+            iterations: 0,
+        }
+    }
+
+    /// The number of milestones.
+    pub fn milestone_count(&self) -> usize {
+        self.roadmap.states.len()
+    }
+
+    /// The number of edges.
+    pub fn edge_count(&self) -> usize {
+        self.roadmap.edges
+    }
+
+    /// The roadmap, for saving.
+    pub fn roadmap(&self, space: &S) -> RoadmapFile {
+        self.roadmap.to_file(space)
+    }
+
+    /// Replaces the roadmap by a saved one (its edges are trusted to be valid for the
+    /// space information they were built with).
+    pub fn load_roadmap(&mut self, space: &S, file: &RoadmapFile) -> Result<(), RoadmapError> {
+        if file.space != space.name() {
+            return Err(RoadmapError::WrongSpace {
+                expected: space.name(),
+                found: file.space.clone(),
+            });
+        }
+        let states = file
+            .states
+            .iter()
+            .enumerate()
+            .map(|(index, c)| {
+                space
+                    .state_from_coordinates(c)
+                    .map_err(|source| RoadmapError::BadState { index, source })
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        for (index, &(a, b)) in file.edges.iter().enumerate() {
+            for state in [a, b] {
+                if state >= states.len() {
+                    return Err(RoadmapError::BadEdge {
+                        index,
+                        state,
+                        count: states.len(),
+                    });
+                }
+            }
+        }
+        self.clear();
+        for s in states {
+            self.add_vertex(space, s);
+        }
+        for &(a, b) in &file.edges {
+            let cost = space.distance(&self.roadmap.states[a], &self.roadmap.states[b]);
+            self.connect(a, b, cost);
+        }
+        Ok(())
+    }
+
+    fn add_vertex(&mut self, space: &S, s: S::State) -> usize {
+        let id = self.roadmap.add_state(space, s);
+        self.components.push();
+        self.expansion.push(1.0);
+        id
+    }
+
+    fn connect(&mut self, a: usize, b: usize, cost: Real) {
+        self.roadmap.add_edge(a, b, cost);
+        self.components.union(a, b);
+        for v in [a, b] {
+            self.expansion
+                .set(v, 1.0 / (1.0 + self.roadmap.adjacency[v].len() as Real));
+        }
+    }
+
+    /// Adds a valid milestone and connects it to its neighbours.
+    fn add_milestone(
+        &mut self,
+        si: &SpaceInformation<S>,
+        s: S::State,
+        near: &mut Vec<(usize, Real)>,
+    ) -> usize {
+        let space = si.space();
+        self.roadmap.neighbours(space, &s, &self.params, near);
+        let id = self.add_vertex(space, s);
+        for &(n, d) in near.iter() {
+            if si.check_motion(&self.roadmap.states[n], &self.roadmap.states[id]) {
+                self.connect(n, id, d);
+            }
+        }
+        id
+    }
+
+    /// One bounce walk of up to five steps from a sparsely connected milestone.
+    fn expand(
+        &mut self,
+        si: &SpaceInformation<S>,
+        range: Real,
+        rng: &mut dyn Rng,
+        near: &mut Vec<(usize, Real)>,
+    ) {
+        if self.roadmap.states.is_empty() {
+            return;
+        }
+        let space = si.space();
+        let mut current = self.expansion.select(uniform01(rng));
+        let mut last_added = None;
+        for _ in 0..5 {
+            let target = space.sample_uniform_near(&self.roadmap.states[current], range, rng);
+            let reached = match si.check_motion_until(&self.roadmap.states[current], &target) {
+                MotionCheck::Valid => target,
+                MotionCheck::Invalid {
+                    last_valid,
+                    last_valid_fraction,
+                    ..
+                } if last_valid_fraction > 0.0 => last_valid,
+                MotionCheck::Invalid { .. } => continue,
+            };
+            let d = space.distance(&self.roadmap.states[current], &reached);
+            let id = self.add_vertex(space, reached);
+            self.connect(current, id, d);
+            current = id;
+            last_added = Some(id);
+        }
+        if let Some(id) = last_added {
+            let s = self.roadmap.states[id].clone();
+            self.roadmap.neighbours(space, &s, &self.params, near);
+            for &(n, d) in near.iter() {
+                if n != id
+                    && self.components.find(n) != self.components.find(id)
+                    && si.check_motion(&self.roadmap.states[n], &s)
+                {
+                    self.connect(n, id, d);
+                }
+            }
+        }
+    }
+
+    fn stats(&self) -> PlannerStats {
+        PlannerStats {
+            iterations: self.iterations,
+            graph_states: self.roadmap.states.len(),
+            graph_motions: self.roadmap.edges,
+        }
+    }
+}
+
+impl<S: StateSpace + 'static> Planner<S> for Prm<S> {
+    fn name(&self) -> &'static str {
+        "prm"
+    }
+
+    fn solve(
+        &mut self,
+        problem: &PlanningProblem<S>,
+        termination: &mut Termination,
+        rng: &mut dyn Rng,
+    ) -> PlannerOutcome<S::State> {
+        let si = &*problem.si;
+        let space = si.space();
+        self.iterations = 0;
+        if let Some(status) = check_start_and_goal(problem) {
+            return PlannerOutcome::failure(status, self.stats());
+        }
+        if problem.goal.is_satisfied(space, &problem.start) {
+            return PlannerOutcome::exact(vec![problem.start.clone()], self.stats());
+        }
+        let goal_state = problem.goal.sample(space, rng);
+        if !si.is_valid(&goal_state) {
+            return PlannerOutcome::failure(PlannerStatus::InvalidGoal, self.stats());
+        }
+        let range = crate::rrt::resolve_range(space, self.params.range);
+        let mut near = Vec::new();
+        let start = self.add_milestone(si, problem.start.clone(), &mut near);
+        let goal = self.add_milestone(si, goal_state, &mut near);
+        loop {
+            if self.components.find(start) == self.components.find(goal) {
+                let ids = self
+                    .roadmap
+                    .shortest_path(space, start, goal, &|_| true)
+                    .expect("start and goal share a component");
+                let path = ids
+                    .into_iter()
+                    .map(|i| self.roadmap.states[i].clone())
+                    .collect();
+                return PlannerOutcome::exact(path, self.stats());
+            }
+            if termination.should_stop() {
+                break;
+            }
+            self.iterations += 1;
+            // Two growth steps for every expansion step, as OMPL's time split.
+            if self.iterations % 3 == 0 {
+                self.expand(si, range, rng, &mut near);
+            } else if let Some(s) = self.sampler.sample(si, rng) {
+                if self.sampler.returns_valid_states() || si.is_valid(&s) {
+                    self.add_milestone(si, s, &mut near);
+                }
+            }
+        }
+        PlannerOutcome::failure(PlannerStatus::Timeout, self.stats())
+    }
+
+    fn clear(&mut self) {
+        self.roadmap.clear();
+        self.components.clear();
+        self.expansion.clear();
+        self.iterations = 0;
+    }
+
+    fn graph(&self) -> PlannerGraph<S::State> {
+        let mut uf = self.components.clone();
+        self.roadmap.graph(|i| (uf.find(i) % 4) as u32)
+    }
+}
+
+/// What Lazy PRM knows about a milestone.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Known {
+    Unchecked,
+    Valid,
+    Invalid,
+}
+
+/// The Lazy PRM planner.
+pub struct LazyPrm<S: StateSpace> {
+    /// The parameters.
+    pub params: PrmParams,
+    sampler: Box<dyn Sampler<S>>,
+    roadmap: Roadmap<S>,
+    known: Vec<Known>,
+    checked_edges: std::collections::HashSet<(u32, u32)>,
+    iterations: u64,
+}
+
+impl<S: StateSpace + 'static> LazyPrm<S> {
+    /// A planner with these parameters, uniform (unchecked) sampling and the default
+    /// nearest neighbours.
+    pub fn new(params: PrmParams) -> Self {
+        Self::with_parts(
+            params,
+            Box::new(UniformSampler),
+            crate::nn::default_nearest::<S>(),
+        )
+    }
+
+    /// A planner with its own sampler and nearest-neighbour structure.
+    pub fn with_parts(
+        params: PrmParams,
+        sampler: Box<dyn Sampler<S>>,
+        nn: Box<dyn NearestNeighbors<S>>,
+    ) -> Self {
+        Self {
+            params,
+            sampler,
+            roadmap: Roadmap::new(nn),
+            known: Vec::new(),
+            checked_edges: Default::default(),
+            iterations: 0,
+        }
+    }
+
+    fn add_lazy(
+        &mut self,
+        space: &S,
+        s: S::State,
+        known: Known,
+        near: &mut Vec<(usize, Real)>,
+    ) -> usize {
+        self.roadmap.neighbours(space, &s, &self.params, near);
+        let id = self.roadmap.add_state(space, s);
+        self.known.push(known);
+        for &(n, d) in near.iter() {
+            if self.known[n] != Known::Invalid {
+                self.roadmap.add_edge(n, id, d);
+            }
+        }
+        id
+    }
+
+    fn stats(&self) -> PlannerStats {
+        PlannerStats {
+            iterations: self.iterations,
+            graph_states: self.roadmap.states.len(),
+            graph_motions: self.roadmap.edges,
+        }
+    }
+
+    /// Searches the lazy roadmap and checks the best path; `Some(path)` once a checked
+    /// path exists, `None` when the lazy roadmap holds no path (yet).
+    fn try_path(
+        &mut self,
+        si: &SpaceInformation<S>,
+        start: usize,
+        goal: usize,
+    ) -> Option<Vec<usize>> {
+        let space = si.space();
+        loop {
+            let known = &self.known;
+            let ids = self
+                .roadmap
+                .shortest_path(space, start, goal, &|v| known[v] != Known::Invalid)?;
+            // Milestones first: a bad one removes all its edges at once.
+            let mut bad_vertex = false;
+            for &v in &ids {
+                if self.known[v] == Known::Unchecked {
+                    let ok = si.is_valid(&self.roadmap.states[v]);
+                    self.known[v] = if ok { Known::Valid } else { Known::Invalid };
+                    if !ok {
+                        bad_vertex = true;
+                        let nbrs: Vec<u32> =
+                            self.roadmap.adjacency[v].iter().map(|&(n, _)| n).collect();
+                        for n in nbrs {
+                            self.roadmap.remove_edge(v, n as usize);
+                        }
+                    }
+                }
+            }
+            if bad_vertex {
+                continue;
+            }
+            let mut bad_edge = false;
+            for w in ids.windows(2) {
+                let key = (w[0].min(w[1]) as u32, w[0].max(w[1]) as u32);
+                if self.checked_edges.contains(&key) {
+                    continue;
+                }
+                if si.check_motion(&self.roadmap.states[w[0]], &self.roadmap.states[w[1]]) {
+                    self.checked_edges.insert(key);
+                } else {
+                    self.roadmap.remove_edge(w[0], w[1]);
+                    bad_edge = true;
+                    break;
+                }
+            }
+            if !bad_edge {
+                return Some(ids);
+            }
+        }
+    }
+}
+
+impl<S: StateSpace + 'static> Planner<S> for LazyPrm<S> {
+    fn name(&self) -> &'static str {
+        "lazy-prm"
+    }
+
+    fn solve(
+        &mut self,
+        problem: &PlanningProblem<S>,
+        termination: &mut Termination,
+        rng: &mut dyn Rng,
+    ) -> PlannerOutcome<S::State> {
+        let si = &*problem.si;
+        let space = si.space();
+        self.iterations = 0;
+        if let Some(status) = check_start_and_goal(problem) {
+            return PlannerOutcome::failure(status, self.stats());
+        }
+        if problem.goal.is_satisfied(space, &problem.start) {
+            return PlannerOutcome::exact(vec![problem.start.clone()], self.stats());
+        }
+        let goal_state = problem.goal.sample(space, rng);
+        if !si.is_valid(&goal_state) {
+            return PlannerOutcome::failure(PlannerStatus::InvalidGoal, self.stats());
+        }
+        let mut near = Vec::new();
+        let start = self.add_lazy(space, problem.start.clone(), Known::Valid, &mut near);
+        let goal = self.add_lazy(space, goal_state, Known::Valid, &mut near);
+        let mut next_attempt = self.roadmap.states.len();
+        loop {
+            if self.roadmap.states.len() >= next_attempt {
+                if let Some(ids) = self.try_path(si, start, goal) {
+                    let path = ids
+                        .into_iter()
+                        .map(|i| self.roadmap.states[i].clone())
+                        .collect();
+                    return PlannerOutcome::exact(path, self.stats());
+                }
+                let n = self.roadmap.states.len();
+                next_attempt = n + (n / 10).max(10);
+            }
+            if termination.should_stop() {
+                break;
+            }
+            self.iterations += 1;
+            if let Some(s) = self.sampler.sample(si, rng) {
+                let known = if self.sampler.returns_valid_states() {
+                    Known::Valid
+                } else {
+                    Known::Unchecked
+                };
+                self.add_lazy(space, s, known, &mut near);
+            }
+        }
+        PlannerOutcome::failure(PlannerStatus::Timeout, self.stats())
+    }
+
+    fn clear(&mut self) {
+        self.roadmap.clear();
+        self.known.clear();
+        self.checked_edges.clear();
+        self.iterations = 0;
+    }
+
+    fn graph(&self) -> PlannerGraph<S::State> {
+        self.roadmap.graph(|i| match self.known[i] {
+            Known::Valid => 0,
+            Known::Unchecked => 1,
+            Known::Invalid => 2,
+        })
+    }
+}
