@@ -110,7 +110,7 @@ pub fn run(args: &BenchArgs) -> Result<(), String> {
         .clone()
         .unwrap_or_else(|| PathBuf::from("fixtures/visgraph"));
     let mut problems = reference_scenes(&data)?;
-    for (i, k) in [3usize, 5, 8, 12, 16].iter().enumerate() {
+    for (i, k) in [3usize, 5, 8, 12, 16, 24].iter().enumerate() {
         problems.push(random_scene(*k, args.seed + i as u64));
     }
     let runs = args.runs.max(1);
