@@ -102,6 +102,8 @@ struct SceneDoc {
     goal_tolerance: Option<Real>,
     #[serde(default)]
     rotation_weight: Option<Real>,
+    #[serde(default)]
+    system: Option<serde_json::Value>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -240,6 +242,9 @@ pub struct Scene {
     pub goal_tolerance: Real,
     /// Weight of the rotation in the SE(2)/SE(3) metric (OMPL's 0.5 and 1.0 by default).
     pub rotation_weight: Real,
+    /// The dynamics of a kinodynamic problem (`"system"`), read by piano-kinodynamic;
+    /// `None` for geometric problems.
+    pub system: Option<serde_json::Value>,
 }
 
 fn json_error(file: &str, e: serde_path_to_error::Error<serde_json::Error>) -> SceneError {
@@ -727,6 +732,7 @@ impl Scene {
             resolution,
             goal_tolerance,
             rotation_weight,
+            system: doc.system,
         };
         // Building the space catches the remaining inconsistencies (quaternions, …).
         scene.check_states()?;

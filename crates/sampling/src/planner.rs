@@ -97,6 +97,17 @@ impl<State> Default for PlannerGraph<State> {
     }
 }
 
+/// One improvement of an anytime planner's best solution.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct ProgressPoint {
+    /// Seconds since `solve` started.
+    pub time: Real,
+    /// Planner iterations done by then.
+    pub iterations: u64,
+    /// The best solution cost from then on.
+    pub best_cost: Real,
+}
+
 /// A motion planner for state space `S`.
 ///
 /// # Contract
@@ -126,6 +137,13 @@ pub trait Planner<S: StateSpace>: Send {
 
     /// The current graph, for pictures and statistics.
     fn graph(&self) -> PlannerGraph<S::State>;
+
+    /// For optimising (anytime) planners: every improvement of the best solution cost
+    /// during the last `solve`, in order; empty for planners that stop at their first
+    /// solution.
+    fn progress(&self) -> Vec<ProgressPoint> {
+        Vec::new()
+    }
 }
 
 /// Checks the start and goal of a problem; `Some(status)` when one is invalid.
