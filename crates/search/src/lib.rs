@@ -24,9 +24,12 @@
 //! the algorithm of the textbook. The grid searcher is the same algorithm specialised
 //! to flat arrays: cells are indices, the node table is reused across queries with
 //! generation stamps (no clearing, no hashing, no allocation per query), and the
-//! octile heuristic is inlined. Both layers break ties the same way (smaller `f`, then
-//! larger `g`, then first inserted), and the tests check them against each other and
-//! against the optimal lengths published with the Moving AI benchmarks.
+//! octile heuristic is inlined; with a consistent heuristic its open list is a radix heap
+//! (O(1) pushes) instead of a binary heap. Ties are broken reproducibly and documented
+//! (generic searches and the grid binary heap: smaller `f`, then larger `g`, then first
+//! inserted; the radix heap: among equal `f` the last generated node), and the tests check
+//! both layers against each other and against the optimal lengths published with the
+//! Moving AI benchmarks.
 //!
 //! ## Example
 //!
