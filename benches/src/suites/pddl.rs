@@ -305,10 +305,10 @@ fn optimal_lengths(data: &Path) -> BTreeMap<(String, String), usize> {
 
 fn simulator(args: &BenchArgs, data: &Path) -> Option<PathBuf> {
     let mut cands = Vec::new();
-    if let Some(p) = &args.peer {
-        if p.is_file() {
-            cands.push(p.with_file_name("simulate.py"));
-        }
+    if let Some(p) = &args.peer
+        && p.is_file()
+    {
+        cands.push(p.with_file_name("simulate.py"));
     }
     cands.push(data.join("../../tools/pddl/simulate.py"));
     cands.into_iter().find(|p| p.exists())
