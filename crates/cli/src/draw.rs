@@ -20,6 +20,8 @@ pub const START: &str = "#1a9850";
 pub const GOAL: &str = "#d73027";
 /// Path colour.
 pub const PATH: &str = "#2166ac";
+/// Colour of a simplified path.
+pub const SIMPLIFIED: &str = "#1a9850";
 /// Tree colours (start tree, goal tree, further components).
 pub const TREES: [&str; 4] = ["#f4a582", "#92c5de", "#b8e186", "#c2a5cf"];
 
@@ -518,6 +520,8 @@ pub struct PlanPicture<'a, S: StateSpace> {
     pub graph: &'a PlannerGraph<S::State>,
     /// The path, if one was found.
     pub path: Option<&'a [S::State]>,
+    /// The path after simplification, if asked for (drawn on top, dashed).
+    pub simplified: Option<&'a [S::State]>,
     /// The start state.
     pub start: &'a S::State,
     /// The goal state.
@@ -575,6 +579,14 @@ pub fn draw_plan<S: StateSpace>(view: &dyn SceneView<S>, picture: &PlanPicture<'
             }
             let line: Vec<Vec2> = dense.iter().map(|s| view.point(s)).collect();
             svg.polyline(&line, &Style::stroke(PATH, 2.5));
+        }
+    }
+    if let Some(path) = picture.simplified {
+        let length: Real = path.windows(2).map(|w| space.distance(&w[0], &w[1])).sum();
+        if length > 0.0 {
+            let dense = densify(space, path, length / 400.0);
+            let line: Vec<Vec2> = dense.iter().map(|s| view.point(s)).collect();
+            svg.polyline(&line, &Style::stroke(SIMPLIFIED, 2.5));
         }
     }
     view.draw_robot(

@@ -37,6 +37,7 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
         goal_tolerance: None,
         params: vec![],
         sampler: None,
+        simplify: false,
     };
     super::plan::plan_scene(&scene, &plan)
 }

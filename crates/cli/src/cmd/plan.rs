@@ -44,6 +44,10 @@ pub struct Args {
     /// the cfg's own `[planner]` settings apply first.
     #[arg(long = "param", value_parser = parse_param)]
     pub params: Vec<(String, String)>,
+    /// Shorten and smooth the path afterwards (vertex reduction, shortcuts, B-spline
+    /// smoothing; at most one second), keeping it valid.
+    #[arg(long)]
+    pub simplify: bool,
     /// The valid-state sampler for PRM, Lazy PRM, EST and BiEST: uniform, gaussian,
     /// bridge_test, obstacle_based, max_clearance (a .cfg's `sampler` applies by default).
     #[arg(long)]
@@ -72,6 +76,10 @@ struct PlanReport {
     iterations: u64,
     graph_states: usize,
     seed: u64,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    simplified_path: Option<Vec<Vec<Real>>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    simplified_length: Option<Real>,
 }
 
 /// Runs `piano plan`.
@@ -272,6 +280,15 @@ fn run_planner<S: StateSpace + 'static>(
     let space = problem.space();
     let solved = outcome.status.is_exact();
     let length = outcome.path.as_ref().map(|p| problem.si.path_length(p));
+    let simplified = match (&outcome.path, args.simplify) {
+        (Some(p), true) => {
+            let mut q = p.clone();
+            piano_sampling::simplify::simplify(&problem.si, &mut q, &mut Termination::time(1.0).with_iterations(1000), &mut rng);
+            Some(q)
+        }
+        _ => None,
+    };
+    let simplified_length = simplified.as_ref().map(|p| problem.si.path_length(p));
     if args.json {
         let report = PlanReport {
             solved,
@@ -290,6 +307,8 @@ fn run_planner<S: StateSpace + 'static>(
             iterations: outcome.stats.iterations,
             graph_states: outcome.stats.graph_states,
             seed: args.seed,
+            simplified_path: simplified.as_ref().map(|p| p.iter().map(|s| space.coordinates(s)).collect()),
+            simplified_length,
         };
         println!(
             "{}",
@@ -320,6 +339,9 @@ fn run_planner<S: StateSpace + 'static>(
             ),
         }
     }
+    if let (Some(l), false) = (simplified_length, args.json) {
+        println!("simplified: length {l:.4}");
+    }
     if let Some(svg_path) = &args.svg {
         let graph = planner.graph();
         let title = format!(
@@ -337,6 +359,7 @@ fn run_planner<S: StateSpace + 'static>(
             space,
             graph: &graph,
             path: outcome.path.as_deref(),
+            simplified: simplified.as_deref(),
             start: &problem.start,
             goal: problem.goal.state(),
             title,
