@@ -128,6 +128,12 @@ impl<A: StateSpace, B: StateSpace> StateSpace for CompoundSpace<A, B> {
             + self.weights[1] * self.second.maximum_extent()
     }
 
+    fn valid_segment_count(&self, a: &Self::State, b: &Self::State, fraction: Real) -> usize {
+        self.first
+            .valid_segment_count(&a.0, &b.0, fraction)
+            .max(self.second.valid_segment_count(&a.1, &b.1, fraction))
+    }
+
     fn measure(&self) -> Real {
         self.weights[0] * self.first.measure() * self.weights[1] * self.second.measure()
     }

@@ -198,6 +198,15 @@ pub trait StateSpace: Send + Sync {
     /// angles are wrapped and quaternions normalised, positions are not clamped.
     fn state_from_coordinates(&self, coordinates: &[Real]) -> Result<Self::State, CspaceError>;
 
+    /// The number of segments a motion from `a` to `b` is cut into when it is checked
+    /// every `fraction` of the space's extent (OMPL's `validSegmentCount`): by default
+    /// ⌈d(a, b) / (fraction · maximum extent)⌉. Product spaces take the largest count of
+    /// their components, each against its own extent, as OMPL's compound spaces do, so a
+    /// rotation is checked as finely as a translation however large the position bounds.
+    fn valid_segment_count(&self, a: &Self::State, b: &Self::State, fraction: Real) -> usize {
+        segment_count(self.distance(a, b), fraction * self.maximum_extent())
+    }
+
     /// Whether [`Self::interpolate`] follows a geodesic of [`Self::distance`], so that
     /// `d(a, interpolate(a, b, t)) = t·d(a, b)`. True for every built-in space.
     fn interpolation_is_geodesic(&self) -> bool {
@@ -210,6 +219,15 @@ pub trait StateSpace: Send + Sync {
         self.write_coordinates(state, &mut v);
         v
     }
+}
+
+/// ⌈distance / step⌉ (0 for a zero distance), guarding degenerate steps.
+#[inline]
+pub(crate) fn segment_count(distance: Real, step: Real) -> usize {
+    if !(step > 0.0) || !distance.is_finite() {
+        return 1;
+    }
+    (distance / step).ceil() as usize
 }
 
 /// Checks a coordinate slice: right length, all finite.

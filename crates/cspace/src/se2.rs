@@ -162,6 +162,15 @@ impl StateSpace for SE2Space {
         self.position.maximum_extent() + self.rotation_weight * PI
     }
 
+    fn valid_segment_count(&self, a: &Se2, b: &Se2, fraction: Real) -> usize {
+        let position = crate::segment_count(
+            ((a.x - b.x).powi(2) + (a.y - b.y).powi(2)).sqrt(),
+            fraction * self.position.maximum_extent(),
+        );
+        let rotation = crate::segment_count(angle_difference(a.theta, b.theta).abs(), fraction * PI);
+        position.max(rotation)
+    }
+
     fn measure(&self) -> Real {
         self.position.measure() * self.rotation_weight * TAU
     }

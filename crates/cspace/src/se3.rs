@@ -164,6 +164,12 @@ impl StateSpace for SE3Space {
         self.position.maximum_extent() + self.rotation_weight * 0.5 * PI
     }
 
+    fn valid_segment_count(&self, a: &Se3, b: &Se3, fraction: Real) -> usize {
+        let position = crate::segment_count(a.position.distance(b.position), fraction * self.position.maximum_extent());
+        let rotation = crate::segment_count(quat_distance(&a.rotation, &b.rotation), fraction * 0.5 * PI);
+        position.max(rotation)
+    }
+
     fn measure(&self) -> Real {
         self.position.measure() * self.rotation_weight * SO3Space.measure()
     }

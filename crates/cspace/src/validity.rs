@@ -5,9 +5,11 @@
 //! first; the collision crate implements it for its scenes and robots, and a closure
 //! works too. [`SpaceInformation`] bundles a space with a checker and answers the second
 //! by OMPL's discrete motion validation: the motion is cut into
-//! `n = ⌈d(a, b) / (resolution · maximum extent)⌉` segments, the end state is checked
-//! first, then the interior states in bisection order (coarse to fine), so that an
-//! invalid motion is usually rejected after few checks. It counts every check.
+//! `n = ⌈d(a, b) / (resolution · maximum extent)⌉` segments — for SE(2), SE(3) and
+//! other products the largest such count of the components, each against its own extent
+//! ([`StateSpace::valid_segment_count`], as OMPL's compound spaces compute it) — the end
+//! state is checked first, then the interior states in bisection order (coarse to fine),
+//! so that an invalid motion is usually rejected after few checks. It counts every check.
 //!
 //! # Example
 //! ```
@@ -191,11 +193,11 @@ impl<S: StateSpace> SpaceInformation<S> {
         self.space.distance(a, b)
     }
 
-    /// The number of segments a motion from `a` to `b` is cut into (at least 1).
+    /// The number of segments a motion from `a` to `b` is cut into (at least 1): the
+    /// space's [`StateSpace::valid_segment_count`] at this resolution, as OMPL computes it.
     #[inline]
     pub fn motion_segments(&self, a: &S::State, b: &S::State) -> usize {
-        let d = self.space.distance(a, b);
-        ((d / self.longest_valid_segment).ceil() as usize).max(1)
+        self.space.valid_segment_count(a, b, self.resolution).max(1)
     }
 
     /// Whether the motion from `a` (assumed valid, as OMPL assumes) to `b` is valid: `b`
@@ -295,7 +297,7 @@ impl<S: StateSpace> SpaceInformation<S> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::RealVectorSpace;
+    use crate::{RealVectorSpace, StateSpace};
     use std::collections::HashSet;
     use std::sync::Mutex;
 
@@ -346,6 +348,22 @@ mod tests {
             MotionCheck::Valid => panic!("the motion crosses x = 4.5"),
         }
         assert_eq!(si.check_motion_until(&[0.0], &[4.0]), MotionCheck::Valid);
+    }
+
+    /// Regression: a pure rotation in a large workspace must be checked as finely as the
+    /// rotation's own extent asks (OMPL's compound rule), not a hundredth of the whole
+    /// space's extent, which would let a robot rotate through a wall unchecked.
+    #[test]
+    fn rotations_in_large_spaces_are_checked_finely() {
+        use crate::{SE3Space, Se3};
+        use piano_geom::{Quat, Vec3};
+        let space = SE3Space::new([-1000.0; 3], [1000.0; 3]);
+        let a = Se3::new(Vec3::ZERO, Quat::IDENTITY);
+        let b = Se3::new(Vec3::ZERO, Quat::from_rotation_z(1.0));
+        // Half the rotation angle (0.5) over a hundredth of π/2.
+        assert_eq!(space.valid_segment_count(&a, &b, 0.01), 32);
+        let si = SpaceInformation::new(space, Arc::new(|_: &Se3| true));
+        assert_eq!(si.motion_segments(&a, &b), 32);
     }
 
     #[test]
