@@ -1,0 +1,395 @@
+//! PRM*: the probabilistic roadmap whose connection rule grows with the roadmap.
+//!
+//! # Algorithm (Karaman & Frazzoli 2011, Algorithm 4)
+//! PRM connects each new milestone to a fixed number of neighbours (or to all within a
+//! fixed radius). PRM* makes one change: it connects to the `k_n = ⌈k·e(1 + 1/d)·log n⌉`
+//! nearest milestones, or to all within `r_n = γ_PRM (log n / n)^{1/d}` ([`crate::connection`]),
+//! `n` the number of milestones. That one change makes the roadmap's shortest path
+//! converge to the optimum.
+//!
+//! The start and the goal are milestones from the first iteration. The cost-to-come of
+//! every milestone from the start is kept up to date **incrementally**: a new milestone
+//! takes the best of its new edges, and every decrease is propagated through the roadmap
+//! in cost order (Dijkstra restricted to what changed; edges are only ever added, so
+//! costs only decrease). The best cost is therefore exact after every iteration, and
+//! every improvement is recorded with its time and iteration ([`Planner::progress`]).
+//!
+//! # Guarantees
+//! Asymptotically optimal; probabilistically complete. Every roadmap edge has passed the
+//! motion validator. The best cost never gets worse.
+//!
+//! # Complexity
+//! `k_n = O(log n)` neighbour motions checked per milestone; the incremental shortest
+//! paths cost O(m log m) per iteration for the m milestones whose cost decreased.
+//!
+//! # References
+//! S. Karaman, E. Frazzoli, "Sampling-based algorithms for optimal motion planning",
+//! IJRR 30(7), 2011. L. E. Kavraki et al., "Probabilistic roadmaps for path planning in
+//! high-dimensional configuration spaces", IEEE T-RA 12(4), 1996.
+
+use crate::common::{Progress, uniform01};
+use crate::connection::{estimate_free_measure, k_nearest, k_rrt_star, prm_star_radius};
+use crate::objective::{Cost, Objective, default_objective};
+use piano_cspace::problem::PlanningProblem;
+use piano_cspace::{Real, Rng, StateSpace};
+use piano_sampling::nn::{NearestNeighbors, default_nearest};
+use piano_sampling::planner::check_start_and_goal;
+use piano_sampling::sampler::{Sampler, UniformValidSampler};
+use piano_sampling::{Planner, PlannerGraph, PlannerOutcome, PlannerStats, PlannerStatus, ProgressPoint, Termination};
+use std::cmp::Ordering;
+use std::collections::BinaryHeap;
+use std::sync::Arc;
+
+/// Parameters of [`PrmStar`].
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct PrmStarParams {
+    /// Connect to the `k_n` nearest (true, as OMPL's `PRMstar`) or to all within `r_n`.
+    pub use_k_nearest: bool,
+    /// The factor over the theorem's smallest constants (1.1, as piano's other planners).
+    pub rewire_factor: Real,
+    /// The probability of adding a goal sample (goal regions only).
+    pub goal_bias: Real,
+    /// Uniform states checked to estimate the free-space measure for the radius rule.
+    pub free_space_samples: usize,
+}
+
+impl Default for PrmStarParams {
+    fn default() -> Self {
+        Self {
+            use_k_nearest: true,
+            rewire_factor: 1.1,
+            goal_bias: 0.05,
+            free_space_samples: 1000,
+        }
+    }
+}
+
+const NONE: u32 = u32::MAX;
+
+#[derive(Clone, Copy, Debug)]
+struct Entry {
+    cost: Cost,
+    node: u32,
+    better_is_smaller: bool,
+}
+
+impl PartialEq for Entry {
+    fn eq(&self, other: &Self) -> bool {
+        self.cmp(other) == Ordering::Equal
+    }
+}
+impl Eq for Entry {}
+impl PartialOrd for Entry {
+    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
+        Some(self.cmp(other))
+    }
+}
+impl Ord for Entry {
+    /// The max-heap pops the best cost first (ties: the smaller node).
+    fn cmp(&self, other: &Self) -> Ordering {
+        let by_cost = if self.better_is_smaller {
+            other.cost.total_cmp(&self.cost)
+        } else {
+            self.cost.total_cmp(&other.cost)
+        };
+        by_cost.then(other.node.cmp(&self.node))
+    }
+}
+
+/// The PRM* planner.
+pub struct PrmStar<S: StateSpace> {
+    /// The parameters.
+    pub params: PrmStarParams,
+    objective: Arc<dyn Objective<S>>,
+    sampler: Box<dyn Sampler<S>>,
+    nn: Box<dyn NearestNeighbors<S>>,
+    states: Vec<S::State>,
+    adjacency: Vec<Vec<(u32, Cost)>>,
+    /// Cost-to-come from the start, and the predecessor on the best path.
+    cost: Vec<Cost>,
+    pred: Vec<u32>,
+    goals: Vec<u32>,
+    edges: usize,
+    progress: Progress,
+}
+
+impl<S: StateSpace + 'static> PrmStar<S> {
+    /// PRM* with these parameters, path length, uniform valid sampling and the default
+    /// nearest neighbours.
+    pub fn new(params: PrmStarParams) -> Self {
+        Self::with_parts(
+            params,
+            default_objective::<S>(),
+            Box::new(UniformValidSampler::default()),
+            default_nearest::<S>(),
+        )
+    }
+
+    /// PRM* with its own objective, sampler and nearest-neighbour structure. The sampler
+    /// should return valid states (a valid-state sampler); others are checked here.
+    pub fn with_parts(
+        params: PrmStarParams,
+        objective: Arc<dyn Objective<S>>,
+        sampler: Box<dyn Sampler<S>>,
+        nn: Box<dyn NearestNeighbors<S>>,
+    ) -> Self {
+        Self {
+            params,
+            objective,
+            sampler,
+            nn,
+            states: Vec::new(),
+            adjacency: Vec::new(),
+            cost: Vec::new(),
+            pred: Vec::new(),
+            goals: Vec::new(),
+            edges: 0,
+            progress: Progress::default(),
+        }
+    }
+}
+
+impl<S: StateSpace> PrmStar<S> {
+    /// The objective.
+    pub fn objective(&self) -> &Arc<dyn Objective<S>> {
+        &self.objective
+    }
+
+    /// Replaces the objective.
+    pub fn set_objective(&mut self, objective: Arc<dyn Objective<S>>) {
+        self.objective = objective;
+    }
+
+    fn stats(&self, iterations: u64) -> PlannerStats {
+        PlannerStats {
+            iterations,
+            graph_states: self.states.len(),
+            graph_motions: self.edges,
+        }
+    }
+
+    fn add_milestone(&mut self, space: &S, s: S::State, infinite: Cost) -> u32 {
+        let id = self.states.len() as u32;
+        self.nn.add(space, s.clone(), id as usize);
+        self.states.push(s);
+        self.adjacency.push(Vec::new());
+        self.cost.push(infinite);
+        self.pred.push(NONE);
+        id
+    }
+
+    /// Connects milestone `x` to its neighbours and propagates cost decreases.
+    fn connect(
+        &mut self,
+        problem: &PlanningProblem<S>,
+        x: u32,
+        radius_of: &dyn Fn(usize) -> Option<Real>,
+        k_of: &dyn Fn(usize) -> usize,
+        nbh: &mut Vec<(usize, Real)>,
+        heap: &mut BinaryHeap<Entry>,
+    ) {
+        let si = &*problem.si;
+        let space = si.space();
+        let obj = &*self.objective;
+        let n = self.states.len();
+        let xs = &self.states[x as usize];
+        match radius_of(n) {
+            Some(r) => self.nn.within_radius(space, xs, r, nbh),
+            None => self.nn.k_nearest(space, xs, k_of(n) + 1, nbh),
+        }
+        let cost_is_distance = obj.motion_cost_is_distance();
+        let better_is_smaller = obj.is_better(obj.identity(), obj.infinite());
+        for &(id, d) in nbh.iter() {
+            let id = id as u32;
+            if id == x {
+                continue;
+            }
+            if !si.check_motion(&self.states[x as usize], &self.states[id as usize]) {
+                continue;
+            }
+            let c = if cost_is_distance {
+                d
+            } else {
+                obj.motion_cost(si, &self.states[x as usize], &self.states[id as usize])
+            };
+            self.adjacency[x as usize].push((id, c));
+            self.adjacency[id as usize].push((x, c));
+            self.edges += 1;
+            // Through the neighbour into x, and through x into the neighbour.
+            let via = obj.combine(self.cost[id as usize], c);
+            if obj.is_better(via, self.cost[x as usize]) {
+                self.cost[x as usize] = via;
+                self.pred[x as usize] = id;
+            }
+        }
+        // Propagate from x and from every neighbour that x can now improve.
+        heap.clear();
+        if obj.is_better(self.cost[x as usize], obj.infinite()) {
+            heap.push(Entry {
+                cost: self.cost[x as usize],
+                node: x,
+                better_is_smaller,
+            });
+        }
+        while let Some(Entry { cost, node, .. }) = heap.pop() {
+            if cost != self.cost[node as usize] {
+                continue; // stale
+            }
+            for i in 0..self.adjacency[node as usize].len() {
+                let (v, c) = self.adjacency[node as usize][i];
+                let via = obj.combine(cost, c);
+                if obj.is_better(via, self.cost[v as usize]) {
+                    self.cost[v as usize] = via;
+                    self.pred[v as usize] = node;
+                    heap.push(Entry {
+                        cost: via,
+                        node: v,
+                        better_is_smaller,
+                    });
+                }
+            }
+        }
+    }
+
+    fn best_goal(&self) -> Option<(u32, Cost)> {
+        let obj = &*self.objective;
+        let mut best: Option<(u32, Cost)> = None;
+        for &g in &self.goals {
+            let c = self.cost[g as usize];
+            if obj.is_better(c, obj.infinite()) && best.is_none_or(|(_, b)| obj.is_better(c, b)) {
+                best = Some((g, c));
+            }
+        }
+        best
+    }
+
+    fn path_to(&self, mut g: u32) -> Vec<S::State> {
+        let mut out = vec![self.states[g as usize].clone()];
+        while self.pred[g as usize] != NONE {
+            g = self.pred[g as usize];
+            out.push(self.states[g as usize].clone());
+        }
+        out.reverse();
+        out
+    }
+}
+
+impl<S: StateSpace + 'static> Planner<S> for PrmStar<S> {
+    fn name(&self) -> &'static str {
+        "prm-star"
+    }
+
+    fn solve(
+        &mut self,
+        problem: &PlanningProblem<S>,
+        termination: &mut Termination,
+        rng: &mut dyn Rng,
+    ) -> PlannerOutcome<S::State> {
+        self.clear();
+        if let Some(status) = check_start_and_goal(problem) {
+            return PlannerOutcome::failure(status, self.stats(0));
+        }
+        let objective = self.objective.clone();
+        let obj = &*objective;
+        let si = &*problem.si;
+        let space = si.space();
+        let p = self.params.clone();
+        let dim = space.dimension();
+        let k_const = k_rrt_star(dim);
+        let free = if p.use_k_nearest {
+            space.measure()
+        } else {
+            estimate_free_measure(si, p.free_space_samples, rng)
+        };
+        let radius_of = |n: usize| (!p.use_k_nearest).then(|| prm_star_radius(dim, free, n, p.rewire_factor));
+        let k_of = |n: usize| k_nearest(k_const, n, p.rewire_factor);
+        let mut nbh = Vec::new();
+        let mut heap = BinaryHeap::new();
+
+        let start = self.add_milestone(space, problem.start.clone(), obj.infinite());
+        self.cost[start as usize] = obj.identity();
+        if problem.goal.is_satisfied(space, &problem.start) {
+            self.goals.push(start);
+            self.progress.improve(obj, termination, obj.identity());
+            return PlannerOutcome::exact(vec![problem.start.clone()], self.stats(0));
+        }
+        if let Some(g) = problem.goal.state() {
+            let g = self.add_milestone(space, g.clone(), obj.infinite());
+            self.goals.push(g);
+            self.connect(problem, g, &radius_of, &k_of, &mut nbh, &mut heap);
+        }
+        let returns_valid = self.sampler.returns_valid_states();
+        let mut best = self.best_goal();
+        if let Some((_, c)) = best {
+            self.progress.improve(obj, termination, c);
+        }
+        while !termination.should_stop() {
+            if let Some((_, c)) = best
+                && obj.is_satisfied(c)
+            {
+                break;
+            }
+            let is_goal = problem.goal.state().is_none() && uniform01(rng) < p.goal_bias;
+            let s = if is_goal {
+                let g = problem.goal.sample(space, rng);
+                if !si.is_valid(&g) {
+                    continue;
+                }
+                g
+            } else {
+                match self.sampler.sample(si, rng) {
+                    Some(s) if returns_valid || si.is_valid(&s) => s,
+                    _ => continue,
+                }
+            };
+            let reached = is_goal || problem.goal.is_satisfied(space, &s);
+            let x = self.add_milestone(space, s, obj.infinite());
+            if reached {
+                self.goals.push(x);
+            }
+            self.connect(problem, x, &radius_of, &k_of, &mut nbh, &mut heap);
+            let now = self.best_goal();
+            if let Some((_, c)) = now
+                && best.is_none_or(|(_, b)| obj.is_better(c, b))
+            {
+                self.progress.improve(obj, termination, c);
+                best = now;
+            }
+        }
+        let stats = self.stats(termination.iterations_done());
+        match self.best_goal() {
+            Some((g, _)) => PlannerOutcome::exact(self.path_to(g), stats),
+            None => PlannerOutcome::failure(PlannerStatus::Timeout, stats),
+        }
+    }
+
+    fn clear(&mut self) {
+        self.nn.clear();
+        self.states.clear();
+        self.adjacency.clear();
+        self.cost.clear();
+        self.pred.clear();
+        self.goals.clear();
+        self.edges = 0;
+        self.progress.clear();
+    }
+
+    fn graph(&self) -> PlannerGraph<S::State> {
+        let obj = &*self.objective;
+        let mut g = PlannerGraph::default();
+        for (i, s) in self.states.iter().enumerate() {
+            g.states.push(s.clone());
+            g.labels.push(u32::from(!obj.is_better(self.cost[i], obj.infinite())));
+            for &(j, _) in &self.adjacency[i] {
+                if (j as usize) > i {
+                    g.edges.push((i, j as usize));
+                }
+            }
+        }
+        g
+    }
+
+    fn progress(&self) -> Vec<ProgressPoint> {
+        self.progress.points.clone()
+    }
+}
