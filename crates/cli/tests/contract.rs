@@ -34,6 +34,11 @@ fn planners() -> Vec<&'static str> {
     GEOMETRIC_PLANNERS.iter().map(|(n, _)| *n).collect()
 }
 
+/// The planners that stop at their first solution (the anytime planners of piano-optimal
+/// keep improving until their budget is spent, so "iterations needed" means something
+/// else for them; their own tests cover convergence).
+const FIRST_SOLUTION_PLANNERS: &[&str] = &["rrt-connect", "rrt", "est", "biest", "prm", "lazy-prm"];
+
 type Problem = PlanningProblem<RealVectorSpace<2>>;
 
 fn with_start(p: &Problem, start: [f64; 2]) -> Problem {
@@ -47,13 +52,13 @@ fn with_start(p: &Problem, start: [f64; 2]) -> Problem {
 #[test]
 fn every_planner_keeps_the_contract() {
     let forest = scene("disc_forest.scene.json").r2_problem().unwrap();
-    let enclosed = scene("enclosed_goal.scene.json").r2_problem().unwrap();
+    let enclosed = scene("unsolvable/enclosed_goal.scene.json").r2_problem().unwrap();
     for name in planners() {
         let mut planner = make_planner(name, &[]).unwrap();
         // Solve, clear, solve again.
         let first = planner.solve(
             &forest,
-            &mut Termination::iterations(50_000),
+            &mut Termination::iterations(20_000),
             &mut seeded_rng(11),
         );
         assert_eq!(first.status, PlannerStatus::ExactSolution, "{name}");
@@ -73,11 +78,11 @@ fn every_planner_keeps_the_contract() {
             forest.si.check_path(&path),
             "{name}: the path must be valid"
         );
-        assert!(first.stats.iterations <= 50_000, "{name}: budget exceeded");
+        assert!(first.stats.iterations <= 20_000, "{name}: budget exceeded");
         planner.clear();
         let again = planner.solve(
             &forest,
-            &mut Termination::iterations(50_000),
+            &mut Termination::iterations(20_000),
             &mut seeded_rng(11),
         );
         assert_eq!(
@@ -87,7 +92,7 @@ fn every_planner_keeps_the_contract() {
         );
         let fresh = make_planner(name, &[]).unwrap().solve(
             &forest,
-            &mut Termination::iterations(50_000),
+            &mut Termination::iterations(20_000),
             &mut seeded_rng(11),
         );
         assert_eq!(
@@ -166,7 +171,7 @@ fn success_rate_rises_to_one_with_the_budget() {
         3u64, 10, 30, 100, 300, 1_000, 3_000, 10_000, 30_000, 100_000,
     ];
     let max = *budgets.last().unwrap();
-    for name in planners() {
+    for &name in FIRST_SOLUTION_PLANNERS {
         // One run per seed at the largest budget tells, for every smaller budget, whether
         // that seed succeeds within it: a run is the same up to any budget, so it succeeds
         // within b iterations exactly when it needed at most b. Three seeds are re-run just
