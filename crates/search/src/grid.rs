@@ -1,7 +1,9 @@
 //! Occupancy grids, their heuristics, the Moving AI file formats, and fast grid search.
 //!
 //! A [`Grid`] stores one `bool` per cell (free or blocked) in a flat array with a blocked
-//! border of one cell, so neighbour tests need no bounds checks. Cells are addressed by
+//! border of one cell, so neighbour tests need no bounds checks, and one byte per cell
+//! with its legal steps (a bit per direction, corner cutting already excluded), so an
+//! expansion reads one byte instead of testing eight neighbours. Cells are addressed by
 //! `(x, y)` with `(0, 0)` the upper-left cell, x the column and y the row, as in the
 //! Moving AI files.
 //!
@@ -13,16 +15,26 @@
 //!   rules that reproduce the optimal lengths of the Moving AI scenarios.
 //!
 //! # The fast searcher
-//! [`GridSearcher`] keeps its node table (g-values, parents, open/closed stamps) in flat
-//! arrays indexed by cell and **reuses it across queries**: each query bumps a
-//! generation counter instead of clearing the arrays, so a query costs only what it
-//! touches. With a consistent heuristic (A*, Dijkstra) the open list is a radix heap on
-//! the bit patterns of the `f` values (O(1) pushes; among equal `f` the last generated,
-//! deeper node first); weighted A* and the inconsistent Manhattan-with-diagonals use a
-//! binary heap of `(f, g, cell)` with the generic searches' tie-breaking (smaller f, then
-//! larger g).
+//! [`GridSearcher`] keeps its node table in flat arrays indexed by cell and **reuses it
+//! across queries**: each query bumps a generation counter instead of clearing the
+//! arrays, so a query costs only what it touches. The table is split by how often each
+//! part is read: a 2-byte mark per cell (stamp and parent direction, read for every
+//! neighbour) apart from the 8-byte g-values (read only when a cell is reached again),
+//! so the hot part of a 512 × 512 map (0.5 MB) stays in the L2 cache. With a consistent
+//! heuristic (A*, Dijkstra) the open list is a ring of buckets of width 1/16 covering
+//! the 2√2 spread of `f` values that grid search can have open at once, the bucket
+//! being popped kept sorted (exact order; among equal `f` the last generated, deeper node
+//! first); weighted A* and the inconsistent Manhattan-with-diagonals use a binary heap of
+//! `(f, g, cell)` with the generic searches' tie-breaking (smaller f, then larger g).
+//!
+//! Measured on the Moving AI set (`docs/benchmarks.md`): these three changes (compact
+//! marks, step masks, the bucket ring) made grid A* about twice as fast as with a
+//! 16-byte node record and a radix heap.
+
+mod open;
 
 use crate::SearchError;
+pub(crate) use open::{BucketRing, Open, OpenList, RadixHeap};
 use std::collections::{BinaryHeap, VecDeque};
 use std::path::{Path, PathBuf};
 
@@ -102,6 +114,11 @@ pub struct Grid {
     pub(crate) pw: usize,
     /// `(width + 2) × (height + 2)` cells, the border blocked.
     pub(crate) free: Vec<bool>,
+    /// Per padded cell, the legal 8-connected steps (bit `k` for direction `DIRS[k]`,
+    /// the diagonals only when both side cells are free; 0 for a blocked cell), kept up
+    /// to date by [`Grid::set_free`]. One byte replaces the eight neighbour tests of an
+    /// expansion.
+    pub(crate) moves: Vec<u8>,
 }
 
 impl Grid {
@@ -114,12 +131,35 @@ impl Grid {
                 free[(y + 1) * pw + x + 1] = true;
             }
         }
-        Self {
+        let mut g = Self {
             width,
             height,
             pw,
+            moves: vec![0; free.len()],
             free,
+        };
+        g.rebuild_moves();
+        g
+    }
+
+    /// Recomputes the legal steps of padded cell `i` from the free flags.
+    fn update_moves(&mut self, i: usize) {
+        let pw = self.pw;
+        let (x, y) = (i % pw, i / pw);
+        if x == 0 || y == 0 || x == pw - 1 || y * pw + pw >= self.free.len() || !self.free[i] {
+            self.moves[i] = 0;
+            return;
         }
+        let f = |k: usize| self.free[(i as isize + offset(pw, k)) as usize];
+        let mut m = 0u8;
+        for k in 0..4 {
+            m |= (f(k) as u8) << k;
+        }
+        // SE needs E and S, NE needs E and N, SW needs W and S, NW needs W and N.
+        for (k, (a, b)) in [(4, (0, 2)), (5, (0, 3)), (6, (1, 2)), (7, (1, 3))] {
+            m |= ((f(k) && f(a) && f(b)) as u8) << k;
+        }
+        self.moves[i] = m;
     }
 
     /// A grid whose cell `(x, y)` is free when `is_free(x, y)`.
@@ -131,10 +171,19 @@ impl Grid {
         let mut g = Self::new(width, height);
         for y in 0..height {
             for x in 0..width {
-                g.set_free(x, y, is_free(x, y));
+                let i = g.index(x, y);
+                g.free[i] = is_free(x, y);
             }
         }
+        g.rebuild_moves();
         g
+    }
+
+    /// Recomputes every cell's legal steps (after writing `free` directly).
+    fn rebuild_moves(&mut self) {
+        for i in 0..self.free.len() {
+            self.update_moves(i);
+        }
     }
 
     /// Number of columns.
@@ -168,7 +217,27 @@ impl Grid {
     pub fn set_free(&mut self, x: usize, y: usize, free: bool) {
         assert!(self.in_bounds(x, y), "cell ({x}, {y}) outside the grid");
         let i = self.index(x, y);
+        if self.free[i] == free {
+            return;
+        }
         self.free[i] = free;
+        for dy in [-(self.pw as isize), 0, self.pw as isize] {
+            for dx in [-1, 0, 1] {
+                self.update_moves((i as isize + dx + dy) as usize);
+            }
+        }
+    }
+
+    /// The legal steps from `(x, y)` as a bit set over the eight directions E, W, S, N,
+    /// SE, NE, SW, NW (bit 0 is E; diagonals only without corner cutting; 0 for a blocked
+    /// or outside cell).
+    #[inline]
+    pub fn moves(&self, x: usize, y: usize) -> u8 {
+        if self.in_bounds(x, y) {
+            self.moves[self.index(x, y)]
+        } else {
+            0
+        }
     }
 
     /// Number of free cells.
@@ -327,9 +396,11 @@ impl Grid {
                         ));
                     }
                 };
-                grid.set_free(x, y, free);
+                let i = grid.index(x, y);
+                grid.free[i] = free;
             }
         }
+        grid.rebuild_moves();
         for (n, l) in lines {
             if !l.trim().is_empty() {
                 return Err(err(n, "text after the last map row".into()));
@@ -543,150 +614,48 @@ impl GridResult {
     }
 }
 
-/// An open-list entry of the grid searches; `BinaryHeap` pops the smallest `f`, then the
-/// largest `g`.
-#[derive(Clone, Copy, Debug)]
-pub(crate) struct Open {
-    pub(crate) f: f64,
-    pub(crate) g: f64,
-    pub(crate) cell: u32,
+/// The eight step directions `(dx, dy)` in the order the node table stores parent
+/// directions: E, W, S, N, SE, NE, SW, NW (S is +y).
+pub(crate) const DIRS: [(isize, isize); 8] = [
+    (1, 0),
+    (-1, 0),
+    (0, 1),
+    (0, -1),
+    (1, 1),
+    (1, -1),
+    (-1, 1),
+    (-1, -1),
+];
+
+/// The index offset of direction `k` of [`DIRS`] on a grid of padded width `pw`.
+#[inline(always)]
+pub(crate) fn offset(pw: usize, k: usize) -> isize {
+    DIRS[k].0 + DIRS[k].1 * pw as isize
 }
 
-impl PartialEq for Open {
-    fn eq(&self, other: &Self) -> bool {
-        self.cmp(other) == std::cmp::Ordering::Equal
-    }
-}
-impl Eq for Open {}
-impl PartialOrd for Open {
-    fn partial_cmp(&self, other: &Self) -> Option<std::cmp::Ordering> {
-        Some(self.cmp(other))
-    }
-}
-impl Ord for Open {
-    #[inline]
-    fn cmp(&self, other: &Self) -> std::cmp::Ordering {
-        // Costs are finite and non-negative, so partial_cmp never fails; total_cmp is
-        // used for a lawful Ord.
-        other
-            .f
-            .total_cmp(&self.f)
-            .then(self.g.total_cmp(&other.g))
-            .then(other.cell.cmp(&self.cell))
-    }
-}
+/// Bits of a [`Marks`] entry that hold the parent direction.
+pub(crate) const DIR_BITS: u32 = 3;
+/// The largest generation a 16-bit mark can hold (`2·g + 1` must fit in 13 bits).
+const MAX_GENERATION: u16 = (1 << (16 - DIR_BITS - 1)) - 1;
 
-/// A cell's record in the searcher's node table.
-#[derive(Clone, Copy, Debug)]
-pub(crate) struct Node {
-    pub(crate) g: f64,
-    pub(crate) parent: u32,
-    pub(crate) state: u32,
-}
-
-/// An open list of the grid searches: `pop` returns the entry's `g` (for the stale
-/// check; the radix heap returns −∞ and relies on the closed stamps) and the cell.
-pub(crate) trait OpenList {
-    fn push(&mut self, f: f64, g: f64, cell: u32);
-    fn pop(&mut self) -> Option<(f64, u32)>;
-}
-
-impl OpenList for BinaryHeap<Open> {
-    #[inline(always)]
-    fn push(&mut self, f: f64, g: f64, cell: u32) {
-        BinaryHeap::push(self, Open { f, g, cell });
-    }
-    #[inline(always)]
-    fn pop(&mut self) -> Option<(f64, u32)> {
-        BinaryHeap::pop(self).map(|o| (o.g, o.cell))
-    }
-}
-
-/// A radix heap (Ahuja, Mehlhorn, Orlin, Tarjan 1990) on the bit patterns of
-/// non-negative `f64` keys, which order like the numbers. It needs monotone keys (no key
-/// below the last one popped), which a consistent heuristic guarantees up to rounding;
-/// a key one rounding step below the last popped one is raised to it. Pushes are O(1),
-/// pops amortised O(log C) over 65 buckets; among equal keys the last pushed pops first
-/// (LIFO), which favours the deeper node like the binary heap's larger-g rule.
+/// The searcher's node table, split by how often each part is read.
 ///
-/// An entry whose cell was later reached more cheaply is popped after the cheaper entry
-/// (its key is larger, or equal and pushed earlier), when the cell is already closed, so
-/// the closed stamps alone discard it.
+/// * `mark`: 2 bytes per cell, read for every neighbour of every expansion: a stamp
+///   (`2·generation`: reached in this query, `2·generation + 1`: expanded in this query,
+///   anything else: untouched) and, in the low [`DIR_BITS`] bits, the direction (index
+///   into [`DIRS`]) in which the cell was reached from its parent.
+/// * `g`: the cost from the start (8 bytes), written when a cell is reached and read
+///   only when it is reached again or expanded.
+/// * `parent`: the parent's index, used only by jump point search, whose parents are
+///   not adjacent (A* and BFS recover the parent from the direction).
+///
+/// On a 512 × 512 map the marks take 0.5 MB and fit in the L2 cache, where a 16-byte
+/// record per cell (4 MB) did not: most of A*'s time on mazes went to those misses.
 #[derive(Clone, Debug)]
-pub(crate) struct RadixHeap {
-    last: u64,
-    /// Bit i set: bucket i is not empty.
-    occupied: u128,
-    buckets: Vec<Vec<(u64, u32)>>,
-}
-
-impl Default for RadixHeap {
-    fn default() -> Self {
-        Self::new()
-    }
-}
-
-impl RadixHeap {
-    pub(crate) fn new() -> Self {
-        Self {
-            last: 0,
-            occupied: 0,
-            buckets: vec![Vec::new(); 65],
-        }
-    }
-
-    pub(crate) fn clear(&mut self) {
-        while self.occupied != 0 {
-            let i = self.occupied.trailing_zeros() as usize;
-            self.buckets[i].clear();
-            self.occupied &= !(1u128 << i);
-        }
-        self.last = 0;
-    }
-
-    #[inline(always)]
-    fn bucket(last: u64, key: u64) -> usize {
-        (64 - (key ^ last).leading_zeros()) as usize
-    }
-}
-
-impl OpenList for RadixHeap {
-    #[inline(always)]
-    fn push(&mut self, f: f64, _g: f64, cell: u32) {
-        let key = f.to_bits().max(self.last);
-        let b = Self::bucket(self.last, key);
-        self.buckets[b].push((key, cell));
-        self.occupied |= 1u128 << b;
-    }
-
-    #[inline(always)]
-    fn pop(&mut self) -> Option<(f64, u32)> {
-        if self.occupied & 1 == 0 {
-            if self.occupied == 0 {
-                return None;
-            }
-            let i = self.occupied.trailing_zeros() as usize;
-            let mut moved = std::mem::take(&mut self.buckets[i]);
-            self.occupied &= !(1u128 << i);
-            let min = moved.iter().map(|e| e.0).min().expect("non-empty bucket");
-            self.last = min;
-            // Keep the push order within each target bucket (stable LIFO among equals).
-            for &e in &moved {
-                let b = Self::bucket(min, e.0);
-                self.buckets[b].push(e);
-                self.occupied |= 1u128 << b;
-            }
-            moved.clear();
-            if self.buckets[i].is_empty() {
-                self.buckets[i] = moved;
-            }
-        }
-        let (_, cell) = self.buckets[0].pop().expect("bucket 0 non-empty");
-        if self.buckets[0].is_empty() {
-            self.occupied &= !1;
-        }
-        Some((f64::NEG_INFINITY, cell))
-    }
+pub(crate) struct Nodes {
+    pub(crate) mark: Vec<u16>,
+    pub(crate) g: Vec<f64>,
+    pub(crate) parent: Vec<u32>,
 }
 
 /// A reusable grid searcher: A*, weighted A*, Dijkstra, BFS and jump point search
@@ -705,12 +674,13 @@ impl OpenList for RadixHeap {
 /// ```
 #[derive(Clone, Debug)]
 pub struct GridSearcher {
-    /// One record per cell: g, parent and a state stamp (`2·generation`: reached in
-    /// this query; `2·generation + 1`: expanded in this query; anything else: untouched).
-    pub(crate) nodes: Vec<Node>,
-    pub(crate) generation: u32,
+    /// The node table, reused across queries (generation stamps, see [`Nodes`]).
+    pub(crate) nodes: Nodes,
+    /// The current query's generation, 1..=[`MAX_GENERATION`].
+    pub(crate) generation: u16,
     pub(crate) heap: BinaryHeap<Open>,
     pub(crate) radix: RadixHeap,
+    pub(crate) ring: BucketRing,
     /// Record the expansion order (for pictures); off by default (it costs time).
     pub record_order: bool,
 }
@@ -720,24 +690,23 @@ impl GridSearcher {
     pub fn new(grid: &Grid) -> Self {
         let n = grid.padded_len();
         Self {
-            nodes: vec![
-                Node {
-                    g: f64::INFINITY,
-                    parent: u32::MAX,
-                    state: 0
-                };
-                n
-            ],
+            nodes: Nodes {
+                mark: vec![0; n],
+                g: vec![f64::INFINITY; n],
+                parent: vec![u32::MAX; n],
+            },
             generation: 0,
             heap: BinaryHeap::with_capacity(1024),
             radix: RadixHeap::new(),
+            ring: BucketRing::new(),
             record_order: false,
         }
     }
 
-    /// Starts a new query: bumps the generation (clearing only on wrap-around).
+    /// Starts a new query: bumps the generation (clearing the marks only when the
+    /// 13-bit stamp wraps around, once every 4095 queries).
     pub(crate) fn begin(&mut self, grid: &Grid) {
-        if self.nodes.len() != grid.padded_len() {
+        if self.nodes.mark.len() != grid.padded_len() {
             *self = Self {
                 record_order: self.record_order,
                 ..Self::new(grid)
@@ -745,11 +714,18 @@ impl GridSearcher {
         }
         self.heap.clear();
         self.radix.clear();
-        if self.generation >= u32::MAX / 2 - 1 {
-            self.nodes.iter_mut().for_each(|n| n.state = 0);
+        self.ring.clear();
+        if self.generation >= MAX_GENERATION {
+            self.nodes.mark.fill(0);
             self.generation = 0;
         }
         self.generation += 1;
+    }
+
+    /// The stamps of the current query: (reached, expanded).
+    #[inline(always)]
+    pub(crate) fn stamps(&self) -> (u16, u16) {
+        (2 * self.generation, 2 * self.generation + 1)
     }
 
     pub(crate) fn check_endpoints(
@@ -773,11 +749,13 @@ impl GridSearcher {
         Ok(())
     }
 
-    pub(crate) fn unwind(&self, grid: &Grid, goal: usize) -> Vec<(usize, usize)> {
-        let mut cells = vec![grid.cell(goal)];
-        let mut c = goal;
-        while self.nodes[c].parent != u32::MAX {
-            c = self.nodes[c].parent as usize;
+    /// The cells from `start` to `cell` by the parent directions of the marks (A*, BFS).
+    pub(crate) fn unwind_dirs(&self, grid: &Grid, start: usize, cell: usize) -> Vec<(usize, usize)> {
+        let mut cells = vec![grid.cell(cell)];
+        let mut c = cell;
+        while c != start {
+            let k = (self.nodes.mark[c] & ((1 << DIR_BITS) - 1)) as usize;
+            c = (c as isize - offset(grid.pw, k)) as usize;
             cells.push(grid.cell(c));
         }
         cells.reverse();
@@ -796,7 +774,10 @@ impl GridSearcher {
     /// bounded by `weight` for weighted A*.
     ///
     /// # Complexity
-    /// O(C log C) for the C cells touched; no per-query allocation beyond the heap.
+    /// With a consistent heuristic and weight 1: O(C + B) for the C cells touched and the
+    /// sorting of the B entries that share a bucket of width 1/16 (O(1) per push and
+    /// pop otherwise); with the binary heap O(C log C). No per-query allocation beyond
+    /// the open list's growth.
     ///
     /// # References
     /// Hart, Nilsson, Raphael 1968; Pohl 1970 (weighted A*).
@@ -816,19 +797,19 @@ impl GridSearcher {
         self.begin(grid);
         let s = grid.index(start.0, start.1);
         let t = grid.index(goal.0, goal.1);
-        // A consistent heuristic gives monotone keys, so the radix heap can serve as the
+        // A consistent heuristic gives monotone keys, so the bucket ring can serve as the
         // open list; weighted A* and Manhattan-with-diagonals use the binary heap.
         let monotone =
             weight == 1.0 && !(conn == Connectivity::Eight && heuristic == Heuristic::Manhattan);
-        let mut radix = std::mem::take(&mut self.radix);
+        let mut ring = std::mem::take(&mut self.ring);
         let mut heap = std::mem::take(&mut self.heap);
         let r = match (conn, heuristic, monotone) {
             // The hot case gets its own monomorphised loop with the octile heuristic inlined.
             (Connectivity::Eight, Heuristic::Octile, true) => {
-                self.run_astar::<true, _>(grid, s, t, 1.0, octile, &mut radix)
+                self.run_astar::<true, _>(grid, s, t, 1.0, octile, &mut ring)
             }
             (Connectivity::Eight, h, true) => {
-                self.run_astar::<true, _>(grid, s, t, 1.0, move |dx, dy| h.eval(dx, dy), &mut radix)
+                self.run_astar::<true, _>(grid, s, t, 1.0, move |dx, dy| h.eval(dx, dy), &mut ring)
             }
             (Connectivity::Four, h, true) => self.run_astar::<false, _>(
                 grid,
@@ -836,7 +817,7 @@ impl GridSearcher {
                 t,
                 1.0,
                 move |dx, dy| h.eval(dx, dy),
-                &mut radix,
+                &mut ring,
             ),
             (Connectivity::Eight, h, false) => self.run_astar::<true, _>(
                 grid,
@@ -855,7 +836,7 @@ impl GridSearcher {
                 &mut heap,
             ),
         };
-        self.radix = radix;
+        self.ring = ring;
         self.heap = heap;
         Ok(r)
     }
@@ -871,20 +852,17 @@ impl GridSearcher {
         h: impl Fn(f64, f64) -> f64,
         open: &mut Q,
     ) -> GridResult {
-        let reached = 2 * self.generation;
-        let closed = reached + 1;
+        let (reached, closed) = self.stamps();
         let pw = grid.pw;
-        let free = &grid.free[..];
+        let moves = &grid.moves[..];
         let (tx, ty) = (
             ((t as u32) % pw as u32) as f64,
             ((t as u32) / pw as u32) as f64,
         );
-        let nodes = &mut self.nodes[..];
-        nodes[s] = Node {
-            g: 0.0,
-            parent: u32::MAX,
-            state: reached,
-        };
+        let mark = &mut self.nodes.mark[..];
+        let gs = &mut self.nodes.g[..];
+        mark[s] = reached << DIR_BITS;
+        gs[s] = 0.0;
         let (sx, sy) = (
             ((s as u32) % pw as u32) as f64,
             ((s as u32) / pw as u32) as f64,
@@ -894,27 +872,17 @@ impl GridSearcher {
         let mut order = Vec::new();
         while let Some((g_entry, cell)) = open.pop() {
             let c = cell as usize;
-            let node = &mut nodes[c];
-            if node.state == closed || g_entry > node.g {
+            if mark[c] >> DIR_BITS == closed || g_entry > gs[c] {
                 continue;
             }
-            node.state = closed;
-            let g = node.g;
+            mark[c] |= 1 << DIR_BITS; // reached (even) -> expanded (odd)
+            let g = gs[c];
             expansions += 1;
             if self.record_order {
                 order.push(grid.cell(c));
             }
             if c == t {
-                let cells = {
-                    let mut cells = vec![grid.cell(t)];
-                    let mut k = t;
-                    while nodes[k].parent != u32::MAX {
-                        k = nodes[k].parent as usize;
-                        cells.push(grid.cell(k));
-                    }
-                    cells.reverse();
-                    cells
-                };
+                let cells = self.unwind_dirs(grid, s, t);
                 return GridResult {
                     path: Some(GridPath { cells, cost: g }),
                     expansions,
@@ -926,50 +894,35 @@ impl GridSearcher {
                 ((cell % pw as u32) as f64) - tx,
                 ((cell / pw as u32) as f64) - ty,
             );
-            let (e, w, so, n) = (c + 1, c - 1, c + pw, c - pw);
-            let (fe, fw, fs, fn_) = (free[e], free[w], free[so], free[n]);
-            // A macro rather than a closure, so the relaxation is always inlined.
+            let legal = moves[c] & if EIGHT { 0xFF } else { 0x0F };
+            // A macro rather than a closure, so the relaxation is always inlined. `$k` is
+            // the direction (index into DIRS) from `c` to the neighbour `c + $off`.
             macro_rules! relax {
-                ($m:expr, $cost:expr, $dx:expr, $dy:expr) => {{
-                    let m: usize = $m;
-                    let ng = g + $cost;
-                    let nd = &mut nodes[m];
-                    let fresh = nd.state != reached;
-                    if fresh || ng < nd.g {
-                        if !(fresh && nd.state == closed) {
-                            nd.state = reached;
-                            nd.g = ng;
-                            nd.parent = c as u32;
-                            open.push(ng + weight * h(hx + $dx, hy + $dy), ng, m as u32);
+                ($k:expr, $off:expr, $cost:expr, $dx:expr, $dy:expr) => {{
+                    if legal & (1 << $k) != 0 {
+                        let m = (c as isize + $off) as usize;
+                        let stamp = mark[m] >> DIR_BITS;
+                        if stamp != closed {
+                            let ng = g + $cost;
+                            if stamp != reached || ng < gs[m] {
+                                mark[m] = (reached << DIR_BITS) | $k;
+                                gs[m] = ng;
+                                open.push(ng + weight * h(hx + $dx, hy + $dy), ng, m as u32);
+                            }
                         }
                     }
                 }};
             }
-            if fe {
-                relax!(e, 1.0, 1.0, 0.0);
-            }
-            if fw {
-                relax!(w, 1.0, -1.0, 0.0);
-            }
-            if fs {
-                relax!(so, 1.0, 0.0, 1.0);
-            }
-            if fn_ {
-                relax!(n, 1.0, 0.0, -1.0);
-            }
+            let p = pw as isize;
+            relax!(0, 1, 1.0, 1.0, 0.0);
+            relax!(1, -1, 1.0, -1.0, 0.0);
+            relax!(2, p, 1.0, 0.0, 1.0);
+            relax!(3, -p, 1.0, 0.0, -1.0);
             if EIGHT {
-                if fe && fs && free[so + 1] {
-                    relax!(so + 1, SQRT2, 1.0, 1.0);
-                }
-                if fe && fn_ && free[n + 1] {
-                    relax!(n + 1, SQRT2, 1.0, -1.0);
-                }
-                if fw && fs && free[so - 1] {
-                    relax!(so - 1, SQRT2, -1.0, 1.0);
-                }
-                if fw && fn_ && free[n - 1] {
-                    relax!(n - 1, SQRT2, -1.0, -1.0);
-                }
+                relax!(4, p + 1, SQRT2, 1.0, 1.0);
+                relax!(5, 1 - p, SQRT2, 1.0, -1.0);
+                relax!(6, p - 1, SQRT2, -1.0, 1.0);
+                relax!(7, -1 - p, SQRT2, -1.0, -1.0);
             }
         }
         GridResult {
@@ -996,21 +949,22 @@ impl GridSearcher {
     ) -> Result<GridResult, SearchError> {
         Self::check_endpoints(grid, start, goal)?;
         self.begin(grid);
-        let reached = 2 * self.generation;
+        let (reached, _) = self.stamps();
+        let pw = grid.pw;
         let s = grid.index(start.0, start.1);
         let t = grid.index(goal.0, goal.1);
         let mut queue = VecDeque::from([s]);
-        self.nodes[s].state = reached;
-        self.nodes[s].parent = u32::MAX;
+        self.nodes.mark[s] = reached << DIR_BITS;
         let mut expansions = 0;
         let mut order = Vec::new();
+        let ndirs = if conn == Connectivity::Eight { 8 } else { 4 };
         while let Some(c) = queue.pop_front() {
             expansions += 1;
             if self.record_order {
                 order.push(grid.cell(c));
             }
             if c == t {
-                let cells = self.unwind(grid, t);
+                let cells = self.unwind_dirs(grid, s, t);
                 let cost = grid.path_length(&cells, conn).expect("BFS steps are legal");
                 return Ok(GridResult {
                     path: Some(GridPath { cells, cost }),
@@ -1018,12 +972,10 @@ impl GridSearcher {
                     order,
                 });
             }
-            let (x, y) = grid.cell(c);
-            for ((nx, ny), _) in grid.neighbors(x, y, conn) {
-                let m = grid.index(nx, ny);
-                if self.nodes[m].state != reached {
-                    self.nodes[m].state = reached;
-                    self.nodes[m].parent = c as u32;
+            for k in 0..ndirs {
+                let m = (c as isize + offset(pw, k)) as usize;
+                if grid.moves[c] & (1 << k) != 0 && self.nodes.mark[m] >> DIR_BITS != reached {
+                    self.nodes.mark[m] = (reached << DIR_BITS) | k as u16;
                     queue.push_back(m);
                 }
             }

@@ -29,15 +29,9 @@
 //! 2011; "Improving jump point search", ICAPS 2014 (the no-corner-cutting rules).
 
 use crate::SearchError;
-use crate::grid::{Grid, GridPath, GridResult, GridSearcher, OpenList, SQRT2, octile};
-
-/// The direction from `a` to `b` as `(dx, dy)` in {-1, 0, 1}².
-#[inline]
-fn direction(pw: usize, a: usize, b: usize) -> (isize, isize) {
-    let (ax, ay) = ((a % pw) as isize, (a / pw) as isize);
-    let (bx, by) = ((b % pw) as isize, (b / pw) as isize);
-    ((bx - ax).signum(), (by - ay).signum())
-}
+use crate::grid::{
+    DIR_BITS, DIRS, Grid, GridPath, GridResult, GridSearcher, OpenList, SQRT2, octile,
+};
 
 struct Ctx<'a> {
     free: &'a [bool],
@@ -143,7 +137,6 @@ impl GridSearcher {
     ) -> Result<GridResult, SearchError> {
         Self::check_endpoints(grid, start, goal)?;
         self.begin(grid);
-        let stamp = self.generation;
         let pw = grid.pw;
         let s = grid.index(start.0, start.1);
         let t = grid.index(goal.0, goal.1);
@@ -154,13 +147,11 @@ impl GridSearcher {
         };
         let (tx, ty) = ((t % pw) as f64, (t / pw) as f64);
         let h = |c: usize| octile((c % pw) as f64 - tx, (c / pw) as f64 - ty);
-        let reached = 2 * stamp;
-        let closed = reached + 1;
-        self.nodes[s] = crate::grid::Node {
-            g: 0.0,
-            parent: u32::MAX,
-            state: reached,
-        };
+        let (reached, closed) = self.stamps();
+        let nodes = &mut self.nodes;
+        nodes.mark[s] = reached << DIR_BITS;
+        nodes.g[s] = 0.0;
+        nodes.parent[s] = u32::MAX;
         let mut open = std::mem::take(&mut self.radix);
         open.push(h(s), 0.0, s as u32);
         let mut expansions = 0usize;
@@ -168,17 +159,23 @@ impl GridSearcher {
         let mut dirs: [(isize, isize); 8] = [(0, 0); 8];
         while let Some((_, cell)) = open.pop() {
             let c = cell as usize;
-            if self.nodes[c].state == closed {
+            if nodes.mark[c] >> DIR_BITS == closed {
                 continue;
             }
-            let g = self.nodes[c].g;
-            self.nodes[c].state = closed;
+            let g = nodes.g[c];
+            nodes.mark[c] |= 1 << DIR_BITS;
             expansions += 1;
             if self.record_order {
                 order.push(grid.cell(c));
             }
             if c == t {
-                let jumps = self.unwind(grid, t);
+                let mut jumps = vec![grid.cell(t)];
+                let mut k = t;
+                while nodes.parent[k] != u32::MAX {
+                    k = nodes.parent[k] as usize;
+                    jumps.push(grid.cell(k));
+                }
+                jumps.reverse();
                 let cells = fill_in(&jumps);
                 self.radix = open;
                 return Ok(GridResult {
@@ -188,12 +185,11 @@ impl GridSearcher {
                 });
             }
             let ci = c as isize;
-            let p = self.nodes[c].parent;
-            let ndirs = if p == u32::MAX {
+            let ndirs = if c == s {
                 dirs = ALL;
                 8
             } else {
-                let (dx, dy) = direction(pw, p as usize, c);
+                let (dx, dy) = DIRS[(nodes.mark[c] & ((1 << DIR_BITS) - 1)) as usize];
                 let mut k = 0;
                 let mut push = |d: (isize, isize)| {
                     dirs[k] = d;
@@ -236,17 +232,13 @@ impl GridSearcher {
                 } else {
                     steps
                 };
-                let nd = &mut self.nodes[j];
-                if nd.state != reached {
-                    if nd.state == closed {
-                        continue;
-                    }
-                    nd.state = reached;
-                } else if ng >= nd.g {
+                let stamp = nodes.mark[j] >> DIR_BITS;
+                if stamp == closed || (stamp == reached && ng >= nodes.g[j]) {
                     continue;
                 }
-                nd.g = ng;
-                nd.parent = c as u32;
+                nodes.mark[j] = (reached << DIR_BITS) | dir_index(dx, dy);
+                nodes.g[j] = ng;
+                nodes.parent[j] = c as u32;
                 open.push(ng + h(j), ng, j as u32);
             }
         }
@@ -257,6 +249,14 @@ impl GridSearcher {
             order,
         })
     }
+}
+
+/// The index into [`DIRS`] of the direction `(dx, dy)`.
+#[inline]
+fn dir_index(dx: isize, dy: isize) -> u16 {
+    DIRS.iter()
+        .position(|&d| d == (dx, dy))
+        .expect("a unit direction") as u16
 }
 
 /// Expands a list of jump points (each pair on one straight or diagonal line) into
