@@ -3,6 +3,7 @@
 use crate::BenchArgs;
 
 pub mod geometric;
+pub mod kinodynamic;
 pub mod movingai;
 pub mod omplapp;
 pub mod pddl;
@@ -19,6 +20,10 @@ pub const SUITES: &[(&str, &str)] = &[
     (
         "scenes",
         "the project's scene fixtures with the geometric planners",
+    ),
+    (
+        "kinodynamic",
+        "kinodynamic planners on the car/double-integrator fixtures and OMPL.app's control cfgs (--data DIR), vs OMPL's control planners (--peer ompl_bench)",
     ),
     (
         "movingai",
@@ -43,6 +48,7 @@ pub fn run(args: &BenchArgs) -> Result<(), String> {
     match args.suite.as_str() {
         "omplapp" => omplapp::run(args),
         "scenes" => scenes::run(args),
+        "kinodynamic" => kinodynamic::run(args),
         "movingai" => movingai::run(args),
         "visgraph" => visgraph::run(args),
         "pddl" => pddl::run(args),

@@ -5,6 +5,7 @@ pub mod check;
 pub mod cspace;
 pub mod demo;
 pub mod grid;
+pub mod kino;
 pub mod mdp;
 pub mod pddl;
 pub mod plan;

@@ -84,6 +84,10 @@ struct PlanReport {
 
 /// Runs `piano plan`.
 pub fn run(args: Args) -> Result<Outcome, CliError> {
+    // Kinodynamic planners and problems (a scene's `system`, a cfg's `control`).
+    if let Some(outcome) = super::kino::dispatch(&args)? {
+        return Ok(outcome);
+    }
     if args.scene.extension().is_some_and(|e| e == "cfg") {
         return plan_cfg(&args);
     }
@@ -437,8 +441,11 @@ pub fn check_scene_file(path: &Path) -> Result<String, CliError> {
         Workspace::Planar(w) => w.obstacles().len(),
         Workspace::Spatial(w) => w.obstacles().len(),
     };
+    let system = super::kino::check_system(&scene)?
+        .map(|s| format!("; {s}"))
+        .unwrap_or_default();
     Ok(format!(
-        "scene {:?} in {:?}, {} obstacles; start and goal valid",
+        "scene {:?} in {:?}, {} obstacles; start and goal valid{system}",
         scene.name, scene.kind, obstacles
     ))
 }
