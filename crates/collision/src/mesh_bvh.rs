@@ -18,7 +18,7 @@
 use crate::TriangleMesh;
 use piano_geom::{Pose3, PreparedTriangle, Real, Vec3, prepared_triangles_intersect};
 
-const LEAF_SIZE: usize = 2;
+const LEAF_SIZE: usize = 1;
 
 #[derive(Clone, Copy, Debug)]
 struct Node {
@@ -94,12 +94,16 @@ impl MeshBvh {
             self.nodes[node].count = order.len() as u32;
             return;
         }
-        let axis = (chi - clo).max_position();
-        let mid = order.len() / 2;
-        order.select_nth_unstable_by(mid, |&a, &b| {
-            centroids[a as usize][axis]
-                .total_cmp(&centroids[b as usize][axis])
-                .then(a.cmp(&b))
+        let mid = sah_split(tris, centroids, order, clo, chi).unwrap_or_else(|| {
+            // No useful split plane (coincident centroids): halve at the median.
+            let axis = (chi - clo).max_position();
+            let mid = order.len() / 2;
+            order.select_nth_unstable_by(mid, |&a, &b| {
+                centroids[a as usize][axis]
+                    .total_cmp(&centroids[b as usize][axis])
+                    .then(a.cmp(&b))
+            });
+            mid
         });
         let left = self.nodes.len();
         self.nodes.push(Node {
@@ -223,7 +227,7 @@ impl MeshBvh {
             // This node's box in the other frame (cached): centre and the half extents
             // of the axis-aligned box around the rotated box.
             let (ca, ha) = scratch.node_box(a as usize, || {
-                (pose.transform_point(na.center), abs_rot * na.half)
+                ((rot * na.center + pose.translation), abs_rot * na.half)
             });
             let d = (ca - nb.center).abs();
             if d.x > ha.x + nb.half.x || d.y > ha.y + nb.half.y || d.z > ha.z + nb.half.z {
@@ -244,9 +248,9 @@ impl MeshBvh {
                         let placed = scratch.triangle(k, || {
                             let t = &self.triangles[k];
                             PreparedTriangle::new([
-                                pose.transform_point(t[0]),
-                                pose.transform_point(t[1]),
-                                pose.transform_point(t[2]),
+                                (rot * t[0] + pose.translation),
+                                (rot * t[1] + pose.translation),
+                                (rot * t[2] + pose.translation),
                             ])
                         });
                         let fb = nb.first as usize;
@@ -271,7 +275,7 @@ impl MeshBvh {
                         let d0 = scratch
                             .node_box(c0 as usize, || {
                                 (
-                                    pose.transform_point(self.nodes[c0 as usize].center),
+                                    (rot * self.nodes[c0 as usize].center + pose.translation),
                                     abs_rot * self.nodes[c0 as usize].half,
                                 )
                             })
@@ -280,7 +284,7 @@ impl MeshBvh {
                         let d1 = scratch
                             .node_box(c1 as usize, || {
                                 (
-                                    pose.transform_point(self.nodes[c1 as usize].center),
+                                    (rot * self.nodes[c1 as usize].center + pose.translation),
                                     abs_rot * self.nodes[c1 as usize].half,
                                 )
                             })
@@ -302,6 +306,88 @@ impl MeshBvh {
         }
         None
     }
+}
+
+/// Half the surface area of a box with half extents `h` (the SAH's cost weight).
+fn half_area(lo: Vec3, hi: Vec3) -> Real {
+    let e = (hi - lo).max(Vec3::ZERO);
+    e.x * e.y + e.y * e.z + e.z * e.x
+}
+
+/// Partitions `order` by the binned surface-area heuristic (16 bins per axis) and returns
+/// the size of the first part, or `None` when no split beats keeping the node whole.
+fn sah_split(
+    tris: &[[Vec3; 3]],
+    centroids: &[Vec3],
+    order: &mut [u32],
+    clo: Vec3,
+    chi: Vec3,
+) -> Option<usize> {
+    const BINS: usize = 16;
+    let extent = chi - clo;
+    let mut best: Option<(Real, usize, usize)> = None; // (cost, axis, split bin)
+    for axis in 0..3 {
+        if extent[axis] <= 0.0 {
+            continue;
+        }
+        let scale = BINS as Real / extent[axis];
+        let bin_of =
+            |i: u32| (((centroids[i as usize][axis] - clo[axis]) * scale) as usize).min(BINS - 1);
+        let mut count = [0usize; BINS];
+        let mut lo = [Vec3::splat(Real::INFINITY); BINS];
+        let mut hi = [Vec3::splat(Real::NEG_INFINITY); BINS];
+        for &i in order.iter() {
+            let b = bin_of(i);
+            count[b] += 1;
+            for v in tris[i as usize] {
+                lo[b] = lo[b].min(v);
+                hi[b] = hi[b].max(v);
+            }
+        }
+        // Sweep: cost of splitting after bin k.
+        let mut right_area = [0.0; BINS];
+        let mut right_count = [0usize; BINS];
+        let (mut rl, mut rh, mut rc) = (
+            Vec3::splat(Real::INFINITY),
+            Vec3::splat(Real::NEG_INFINITY),
+            0usize,
+        );
+        for k in (1..BINS).rev() {
+            rl = rl.min(lo[k]);
+            rh = rh.max(hi[k]);
+            rc += count[k];
+            right_area[k] = half_area(rl, rh);
+            right_count[k] = rc;
+        }
+        let (mut ll, mut lh, mut lc) = (
+            Vec3::splat(Real::INFINITY),
+            Vec3::splat(Real::NEG_INFINITY),
+            0usize,
+        );
+        for k in 0..BINS - 1 {
+            ll = ll.min(lo[k]);
+            lh = lh.max(hi[k]);
+            lc += count[k];
+            if lc == 0 || right_count[k + 1] == 0 {
+                continue;
+            }
+            let cost =
+                half_area(ll, lh) * lc as Real + right_area[k + 1] * right_count[k + 1] as Real;
+            if best.is_none_or(|(c, _, _)| cost < c) {
+                best = Some((cost, axis, k));
+            }
+        }
+    }
+    let (_, axis, split) = best?;
+    let scale = BINS as Real / extent[axis];
+    let bin_of =
+        |i: u32| (((centroids[i as usize][axis] - clo[axis]) * scale) as usize).min(BINS - 1);
+    // Stable partition (keeps the build deterministic).
+    let (left, right): (Vec<u32>, Vec<u32>) = order.iter().partition(|&&i| bin_of(i) <= split);
+    let n = left.len();
+    order[..n].copy_from_slice(&left);
+    order[n..].copy_from_slice(&right);
+    Some(n)
 }
 
 /// Per-thread scratch space for one query: the moving tree's boxes and triangles placed
@@ -364,7 +450,11 @@ thread_local! {
 
 /// Whether an oriented box (centre `ca` in world coordinates, half extents `ha` along its
 /// own axes, whose world components are the columns of `r`) and an axis-aligned box
-/// (centre `cb`, half extents `hb`) are separated along one of the 15 candidate axes.
+/// (centre `cb`, half extents `hb`) are separated along one of the six face axes of the
+/// two boxes. The nine edge–edge axes of the full separating-axis test are left out: they
+/// rarely separate boxes that the face axes do not, and cost more than the extra descent
+/// they would save (measured by instruction counts on OMPL.app's problems). Leaving axes
+/// out only makes the test conservative; the triangles decide.
 #[inline]
 fn boxes_disjoint(
     ca: Vec3,
@@ -391,19 +481,6 @@ fn boxes_disjoint(
         let proj = t[0] * r[0][j] + t[1] * r[1][j] + t[2] * r[2][j];
         if proj.abs() > a[j] + rb {
             return true;
-        }
-    }
-    // Cross products of B's axis i and A's axis j.
-    for i in 0..3 {
-        let (i1, i2) = ((i + 1) % 3, (i + 2) % 3);
-        for j in 0..3 {
-            let (j1, j2) = ((j + 1) % 3, (j + 2) % 3);
-            let rb = b[i1] * abs_r[i2][j] + b[i2] * abs_r[i1][j];
-            let ra = a[j1] * abs_r[i][j2] + a[j2] * abs_r[i][j1];
-            let proj = t[i2] * r[i1][j] - t[i1] * r[i2][j];
-            if proj.abs() > ra + rb {
-                return true;
-            }
         }
     }
     false

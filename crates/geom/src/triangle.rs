@@ -185,10 +185,32 @@ fn project(n: Vec3, p: Vec3) -> Vec2 {
     }
 }
 
+/// Coplanar triangles, projected on the plane's dominant axis: they meet when an edge of
+/// one crosses an edge of the other or a vertex of one lies in the other (exact 2D
+/// predicates, no allocation).
 fn coplanar_intersect(n: Vec3, t1: &Triangle3, t2: &Triangle3) -> bool {
-    let a: Vec<Vec2> = t1.vertices.iter().map(|&p| project(n, p)).collect();
-    let b: Vec<Vec2> = t2.vertices.iter().map(|&p| project(n, p)).collect();
-    crate::Polygon::new(a).intersects(&crate::Polygon::new(b))
+    let a = t1.vertices.map(|p| project(n, p));
+    let b = t2.vertices.map(|p| project(n, p));
+    for i in 0..3 {
+        let ea = crate::Segment2::new(a[i], a[(i + 1) % 3]);
+        for j in 0..3 {
+            if ea.intersects(&crate::Segment2::new(b[j], b[(j + 1) % 3])) {
+                return true;
+            }
+        }
+    }
+    point_in_triangle2(a[0], &b) || point_in_triangle2(b[0], &a)
+}
+
+/// Whether `p` lies in the closed triangle `t` (either orientation), exactly.
+fn point_in_triangle2(p: Vec2, t: &[Vec2; 3]) -> bool {
+    use crate::predicates::orient2d;
+    let d0 = orient2d(t[0], t[1], p);
+    let d1 = orient2d(t[1], t[2], p);
+    let d2 = orient2d(t[2], t[0], p);
+    let has_neg = d0 < 0.0 || d1 < 0.0 || d2 < 0.0;
+    let has_pos = d0 > 0.0 || d1 > 0.0 || d2 > 0.0;
+    !(has_neg && has_pos)
 }
 
 fn degenerate_intersect(t1: &Triangle3, t2: &Triangle3) -> bool {
