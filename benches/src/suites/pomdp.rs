@@ -36,6 +36,8 @@ use std::time::Instant;
 
 const DEFAULT_SOLVERS: &[&str] = &["qmdp", "fib", "blind", "pbvi", "perseus", "sarsop"];
 const STEPS: usize = 100;
+/// How the peer's rows are labelled.
+const PEER: &str = "pomdpsol (SARSOP)";
 
 /// The CPU time of the calling thread, in seconds.
 fn thread_cpu() -> f64 {
@@ -243,9 +245,16 @@ fn fmt(v: Option<f64>, digits: usize) -> String {
 
 /// The first time a trace's lower bound reaches `target`.
 fn time_to_reach(trace: &[TracePoint], target: f64) -> Option<f64> {
+    // SARSOP prints its bounds with six significant digits: a bound within half a unit
+    // of that last digit has reached the printed value.
+    let slack = if target == 0.0 {
+        0.0
+    } else {
+        0.5 * 10f64.powf(target.abs().log10().floor() - 5.0)
+    };
     trace
         .iter()
-        .find(|p| p.lower_bound.is_some_and(|lb| lb >= target))
+        .find(|p| p.lower_bound.is_some_and(|lb| lb >= target - slack))
         .map(|p| p.time_s)
 }
 
@@ -497,7 +506,7 @@ fn run_peer(
     };
     Ok(Row {
         model: name.to_string(),
-        solver: "SARSOP".into(),
+        solver: PEER.into(),
         lb: last.map(|l| l.1),
         ub: last.map(|l| l.2),
         cpu_s: last.map_or(0.0, |l| l.0),
@@ -592,9 +601,11 @@ fn report(args: &BenchArgs, rows: &[Row], machine: &str, runs: usize) -> Result<
     let mut models: Vec<&str> = rows.iter().map(|r| r.model.as_str()).collect();
     models.dedup();
     for m in &models {
-        let peer = rows.iter().find(|r| r.model == *m && r.solver == "SARSOP");
+        let peer = rows.iter().find(|r| r.model == *m && r.solver == PEER);
         let ours = rows.iter().find(|r| r.model == *m && r.solver == "sarsop");
+        // A failed peer run has no final bound to race against.
         if let (Some(p), Some(o)) = (peer, ours)
+            && !p.note.starts_with("pomdpsol failed")
             && let Some(target) = p.lb
         {
             let t_ours = time_to_reach(&o.trace, target);
@@ -637,11 +648,20 @@ fn report(args: &BenchArgs, rows: &[Row], machine: &str, runs: usize) -> Result<
     }
     write_file(&out, "summary.md", &md)?;
     for m in &models {
-        let traces: Vec<(&str, &[TracePoint])> = rows
+        let labels: Vec<(String, &[TracePoint])> = rows
             .iter()
             .filter(|r| r.model == *m && r.trace.len() > 1)
-            .map(|r| (r.solver.as_str(), r.trace.as_slice()))
+            .map(|r| {
+                let label = if r.solver == PEER {
+                    PEER.to_string()
+                } else {
+                    format!("piano {}", r.solver)
+                };
+                (label, r.trace.as_slice())
+            })
             .collect();
+        let traces: Vec<(&str, &[TracePoint])> =
+            labels.iter().map(|(l, t)| (l.as_str(), *t)).collect();
         if !traces.is_empty() {
             write_file(
                 &out,

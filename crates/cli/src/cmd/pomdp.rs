@@ -8,7 +8,8 @@
 //! ```
 //!
 //! With `--json` one object: `solver`, `lower_bound` and `upper_bound` at the initial
-//! belief (`null` where the solver has none), `time_s` (solver time), `simulated`
+//! belief (`null` where the solver has none), `time_s` (solver time; for the online
+//! `pomcp`, the time of planning and simulating all episodes), `simulated`
 //! (`mean`, `ci95`, `runs`, `steps`; `null` without `--simulate`), plus `model`,
 //! `iterations`, `converged` and `vectors`. `--policy FILE` skips solving and simulates a
 //! saved policy (SARSOP's `.policy` XML); its bound is the value its vectors claim at b₀.
