@@ -17,7 +17,9 @@
 //! duration; the peer's figures and the ratios beside them).
 
 use crate::BenchArgs;
-use crate::report::{csv_field, machine_description, median, progress, thread_cpu_seconds, write_file};
+use crate::report::{
+    csv_field, machine_description, median, progress, thread_cpu_seconds, write_file,
+};
 use piano_collision::omplapp::OmplAppProblem;
 use piano_collision::scene::Scene;
 use piano_cspace::{Real, SE2Space, StateSpace, seeded_rng};
@@ -83,7 +85,10 @@ struct Problem {
 
 /// SE(2) distance (weight 0.5) between consecutive step ends, as the harness computes
 /// `se2_chord_length`.
-fn chord<Sys: ControlSystem>(p: &KinoProblem<Sys>, t: &Trajectory<StateOf<Sys>, Sys::Control>) -> Real {
+fn chord<Sys: ControlSystem>(
+    p: &KinoProblem<Sys>,
+    t: &Trajectory<StateOf<Sys>, Sys::Control>,
+) -> Real {
     let se2 = SE2Space::try_new([-1e9; 2], [1e9; 2], 0.5).expect("valid");
     let prop = p.propagator();
     let mut s = t.start.clone();
@@ -165,7 +170,9 @@ fn run_problem(p: &Problem, planner: &str, seed: u64, limit: Real) -> Result<Run
 }
 
 fn load(args: &BenchArgs) -> Result<Vec<Problem>, String> {
-    let keep = |name: &str| args.problems.is_empty() || args.problems.iter().any(|f| name.contains(f.as_str()));
+    let keep = |name: &str| {
+        args.problems.is_empty() || args.problems.iter().any(|f| name.contains(f.as_str()))
+    };
     let mut out = Vec::new();
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../fixtures/kinodynamic");
     for f in FIXTURES {
@@ -201,7 +208,13 @@ fn load(args: &BenchArgs) -> Result<Vec<Problem>, String> {
 }
 
 /// The peer's JSON line for one cfg and planner.
-fn run_peer(bin: &Path, out: &Path, cfg: &Path, planner: &str, args: &BenchArgs) -> Option<serde_json::Value> {
+fn run_peer(
+    bin: &Path,
+    out: &Path,
+    cfg: &Path,
+    planner: &str,
+    args: &BenchArgs,
+) -> Option<serde_json::Value> {
     let logs = out.join("ompl-logs");
     std::fs::create_dir_all(&logs).ok()?;
     let stem = cfg.file_stem()?.to_string_lossy().to_string();
@@ -219,7 +232,10 @@ fn run_peer(bin: &Path, out: &Path, cfg: &Path, planner: &str, args: &BenchArgs)
         .output()
         .ok()?;
     let text = String::from_utf8_lossy(&output.stdout);
-    let line = text.lines().rev().find(|l| l.trim_start().starts_with('{'))?;
+    let line = text
+        .lines()
+        .rev()
+        .find(|l| l.trim_start().starts_with('{'))?;
     serde_json::from_str(line).ok()
 }
 
@@ -228,8 +244,14 @@ fn peer_replay(bin: &Path, out: &Path, cfg: &Path, run: &Run) -> Option<bool> {
     let controls = run.controls.as_ref()?;
     let dir = out.join("controls");
     std::fs::create_dir_all(&dir).ok()?;
-    let file = dir.join(format!("{}_{}_{}.controls", run.problem, run.planner, run.seed));
-    let mut text = format!("# piano {} seed {}\n# u0 u1 duration\n", run.planner, run.seed);
+    let file = dir.join(format!(
+        "{}_{}_{}.controls",
+        run.problem, run.planner, run.seed
+    ));
+    let mut text = format!(
+        "# piano {} seed {}\n# u0 u1 duration\n",
+        run.planner, run.seed
+    );
     for (u, d) in controls {
         writeln!(text, "{} {} {}", u[0], u[1], d).unwrap();
     }
@@ -246,7 +268,8 @@ fn peer_replay(bin: &Path, out: &Path, cfg: &Path, run: &Run) -> Option<bool> {
     let ok = if run.exact {
         json["valid"].as_bool() == Some(true)
     } else {
-        json["invalid_states"].as_u64() == Some(0) && json["controls_out_of_bounds"].as_u64() == Some(0)
+        json["invalid_states"].as_u64() == Some(0)
+            && json["controls_out_of_bounds"].as_u64() == Some(0)
     };
     if !ok {
         eprintln!(
@@ -306,7 +329,10 @@ pub fn run(args: &BenchArgs) -> Result<(), String> {
                 if let Some(v) = run_peer(bin, &out, cfg, ompl, args) {
                     peers.push((p.name.clone(), planner.clone(), v));
                 } else {
-                    eprintln!("piano-bench: the OMPL harness failed on {} with {ompl}", p.name);
+                    eprintln!(
+                        "piano-bench: the OMPL harness failed on {} with {ompl}",
+                        p.name
+                    );
                 }
             }
         }
@@ -327,7 +353,8 @@ pub fn run(args: &BenchArgs) -> Result<(), String> {
             r.exact,
             r.time,
             r.cpu_time,
-            r.first_solution.map_or(String::new(), |v| format!("{v:.6}")),
+            r.first_solution
+                .map_or(String::new(), |v| format!("{v:.6}")),
             r.goal_distance.map_or(String::new(), |v| format!("{v:.6}")),
             r.duration.map_or(String::new(), |v| format!("{v:.6}")),
             r.steps.map_or(String::new(), |v| v.to_string()),
@@ -367,7 +394,9 @@ pub fn run(args: &BenchArgs) -> Result<(), String> {
         for planner in &planners {
             let rs: Vec<&Run> = runs
                 .iter()
-                .filter(|r| r.problem == p.name && canonical_name(&r.planner) == Some(planner.as_str()))
+                .filter(|r| {
+                    r.problem == p.name && canonical_name(&r.planner) == Some(planner.as_str())
+                })
                 .collect();
             if rs.is_empty() {
                 continue;
@@ -376,15 +405,32 @@ pub fn run(args: &BenchArgs) -> Result<(), String> {
             let ok = rs.iter().filter(|r| r.exact).count();
             let first: Vec<Real> = rs
                 .iter()
-                .map(|r| if r.exact { r.first_solution.unwrap_or(r.time) } else { args.time_limit })
+                .map(|r| {
+                    if r.exact {
+                        r.first_solution.unwrap_or(r.time)
+                    } else {
+                        args.time_limit
+                    }
+                })
                 .collect();
             let gd: Vec<Real> = rs.iter().filter_map(|r| r.goal_distance).collect();
-            let dur: Vec<Real> = rs.iter().filter(|r| r.exact).filter_map(|r| r.duration).collect();
-            let ch: Vec<Real> = rs.iter().filter(|r| r.exact).filter_map(|r| r.chord).collect();
+            let dur: Vec<Real> = rs
+                .iter()
+                .filter(|r| r.exact)
+                .filter_map(|r| r.duration)
+                .collect();
+            let ch: Vec<Real> = rs
+                .iter()
+                .filter(|r| r.exact)
+                .filter_map(|r| r.chord)
+                .collect();
             let states: Vec<Real> = rs.iter().map(|r| r.graph_states as Real).collect();
             let valid = rs.iter().filter(|r| r.replay_valid == Some(true)).count();
             let with_traj = rs.iter().filter(|r| r.replay_valid.is_some()).count();
-            let peer_valid = rs.iter().filter(|r| r.peer_replay_valid == Some(true)).count();
+            let peer_valid = rs
+                .iter()
+                .filter(|r| r.peer_replay_valid == Some(true))
+                .count();
             let peer_checked = rs.iter().filter(|r| r.peer_replay_valid.is_some()).count();
             let peer = peers
                 .iter()

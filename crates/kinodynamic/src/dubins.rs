@@ -81,6 +81,9 @@ impl DubinsWord {
 /// full turn, which rounding produces near degenerate configurations, count as zero.
 const EPS: Real = 1e-8;
 
+/// Normalised lengths closer than this are a tie in [`shortest`] (the earlier word wins).
+pub const TIE: Real = 1e-9;
+
 /// Below this distance between the circle centres of LSL/RSR the two circles coincide.
 const DEGENERATE: Real = 1e-6;
 
@@ -96,7 +99,11 @@ pub(crate) fn mod2pi(x: Real) -> Real {
 /// negative).
 #[inline]
 fn sqrt_tol(x: Real) -> Option<Real> {
-    if x < -EPS { None } else { Some(x.max(0.0).sqrt()) }
+    if x < -EPS {
+        None
+    } else {
+        Some(x.max(0.0).sqrt())
+    }
 }
 
 /// The normalised lengths `(t, p, q)` of one word from `(0, 0, α)` to `(d, 0, β)` with unit
@@ -224,8 +231,12 @@ pub(crate) fn advance(q: &Se2, piece: Piece, l: Real, rho: Real) -> Se2 {
     }
 }
 
-/// The shortest Dubins path from `from` to `to` with turning radius `rho` (ties go to the
-/// word listed first in [`DubinsWord::ALL`]).
+/// The shortest Dubins path from `from` to `to` with turning radius `rho`.
+///
+/// Ties go to the word listed first in [`DubinsWord::ALL`]; lengths within [`TIE`] of each
+/// other count as tied. Without that margin the word would be decided by rounding where
+/// several words describe one path (a right U-turn is RSR with empty S and last R pieces,
+/// but also LSR with empty L and S pieces).
 ///
 /// # Complexity
 /// Six closed-form evaluations.
@@ -239,7 +250,7 @@ pub fn shortest(from: &Se2, to: &Se2, rho: Real) -> DubinsPath {
     for w in DubinsWord::ALL {
         if let Some(l) = word(w, alpha, beta, d) {
             let total = l[0] + l[1] + l[2];
-            if best.is_none_or(|b| total < b.2) {
+            if best.is_none_or(|b| total < b.2 - TIE) {
                 best = Some((w, l, total));
             }
         }
@@ -389,8 +400,8 @@ impl StateSpace for DubinsSpace {
 mod tests {
     use super::*;
     use piano_cspace::seeded_rng;
-    use std::f64::consts::PI;
     use rand::RngExt;
+    use std::f64::consts::PI;
 
     fn close(a: &Se2, b: &Se2) -> bool {
         (a.x - b.x).abs() < 1e-7
@@ -403,8 +414,16 @@ mod tests {
         let mut rng = seeded_rng(11);
         let mut counts = [0usize; 6];
         for _ in 0..4000 {
-            let a = Se2::new(rng.random_range(-5.0..5.0), rng.random_range(-5.0..5.0), rng.random_range(-PI..PI));
-            let b = Se2::new(rng.random_range(-5.0..5.0), rng.random_range(-5.0..5.0), rng.random_range(-PI..PI));
+            let a = Se2::new(
+                rng.random_range(-5.0..5.0),
+                rng.random_range(-5.0..5.0),
+                rng.random_range(-PI..PI),
+            );
+            let b = Se2::new(
+                rng.random_range(-5.0..5.0),
+                rng.random_range(-5.0..5.0),
+                rng.random_range(-PI..PI),
+            );
             let rho = rng.random_range(0.3..2.0);
             let (dx, dy) = (b.x - a.x, b.y - a.y);
             let d = (dx * dx + dy * dy).sqrt() / rho;
@@ -412,12 +431,24 @@ mod tests {
             for (k, w) in DubinsWord::ALL.iter().enumerate() {
                 if let Some(lengths) = word(*w, mod2pi(a.theta - phi), mod2pi(b.theta - phi), d) {
                     counts[k] += 1;
-                    let p = DubinsPath { start: a, word: *w, lengths, rho };
-                    assert!(close(&p.end(), &b), "{w:?} from {a:?} to {b:?}: ends at {:?}", p.end());
+                    let p = DubinsPath {
+                        start: a,
+                        word: *w,
+                        lengths,
+                        rho,
+                    };
+                    assert!(
+                        close(&p.end(), &b),
+                        "{w:?} from {a:?} to {b:?}: ends at {:?}",
+                        p.end()
+                    );
                 }
             }
         }
-        assert!(counts.iter().all(|&c| c > 100), "every word occurs: {counts:?}");
+        assert!(
+            counts.iter().all(|&c| c > 100),
+            "every word occurs: {counts:?}"
+        );
     }
 
     #[test]
@@ -432,7 +463,11 @@ mod tests {
         // A U-turn to the right: ρπ.
         let p = shortest(&o, &Se2::new(0.0, -2.0 * rho, PI), rho);
         assert!((p.length() - rho * PI).abs() < 1e-9, "{p:?}");
-        assert_eq!(p.word.pieces()[0], Piece::R);
+        assert_eq!(p.word, DubinsWord::RSR, "{p:?}");
+        // Halfway it is ρ to the right of the start (x = ρ, y = −ρ), heading down: the
+        // turn goes right, whatever the word is called.
+        let mid = p.sample(0.5 * p.length());
+        assert!(close(&mid, &Se2::new(rho, -rho, -PI / 2.0)), "{mid:?}");
         // Back to the start pose: nothing to do.
         assert!(shortest(&o, &o, rho).length() < 1e-9);
         // A state just behind the start: a full loop is needed (2πρ plus the gap).

@@ -212,10 +212,7 @@ impl<Sys: ControlSystem> KinoPlanner<Sys> for Kpiece<Sys> {
         let sys = &*problem.system;
         let bounds = sys.control_bounds();
         let prop = problem.propagator();
-        let (min_steps, max_steps) = (
-            problem.propagation.min_steps,
-            problem.propagation.max_steps,
-        );
+        let (min_steps, max_steps) = (problem.propagation.min_steps, problem.propagation.max_steps);
         let (low, high) = position_box(sys, problem);
         let split = p.cells_per_axis.max(1) as Real;
         let mut grid = Grid {
@@ -277,12 +274,15 @@ impl<Sys: ControlSystem> KinoPlanner<Sys> for Kpiece<Sys> {
         while !termination.should_stop() {
             iteration += 1;
             // Choose the motion to expand and its cell.
-            let (mut existing, ecell) = if !close.is_empty() && rng.random::<Real>() < p.goal_bias
-            {
+            let (mut existing, ecell) = if !close.is_empty() && rng.random::<Real>() < p.goal_bias {
                 let (d_best, cell, motion) = close.remove(0);
                 // Put it back further down the list so that it is not chosen again at once.
                 let d_worst = close.last().map_or(d_best, |c| c.0);
-                insert_close(&mut close, p.max_close_samples, (0.5 * (d_best + d_worst), cell, motion));
+                insert_close(
+                    &mut close,
+                    p.max_close_samples,
+                    (0.5 * (d_best + d_worst), cell, motion),
+                );
                 (motion, cell)
             } else {
                 let frac_ext = grid.exterior as Real / grid.cells.len() as Real;

@@ -193,10 +193,8 @@ impl PlanarGrid {
                 }
             }
             // Everything not yet visited lies outside the square of rings 0..=r.
-            let covers_all = i0 <= 0
-                && j0 <= 0
-                && i1 >= self.nx as isize - 1
-                && j1 >= self.ny as isize - 1;
+            let covers_all =
+                i0 <= 0 && j0 <= 0 && i1 >= self.nx as isize - 1 && j1 >= self.ny as isize - 1;
             if covers_all {
                 break;
             }

@@ -182,8 +182,7 @@ pub fn replay<Sys: ControlSystem>(
         if !bounds.contains(&seg.control) {
             report.controls_out_of_bounds += 1;
         }
-        if seg.steps < problem.propagation.min_steps || seg.steps > problem.propagation.max_steps
-        {
+        if seg.steps < problem.propagation.min_steps || seg.steps > problem.propagation.max_steps {
             report.durations_out_of_range += 1;
         }
         for _ in 0..seg.steps {

@@ -18,7 +18,7 @@
 //! whole substeps: it steps while `i·h + h − Δ ≤ ε` (machine epsilon), so a step of
 //! `Δ = 1.5713…` integrates 157 substeps (1.57 time units), not `Δ`.
 //! [`Propagation::substeps`] counts them the same way. After the step the state is
-//! normalised by [`ControlSystem::from_vector`] (θ wrapped); no wrapping happens inside.
+//! normalised by [`ControlSystem::state_from_vector`] (θ wrapped); no wrapping happens inside.
 
 use crate::system::ControlSystem;
 use piano_cspace::validity::SpaceInformation;
@@ -158,7 +158,7 @@ impl<'a, Sys: ControlSystem> Propagator<'a, Sys> {
     pub fn step(&self, state: &StateOf<Sys>, u: &Sys::Control) -> StateOf<Sys> {
         let mut x = self.system.to_vector(state);
         self.integrate(&mut x, u, self.substeps);
-        self.system.from_vector(&x)
+        self.system.state_from_vector(&x)
     }
 
     /// `steps` propagation steps from `state` (no validity checks).
@@ -215,10 +215,10 @@ impl<'a, Sys: ControlSystem> Propagator<'a, Sys> {
                 self.integrate(&mut x, u, target - done);
                 done = target;
                 if j < per_step {
-                    out.push(self.system.from_vector(&x));
+                    out.push(self.system.state_from_vector(&x));
                 }
             }
-            s = self.system.from_vector(&x);
+            s = self.system.state_from_vector(&x);
             out.push(s.clone());
         }
         out

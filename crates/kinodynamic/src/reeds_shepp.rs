@@ -226,9 +226,8 @@ fn lp_rm_s_lm_rp(x: Real, y: Real, phi: Real) -> Option<Word> {
     }
     let t = m(((4.0 - u) * xi - 2.0 * eta).atan2(-2.0 * xi + (u - 4.0) * eta));
     let v = m(t - phi);
-    (t >= -ZERO && v >= -ZERO).then(|| {
-        Word::new(&[(L, t), (R, -FRAC_PI_2), (S, u), (L, -FRAC_PI_2), (R, v)])
-    })
+    (t >= -ZERO && v >= -ZERO)
+        .then(|| Word::new(&[(L, t), (R, -FRAC_PI_2), (S, u), (L, -FRAC_PI_2), (R, v)]))
 }
 
 type Family = fn(Real, Real, Real) -> Option<Word>;
@@ -453,12 +452,29 @@ mod tests {
         let mut rng = seeded_rng(5);
         let mut seen = std::collections::HashSet::new();
         for _ in 0..3000 {
-            let (x, y, phi) = (rng.random_range(-6.0..6.0), rng.random_range(-6.0..6.0), rng.random_range(-PI..PI));
+            let (x, y, phi) = (
+                rng.random_range(-6.0..6.0),
+                rng.random_range(-6.0..6.0),
+                rng.random_range(-PI..PI),
+            );
             let goal = Se2::new(x, y, phi);
             candidates(x, y, phi, |w| {
-                let p = ReedsSheppPath { start: Se2::new(0.0, 0.0, 0.0), word: w, rho: 1.0 };
-                assert!(close(&p.end(), &goal), "{w:?} to {goal:?} ends at {:?}", p.end());
-                seen.insert(w.pieces().iter().map(|p| (p.0, p.1 >= 0.0)).collect::<Vec<_>>());
+                let p = ReedsSheppPath {
+                    start: Se2::new(0.0, 0.0, 0.0),
+                    word: w,
+                    rho: 1.0,
+                };
+                assert!(
+                    close(&p.end(), &goal),
+                    "{w:?} to {goal:?} ends at {:?}",
+                    p.end()
+                );
+                seen.insert(
+                    w.pieces()
+                        .iter()
+                        .map(|p| (p.0, p.1 >= 0.0))
+                        .collect::<Vec<_>>(),
+                );
             });
         }
         assert!(seen.len() >= 40, "{} distinct signed words", seen.len());
@@ -469,9 +485,15 @@ mod tests {
         let o = Se2::new(0.0, 0.0, 0.0);
         let rho = 1.5;
         assert!((shortest(&o, &Se2::new(-4.0, 0.0, 0.0), rho).length() - 4.0).abs() < 1e-9);
-        assert!((shortest(&o, &Se2::new(rho, rho, PI / 2.0), rho).length() - rho * PI / 2.0).abs() < 1e-9);
+        assert!(
+            (shortest(&o, &Se2::new(rho, rho, PI / 2.0), rho).length() - rho * PI / 2.0).abs()
+                < 1e-9
+        );
         // Backing into the same quarter circle: (ρ, −ρ) reversed... the mirror case.
-        assert!((shortest(&o, &Se2::new(-rho, rho, -PI / 2.0), rho).length() - rho * PI / 2.0).abs() < 1e-9);
+        assert!(
+            (shortest(&o, &Se2::new(-rho, rho, -PI / 2.0), rho).length() - rho * PI / 2.0).abs()
+                < 1e-9
+        );
         assert!(shortest(&o, &o, rho).length() < 1e-9);
     }
 }

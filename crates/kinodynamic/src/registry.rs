@@ -46,7 +46,9 @@ fn number(planner: &str, key: &str, value: &str) -> Result<Real, String> {
         .parse::<Real>()
         .ok()
         .filter(|x| x.is_finite())
-        .ok_or_else(|| format!("planner {planner}: parameter {key} must be a number, got {value:?}"))
+        .ok_or_else(|| {
+            format!("planner {planner}: parameter {key} must be a number, got {value:?}")
+        })
 }
 
 fn unknown(planner: &str, key: &str, known: &[&str]) -> String {
@@ -79,7 +81,9 @@ pub fn make_planner<Sys: ControlSystem>(
                     "controls_tried" | "m" => {
                         let x = number(canonical, k, v)?;
                         if !(x >= 1.0 && x.fract() == 0.0) {
-                            return Err(format!("planner {canonical}: {k} must be a whole number ≥ 1, got {v}"));
+                            return Err(format!(
+                                "planner {canonical}: {k} must be a whole number ≥ 1, got {v}"
+                            ));
                         }
                         m = x as u32;
                     }
@@ -107,7 +111,14 @@ pub fn make_planner<Sys: ControlSystem>(
                         return Err(unknown(
                             canonical,
                             k,
-                            &["goal_bias", "border_fraction", "good_score_factor", "bad_score_factor", "max_close_samples", "cells_per_axis"],
+                            &[
+                                "goal_bias",
+                                "border_fraction",
+                                "good_score_factor",
+                                "bad_score_factor",
+                                "max_close_samples",
+                                "cells_per_axis",
+                            ],
                         ));
                     }
                 }
@@ -125,10 +136,20 @@ pub fn make_planner<Sys: ControlSystem>(
                         p.cost = match v.as_str() {
                             "duration" => SstCost::Duration,
                             "distance" => SstCost::Distance,
-                            _ => return Err(format!("planner sst: cost must be duration or distance, got {v:?}")),
+                            _ => {
+                                return Err(format!(
+                                    "planner sst: cost must be duration or distance, got {v:?}"
+                                ));
+                            }
                         }
                     }
-                    _ => return Err(unknown(canonical, k, &["goal_bias", "selection_radius", "pruning_radius", "cost"])),
+                    _ => {
+                        return Err(unknown(
+                            canonical,
+                            k,
+                            &["goal_bias", "selection_radius", "pruning_radius", "cost"],
+                        ));
+                    }
                 }
             }
             Ok(Box::new(Sst::<Sys>::new(p)))

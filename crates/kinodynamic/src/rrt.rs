@@ -114,10 +114,7 @@ impl<Sys: ControlSystem> KinoPlanner<Sys> for KinoRrt<Sys> {
         let space = problem.si.space();
         let bounds = sys.control_bounds();
         let prop = problem.propagator();
-        let (min_steps, max_steps) = (
-            problem.propagation.min_steps,
-            problem.propagation.max_steps,
-        );
+        let (min_steps, max_steps) = (problem.propagation.min_steps, problem.propagation.max_steps);
         let m = match self.params.extension {
             Extension::RandomControl => 1,
             Extension::BestOfM(m) => m.max(1),
@@ -135,7 +132,12 @@ impl<Sys: ControlSystem> KinoPlanner<Sys> for KinoRrt<Sys> {
             partial: None,
         };
         if problem.reaches(d0) {
-            return self.finish(PlannerStatus::ExactSolution, closest, termination, Some(0.0));
+            return self.finish(
+                PlannerStatus::ExactSolution,
+                closest,
+                termination,
+                Some(0.0),
+            );
         }
         let mut buf = Vec::with_capacity(max_steps as usize);
         let mut best_buf = Vec::with_capacity(max_steps as usize);

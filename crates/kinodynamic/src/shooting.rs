@@ -80,13 +80,17 @@ pub struct ShootingSolution<C> {
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum ShootingError {
     /// The Jacobian lost rank: the controls cannot move the end state in some direction.
-    #[error("the Jacobian is singular at iteration {iteration}: the controls cannot move the end state in some direction (a car at zero speed cannot steer)")]
+    #[error(
+        "the Jacobian is singular at iteration {iteration}: the controls cannot move the end state in some direction (a car at zero speed cannot steer)"
+    )]
     Singular {
         /// The iteration.
         iteration: usize,
     },
     /// The residual stopped decreasing.
-    #[error("no convergence after {iterations} iterations: the residual stays at {residual:.3e} (the goal may be out of reach for this horizon and these control bounds)")]
+    #[error(
+        "no convergence after {iterations} iterations: the residual stays at {residual:.3e} (the goal may be out of reach for this horizon and these control bounds)"
+    )]
     NotConverged {
         /// Iterations done.
         iterations: usize,
@@ -114,7 +118,7 @@ fn end_state<Sys: ControlSystem>(
             rk4_substep(sys, &mut x, &u, h);
         }
     }
-    sys.from_vector(&x)
+    sys.state_from_vector(&x)
 }
 
 fn residual<Sys: ControlSystem>(
@@ -138,7 +142,8 @@ fn norm(v: &[Real]) -> Real {
 fn solve(mut a: Vec<Real>, mut b: Vec<Real>, n: usize) -> Option<Vec<Real>> {
     let scale = a.iter().fold(0.0_f64, |s, x| s.max(x.abs())).max(1e-300);
     for col in 0..n {
-        let piv = (col..n).max_by(|&i, &j| a[i * n + col].abs().total_cmp(&a[j * n + col].abs()))?;
+        let piv =
+            (col..n).max_by(|&i, &j| a[i * n + col].abs().total_cmp(&a[j * n + col].abs()))?;
         if a[piv * n + col].abs() < 1e-9 * scale {
             return None;
         }
@@ -209,7 +214,11 @@ pub fn shoot<Sys: ControlSystem>(
             .flat_map(|_| {
                 (0..m).map(|i| {
                     let c = 0.5 * (lo[i] + hi[i]);
-                    if i == 0 { c + 0.25 * (hi[i] - lo[i]) } else { c }
+                    if i == 0 {
+                        c + 0.25 * (hi[i] - lo[i])
+                    } else {
+                        c
+                    }
                 })
             })
             .collect(),
@@ -242,7 +251,9 @@ pub fn shoot<Sys: ControlSystem>(
         let mut jjt = vec![0.0; n * n];
         for i in 0..n {
             for j in 0..n {
-                jjt[i * n + j] = (0..cols).map(|c| jac[i * cols + c] * jac[j * cols + c]).sum();
+                jjt[i * n + j] = (0..cols)
+                    .map(|c| jac[i * cols + c] * jac[j * cols + c])
+                    .sum();
             }
         }
         let trace: Real = (0..n).map(|i| jjt[i * n + i]).sum();
@@ -323,7 +334,7 @@ pub fn integrate_solution<Sys: ControlSystem>(
             rk4_substep(system, &mut x, u, h);
         }
     }
-    system.from_vector(&x)
+    system.state_from_vector(&x)
 }
 
 #[cfg(test)]
@@ -340,16 +351,31 @@ mod tests {
     fn reaches_reachable_poses_exactly() {
         let car = car();
         let p = ShootingParams::default();
-        for goal in [Se2::new(3.0, 1.0, 0.5), Se2::new(4.0, -2.0, -0.8), Se2::new(2.0, 0.0, 0.0), Se2::new(3.0, 2.5, 1.6)] {
-            let s = shoot(&car, &Se2::new(0.0, 0.0, 0.0), &goal, &p).unwrap_or_else(|e| panic!("{goal:?}: {e}"));
+        for goal in [
+            Se2::new(3.0, 1.0, 0.5),
+            Se2::new(4.0, -2.0, -0.8),
+            Se2::new(2.0, 0.0, 0.0),
+            Se2::new(3.0, 2.5, 1.6),
+        ] {
+            let s = shoot(&car, &Se2::new(0.0, 0.0, 0.0), &goal, &p)
+                .unwrap_or_else(|e| panic!("{goal:?}: {e}"));
             let end = integrate_solution(&car, &Se2::new(0.0, 0.0, 0.0), &s, p.substeps);
-            assert!(car.space().distance(&end, &goal) < 1e-6, "{goal:?}: ends at {end:?}");
+            assert!(
+                car.space().distance(&end, &goal) < 1e-6,
+                "{goal:?}: ends at {end:?}"
+            );
             assert!(s.controls.iter().all(|u| car.control_bounds().contains(u)));
         }
         // The double integrator: from rest to a moving state.
         let di = DoubleIntegrator::new([-10.0; 2], [10.0; 2], 3.0, 2.0, 0.5).unwrap();
         let goal = ([2.0, 1.0], [0.5, -0.5]);
-        let s = shoot(&di, &([0.0, 0.0], [0.0, 0.0]), &goal, &ShootingParams { duration: 3.0, ..p }).unwrap();
+        let s = shoot(
+            &di,
+            &([0.0, 0.0], [0.0, 0.0]),
+            &goal,
+            &ShootingParams { duration: 3.0, ..p },
+        )
+        .unwrap();
         let end = integrate_solution(&di, &([0.0, 0.0], [0.0, 0.0]), &s, 40);
         assert!(di.space().distance(&end, &goal) < 1e-6);
     }
@@ -358,13 +384,40 @@ mod tests {
     fn failure_cases_are_reported() {
         let car = car();
         // Out of reach: 30 units in 4 s at 2 units/s.
-        let far = shoot(&car, &Se2::new(0.0, 0.0, 0.0), &Se2::new(19.0, 19.0, 0.0), &ShootingParams::default());
-        assert!(matches!(far, Err(ShootingError::NotConverged { .. })), "{far:?}");
+        let far = shoot(
+            &car,
+            &Se2::new(0.0, 0.0, 0.0),
+            &Se2::new(19.0, 19.0, 0.0),
+            &ShootingParams::default(),
+        );
+        assert!(
+            matches!(far, Err(ShootingError::NotConverged { .. })),
+            "{far:?}"
+        );
         // Zero speed: steering has no effect, the Jacobian is singular.
-        let zero = ShootingParams { initial: Some(vec![vec![0.0, 0.0]; 3]), ..ShootingParams::default() };
-        let stuck = shoot(&car, &Se2::new(0.0, 0.0, 0.0), &Se2::new(2.0, 1.0, 0.3), &zero);
-        assert!(matches!(stuck, Err(ShootingError::Singular { iteration: 0 })), "{stuck:?}");
-        let bad = shoot(&car, &Se2::new(0.0, 0.0, 0.0), &Se2::new(2.0, 1.0, 0.3), &ShootingParams { segments: 0, ..ShootingParams::default() });
+        let zero = ShootingParams {
+            initial: Some(vec![vec![0.0, 0.0]; 3]),
+            ..ShootingParams::default()
+        };
+        let stuck = shoot(
+            &car,
+            &Se2::new(0.0, 0.0, 0.0),
+            &Se2::new(2.0, 1.0, 0.3),
+            &zero,
+        );
+        assert!(
+            matches!(stuck, Err(ShootingError::Singular { iteration: 0 })),
+            "{stuck:?}"
+        );
+        let bad = shoot(
+            &car,
+            &Se2::new(0.0, 0.0, 0.0),
+            &Se2::new(2.0, 1.0, 0.3),
+            &ShootingParams {
+                segments: 0,
+                ..ShootingParams::default()
+            },
+        );
         assert!(matches!(bad, Err(ShootingError::InvalidParameters(_))));
     }
 }

@@ -54,7 +54,9 @@ struct PropagationDoc {
 }
 
 #[derive(Debug, Deserialize)]
-#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+// Externally tagged (the reader moves `type` into the tag): an internally tagged enum
+// buffers its content, and the path of an error inside a variant would be lost.
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
 enum SystemDoc {
     KinematicCar {
         #[serde(default)]
@@ -157,7 +159,10 @@ fn bounds_of(file: &str, field: &str, b: &BoxDoc) -> Result<ControlBounds<[Real;
             return Err(spec_err(
                 file,
                 field,
-                format!("min[{i}] = {} must be finite and at most max[{i}] = {}", b.min[i], b.max[i]),
+                format!(
+                    "min[{i}] = {} must be finite and at most max[{i}] = {}",
+                    b.min[i], b.max[i]
+                ),
             ));
         }
     }
@@ -171,7 +176,11 @@ fn positive(file: &str, field: &str, v: Real) -> Result<Real, KinoError> {
     if v.is_finite() && v > 0.0 {
         Ok(v)
     } else {
-        Err(spec_err(file, field, format!("must be a positive number, got {v}")))
+        Err(spec_err(
+            file,
+            field,
+            format!("must be a positive number, got {v}"),
+        ))
     }
 }
 
@@ -181,17 +190,38 @@ pub fn problem_from_scene(scene: &Scene) -> Result<Option<AnyProblem>, KinoError
         return Ok(None);
     };
     let file = scene.source.as_str();
-    let doc: SystemDoc = serde_path_to_error::deserialize(value.clone()).map_err(|e| {
+    let mut body = value.clone();
+    let kind = match body.as_object_mut().map(|o| o.remove("type")) {
+        None => {
+            return Err(spec_err(
+                file,
+                "system",
+                "expected an object with a \"type\"",
+            ));
+        }
+        Some(None) => return Err(spec_err(file, "system.type", "missing")),
+        Some(Some(serde_json::Value::String(kind))) => kind,
+        Some(Some(other)) => {
+            return Err(spec_err(
+                file,
+                "system.type",
+                format!("expected a string, got {other}"),
+            ));
+        }
+    };
+    let tagged = serde_json::Value::Object([(kind.clone(), body)].into_iter().collect());
+    let doc: SystemDoc = serde_path_to_error::deserialize(tagged).map_err(|e| {
         let path = e.path().to_string();
-        let field = if path.is_empty() || path == "." {
-            "system".to_string()
-        } else {
-            format!("system.{path}")
+        // The first segment is the variant, i.e. the `type`.
+        let field = match path.split_once('.') {
+            Some((_, rest)) if !rest.is_empty() => format!("system.{rest}"),
+            None if path == kind => "system".to_string(),
+            _ => "system.type".to_string(),
         };
         spec_err(file, &field, e.inner().to_string())
     })?;
     let tolerance = scene.goal_tolerance;
-    if !(tolerance > 0.0) {
+    if tolerance.is_nan() || tolerance <= 0.0 {
         return Err(spec_err(
             file,
             "goal_tolerance",
@@ -212,7 +242,9 @@ pub fn problem_from_scene(scene: &Scene) -> Result<Option<AnyProblem>, KinoError
         match (&scene.kind, &scene.robot) {
             (SpaceKind::SE2, Robot::Polygon(r)) => Ok(Arc::new(r.clone())),
             (SpaceKind::SE2, Robot::Mesh(r)) => Ok(Arc::new(r.clone())),
-            _ => Err(wrong("a car or unicycle needs space SE2 with a polygon or mesh robot")),
+            _ => Err(wrong(
+                "a car or unicycle needs space SE2 with a polygon or mesh robot",
+            )),
         }
     };
     let pose = |v: &[Real]| Se2::new(v[0], v[1], v[2]);
@@ -225,11 +257,20 @@ pub fn problem_from_scene(scene: &Scene) -> Result<Option<AnyProblem>, KinoError
             let space = se2_space()?;
             let wheelbase = positive(file, "system.wheelbase", wheelbase.unwrap_or(1.0))?;
             let b = bounds_of(file, "system.controls", &controls)?;
-            let car = KinematicCar::with_bounds(space.clone(), wheelbase, b)
-                .map_err(|e| spec_err(file, "system.controls", format!("{e} (steering must stay within ±π/2)")))?;
+            let car = KinematicCar::with_bounds(space.clone(), wheelbase, b).map_err(|e| {
+                spec_err(
+                    file,
+                    "system.controls",
+                    format!("{e} (steering must stay within ±π/2)"),
+                )
+            })?;
             AnyProblem::KinematicCar(KinoProblem {
                 system: Arc::new(car),
-                si: Arc::new(SpaceInformation::with_resolution(space, se2_checker()?, resolution)),
+                si: Arc::new(SpaceInformation::with_resolution(
+                    space,
+                    se2_checker()?,
+                    resolution,
+                )),
                 propagation: propagation_of(file, &propagation)?,
                 start: pose(&scene.start),
                 goal: pose(&scene.goal),
@@ -246,7 +287,11 @@ pub fn problem_from_scene(scene: &Scene) -> Result<Option<AnyProblem>, KinoError
                 .map_err(|e| spec_err(file, "system.controls", e.to_string()))?;
             AnyProblem::Unicycle(KinoProblem {
                 system: Arc::new(uni),
-                si: Arc::new(SpaceInformation::with_resolution(space, se2_checker()?, resolution)),
+                si: Arc::new(SpaceInformation::with_resolution(
+                    space,
+                    se2_checker()?,
+                    resolution,
+                )),
                 propagation: propagation_of(file, &propagation)?,
                 start: pose(&scene.start),
                 goal: pose(&scene.goal),
@@ -271,7 +316,11 @@ pub fn problem_from_scene(scene: &Scene) -> Result<Option<AnyProblem>, KinoError
             if max_steer >= std::f64::consts::FRAC_PI_2 {
                 return Err(spec_err(file, "system.max_steer", "must be below π/2"));
             }
-            let weight = positive(file, "system.velocity_weight", velocity_weight.unwrap_or(0.3))?;
+            let weight = positive(
+                file,
+                "system.velocity_weight",
+                velocity_weight.unwrap_or(0.3),
+            )?;
             let space = DynamicCar::space_with(
                 [scene.bounds_min[0], scene.bounds_min[1]],
                 [scene.bounds_max[0], scene.bounds_max[1]],
@@ -288,7 +337,9 @@ pub fn problem_from_scene(scene: &Scene) -> Result<Option<AnyProblem>, KinoError
             let checker = Arc::new(move |s: &(Se2, [Real; 2])| body.is_valid(&s.0));
             AnyProblem::DynamicCar(KinoProblem {
                 system: Arc::new(car),
-                si: Arc::new(SpaceInformation::with_resolution(space, checker, resolution)),
+                si: Arc::new(SpaceInformation::with_resolution(
+                    space, checker, resolution,
+                )),
                 propagation: propagation_of(file, &propagation)?,
                 start: (pose(&scene.start), start_velocity.unwrap_or([0.0; 2])),
                 goal: (pose(&scene.goal), goal_velocity.unwrap_or([0.0; 2])),
@@ -306,10 +357,18 @@ pub fn problem_from_scene(scene: &Scene) -> Result<Option<AnyProblem>, KinoError
             let body: Arc<dyn StateValidityChecker<[Real; 2]>> = match (&scene.kind, &scene.robot) {
                 (SpaceKind::R2, Robot::Point(r)) => Arc::new(r.clone()),
                 (SpaceKind::R2, Robot::Disc(r)) => Arc::new(r.clone()),
-                _ => return Err(wrong("a double integrator needs space R2 with a point or disc robot")),
+                _ => {
+                    return Err(wrong(
+                        "a double integrator needs space R2 with a point or disc robot",
+                    ));
+                }
             };
             let max_speed = positive(file, "system.max_speed", max_speed)?;
-            let weight = positive(file, "system.velocity_weight", velocity_weight.unwrap_or(0.5))?;
+            let weight = positive(
+                file,
+                "system.velocity_weight",
+                velocity_weight.unwrap_or(0.5),
+            )?;
             let b = bounds_of(file, "system.controls", &controls)?;
             let accel = b.high[0].abs().max(b.low[0].abs());
             let mut di = DoubleIntegrator::new(
@@ -325,10 +384,18 @@ pub fn problem_from_scene(scene: &Scene) -> Result<Option<AnyProblem>, KinoError
             let checker = Arc::new(move |s: &([Real; 2], [Real; 2])| body.is_valid(&s.0));
             AnyProblem::DoubleIntegrator(KinoProblem {
                 system: Arc::new(di),
-                si: Arc::new(SpaceInformation::with_resolution(space, checker, resolution)),
+                si: Arc::new(SpaceInformation::with_resolution(
+                    space, checker, resolution,
+                )),
                 propagation: propagation_of(file, &propagation)?,
-                start: ([scene.start[0], scene.start[1]], start_velocity.unwrap_or([0.0; 2])),
-                goal: ([scene.goal[0], scene.goal[1]], goal_velocity.unwrap_or([0.0; 2])),
+                start: (
+                    [scene.start[0], scene.start[1]],
+                    start_velocity.unwrap_or([0.0; 2]),
+                ),
+                goal: (
+                    [scene.goal[0], scene.goal[1]],
+                    goal_velocity.unwrap_or([0.0; 2]),
+                ),
                 goal_tolerance: tolerance,
             })
         }

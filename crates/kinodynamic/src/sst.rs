@@ -30,7 +30,9 @@
 //! δ_s = 0.1 by default.
 
 use crate::nn::PlanarGrid;
-use crate::planner::{ControlTree, KinoOutcome, KinoPlanner, NO_PARENT, check_endpoints, sample_steps};
+use crate::planner::{
+    ControlTree, KinoOutcome, KinoPlanner, NO_PARENT, check_endpoints, sample_steps,
+};
 use crate::problem::{KinoProblem, Segment, Trajectory};
 use crate::propagate::StateOf;
 use crate::rrt::{position_box, xy};
@@ -192,10 +194,7 @@ impl<Sys: ControlSystem> KinoPlanner<Sys> for Sst<Sys> {
         let bounds = sys.control_bounds();
         let prop = problem.propagator();
         let step = problem.propagation.step;
-        let (min_steps, max_steps) = (
-            problem.propagation.min_steps,
-            problem.propagation.max_steps,
-        );
+        let (min_steps, max_steps) = (problem.propagation.min_steps, problem.propagation.max_steps);
         let (low, high) = position_box(sys, problem);
         let mut active = PlanarGrid::new(low, high);
         let mut witness_grid = PlanarGrid::new(low, high);
@@ -306,7 +305,8 @@ impl<Sys: ControlSystem> KinoPlanner<Sys> for Sst<Sys> {
                 if best.is_none() && d < approx_distance {
                     approx_distance = d;
                     approx = Some(Best {
-                        trajectory: self.trajectory(sel, Some((Segment { control: u, steps }, s.clone()))),
+                        trajectory: self
+                            .trajectory(sel, Some((Segment { control: u, steps }, s.clone()))),
                         cost: c_i,
                         goal_distance: d,
                     });
@@ -410,7 +410,8 @@ impl<Sys: ControlSystem> KinoPlanner<Sys> for Sst<Sys> {
             let n = &self.nodes[i];
             index[i] = tree.states.len();
             tree.states.push(n.state.clone());
-            tree.parents.push((n.parent != NO_PARENT).then(|| index[n.parent as usize]));
+            tree.parents
+                .push((n.parent != NO_PARENT).then(|| index[n.parent as usize]));
             tree.controls.push(n.control);
             tree.steps.push(n.steps);
         }

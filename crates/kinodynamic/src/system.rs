@@ -5,7 +5,7 @@
 //! pick the node to extend, the bounds a valid state must satisfy); its controls, a small
 //! fixed-size vector with box bounds ([`ControlBounds`]); and its dynamics on the
 //! "reals vector" of a state (`x y θ` for a car, `x y θ v φ` for the second-order car),
-//! which the integrators of [`crate::propagate`] step forward. [`ControlSystem::from_vector`]
+//! which the integrators of [`crate::propagate`] step forward. [`ControlSystem::state_from_vector`]
 //! turns an integrated vector back into a state and applies the system's normalisation
 //! (θ wrapped into `[−π, π)` exactly as OMPL's `SO2StateSpace::enforceBounds` does).
 
@@ -52,9 +52,10 @@ impl<C: RealArray> ControlBounds<C> {
 
     /// Whether `u` lies in the box (with a slack of `1e-12` per component).
     pub fn contains(&self, u: &C) -> bool {
-        u.as_ref().iter().enumerate().all(|(i, &x)| {
-            x >= self.low.as_ref()[i] - 1e-12 && x <= self.high.as_ref()[i] + 1e-12
-        })
+        u.as_ref()
+            .iter()
+            .enumerate()
+            .all(|(i, &x)| x >= self.low.as_ref()[i] - 1e-12 && x <= self.high.as_ref()[i] + 1e-12)
     }
 
     /// `u` clamped into the box.
@@ -70,7 +71,7 @@ impl<C: RealArray> ControlBounds<C> {
 /// A dynamical system `ẋ = f(x, u)` with its state space and bounded controls.
 ///
 /// # Contract
-/// * `to_vector` and `from_vector` are inverse up to the normalisation `from_vector`
+/// * `to_vector` and `state_from_vector` are inverse up to the normalisation `state_from_vector`
 ///   applies (angle wrapping); `derivative` works on the vector layout `to_vector` writes.
 /// * `pose(s)` is the planar pose of the robot body (for pictures and footprints); its
 ///   position part is a lower bound of the metric: `space().distance(a, b) ≥ ‖pose(a).xy −
@@ -100,7 +101,7 @@ pub trait ControlSystem: Send + Sync + 'static {
     fn to_vector(&self, state: &<Self::Space as StateSpace>::State) -> Self::Vector;
 
     /// The state of a vector of reals, normalised (angles wrapped as OMPL wraps them).
-    fn from_vector(&self, v: &Self::Vector) -> <Self::Space as StateSpace>::State;
+    fn state_from_vector(&self, v: &Self::Vector) -> <Self::Space as StateSpace>::State;
 
     /// The time derivative `f(x, u)`.
     fn derivative(&self, x: &Self::Vector, u: &Self::Control) -> Self::Vector;

@@ -128,7 +128,7 @@ impl ControlSystem for KinematicCar {
         [s.x, s.y, s.theta]
     }
     #[inline]
-    fn from_vector(&self, v: &[Real; 3]) -> Se2 {
+    fn state_from_vector(&self, v: &[Real; 3]) -> Se2 {
         Se2 {
             x: v[0],
             y: v[1],
@@ -233,7 +233,7 @@ impl ControlSystem for Unicycle {
         [s.x, s.y, s.theta]
     }
     #[inline]
-    fn from_vector(&self, v: &[Real; 3]) -> Se2 {
+    fn state_from_vector(&self, v: &[Real; 3]) -> Se2 {
         Se2 {
             x: v[0],
             y: v[1],
@@ -353,7 +353,7 @@ impl ControlSystem for DynamicCar {
         [s.0.x, s.0.y, s.0.theta, s.1[0], s.1[1]]
     }
     #[inline]
-    fn from_vector(&self, v: &[Real; 5]) -> (Se2, [Real; 2]) {
+    fn state_from_vector(&self, v: &[Real; 5]) -> (Se2, [Real; 2]) {
         (
             Se2 {
                 x: v[0],
@@ -480,7 +480,7 @@ impl ControlSystem for DoubleIntegrator {
         [s.0[0], s.0[1], s.1[0], s.1[1]]
     }
     #[inline]
-    fn from_vector(&self, v: &[Real; 4]) -> ([Real; 2], [Real; 2]) {
+    fn state_from_vector(&self, v: &[Real; 4]) -> ([Real; 2], [Real; 2]) {
         ([v[0], v[1]], [v[2], v[3]])
     }
     #[inline]
@@ -503,11 +503,7 @@ impl ControlSystem for DoubleIntegrator {
             theta: wrap_angle_ompl(theta),
         }
     }
-    fn state_error(
-        &self,
-        from: &([Real; 2], [Real; 2]),
-        to: &([Real; 2], [Real; 2]),
-    ) -> [Real; 4] {
+    fn state_error(&self, from: &([Real; 2], [Real; 2]), to: &([Real; 2], [Real; 2])) -> [Real; 4] {
         let (a, b) = (self.to_vector(from), self.to_vector(to));
         std::array::from_fn(|i| b[i] - a[i])
     }
@@ -528,7 +524,12 @@ mod tests {
     use super::*;
     use crate::system::rk4_substep;
 
-    fn generic<Sys: ControlSystem>(sys: &Sys, x: Sys::Vector, u: Sys::Control, n: usize) -> Sys::Vector {
+    fn generic<Sys: ControlSystem>(
+        sys: &Sys,
+        x: Sys::Vector,
+        u: Sys::Control,
+        n: usize,
+    ) -> Sys::Vector {
         let mut y = x;
         for _ in 0..n {
             rk4_substep(sys, &mut y, &u, 0.01);

@@ -18,7 +18,11 @@ fn read(name: &str) -> Recorded {
         .join(name);
     let text = std::fs::read_to_string(&path).unwrap();
     let nums = |s: &str| -> Vec<f64> { s.split_whitespace().map(|x| x.parse().unwrap()).collect() };
-    let mut r = Recorded { start: vec![], end: vec![], segments: vec![] };
+    let mut r = Recorded {
+        start: vec![],
+        end: vec![],
+        segments: vec![],
+    };
     for line in text.lines() {
         if let Some(rest) = line.strip_prefix("# start ") {
             r.start = nums(rest);
@@ -43,7 +47,11 @@ fn kinematic_car_matches_ompl_to_the_last_bit() {
     let prop = Propagation::ompl_default(car.space().maximum_extent());
     assert_eq!(prop.step, 1.5713428818783535);
     let p = Propagator::new(&car, prop);
-    let mut s = Se2 { x: r.start[0], y: r.start[1], theta: r.start[2] };
+    let mut s = Se2 {
+        x: r.start[0],
+        y: r.start[1],
+        theta: r.start[2],
+    };
     for (u, d) in &r.segments {
         assert!(car.control_bounds().contains(u));
         s = p.propagate(&s, u, steps(*d, prop.step));
@@ -58,7 +66,14 @@ fn dynamic_car_matches_ompl_to_the_last_bit() {
     let prop = Propagation::ompl_default(car.space().maximum_extent());
     assert_eq!(prop.step, 1.5781155921483332);
     let p = Propagator::new(&car, prop);
-    let mut s = (Se2 { x: r.start[0], y: r.start[1], theta: r.start[2] }, [r.start[3], r.start[4]]);
+    let mut s = (
+        Se2 {
+            x: r.start[0],
+            y: r.start[1],
+            theta: r.start[2],
+        },
+        [r.start[3], r.start[4]],
+    );
     for (u, d) in &r.segments {
         assert!(car.control_bounds().contains(u));
         s = p.propagate(&s, u, steps(*d, prop.step));

@@ -5,8 +5,8 @@
 use dubins_paths::f64::{DubinsPath as Oracle, PosRot};
 use piano_collision::scene::{Robot, Scene};
 use piano_cspace::conformance::check_space;
-use piano_cspace::validity::SpaceInformation;
 use piano_cspace::problem::PlanningProblem;
+use piano_cspace::validity::SpaceInformation;
 use piano_cspace::{Se2, StateSpace, seeded_rng};
 use piano_kinodynamic::{DubinsSpace, ReedsSheppSpace};
 use piano_sampling::{Planner, Rrt, RrtConnect, Termination};
@@ -15,7 +15,11 @@ use std::f64::consts::PI;
 use std::sync::Arc;
 
 fn random_pose(rng: &mut impl rand::Rng, r: f64) -> Se2 {
-    Se2::new(rng.random_range(-r..r), rng.random_range(-r..r), rng.random_range(-PI..PI))
+    Se2::new(
+        rng.random_range(-r..r),
+        rng.random_range(-r..r),
+        rng.random_range(-PI..PI),
+    )
 }
 
 #[test]
@@ -31,8 +35,13 @@ fn dubins_lengths_agree_with_an_independent_implementation() {
             rho,
         )
         .unwrap();
-        assert!((ours.length() - theirs.length()).abs() < 1e-6 * (1.0 + theirs.length()),
-            "{a:?} → {b:?}, ρ = {rho}: piano {} ({:?}), dubins_paths {}", ours.length(), ours.word, theirs.length());
+        assert!(
+            (ours.length() - theirs.length()).abs() < 1e-6 * (1.0 + theirs.length()),
+            "{a:?} → {b:?}, ρ = {rho}: piano {} ({:?}), dubins_paths {}",
+            ours.length(),
+            ours.word,
+            theirs.length()
+        );
         let end = ours.end();
         assert!((end.x - b.x).abs() < 1e-7 && (end.y - b.y).abs() < 1e-7);
     }
@@ -47,7 +56,12 @@ fn reeds_shepp_is_never_longer_than_dubins_and_is_symmetric() {
         let (a, b) = (random_pose(&mut rng, 6.0), random_pose(&mut rng, 6.0));
         let rs = piano_kinodynamic::reeds_shepp::shortest(&a, &b, rho);
         let du = piano_kinodynamic::dubins::shortest(&a, &b, rho);
-        assert!(rs.length() <= du.length() + 1e-9, "{a:?} → {b:?}: RS {} > Dubins {}", rs.length(), du.length());
+        assert!(
+            rs.length() <= du.length() + 1e-9,
+            "{a:?} → {b:?}: RS {} > Dubins {}",
+            rs.length(),
+            du.length()
+        );
         let back = piano_kinodynamic::reeds_shepp::shortest(&b, &a, rho);
         assert!((rs.length() - back.length()).abs() < 1e-7 * (1.0 + rs.length()));
         let euclid = ((a.x - b.x).powi(2) + (a.y - b.y).powi(2)).sqrt();
@@ -59,7 +73,10 @@ fn reeds_shepp_is_never_longer_than_dubins_and_is_symmetric() {
         }
     }
     // Reversing helps often.
-    assert!(shorter > 1000, "reverse gear shortened only {shorter} of 4000 paths");
+    assert!(
+        shorter > 1000,
+        "reverse gear shortened only {shorter} of 4000 paths"
+    );
 }
 
 #[test]
@@ -81,8 +98,16 @@ fn dubins_space_is_a_quasi_metric_and_otherwise_conforms() {
     let mut rng = seeded_rng(5);
     let mut geodesic_checks = 0;
     for _ in 0..2000 {
-        let (a, b, c) = (space.sample_uniform(&mut rng), space.sample_uniform(&mut rng), space.sample_uniform(&mut rng));
-        let (dab, dbc, dac) = (space.distance(&a, &b), space.distance(&b, &c), space.distance(&a, &c));
+        let (a, b, c) = (
+            space.sample_uniform(&mut rng),
+            space.sample_uniform(&mut rng),
+            space.sample_uniform(&mut rng),
+        );
+        let (dab, dbc, dac) = (
+            space.distance(&a, &b),
+            space.distance(&b, &c),
+            space.distance(&a, &c),
+        );
         assert!(dac <= dab + dbc + 1e-7);
         assert!(dab <= space.maximum_extent());
         let t = rng.random_range(0.0..1.0);
@@ -90,8 +115,15 @@ fn dubins_space_is_a_quasi_metric_and_otherwise_conforms() {
         // Geodesic where the path stays in the box (interpolation clamps into the bounds).
         if space.path(&a, &b).sample(t * dab) == x {
             let (dax, dxb) = (space.distance(&a, &x), space.distance(&x, &b));
-            assert!((dax - t * dab).abs() < 1e-6 * (1.0 + dab), "t = {t}, {a:?} → {b:?}: {dax} vs {}", t * dab);
-            assert!((dxb - (1.0 - t) * dab).abs() < 1e-6 * (1.0 + dab), "t = {t}, {a:?} → {b:?}");
+            assert!(
+                (dax - t * dab).abs() < 1e-6 * (1.0 + dab),
+                "t = {t}, {a:?} → {b:?}: {dax} vs {}",
+                t * dab
+            );
+            assert!(
+                (dxb - (1.0 - t) * dab).abs() < 1e-6 * (1.0 + dab),
+                "t = {t}, {a:?} → {b:?}"
+            );
             geodesic_checks += 1;
         }
         let near = space.sample_uniform_near(&a, 0.5, &mut rng);
@@ -102,17 +134,37 @@ fn dubins_space_is_a_quasi_metric_and_otherwise_conforms() {
 
 /// A polygon car in the parking lot, planned by geometric planners in a Dubins or
 /// Reeds–Shepp space; the path is re-checked along the car's curves at 10× resolution.
-fn plan_geometric<S: StateSpace<State = Se2> + Clone + 'static>(space: S, planner: &mut dyn Planner<S>) -> usize {
-    let path = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/kinodynamic/parking_lot.scene.json");
+fn plan_geometric<S: StateSpace<State = Se2> + Clone + 'static>(
+    space: S,
+    planner: &mut dyn Planner<S>,
+) -> usize {
+    let path = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../fixtures/kinodynamic/parking_lot.scene.json");
     let scene = Scene::load(&path).unwrap();
-    let Robot::Polygon(robot) = &scene.robot else { panic!() };
-    let si = Arc::new(SpaceInformation::new(space.clone(), Arc::new(robot.clone())));
-    let problem = PlanningProblem::new(si.clone(), Se2::new(3.0, 3.0, 0.0), Se2::new(14.0, 17.0, PI / 2.0));
+    let Robot::Polygon(robot) = &scene.robot else {
+        panic!()
+    };
+    let si = Arc::new(SpaceInformation::new(
+        space.clone(),
+        Arc::new(robot.clone()),
+    ));
+    let problem = PlanningProblem::new(
+        si.clone(),
+        Se2::new(3.0, 3.0, 0.0),
+        Se2::new(14.0, 17.0, PI / 2.0),
+    );
     let mut solved = 0;
     for seed in 1..=3 {
-        let outcome = planner.solve(&problem, &mut Termination::iterations(20_000), &mut seeded_rng(seed));
+        let outcome = planner.solve(
+            &problem,
+            &mut Termination::iterations(20_000),
+            &mut seeded_rng(seed),
+        );
         if let Some(p) = outcome.path.filter(|_| outcome.status.is_exact()) {
-            assert!(si.at_resolution(si.resolution() / 10.0).check_path(&p), "seed {seed}");
+            assert!(
+                si.at_resolution(si.resolution() / 10.0).check_path(&p),
+                "seed {seed}"
+            );
             assert!(space.distance(p.last().unwrap(), &Se2::new(14.0, 17.0, PI / 2.0)) < 1e-9);
             solved += 1;
         }

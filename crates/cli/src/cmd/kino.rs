@@ -11,7 +11,7 @@
 use crate::cmd::plan::{Args, status_text, termination_of};
 use crate::error::write_text;
 use crate::{CliError, Outcome};
-use piano_cli::draw::{DiscView, GOAL, PATH, PolygonView, SceneView, START, TREES, TopView};
+use piano_cli::draw::{DiscView, GOAL, PATH, PolygonView, START, SceneView, TREES, TopView};
 use piano_collision::omplapp::OmplAppProblem;
 use piano_collision::scene::{Robot, Scene};
 use piano_cspace::{Real, RealVectorSpace, SE2Space, Se2, StateSpace, seeded_rng};
@@ -231,8 +231,7 @@ fn run<Sys: ControlSystem>(
     name: &str,
     args: &Args,
 ) -> Result<Outcome, CliError> {
-    let mut planner =
-        make_planner::<Sys>(&args.planner, &args.params).map_err(CliError::Input)?;
+    let mut planner = make_planner::<Sys>(&args.planner, &args.params).map_err(CliError::Input)?;
     let mut termination = termination_of(args.time, args.iterations)?;
     let mut rng = seeded_rng(args.seed);
     let clock = Instant::now();
@@ -301,14 +300,22 @@ fn run<Sys: ControlSystem>(
         match traj {
             Some(t) => println!(
                 "{name}: {} by {} in {:.3} s: {} controls, duration {:.3}, ends {:.4} from the goal (tolerance {}); replay {} ({} collision checks, {} tree states, seed {})",
-                if solved { "solved" } else { "approximate solution" },
+                if solved {
+                    "solved"
+                } else {
+                    "approximate solution"
+                },
                 planner.name(),
                 time_s,
                 t.segments.len(),
                 t.duration(step),
                 outcome.goal_distance,
                 problem.goal_tolerance,
-                if replayed.as_ref().is_some_and(|r| r.is_valid()) { "valid" } else { "INVALID" },
+                if replayed.as_ref().is_some_and(|r| r.is_valid()) {
+                    "valid"
+                } else {
+                    "INVALID"
+                },
                 counts.state_checks,
                 outcome.stats.graph_states,
                 args.seed
@@ -361,7 +368,11 @@ fn picture<Sys: ControlSystem>(
     let sys = &*problem.system;
     let prop = problem.propagator();
     let bounds = view.view_box();
-    let mut svg = Svg::with_header(bounds.loosened(0.02 * bounds.extents().max_element()), 800.0, 28.0);
+    let mut svg = Svg::with_header(
+        bounds.loosened(0.02 * bounds.extents().max_element()),
+        800.0,
+        28.0,
+    );
     svg.caption(title, 15.0);
     view.background(&mut svg);
     let tree = planner.tree();
