@@ -182,3 +182,22 @@ fn geometric_planners_run_unchanged_on_dubins_and_reeds_shepp_spaces() {
     // RRT-Connect's goal tree is traversed backwards: a valid Reeds–Shepp path still.
     assert!(plan_geometric(rs, &mut RrtConnect::new(Default::default())) >= 2);
 }
+
+/// The module page's example of why the Euclidean metric misleads: the pose 1 to the left
+/// with the same heading (ρ = 1) is at Euclidean distance 1, but a forward-only car needs
+/// a loop (LSL: a quarter turn, 1 straight, three quarters, 2π + 1), and with reverse it
+/// is a four-arc parallel-parking manoeuvre of length ≈ 2.636.
+#[test]
+fn side_step_example_of_the_module_page() {
+    let o = Se2::new(0.0, 0.0, 0.0);
+    let side = Se2::new(0.0, 1.0, 0.0);
+    let du = piano_kinodynamic::dubins::shortest(&o, &side, 1.0);
+    assert!((du.length() - (2.0 * PI + 1.0)).abs() < 1e-9, "{du:?}");
+    let rs = piano_kinodynamic::reeds_shepp::shortest(&o, &side, 1.0);
+    assert!((rs.length() - 2.636).abs() < 1e-3, "{rs:?}");
+    let end = rs.end();
+    assert!(end.x.abs() < 1e-9 && (end.y - 1.0).abs() < 1e-9 && end.theta.abs() < 1e-9);
+    // Straight ahead costs what it costs in the plane.
+    let ahead = Se2::new(3.0, 0.0, 0.0);
+    assert!((piano_kinodynamic::dubins::shortest(&o, &ahead, 1.0).length() - 3.0).abs() < 1e-12);
+}

@@ -22,6 +22,7 @@ use piano_kinodynamic::spec::{AnyProblem, problem_from_cfg, problem_from_scene};
 use piano_kinodynamic::{ControlSystem, KinoProblem, StateOf, replay};
 use piano_sampling::PlannerStatus;
 use serde::Serialize;
+use std::fmt::Write as _;
 use std::time::Instant;
 
 /// Whether `name` is a kinodynamic planner.
@@ -376,20 +377,20 @@ fn picture<Sys: ControlSystem>(
     svg.caption(title, 15.0);
     view.background(&mut svg);
     let tree = planner.tree();
-    // Big trees get coarser curves (and several path elements) to keep the file readable.
+    // Big trees get coarser curves to keep the file small.
     let per_step = if tree.states.len() > 20_000 { 1 } else { 3 };
-    let mut segs = Vec::new();
+    let mut tree_svg = TreePath::default();
     for (i, parent) in tree.parents.iter().enumerate() {
         let Some(p) = *parent else { continue };
-        let mut prev = xy(sys, &tree.states[p]);
-        for s in prop.trace(&tree.states[p], &tree.controls[i], tree.steps[i], per_step) {
-            let q = xy(sys, &s);
-            segs.push((prev, q));
-            prev = q;
-        }
+        let from = svg.to_px(xy(sys, &tree.states[p]));
+        let trace = prop.trace(&tree.states[p], &tree.controls[i], tree.steps[i], per_step);
+        tree_svg.edge(from, trace.iter().map(|s| svg.to_px(xy(sys, s))));
     }
-    for chunk in segs.chunks(4000) {
-        svg.segments(chunk, &Style::stroke(TREES[0], 0.8));
+    for d in tree_svg.finish() {
+        svg.raw(&format!(
+            "<path d=\"{d}\" fill=\"none\" stroke=\"{}\" stroke-width=\"0.8\" stroke-linejoin=\"round\" stroke-linecap=\"round\"/>",
+            TREES[0]
+        ));
     }
     if let Some(t) = traj {
         let mut dense = vec![t.start.clone()];
@@ -429,6 +430,77 @@ fn picture<Sys: ControlSystem>(
     svg.finish()
 }
 
+/// The tree's edges as compact SVG path data: positions in tenths of a pixel, relative
+/// moves, and points less than 0.8 px from the last one drawn left out (an edge's last
+/// point is always drawn). A tree of ten thousand traced motions stays well under a
+/// megabyte this way, where one absolute segment per integration step took several.
+#[derive(Default)]
+struct TreePath {
+    done: Vec<String>,
+    d: String,
+    edges: usize,
+}
+
+impl TreePath {
+    /// Edges per path element.
+    const CHUNK: usize = 4000;
+
+    fn edge(&mut self, from: Vec2, points: impl Iterator<Item = Vec2>) {
+        let tenths = |p: Vec2| ((p.x * 10.0).round() as i64, (p.y * 10.0).round() as i64);
+        let mut last = tenths(from);
+        let _ = write!(self.d, "M{} {}l", Tenths(last.0), Tenths(last.1));
+        let mut pending = None;
+        let mut moves = 0;
+        for p in points {
+            let q = tenths(p);
+            if (q.0 - last.0).abs() < 8 && (q.1 - last.1).abs() < 8 {
+                pending = Some(q);
+                continue;
+            }
+            pending = None;
+            let _ = write!(self.d, "{} {} ", Tenths(q.0 - last.0), Tenths(q.1 - last.1));
+            last = q;
+            moves += 1;
+        }
+        match pending {
+            Some(q) if q != last || moves == 0 => {
+                let _ = write!(self.d, "{} {} ", Tenths(q.0 - last.0), Tenths(q.1 - last.1));
+            }
+            None if moves == 0 => self.d.push_str("0 0 "),
+            _ => {}
+        }
+        self.edges += 1;
+        if self.edges.is_multiple_of(Self::CHUNK) {
+            self.done.push(std::mem::take(&mut self.d));
+        }
+    }
+
+    fn finish(mut self) -> Vec<String> {
+        if !self.d.is_empty() {
+            self.done.push(self.d);
+        }
+        self.done
+    }
+}
+
+/// An integer count of tenths, printed as a decimal number (`12` → `1.2`, `-30` → `-3`).
+struct Tenths(i64);
+
+impl std::fmt::Display for Tenths {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let (sign, a) = if self.0 < 0 {
+            ("-", -self.0)
+        } else {
+            ("", self.0)
+        };
+        if a % 10 == 0 {
+            write!(f, "{sign}{}", a / 10)
+        } else {
+            write!(f, "{sign}{}.{}", a / 10, a % 10)
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -438,5 +510,24 @@ mod tests {
         assert!(is_kino_planner("sst") && is_kino_planner("kino-rrt") && is_kino_planner("KPIECE"));
         assert!(!is_kino_planner("rrt-connect") && !is_kino_planner("est"));
         assert_eq!(PLANNERS.len(), 4);
+    }
+
+    #[test]
+    fn tree_path_data_is_compact_and_exact_to_a_tenth() {
+        assert_eq!(Tenths(12).to_string(), "1.2");
+        assert_eq!(Tenths(-30).to_string(), "-3");
+        assert_eq!(Tenths(-5).to_string(), "-0.5");
+        let mut t = TreePath::default();
+        // Two close points merge; the far one and the last one are drawn.
+        t.edge(
+            Vec2::new(1.0, 2.0),
+            [
+                Vec2::new(1.05, 2.0),
+                Vec2::new(3.0, 2.0),
+                Vec2::new(3.2, 2.1),
+            ]
+            .into_iter(),
+        );
+        assert_eq!(t.finish(), vec!["M1 2l2 0 0.2 0.1 ".to_string()]);
     }
 }
