@@ -18,7 +18,10 @@
 use crate::TriangleMesh;
 use piano_geom::{Pose3, PreparedTriangle, Real, Vec3, prepared_triangles_intersect};
 
-const LEAF_SIZE: usize = 1;
+/// Triangles per leaf at most. Measured with the `validity_checks` example under callgrind
+/// (instructions per check on OMPL.app's meshes): 4 beats 1, 2, 8 and 16 overall (Home
+/// 10.3k against 27.6k at 1 and 20.2k at 2; Apartment 54.9k against 70.3k at 8).
+const LEAF_SIZE: usize = 4;
 
 #[derive(Clone, Copy, Debug)]
 struct Node {
