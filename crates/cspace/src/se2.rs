@@ -167,7 +167,8 @@ impl StateSpace for SE2Space {
             ((a.x - b.x).powi(2) + (a.y - b.y).powi(2)).sqrt(),
             fraction * self.position.maximum_extent(),
         );
-        let rotation = crate::segment_count(angle_difference(a.theta, b.theta).abs(), fraction * PI);
+        let rotation =
+            crate::segment_count(angle_difference(a.theta, b.theta).abs(), fraction * PI);
         position.max(rotation)
     }
 

@@ -165,8 +165,12 @@ impl StateSpace for SE3Space {
     }
 
     fn valid_segment_count(&self, a: &Se3, b: &Se3, fraction: Real) -> usize {
-        let position = crate::segment_count(a.position.distance(b.position), fraction * self.position.maximum_extent());
-        let rotation = crate::segment_count(quat_distance(&a.rotation, &b.rotation), fraction * 0.5 * PI);
+        let position = crate::segment_count(
+            a.position.distance(b.position),
+            fraction * self.position.maximum_extent(),
+        );
+        let rotation =
+            crate::segment_count(quat_distance(&a.rotation, &b.rotation), fraction * 0.5 * PI);
         position.max(rotation)
     }
 

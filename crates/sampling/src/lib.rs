@@ -48,7 +48,9 @@ mod termination;
 pub mod tree;
 
 pub use est::{BiEst, Est, EstParams, EstWeight};
-pub use planner::{Planner, PlannerGraph, PlannerOutcome, PlannerStats, PlannerStatus, ProgressPoint};
+pub use planner::{
+    Planner, PlannerGraph, PlannerOutcome, PlannerStats, PlannerStatus, ProgressPoint,
+};
 pub use prm::{LazyPrm, Prm, PrmParams, RoadmapFile};
 pub use rrt::{Rrt, RrtParams};
 pub use rrt_connect::{RrtConnect, RrtConnectParams};
