@@ -41,14 +41,18 @@
 //! k-nearest, rewire factor 1.1) these follow.
 
 use crate::common::Progress;
-use crate::connection::{estimate_free_measure, k_nearest, k_rrt_star, rrt_star_gamma, rrt_star_radius};
+use crate::connection::{
+    estimate_free_measure, k_nearest, k_rrt_star, rrt_star_gamma, rrt_star_radius,
+};
 use crate::informed::{InformedSampler, InformedSet, default_informed_sampler};
 use crate::objective::{Cost, Objective, default_objective};
 use piano_cspace::problem::PlanningProblem;
 use piano_cspace::{Real, Rng, StateSpace};
 use piano_sampling::nn::{NearestNeighbors, default_nearest};
 use piano_sampling::planner::check_start_and_goal;
-use piano_sampling::{Planner, PlannerGraph, PlannerOutcome, PlannerStats, PlannerStatus, ProgressPoint, Termination};
+use piano_sampling::{
+    Planner, PlannerGraph, PlannerOutcome, PlannerStats, PlannerStatus, ProgressPoint, Termination,
+};
 use std::cmp::Ordering;
 use std::collections::{BinaryHeap, HashSet};
 use std::sync::Arc;
@@ -256,7 +260,8 @@ impl<S: StateSpace> BitStar<S> {
     }
 
     fn add_sample(&mut self, space: &S, id: u32) {
-        self.samples_nn.add(space, self.nodes[id as usize].state.clone(), id as usize);
+        self.samples_nn
+            .add(space, self.nodes[id as usize].state.clone(), id as usize);
         self.sample_count += 1;
     }
 
@@ -388,7 +393,8 @@ impl<S: StateSpace + 'static> Planner<S> for BitStar<S> {
             r.vertex = true;
             r.g = obj.identity();
         }
-        self.vertices_nn.add(space, problem.start.clone(), root as usize);
+        self.vertices_nn
+            .add(space, problem.start.clone(), root as usize);
         self.vertex_count = 1;
         if self.nodes[root as usize].goal {
             self.best_goal = Some(root);
@@ -459,7 +465,8 @@ impl<S: StateSpace + 'static> Planner<S> for BitStar<S> {
                         goal: &problem.goal,
                         best,
                     };
-                    let goal_draw = problem.goal.state().is_none() && left <= p.goal_samples_per_batch;
+                    let goal_draw =
+                        problem.goal.state().is_none() && left <= p.goal_samples_per_batch;
                     let s = if goal_draw {
                         Some(problem.goal.sample(space, rng))
                     } else {
@@ -483,7 +490,9 @@ impl<S: StateSpace + 'static> Planner<S> for BitStar<S> {
                         vertex_queue.pop();
                     }
                     while let Some(e) = edge_queue.peek() {
-                        if self.nodes[e.from as usize].version == e.version && self.nodes[e.from as usize].vertex {
+                        if self.nodes[e.from as usize].version == e.version
+                            && self.nodes[e.from as usize].vertex
+                        {
                             break;
                         }
                         edge_queue.pop();
@@ -534,7 +543,8 @@ impl<S: StateSpace + 'static> Planner<S> for BitStar<S> {
                             } else {
                                 obj.motion_cost_heuristic(si, &vs, &xn.state)
                             };
-                            if !obj.is_better(obj.combine(obj.combine(ghv, c_hat), xn.h_hat), best) {
+                            if !obj.is_better(obj.combine(obj.combine(ghv, c_hat), xn.h_hat), best)
+                            {
                                 continue;
                             }
                             let through = obj.combine(gv, c_hat);
@@ -574,7 +584,8 @@ impl<S: StateSpace + 'static> Planner<S> for BitStar<S> {
                                     obj.motion_cost_heuristic(si, &vs, &wn.state)
                                 };
                                 let through = obj.combine(gv, c_hat);
-                                if !obj.is_better(obj.combine(obj.combine(ghv, c_hat), wn.h_hat), best)
+                                if !obj
+                                    .is_better(obj.combine(obj.combine(ghv, c_hat), wn.h_hat), best)
                                     || !obj.is_better(through, wn.g)
                                 {
                                     continue;
@@ -613,11 +624,17 @@ impl<S: StateSpace + 'static> Planner<S> for BitStar<S> {
                         continue;
                     }
                     // The real edge: collision check, then its true cost.
-                    if !si.check_motion(&self.nodes[v as usize].state, &self.nodes[x as usize].state) {
+                    if !si
+                        .check_motion(&self.nodes[v as usize].state, &self.nodes[x as usize].state)
+                    {
                         failed.insert((v, x));
                         continue;
                     }
-                    let c = obj.motion_cost(si, &self.nodes[v as usize].state, &self.nodes[x as usize].state);
+                    let c = obj.motion_cost(
+                        si,
+                        &self.nodes[v as usize].state,
+                        &self.nodes[x as usize].state,
+                    );
                     if !obj.is_better(obj.combine(obj.combine(ghv, c), hx), best) {
                         continue;
                     }
@@ -636,7 +653,11 @@ impl<S: StateSpace + 'static> Planner<S> for BitStar<S> {
                         }
                     } else {
                         self.nodes[x as usize].vertex = true;
-                        self.vertices_nn.add(space, self.nodes[x as usize].state.clone(), x as usize);
+                        self.vertices_nn.add(
+                            space,
+                            self.nodes[x as usize].state.clone(),
+                            x as usize,
+                        );
                         self.vertex_count += 1;
                         self.sample_count -= 1;
                     }
@@ -769,7 +790,8 @@ impl<S: StateSpace> BitStar<S> {
             return;
         }
         let improved = if obj.is_better(*pruned_cost, obj.infinite()) && *pruned_cost != 0.0 {
-            ((best - *pruned_cost) / *pruned_cost).abs() > p.prune_threshold_as_fractional_cost_change
+            ((best - *pruned_cost) / *pruned_cost).abs()
+                > p.prune_threshold_as_fractional_cost_change
         } else {
             true
         };

@@ -19,6 +19,7 @@
 //! `n = 64`. A planner's **certified gap** is `(cost − lower) / lower`: the true relative
 //! gap is at most that.
 
+use crate::OptimalError;
 use piano_geom::{Aabb2, PointLocation, Polygon, Real, Vec2};
 use piano_search::visgraph::{Method, VisibilityGraph, grow_obstacles};
 
@@ -76,20 +77,6 @@ impl Certificate {
     }
 }
 
-/// Why no certificate could be computed.
-#[derive(Clone, Debug, PartialEq, thiserror::Error)]
-pub enum CertifyError {
-    /// The visibility graph could not be built.
-    #[error("visibility graph: {0}")]
-    VisibilityGraph(#[from] piano_search::SearchError),
-    /// The goal cannot be reached (no path at all).
-    #[error("the goal cannot be reached from the start")]
-    Unreachable,
-    /// The radius is negative or not finite.
-    #[error("robot radius {0} is not a finite non-negative number")]
-    BadRadius(Real),
-}
-
 fn regular_polygon(center: Vec2, circumradius: Real, n: usize) -> Polygon {
     Polygon::new(
         (0..n)
@@ -101,22 +88,28 @@ fn regular_polygon(center: Vec2, circumradius: Real, n: usize) -> Polygon {
     )
 }
 
-/// Four boxes framing `b` from outside, touching it along its sides.
+/// Four boxes framing `b` from outside, touching it along its sides. The bottom and top
+/// boxes overlap the left and right ones at the corners: boxes that merely touched would
+/// leave a zero-width seam, which the visibility graph treats as a passage out of the box.
 fn frame(b: &Aabb2) -> Vec<Polygon> {
     let t = (b.max - b.min).length().max(1.0);
     let (lo, hi) = (b.min, b.max);
     vec![
         Polygon::rectangle(Vec2::new(lo.x - t, lo.y - t), Vec2::new(lo.x, hi.y + t)),
         Polygon::rectangle(Vec2::new(hi.x, lo.y - t), Vec2::new(hi.x + t, hi.y + t)),
-        Polygon::rectangle(Vec2::new(lo.x, lo.y - t), Vec2::new(hi.x, lo.y)),
-        Polygon::rectangle(Vec2::new(lo.x, hi.y), Vec2::new(hi.x, hi.y + t)),
+        Polygon::rectangle(Vec2::new(lo.x - t, lo.y - t), Vec2::new(hi.x + t, lo.y)),
+        Polygon::rectangle(Vec2::new(lo.x - t, hi.y), Vec2::new(hi.x + t, hi.y + t)),
     ]
 }
 
 /// The shortest length among the obstacles grown by the disc of radius `rho` approximated
 /// by an `n`-gon whose circumradius is `rho` (inscribed, `lower`) or whose inradius is
 /// `rho` (circumscribed).
-fn shortest(world: &PlanarWorld, n: usize, inscribed: bool) -> Result<(Vec<Vec2>, Real), CertifyError> {
+fn shortest(
+    world: &PlanarWorld,
+    n: usize,
+    inscribed: bool,
+) -> Result<(Vec<Vec2>, Real), OptimalError> {
     let rho = world.radius;
     let shrink = (std::f64::consts::PI / n as Real).cos();
     let mut polys: Vec<Polygon> = Vec::new();
@@ -142,15 +135,15 @@ fn shortest(world: &PlanarWorld, n: usize, inscribed: bool) -> Result<(Vec<Vec2>
     }
     // The frame and the grown pieces may overlap; the builder then uses the naive method.
     let vg = VisibilityGraph::build(&polys, world.start, world.goal, Method::Auto)?;
-    vg.shortest_path().ok_or(CertifyError::Unreachable)
+    vg.shortest_path().ok_or(OptimalError::Unreachable)
 }
 
 /// The certified optimum of the world, with discs approximated by `segments`-gons
 /// (64 is a good default).
 ///
 /// # Errors
-/// [`CertifyError::VisibilityGraph`] when an obstacle is not a simple polygon or the
-/// start or goal lies inside a (grown) obstacle, [`CertifyError::Unreachable`] when no
+/// [`OptimalError::VisibilityGraph`] when an obstacle is not a simple polygon or the
+/// start or goal lies inside a (grown) obstacle, [`OptimalError::Unreachable`] when no
 /// path exists.
 ///
 /// # Example
@@ -166,12 +159,14 @@ fn shortest(world: &PlanarWorld, n: usize, inscribed: bool) -> Result<(Vec<Vec2>
 ///     goal: Vec2::new(9.0, 1.0),
 /// };
 /// let c = certify(&world, 64).unwrap();
-/// let want = 2.0 * (3.5f64 * 3.5 + 49.0).sqrt() + 1.0;
+/// // Without bounds the shortest way is below the wall, past its corners (4.5, 0) and
+/// // (5.5, 0).
+/// let want = 2.0 * (3.5f64 * 3.5 + 1.0).sqrt() + 1.0;
 /// assert!((c.lower - want).abs() < 1e-9 && (c.upper - want).abs() < 1e-9);
 /// ```
-pub fn certify(world: &PlanarWorld, segments: usize) -> Result<Certificate, CertifyError> {
+pub fn certify(world: &PlanarWorld, segments: usize) -> Result<Certificate, OptimalError> {
     if !(world.radius.is_finite() && world.radius >= 0.0) {
-        return Err(CertifyError::BadRadius(world.radius));
+        return Err(OptimalError::BadRadius(world.radius));
     }
     let n = segments.max(8);
     let (path, upper) = shortest(world, n, false)?;
@@ -228,14 +223,20 @@ mod tests {
         let to_centre = (1.0f64 / 3.0).atan(); // direction of the centre from the start
         let tangent_angle = to_centre + (0.5 / d).asin(); // the tangent line's slope angle
         let exact = 2.0 * tangent + 2.0 + 2.0 * 0.5 * tangent_angle;
-        assert!(c.lower <= exact + 1e-9 && exact <= c.upper + 1e-9, "{exact} not in {c:?}");
+        assert!(
+            c.lower <= exact + 1e-9 && exact <= c.upper + 1e-9,
+            "{exact} not in {c:?}"
+        );
     }
 
     #[test]
     fn bounds_can_force_the_long_way_round() {
-        // A wall from y = 0 to 8 inside a box whose top is at y = 9: the only gap is
-        // above the wall; without the bounds the path could pass below y = 0.
-        let wall = Polygon::rectangle(Vec2::new(4.0, 0.0), Vec2::new(6.0, 8.0));
+        // A wall rising through the floor of a box whose top is at y = 9, up to y = 8:
+        // the only gap is above the wall; without the bounds the path passes below it.
+        // (A wall ending exactly on the floor would leave a gap of width zero, which the
+        // visibility graph, like every shortest-path-among-open-obstacles method, treats
+        // as passable.)
+        let wall = Polygon::rectangle(Vec2::new(4.0, -1.0), Vec2::new(6.0, 8.0));
         let mut world = PlanarWorld {
             obstacles: vec![PlanarObstacle::Polygon(wall)],
             bounds: Some(Aabb2::new(Vec2::new(0.0, 0.0), Vec2::new(10.0, 9.0))),
@@ -255,6 +256,6 @@ mod tests {
             Vec2::new(6.0, 10.0),
         ))];
         world.bounds = Some(Aabb2::new(Vec2::new(0.0, 0.0), Vec2::new(10.0, 9.0)));
-        assert_eq!(certify(&world, 64), Err(CertifyError::Unreachable));
+        assert_eq!(certify(&world, 64), Err(OptimalError::Unreachable));
     }
 }

@@ -23,7 +23,11 @@ pub(crate) fn uniform01(rng: &mut dyn Rng) -> Real {
 
 /// Orders costs best first under `objective`.
 #[inline]
-pub(crate) fn cost_order<S: StateSpace>(objective: &dyn Objective<S>, a: Cost, b: Cost) -> Ordering {
+pub(crate) fn cost_order<S: StateSpace>(
+    objective: &dyn Objective<S>,
+    a: Cost,
+    b: Cost,
+) -> Ordering {
     if objective.is_better(a, b) {
         Ordering::Less
     } else if objective.is_better(b, a) {

@@ -94,7 +94,13 @@ pub fn rrt_star_gamma(dimension: usize, free_measure: Real) -> Real {
 /// assert!(r2 < r1, "the radius shrinks as the tree grows");
 /// assert_eq!(rrt_star_radius(gamma, 2, 100, 1.0, 0.5), 0.5, "but never exceeds the range");
 /// ```
-pub fn rrt_star_radius(gamma: Real, dimension: usize, n: usize, rewire_factor: Real, range: Real) -> Real {
+pub fn rrt_star_radius(
+    gamma: Real,
+    dimension: usize,
+    n: usize,
+    rewire_factor: Real,
+    range: Real,
+) -> Real {
     let d = dimension.max(1) as Real;
     let n = (n.max(2)) as Real;
     let r = rewire_factor * (gamma / unit_ball_volume(dimension.max(1)) * n.ln() / n).powf(1.0 / d);
@@ -168,9 +174,14 @@ mod tests {
     fn the_radius_forms_agree_with_hand_computed_values() {
         // d = 2, μ = 100, n = 1000: (γ/ζ · ln n / n)^{1/2} with γ = 3·100.
         let want = (300.0 / PI * (1000f64).ln() / 1000.0).sqrt();
-        assert!((rrt_star_radius(rrt_star_gamma(2, 100.0), 2, 1000, 1.0, 1e9) - want).abs() < 1e-12);
+        assert!(
+            (rrt_star_radius(rrt_star_gamma(2, 100.0), 2, 1000, 1.0, 1e9) - want).abs() < 1e-12
+        );
         let prm = 2.0 * (1.5f64 * 100.0 / PI).sqrt() * ((1000f64).ln() / 1000.0).sqrt();
         assert!((prm_star_radius(2, 100.0, 1000, 1.0) - prm).abs() < 1e-12);
-        assert_eq!(k_nearest(k_rrt_star(2), 1000, 1.0), (1.5 * E * (1000f64).ln()).ceil() as usize);
+        assert_eq!(
+            k_nearest(k_rrt_star(2), 1000, 1.0),
+            (1.5 * E * (1000f64).ln()).ceil() as usize
+        );
     }
 }

@@ -38,7 +38,9 @@ use piano_cspace::{Real, Rng, StateSpace};
 use piano_sampling::nn::{NearestNeighbors, default_nearest};
 use piano_sampling::planner::check_start_and_goal;
 use piano_sampling::sampler::{Sampler, UniformValidSampler};
-use piano_sampling::{Planner, PlannerGraph, PlannerOutcome, PlannerStats, PlannerStatus, ProgressPoint, Termination};
+use piano_sampling::{
+    Planner, PlannerGraph, PlannerOutcome, PlannerStats, PlannerStatus, ProgressPoint, Termination,
+};
 use std::cmp::Ordering;
 use std::collections::{BinaryHeap, HashSet};
 use std::sync::Arc;
@@ -56,7 +58,9 @@ pub struct FmtStarParams {
     pub heuristics: bool,
     /// Search again with twice the samples when the open set runs empty.
     pub extended: bool,
-    /// Search again with twice the samples after every solution.
+    /// Search again with twice the samples after every solution, until the termination
+    /// condition fires (true: piano's default, so FMT* is anytime like the other
+    /// planners; false: stop at the first solution, as OMPL's `FMT`).
     pub anytime: bool,
     /// Uniform states checked to estimate the free-space measure (radius rule only; the
     /// valid fraction of the drawn samples is used otherwise).
@@ -73,7 +77,7 @@ impl Default for FmtStarParams {
             radius_multiplier: 1.1,
             heuristics: false,
             extended: true,
-            anytime: false,
+            anytime: true,
             free_space_samples: 1000,
             goal_samples: 1,
         }
@@ -265,7 +269,11 @@ impl<S: StateSpace + 'static> Planner<S> for FmtStar<S> {
             estimate_free_measure(si, p.free_space_samples, rng)
         };
 
-        self.add(space, problem.start.clone(), problem.goal.is_satisfied(space, &problem.start));
+        self.add(
+            space,
+            problem.start.clone(),
+            problem.goal.is_satisfied(space, &problem.start),
+        );
         if self.goal[0] {
             self.best_path = Some((vec![problem.start.clone()], obj.identity()));
             self.cost.push(obj.identity());
@@ -288,7 +296,13 @@ impl<S: StateSpace + 'static> Planner<S> for FmtStar<S> {
         let mut goal_samples_drawn = 0usize;
         let returns_valid = self.sampler.returns_valid_states();
 
-        let key = |cost: Cost, h: Cost| if p.heuristics { obj.combine(cost, h) } else { cost };
+        let key = |cost: Cost, h: Cost| {
+            if p.heuristics {
+                obj.combine(cost, h)
+            } else {
+                cost
+            }
+        };
 
         while !termination.should_stop() {
             match phase {
@@ -313,7 +327,8 @@ impl<S: StateSpace + 'static> Planner<S> for FmtStar<S> {
                     // A new search over every sample so far.
                     let n = self.states.len();
                     k = fmt_star_k(dim, n, p.radius_multiplier);
-                    radius = (!p.nearest_k).then(|| fmt_star_radius(dim, free_measure, n, p.radius_multiplier));
+                    radius = (!p.nearest_k)
+                        .then(|| fmt_star_radius(dim, free_measure, n, p.radius_multiplier));
                     self.neighbours = vec![None; n];
                     self.cost = vec![obj.infinite(); n];
                     self.parent = vec![NONE; n];
@@ -361,7 +376,11 @@ impl<S: StateSpace + 'static> Planner<S> for FmtStar<S> {
                                 if cost_is_distance {
                                     d
                                 } else {
-                                    obj.motion_cost(si, &self.states[y as usize], &self.states[x as usize])
+                                    obj.motion_cost(
+                                        si,
+                                        &self.states[y as usize],
+                                        &self.states[x as usize],
+                                    )
                                 },
                             );
                             if best.is_none_or(|(_, b)| cost_order(obj, c, b) == Ordering::Less) {

@@ -31,7 +31,7 @@ use crate::connection::unit_ball_volume;
 use crate::objective::{Cost, Objective};
 use piano_cspace::problem::Goal;
 use piano_cspace::validity::SpaceInformation;
-use piano_cspace::{RealVectorSpace, Real, Rng, SE2Space, SE3Space, Se2, Se3, StateSpace};
+use piano_cspace::{Real, RealVectorSpace, Rng, SE2Space, SE3Space, Se2, Se3, StateSpace};
 use piano_geom::{Vec3, angle_difference};
 use rand::RngExt;
 use std::any::Any;
@@ -68,7 +68,8 @@ impl<S: StateSpace> InformedSet<'_, S> {
 
     /// Whether a solution exists (else the informed set is the whole space).
     pub fn has_solution(&self) -> bool {
-        self.objective.is_better(self.best, self.objective.infinite())
+        self.objective
+            .is_better(self.best, self.objective.infinite())
     }
 }
 
@@ -76,7 +77,12 @@ impl<S: StateSpace> InformedSet<'_, S> {
 pub trait InformedSampler<S: StateSpace>: Send + Sync {
     /// A state of the informed set (within the bounds; not checked for validity), or
     /// `None` when `attempts` proposals all fell outside.
-    fn sample(&mut self, set: &InformedSet<'_, S>, attempts: usize, rng: &mut dyn Rng) -> Option<S::State>;
+    fn sample(
+        &mut self,
+        set: &InformedSet<'_, S>,
+        attempts: usize,
+        rng: &mut dyn Rng,
+    ) -> Option<S::State>;
 
     /// An upper bound on the measure of the informed set (at most the space's measure).
     fn measure(&self, set: &InformedSet<'_, S>) -> Real;
@@ -90,7 +96,12 @@ pub trait InformedSampler<S: StateSpace>: Send + Sync {
 pub struct RejectionSampler;
 
 impl<S: StateSpace> InformedSampler<S> for RejectionSampler {
-    fn sample(&mut self, set: &InformedSet<'_, S>, attempts: usize, rng: &mut dyn Rng) -> Option<S::State> {
+    fn sample(
+        &mut self,
+        set: &InformedSet<'_, S>,
+        attempts: usize,
+        rng: &mut dyn Rng,
+    ) -> Option<S::State> {
         (0..attempts.max(1))
             .map(|_| set.si.space().sample_uniform(rng))
             .find(|x| set.contains(x))
@@ -259,19 +270,19 @@ impl<const K: usize> Phs<K> {
                 *xi *= r;
             }
         }
-        for i in 0..K {
-            x[i] *= self.radii[i];
+        for (xi, r) in x.iter_mut().zip(&self.radii) {
+            *xi *= r;
         }
         if let Some(v) = &self.householder {
             let vv: Real = v.iter().map(|a| a * a).sum();
             let vx: Real = v.iter().zip(&x).map(|(a, b)| a * b).sum();
             let f = 2.0 * vx / vv;
-            for i in 0..K {
-                x[i] -= f * v[i];
+            for (xi, vi) in x.iter_mut().zip(v) {
+                *xi -= f * vi;
             }
         }
-        for i in 0..K {
-            x[i] += self.centre[i];
+        for (xi, c) in x.iter_mut().zip(&self.centre) {
+            *xi += c;
         }
         x
     }
@@ -298,7 +309,12 @@ impl<const K: usize> PhsSampler<K> {
 }
 
 impl<S: PositionPart<K>, const K: usize> InformedSampler<S> for PhsSampler<K> {
-    fn sample(&mut self, set: &InformedSet<'_, S>, attempts: usize, rng: &mut dyn Rng) -> Option<S::State> {
+    fn sample(
+        &mut self,
+        set: &InformedSet<'_, S>,
+        attempts: usize,
+        rng: &mut dyn Rng,
+    ) -> Option<S::State> {
         let space = set.si.space();
         let phs = match Self::phs(set) {
             Some(p) if p.volume() < Self::position_volume(space) => p,
@@ -324,7 +340,12 @@ impl<S: PositionPart<K>, const K: usize> InformedSampler<S> for PhsSampler<K> {
         let space = set.si.space();
         match Self::phs(set) {
             Some(p) => (p.volume() * space.rest_measure()).min(space.measure()),
-            None if set.has_solution() && set.objective.distance_scale().is_some() && set.goal.state().is_some() => 0.0,
+            None if set.has_solution()
+                && set.objective.distance_scale().is_some()
+                && set.goal.state().is_some() =>
+            {
+                0.0
+            }
             None => space.measure(),
         }
     }
@@ -346,7 +367,9 @@ pub fn default_informed_sampler<S: StateSpace + 'static>() -> Box<dyn InformedSa
         b: Box<dyn InformedSampler<T>>,
     ) -> Option<Box<dyn InformedSampler<S>>> {
         let any: Box<dyn Any> = Box::new(b);
-        any.downcast::<Box<dyn InformedSampler<S>>>().ok().map(|b| *b)
+        any.downcast::<Box<dyn InformedSampler<S>>>()
+            .ok()
+            .map(|b| *b)
     }
     macro_rules! try_spaces {
         ($($t:ty => $k:literal),* $(,)?) => {
@@ -415,7 +438,10 @@ mod tests {
         }
         // The outer shell holds a fair share of the samples, and the mean is the centre.
         assert!(far > n / 20, "{far}");
-        assert!(centre[0].abs() < 0.05 && centre[1].abs() < 0.05, "{centre:?}");
+        assert!(
+            centre[0].abs() < 0.05 && centre[1].abs() < 0.05,
+            "{centre:?}"
+        );
         // Measure: π · a · b with a = 4, b = √(64 − 40)/2.
         let want = std::f64::consts::PI * 4.0 * (24f64).sqrt() / 2.0;
         assert!((s.measure(&set) - want).abs() < 1e-9);
@@ -450,7 +476,10 @@ mod tests {
 
     #[test]
     fn other_spaces_and_objectives_fall_back_to_rejection() {
-        assert_eq!(default_informed_sampler::<TorusSpace<2>>().name(), "rejection");
+        assert_eq!(
+            default_informed_sampler::<TorusSpace<2>>().name(),
+            "rejection"
+        );
         let si = si(RealVectorSpace::new([0.0, 0.0], [1.0, 1.0]).unwrap());
         let obj = MaxMinClearance::new();
         let start = [0.1, 0.1];

@@ -54,14 +54,17 @@ mod bit_star;
 pub mod certify;
 mod common;
 pub mod connection;
+mod error;
 mod fmt_star;
 pub mod informed;
 pub mod objective;
 mod prm_star;
+pub mod registry;
 mod rrt_star;
 
-pub use objective::{Cost, MaxMinClearance, Objective, PathLength, StateCostIntegral};
 pub use bit_star::{BitStar, BitStarParams};
+pub use error::OptimalError;
 pub use fmt_star::{FmtStar, FmtStarParams};
+pub use objective::{Cost, MaxMinClearance, Objective, PathLength, StateCostIntegral};
 pub use prm_star::{PrmStar, PrmStarParams};
 pub use rrt_star::{InformedRrtStar, RrtStar, RrtStarParams};

@@ -75,7 +75,12 @@ pub trait Objective<S: StateSpace>: Send + Sync {
 
     /// An admissible estimate (lower bound) of the cost of any path from `a` to `b`.
     /// The default, `identity()`, is admissible for every monotone objective.
-    fn motion_cost_heuristic(&self, _si: &SpaceInformation<S>, _a: &S::State, _b: &S::State) -> Cost {
+    fn motion_cost_heuristic(
+        &self,
+        _si: &SpaceInformation<S>,
+        _a: &S::State,
+        _b: &S::State,
+    ) -> Cost {
         self.identity()
     }
 
@@ -366,7 +371,10 @@ mod tests {
         let si = plane();
         let o = PathLength::with_threshold(5.0);
         let path = [[0.0, 0.0], [3.0, 4.0], [3.0, 5.0]];
-        assert_eq!(Objective::<RealVectorSpace<2>>::path_cost(&o, &si, &path), 6.0);
+        assert_eq!(
+            Objective::<RealVectorSpace<2>>::path_cost(&o, &si, &path),
+            6.0
+        );
         assert!(Objective::<RealVectorSpace<2>>::is_better(&o, 1.0, 2.0));
         assert!(Objective::<RealVectorSpace<2>>::is_satisfied(&o, 5.0));
         assert!(!Objective::<RealVectorSpace<2>>::is_satisfied(&o, 5.1));

@@ -35,10 +35,19 @@ use piano_cspace::{Real, Rng, StateSpace};
 use piano_sampling::nn::{NearestNeighbors, default_nearest};
 use piano_sampling::planner::check_start_and_goal;
 use piano_sampling::sampler::{Sampler, UniformValidSampler};
-use piano_sampling::{Planner, PlannerGraph, PlannerOutcome, PlannerStats, PlannerStatus, ProgressPoint, Termination};
+use piano_sampling::{
+    Planner, PlannerGraph, PlannerOutcome, PlannerStats, PlannerStatus, ProgressPoint, Termination,
+};
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 use std::sync::Arc;
+
+/// The connection rule for `n` milestones: a radius (radius form) or else `k`.
+#[derive(Clone, Copy)]
+struct Neighbours<'a> {
+    radius_of: &'a dyn Fn(usize) -> Option<Real>,
+    k_of: &'a dyn Fn(usize) -> usize,
+}
 
 /// Parameters of [`PrmStar`].
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -51,6 +60,12 @@ pub struct PrmStarParams {
     pub goal_bias: Real,
     /// Uniform states checked to estimate the free-space measure for the radius rule.
     pub free_space_samples: usize,
+    /// Once a solution of cost `c` exists, skip the motion check of every new edge that
+    /// cannot lie on a path better than `c` (`ĝ(u) + ĉ(u, v) + ĥ(v)` no better than `c`
+    /// in both directions). Exact: the best cost is the same as without it, since the
+    /// best cost only improves and no skipped edge can ever be on a better path; only
+    /// the roadmap's other, useless edges are missing.
+    pub heuristic_edge_pruning: bool,
 }
 
 impl Default for PrmStarParams {
@@ -60,6 +75,7 @@ impl Default for PrmStarParams {
             rewire_factor: 1.1,
             goal_bias: 0.05,
             free_space_samples: 1000,
+            heuristic_edge_pruning: true,
         }
     }
 }
@@ -108,6 +124,9 @@ pub struct PrmStar<S: StateSpace> {
     /// Cost-to-come from the start, and the predecessor on the best path.
     cost: Vec<Cost>,
     pred: Vec<u32>,
+    /// Admissible cost-to-come and cost-to-go estimates.
+    g_hat: Vec<Cost>,
+    h_hat: Vec<Cost>,
     goals: Vec<u32>,
     edges: usize,
     progress: Progress,
@@ -142,6 +161,8 @@ impl<S: StateSpace + 'static> PrmStar<S> {
             adjacency: Vec::new(),
             cost: Vec::new(),
             pred: Vec::new(),
+            g_hat: Vec::new(),
+            h_hat: Vec::new(),
             goals: Vec::new(),
             edges: 0,
             progress: Progress::default(),
@@ -168,8 +189,14 @@ impl<S: StateSpace> PrmStar<S> {
         }
     }
 
-    fn add_milestone(&mut self, space: &S, s: S::State, infinite: Cost) -> u32 {
+    fn add_milestone(&mut self, problem: &PlanningProblem<S>, s: S::State, infinite: Cost) -> u32 {
+        let si = &*problem.si;
+        let space = si.space();
         let id = self.states.len() as u32;
+        self.g_hat
+            .push(self.objective.motion_cost_heuristic(si, &problem.start, &s));
+        self.h_hat
+            .push(self.objective.cost_to_go(si, &s, &problem.goal));
         self.nn.add(space, s.clone(), id as usize);
         self.states.push(s);
         self.adjacency.push(Vec::new());
@@ -183,19 +210,19 @@ impl<S: StateSpace> PrmStar<S> {
         &mut self,
         problem: &PlanningProblem<S>,
         x: u32,
-        radius_of: &dyn Fn(usize) -> Option<Real>,
-        k_of: &dyn Fn(usize) -> usize,
+        neighbours: Neighbours<'_>,
         nbh: &mut Vec<(usize, Real)>,
         heap: &mut BinaryHeap<Entry>,
+        best: Option<Cost>,
     ) {
         let si = &*problem.si;
         let space = si.space();
         let obj = &*self.objective;
         let n = self.states.len();
         let xs = &self.states[x as usize];
-        match radius_of(n) {
+        match (neighbours.radius_of)(n) {
             Some(r) => self.nn.within_radius(space, xs, r, nbh),
-            None => self.nn.k_nearest(space, xs, k_of(n) + 1, nbh),
+            None => self.nn.k_nearest(space, xs, (neighbours.k_of)(n) + 1, nbh),
         }
         let cost_is_distance = obj.motion_cost_is_distance();
         let better_is_smaller = obj.is_better(obj.identity(), obj.infinite());
@@ -203,6 +230,23 @@ impl<S: StateSpace> PrmStar<S> {
             let id = id as u32;
             if id == x {
                 continue;
+            }
+            if let Some(best) = best.filter(|_| self.params.heuristic_edge_pruning) {
+                let c_hat = if cost_is_distance {
+                    d
+                } else {
+                    obj.motion_cost_heuristic(
+                        si,
+                        &self.states[x as usize],
+                        &self.states[id as usize],
+                    )
+                };
+                let (xi, ii) = (x as usize, id as usize);
+                let forward = obj.combine(obj.combine(self.g_hat[xi], c_hat), self.h_hat[ii]);
+                let backward = obj.combine(obj.combine(self.g_hat[ii], c_hat), self.h_hat[xi]);
+                if !obj.is_better(forward, best) && !obj.is_better(backward, best) {
+                    continue;
+                }
             }
             if !si.check_motion(&self.states[x as usize], &self.states[id as usize]) {
                 continue;
@@ -301,33 +345,46 @@ impl<S: StateSpace + 'static> Planner<S> for PrmStar<S> {
         } else {
             estimate_free_measure(si, p.free_space_samples, rng)
         };
-        let radius_of = |n: usize| (!p.use_k_nearest).then(|| prm_star_radius(dim, free, n, p.rewire_factor));
+        let radius_of =
+            |n: usize| (!p.use_k_nearest).then(|| prm_star_radius(dim, free, n, p.rewire_factor));
         let k_of = |n: usize| k_nearest(k_const, n, p.rewire_factor);
+        let rule = Neighbours {
+            radius_of: &radius_of,
+            k_of: &k_of,
+        };
         let mut nbh = Vec::new();
         let mut heap = BinaryHeap::new();
 
-        let start = self.add_milestone(space, problem.start.clone(), obj.infinite());
+        let start = self.add_milestone(problem, problem.start.clone(), obj.infinite());
         self.cost[start as usize] = obj.identity();
         if problem.goal.is_satisfied(space, &problem.start) {
             self.goals.push(start);
             self.progress.improve(obj, termination, obj.identity());
             return PlannerOutcome::exact(vec![problem.start.clone()], self.stats(0));
         }
-        if let Some(g) = problem.goal.state() {
-            let g = self.add_milestone(space, g.clone(), obj.infinite());
+        // A goal state is the second milestone, connected in the first iteration.
+        let mut goal_pending = problem
+            .goal
+            .state()
+            .map(|g| self.add_milestone(problem, g.clone(), obj.infinite()));
+        if let Some(g) = goal_pending {
             self.goals.push(g);
-            self.connect(problem, g, &radius_of, &k_of, &mut nbh, &mut heap);
         }
         let returns_valid = self.sampler.returns_valid_states();
-        let mut best = self.best_goal();
-        if let Some((_, c)) = best {
-            self.progress.improve(obj, termination, c);
-        }
+        let mut best: Option<(u32, Cost)> = None;
         while !termination.should_stop() {
             if let Some((_, c)) = best
                 && obj.is_satisfied(c)
             {
                 break;
+            }
+            if let Some(g) = goal_pending.take() {
+                self.connect(problem, g, rule, &mut nbh, &mut heap, None);
+                best = self.best_goal();
+                if let Some((_, c)) = best {
+                    self.progress.improve(obj, termination, c);
+                }
+                continue;
             }
             let is_goal = problem.goal.state().is_none() && uniform01(rng) < p.goal_bias;
             let s = if is_goal {
@@ -343,11 +400,11 @@ impl<S: StateSpace + 'static> Planner<S> for PrmStar<S> {
                 }
             };
             let reached = is_goal || problem.goal.is_satisfied(space, &s);
-            let x = self.add_milestone(space, s, obj.infinite());
+            let x = self.add_milestone(problem, s, obj.infinite());
             if reached {
                 self.goals.push(x);
             }
-            self.connect(problem, x, &radius_of, &k_of, &mut nbh, &mut heap);
+            self.connect(problem, x, rule, &mut nbh, &mut heap, best.map(|b| b.1));
             let now = self.best_goal();
             if let Some((_, c)) = now
                 && best.is_none_or(|(_, b)| obj.is_better(c, b))
@@ -369,6 +426,8 @@ impl<S: StateSpace + 'static> Planner<S> for PrmStar<S> {
         self.adjacency.clear();
         self.cost.clear();
         self.pred.clear();
+        self.g_hat.clear();
+        self.h_hat.clear();
         self.goals.clear();
         self.edges = 0;
         self.progress.clear();
@@ -379,7 +438,8 @@ impl<S: StateSpace + 'static> Planner<S> for PrmStar<S> {
         let mut g = PlannerGraph::default();
         for (i, s) in self.states.iter().enumerate() {
             g.states.push(s.clone());
-            g.labels.push(u32::from(!obj.is_better(self.cost[i], obj.infinite())));
+            g.labels
+                .push(u32::from(!obj.is_better(self.cost[i], obj.infinite())));
             for &(j, _) in &self.adjacency[i] {
                 if (j as usize) > i {
                     g.edges.push((i, j as usize));

@@ -43,14 +43,18 @@
 //! these follow.
 
 use crate::common::{Progress, cost_order, resolve_range, uniform01};
-use crate::connection::{estimate_free_measure, k_nearest, k_rrt_star, rrt_star_gamma, rrt_star_radius};
+use crate::connection::{
+    estimate_free_measure, k_nearest, k_rrt_star, rrt_star_gamma, rrt_star_radius,
+};
 use crate::informed::{InformedSampler, InformedSet, RejectionSampler, default_informed_sampler};
 use crate::objective::{Cost, Objective, default_objective};
 use piano_cspace::problem::PlanningProblem;
 use piano_cspace::{Real, Rng, StateSpace};
 use piano_sampling::nn::{NearestNeighbors, default_nearest};
 use piano_sampling::planner::check_start_and_goal;
-use piano_sampling::{Planner, PlannerGraph, PlannerOutcome, PlannerStats, PlannerStatus, ProgressPoint, Termination};
+use piano_sampling::{
+    Planner, PlannerGraph, PlannerOutcome, PlannerStats, PlannerStatus, ProgressPoint, Termination,
+};
 use std::sync::Arc;
 
 /// Parameters of [`RrtStar`] and [`InformedRrtStar`], with OMPL's names and defaults.
@@ -399,15 +403,22 @@ impl<S: StateSpace + 'static> Planner<S> for RrtStar<S> {
         let free_fraction = if p.use_k_nearest {
             1.0
         } else {
-            (estimate_free_measure(si, p.free_space_samples, rng) / space_measure.max(Real::MIN_POSITIVE)).min(1.0)
+            (estimate_free_measure(si, p.free_space_samples, rng)
+                / space_measure.max(Real::MIN_POSITIVE))
+            .min(1.0)
         };
         let mut gamma = rrt_star_gamma(dim, space_measure * free_fraction);
         let cost_is_distance = obj.motion_cost_is_distance();
         let symmetric = obj.is_symmetric();
         let goal_is_state = problem.goal.state().is_some();
 
-        self.tree
-            .add(space, problem.start.clone(), NONE, obj.identity(), obj.identity());
+        self.tree.add(
+            space,
+            problem.start.clone(),
+            NONE,
+            obj.identity(),
+            obj.identity(),
+        );
         if problem.goal.is_satisfied(space, &problem.start) {
             self.goal_nodes.push(0);
             self.best_goal = Some(0);
@@ -428,7 +439,8 @@ impl<S: StateSpace + 'static> Planner<S> for RrtStar<S> {
 
         while !termination.should_stop() {
             // 1. Sample.
-            let sample_goal = (!goal_is_state || self.goal_nodes.is_empty()) && uniform01(rng) < p.goal_bias;
+            let sample_goal =
+                (!goal_is_state || self.goal_nodes.is_empty()) && uniform01(rng) < p.goal_bias;
             let x_rand = if sample_goal {
                 problem.goal.sample(space, rng)
             } else if p.informed_sampling || p.sample_rejection {
@@ -506,7 +518,10 @@ impl<S: StateSpace + 'static> Planner<S> for RrtStar<S> {
                 incs.push(inc);
                 costs.push(obj.combine(self.tree.cost[id], inc));
             }
-            let near_idx = nbh.iter().position(|&(id, _)| id == nearest).expect("nearest is in the near set");
+            let near_idx = nbh
+                .iter()
+                .position(|&(id, _)| id == nearest)
+                .expect("nearest is in the near set");
             let mut parent = near_idx;
             valid[near_idx] = 1;
             let connectable = |dist: Real| !p.use_k_nearest || dist < range;
@@ -518,7 +533,8 @@ impl<S: StateSpace + 'static> Planner<S> for RrtStar<S> {
                     if i == near_idx {
                         break;
                     }
-                    if connectable(nbh[i].1) && si.check_motion(&self.tree.states[nbh[i].0], &x_new) {
+                    if connectable(nbh[i].1) && si.check_motion(&self.tree.states[nbh[i].0], &x_new)
+                    {
                         valid[i] = 1;
                         parent = i;
                         break;
@@ -528,7 +544,9 @@ impl<S: StateSpace + 'static> Planner<S> for RrtStar<S> {
             } else {
                 for i in 0..m {
                     if i != near_idx && obj.is_better(costs[i], costs[parent]) {
-                        if connectable(nbh[i].1) && si.check_motion(&self.tree.states[nbh[i].0], &x_new) {
+                        if connectable(nbh[i].1)
+                            && si.check_motion(&self.tree.states[nbh[i].0], &x_new)
+                        {
                             valid[i] = 1;
                             parent = i;
                         } else {
@@ -546,7 +564,11 @@ impl<S: StateSpace + 'static> Planner<S> for RrtStar<S> {
                 }
             }
             let goal_reached = problem.goal.is_satisfied(space, &x_new);
-            let goal_dist = if goal_reached { 0.0 } else { problem.goal.distance(space, &x_new) };
+            let goal_dist = if goal_reached {
+                0.0
+            } else {
+                problem.goal.distance(space, &x_new)
+            };
             let new_id = self
                 .tree
                 .add(space, x_new, nbh[parent].0 as u32, new_cost, incs[parent]);
@@ -561,7 +583,11 @@ impl<S: StateSpace + 'static> Planner<S> for RrtStar<S> {
                 let inc = if symmetric {
                     incs[i]
                 } else {
-                    obj.motion_cost(si, &self.tree.states[new_id as usize], &self.tree.states[id])
+                    obj.motion_cost(
+                        si,
+                        &self.tree.states[new_id as usize],
+                        &self.tree.states[id],
+                    )
                 };
                 let c = obj.combine(new_cost, inc);
                 if !obj.is_better(c, self.tree.cost[id]) {
@@ -570,7 +596,10 @@ impl<S: StateSpace + 'static> Planner<S> for RrtStar<S> {
                 let ok = match valid[i] {
                     0 => {
                         connectable(nbh[i].1)
-                            && si.check_motion(&self.tree.states[new_id as usize], &self.tree.states[id])
+                            && si.check_motion(
+                                &self.tree.states[new_id as usize],
+                                &self.tree.states[id],
+                            )
                     }
                     v => v == 1,
                 };
