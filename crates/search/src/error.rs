@@ -61,6 +61,15 @@ pub enum SearchError {
         /// Row.
         y: usize,
     },
+    /// A grid too large for a [`crate::jps::JumpTable`] (jump distances are stored in 16
+    /// bits, so both sides must be at most 32 767 cells).
+    #[error("a {width} x {height} grid is too large for a jump table (at most 32767 per side)")]
+    GridTooLarge {
+        /// Grid width.
+        width: usize,
+        /// Grid height.
+        height: usize,
+    },
     /// A node index that is not in the graph.
     #[error("node {0} is not in the graph")]
     NoSuchNode(usize),

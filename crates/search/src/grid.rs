@@ -750,7 +750,12 @@ impl GridSearcher {
     }
 
     /// The cells from `start` to `cell` by the parent directions of the marks (A*, BFS).
-    pub(crate) fn unwind_dirs(&self, grid: &Grid, start: usize, cell: usize) -> Vec<(usize, usize)> {
+    pub(crate) fn unwind_dirs(
+        &self,
+        grid: &Grid,
+        start: usize,
+        cell: usize,
+    ) -> Vec<(usize, usize)> {
         let mut cells = vec![grid.cell(cell)];
         let mut c = cell;
         while c != start {
@@ -811,14 +816,9 @@ impl GridSearcher {
             (Connectivity::Eight, h, true) => {
                 self.run_astar::<true, _>(grid, s, t, 1.0, move |dx, dy| h.eval(dx, dy), &mut ring)
             }
-            (Connectivity::Four, h, true) => self.run_astar::<false, _>(
-                grid,
-                s,
-                t,
-                1.0,
-                move |dx, dy| h.eval(dx, dy),
-                &mut ring,
-            ),
+            (Connectivity::Four, h, true) => {
+                self.run_astar::<false, _>(grid, s, t, 1.0, move |dx, dy| h.eval(dx, dy), &mut ring)
+            }
             (Connectivity::Eight, h, false) => self.run_astar::<true, _>(
                 grid,
                 s,

@@ -1,14 +1,24 @@
 //! Ground truth: every scenario of the fixture maps (Moving AI benchmarks, ODC-By; see
 //! fixtures/movingai/SOURCE.md) is solved by A*, Dijkstra and JPS with the published
-//! optimal length (1e-4, or the printed precision of the file).
+//! optimal length (1e-4, or the printed precision of the file), and JPS+ (looked-up jumps)
+//! expands exactly the jump points JPS expands, in the same order.
+//!
+//! Expansion counts: a search with a consistent heuristic expands only nodes with
+//! f ≤ C* (the optimal cost), so every cell A* or JPS expands must satisfy
+//! octile(start, n) + octile(n, goal) ≤ C*; that is checked for every expanded cell. JPS
+//! does *not* always expand fewer nodes than A* on every single problem: among nodes with
+//! f = C* the two break ties differently, and on random512-10-0 (lines 146 and 153) JPS
+//! expands 70 and 67 jump points where A* expands 65 and 62 cells (the same with the
+//! JPS of commit ffbc2d0, before JPS+). So the count is compared per map, in total.
 //!
 //! Set `PIANO_MOVINGAI=/path/to/movingai` (a folder searched recursively for
-//! `*.map.scen`) to run A* and JPS over every scenario of a full benchmark set.
+//! `*.map.scen`) to run A*, JPS and JPS+ over every scenario of a full benchmark set.
 
 use piano_search::grid::{
-    Connectivity, Grid, GridSearcher, Heuristic, Scenario, check_scenarios, load_scenarios,
+    Connectivity, Grid, GridSearcher, Heuristic, Scenario, check_scenarios, load_scenarios, octile,
     scenario_map_path,
 };
+use piano_search::jps::JumpTable;
 use std::path::{Path, PathBuf};
 
 fn fixtures() -> PathBuf {
@@ -23,8 +33,26 @@ fn load(scen: &Path) -> (Grid, Vec<Scenario>) {
     (grid, scenarios)
 }
 
+/// Every expanded cell lies in the ellipse f ≤ C* of the octile lower bounds.
+fn within_optimal_ellipse(sc: &Scenario, order: &[(usize, usize)], cost: f64, what: &str) {
+    let d = |a: (usize, usize), b: (usize, usize)| {
+        octile(a.0 as f64 - b.0 as f64, a.1 as f64 - b.1 as f64)
+    };
+    for &n in order {
+        let f = d(sc.start, n) + d(n, sc.goal);
+        assert!(
+            f <= cost + 1e-9,
+            "line {}: {what} expanded {n:?} with f >= {f} > C* = {cost}",
+            sc.line
+        );
+    }
+}
+
 fn check_all(grid: &Grid, scenarios: &[Scenario], name: &str, dijkstra: bool) {
     let mut s = GridSearcher::new(grid);
+    s.record_order = true;
+    let table = JumpTable::new(grid).unwrap();
+    let (mut astar_total, mut jps_total) = (0usize, 0usize);
     for sc in scenarios {
         let a = s
             .astar(
@@ -56,12 +84,23 @@ fn check_all(grid: &Grid, scenarios: &[Scenario], name: &str, dijkstra: bool) {
             sc.line,
             sc.optimal
         );
-        let jp = j.path.unwrap();
+        let jp = j.path.as_ref().unwrap();
         let replay = grid
             .path_length(&jp.cells, Connectivity::Eight)
             .expect("legal JPS path");
         assert!((replay - jl).abs() < 1e-6);
-        assert!(j.expansions <= a.expansions.max(1));
+        within_optimal_ellipse(sc, &a.order, len, "A*");
+        within_optimal_ellipse(sc, &j.order, len, "JPS");
+        assert_eq!(a.order.len(), a.expansions);
+        assert_eq!(j.order.len(), j.expansions);
+        astar_total += a.expansions;
+        jps_total += j.expansions;
+        // JPS+ looks the jumps up and must expand exactly the same jump points.
+        let plus = s.jps_plus(&table, sc.start, sc.goal).unwrap();
+        assert_eq!(plus.cost(), j.cost(), "{name}:{}: JPS+", sc.line);
+        assert_eq!(plus.expansions, j.expansions, "{name}:{}: JPS+", sc.line);
+        assert_eq!(plus.order, j.order, "{name}:{}: JPS+ order", sc.line);
+        assert_eq!(plus.path, j.path, "{name}:{}: JPS+ path", sc.line);
         if dijkstra {
             let d = s
                 .astar(
@@ -83,6 +122,10 @@ fn check_all(grid: &Grid, scenarios: &[Scenario], name: &str, dijkstra: bool) {
             assert!(d.expansions >= a.expansions);
         }
     }
+    assert!(
+        jps_total < astar_total,
+        "{name}: JPS expanded {jps_total} jump points in total, A* {astar_total} cells"
+    );
 }
 
 #[test]

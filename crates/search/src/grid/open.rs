@@ -164,7 +164,6 @@ impl OpenList for RadixHeap {
     }
 }
 
-
 /// Buckets per unit of `f` in a [`BucketRing`].
 const SCALE: f64 = 16.0;
 /// Buckets in a [`BucketRing`]; the ring spans `RING / SCALE` = 4 units of `f`.
@@ -274,7 +273,11 @@ impl BucketRing {
             u64::MAX
         };
         if !self.far.is_empty() {
-            let far_min = self.far.iter().map(|e| Self::index(f64::from_bits(e.0))).min();
+            let far_min = self
+                .far
+                .iter()
+                .map(|e| Self::index(f64::from_bits(e.0)))
+                .min();
             next = next.min(far_min.expect("non-empty"));
             let mut k = 0;
             while k < self.far.len() {
@@ -296,7 +299,7 @@ impl BucketRing {
         std::mem::swap(&mut self.current, &mut self.buckets[j as usize]);
         if self.current.len() > 1 {
             // Stable: equal keys stay in push order.
-            self.current.sort_by(|a, b| b.0.cmp(&a.0));
+            self.current.sort_by_key(|e| std::cmp::Reverse(e.0));
         }
         true
     }
@@ -326,7 +329,9 @@ impl OpenList for BucketRing {
         if !self.refill() {
             return None;
         }
-        self.current.pop().map(|(_, cell)| (f64::NEG_INFINITY, cell))
+        self.current
+            .pop()
+            .map(|(_, cell)| (f64::NEG_INFINITY, cell))
     }
 }
 
@@ -363,7 +368,6 @@ mod tests {
         for round in 0..20 {
             q.clear();
             let mut pushed = Vec::new();
-            let mut counter = 0usize;
             let mut floor = 0.0f64;
             // Monotone use as in A*: pushes at most 3 above the last popped key, some
             // equal to it, some far beyond the ring (every 10th round).
@@ -374,8 +378,7 @@ mod tests {
                     1 if round % 10 == 0 => floor + 50.0 + (k % 100) as f64,
                     _ => floor + (k % 3000) as f64 / 1000.0,
                 };
-                pushed.push((f, step as u32, counter));
-                counter += 1;
+                pushed.push((f, step as u32, step));
                 q.push(f, 0.0, step as u32);
                 if k % 3 == 0 {
                     let (_, cell) = q.pop().expect("non-empty");
