@@ -1,10 +1,11 @@
 //! `movingai`: every scenario of every Moving AI map under `--data` (default: the
-//! project's `fixtures/movingai`), piano's grid A* and jump point search side by side
-//! with the `pathfinding` crate's A* (the peer), same map representation and rules.
+//! project's `fixtures/movingai`), piano's grid A*, jump point search (JPS) and JPS+
+//! (jumps looked up in a precomputed [`JumpTable`]) side by side with the `pathfinding`
+//! crate's A* (the peer), same map representation and rules.
 //!
 //! ```text
 //! cargo xtask bench --suite movingai --data ../shared/benchmarks/movingai [--runs 3]
-//!     [--planners astar,jps,pathfinding,dijkstra] [--problems arena,maze]
+//!     [--planners astar,jps,jps-plus,pathfinding,dijkstra] [--problems arena,maze]
 //! ```
 //!
 //! Rules (the Moving AI README's): 8-connected, diagonal √2, no corner cutting. All three
@@ -18,6 +19,10 @@
 //! are printed too). With `--runs N` each pass is repeated N times
 //! (algorithms interleaved) and the median pass time is reported. Every length is
 //! compared with the scenario's optimum (1e-4, or the printed precision of the file).
+//!
+//! JPS+'s jump table is built once per map outside the timed passes; its build time (CPU
+//! seconds, median of one build per run) is reported in a column of its own, and the
+//! summary gives the ratio to the peer both without and with that build time.
 
 use crate::BenchArgs;
 use crate::report::{csv_field, machine_description, markdown_table, median, progress, write_file};
@@ -26,11 +31,13 @@ use piano_search::grid::{
     Connectivity, Grid, GridSearcher, Heuristic, Scenario, check_scenarios, load_scenarios, octile,
     scenario_map_path,
 };
+use piano_search::jps::JumpTable;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-const ALGOS: &[&str] = &["astar", "jps", "pathfinding"];
+const ALGOS: &[&str] = &["astar", "jps", "jps-plus", "pathfinding"];
+const KNOWN: &[&str] = &["astar", "jps", "jps-plus", "pathfinding", "dijkstra"];
 
 fn find_scens(dir: &Path, out: &mut Vec<PathBuf>) -> Result<(), String> {
     let rd = std::fs::read_dir(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
@@ -120,6 +127,7 @@ fn run_pass(
     grid: &Grid,
     peer: &PeerGrid,
     searcher: &mut GridSearcher,
+    table: Option<&JumpTable<'_>>,
     scens: &[Scenario],
     out: &mut Vec<Outcome>,
 ) -> (f64, f64) {
@@ -155,6 +163,18 @@ fn run_pass(
                 });
             }
         }
+        "jps-plus" => {
+            let table = table.expect("a jump table for jps-plus");
+            for s in scens {
+                let r = searcher
+                    .jps_plus(table, s.start, s.goal)
+                    .expect("checked scenario");
+                out.push(Outcome {
+                    length: r.cost(),
+                    expansions: Some(r.expansions),
+                });
+            }
+        }
         _ => {
             for s in scens {
                 out.push(Outcome {
@@ -177,6 +197,8 @@ struct MapResult {
     scenarios: usize,
     /// Per algorithm: median pass CPU time, matches, median expansions, median wall time.
     per_algo: Vec<(String, f64, usize, Option<f64>, f64)>,
+    /// Median CPU seconds to build the JPS+ jump table (when jps-plus ran).
+    table_build: Option<f64>,
 }
 
 /// Runs the suite.
@@ -191,10 +213,8 @@ pub fn run(args: &BenchArgs) -> Result<(), String> {
         args.planners.clone()
     };
     for a in &algos {
-        if !["astar", "jps", "pathfinding", "dijkstra"].contains(&a.as_str()) {
-            return Err(format!(
-                "unknown planner {a:?}: use astar, jps, dijkstra, pathfinding"
-            ));
+        if !KNOWN.contains(&a.as_str()) {
+            return Err(format!("unknown planner {a:?}: use {}", KNOWN.join(", ")));
         }
     }
     let mut scens = Vec::new();
@@ -223,6 +243,18 @@ pub fn run(args: &BenchArgs) -> Result<(), String> {
         check_scenarios(&grid, &scenarios, scen).map_err(|e| e.to_string())?;
         let peer = PeerGrid::new(&grid);
         let mut searcher = GridSearcher::new(&grid);
+        let plus = algos.iter().any(|a| a == "jps-plus");
+        let mut builds = Vec::new();
+        let mut table = None;
+        if plus {
+            for _ in 0..runs {
+                let c0 = thread_cpu();
+                let t = JumpTable::new(&grid).map_err(|e| format!("{}: {e}", map.display()))?;
+                let c1 = thread_cpu();
+                builds.push(c1.zip(c0).map_or(0.0, |(b, a)| b - a));
+                table = Some(t);
+            }
+        }
         let name = scen
             .strip_prefix(&data)
             .unwrap_or(scen)
@@ -236,7 +268,15 @@ pub fn run(args: &BenchArgs) -> Result<(), String> {
         let mut buf = Vec::new();
         for r in 0..runs {
             for (k, a) in algos.iter().enumerate() {
-                let (w, c) = run_pass(a, &grid, &peer, &mut searcher, &scenarios, &mut buf);
+                let (w, c) = run_pass(
+                    a,
+                    &grid,
+                    &peer,
+                    &mut searcher,
+                    table.as_ref(),
+                    &scenarios,
+                    &mut buf,
+                );
                 times[k].push(c);
                 walls[k].push(w);
                 if r == 0 {
@@ -282,6 +322,7 @@ pub fn run(args: &BenchArgs) -> Result<(), String> {
             name,
             scenarios: scenarios.len(),
             per_algo,
+            table_build: plus.then(|| median(&builds).unwrap_or(f64::NAN)),
         });
     }
     bar.finish_and_clear();
@@ -312,8 +353,17 @@ fn summary(results: &[MapResult], algos: &[String], runs: usize, data: &Path) ->
     let _ = writeln!(
         md,
         "runs per map: {runs}; times are the median over runs of one pass (every scenario of the map once), \
-         in CPU seconds of the benchmark thread (wall-clock totals below); ratios are peer ÷ piano CPU time\n"
+         in CPU seconds of the benchmark thread (wall-clock totals below); ratios are peer ÷ piano CPU time; \
+         \"jps-plus table s\" is the CPU time to build the map's jump table, once per map, not in \"jps-plus s\"\n"
     );
+    let idx = |a: &str| algos.iter().position(|x| x == a);
+    let peer = idx("pathfinding");
+    let plus = idx("jps-plus");
+    // The piano algorithms compared with the peer, in the order given.
+    let compared: Vec<usize> = match peer {
+        Some(p) => (0..algos.len()).filter(|&k| k != p).collect(),
+        None => Vec::new(),
+    };
     let mut header: Vec<String> = vec!["map".into(), "scenarios".into()];
     for a in algos {
         header.push(format!("{a} s"));
@@ -321,19 +371,22 @@ fn summary(results: &[MapResult], algos: &[String], runs: usize, data: &Path) ->
         if a != "pathfinding" {
             header.push(format!("{a} median exp."));
         }
+        if a == "jps-plus" {
+            header.push("jps-plus table s".into());
+        }
     }
-    let has = |a: &str| algos.iter().any(|x| x == a);
-    if has("pathfinding") && has("astar") {
-        header.push("pathfinding ÷ astar".into());
+    for &k in &compared {
+        header.push(format!("pathfinding ÷ {}", algos[k]));
     }
-    if has("pathfinding") && has("jps") {
-        header.push("pathfinding ÷ jps".into());
+    if peer.is_some() && plus.is_some() {
+        header.push("pathfinding ÷ (jps-plus + table)".into());
     }
-    let idx = |a: &str| algos.iter().position(|x| x == a);
+    let ratio = |p: f64, a: f64| format!("{:.1}×", p / a);
     let mut rows = Vec::new();
     let mut totals = vec![0.0f64; algos.len()];
     let mut wall_totals = vec![0.0f64; algos.len()];
     let mut total_matches = vec![0usize; algos.len()];
+    let mut total_build = 0.0f64;
     let mut total_scen = 0;
     for m in results {
         let mut row = vec![m.name.clone(), m.scenarios.to_string()];
@@ -346,12 +399,20 @@ fn summary(results: &[MapResult], algos: &[String], runs: usize, data: &Path) ->
             if a != "pathfinding" {
                 row.push(e.map_or("-".into(), |e| format!("{e:.0}")));
             }
+            if a == "jps-plus" {
+                let b = m.table_build.unwrap_or(f64::NAN);
+                total_build += b;
+                row.push(format!("{b:.4}"));
+            }
         }
-        if let (Some(p), Some(a)) = (idx("pathfinding"), idx("astar")) {
-            row.push(format!("{:.1}×", m.per_algo[p].1 / m.per_algo[a].1));
-        }
-        if let (Some(p), Some(j)) = (idx("pathfinding"), idx("jps")) {
-            row.push(format!("{:.1}×", m.per_algo[p].1 / m.per_algo[j].1));
+        if let Some(p) = peer {
+            for &k in &compared {
+                row.push(ratio(m.per_algo[p].1, m.per_algo[k].1));
+            }
+            if let Some(j) = plus {
+                let b = m.table_build.unwrap_or(f64::NAN);
+                row.push(ratio(m.per_algo[p].1, m.per_algo[j].1 + b));
+            }
         }
         total_scen += m.scenarios;
         rows.push(row);
@@ -363,12 +424,17 @@ fn summary(results: &[MapResult], algos: &[String], runs: usize, data: &Path) ->
         if a != "pathfinding" {
             row.push("".into());
         }
+        if a == "jps-plus" {
+            row.push(format!("{total_build:.4}"));
+        }
     }
-    if let (Some(p), Some(a)) = (idx("pathfinding"), idx("astar")) {
-        row.push(format!("**{:.1}×**", totals[p] / totals[a]));
-    }
-    if let (Some(p), Some(j)) = (idx("pathfinding"), idx("jps")) {
-        row.push(format!("**{:.1}×**", totals[p] / totals[j]));
+    if let Some(p) = peer {
+        for &k in &compared {
+            row.push(format!("**{}**", ratio(totals[p], totals[k])));
+        }
+        if let Some(j) = plus {
+            row.push(format!("**{}**", ratio(totals[p], totals[j] + total_build)));
+        }
     }
     rows.push(row);
     let h: Vec<&str> = header.iter().map(String::as_str).collect();
@@ -377,19 +443,15 @@ fn summary(results: &[MapResult], algos: &[String], runs: usize, data: &Path) ->
     for (k, a) in algos.iter().enumerate() {
         let _ = writeln!(md, "wall-clock total {a}: {:.3} s", wall_totals[k]);
     }
-    if let (Some(p), Some(a)) = (idx("pathfinding"), idx("astar")) {
-        let _ = writeln!(
-            md,
-            "wall-clock ratio pathfinding ÷ astar: {:.1}×",
-            wall_totals[p] / wall_totals[a]
-        );
-    }
-    if let (Some(p), Some(j)) = (idx("pathfinding"), idx("jps")) {
-        let _ = writeln!(
-            md,
-            "wall-clock ratio pathfinding ÷ jps: {:.1}×",
-            wall_totals[p] / wall_totals[j]
-        );
+    if let Some(p) = peer {
+        for &k in &compared {
+            let _ = writeln!(
+                md,
+                "wall-clock ratio pathfinding ÷ {}: {:.1}×",
+                algos[k],
+                wall_totals[p] / wall_totals[k]
+            );
+        }
     }
     md
 }

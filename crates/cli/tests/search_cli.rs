@@ -57,6 +57,53 @@ fn grid_matches_every_fixture_optimum() {
     assert!(v["matches"].as_u64().unwrap() < 130);
 }
 
+/// JPS+ (looked-up jumps) finds every optimum and expands exactly the jump points JPS
+/// expands, scenario by scenario; its table build time is reported apart.
+#[test]
+fn grid_jps_plus_matches_jps() {
+    let run = |algo: &str| {
+        piano(&[
+            "grid",
+            "fixtures/movingai/ht_chantry.map",
+            "--scen",
+            "fixtures/movingai/ht_chantry.map.scen",
+            "--algo",
+            algo,
+            "--json",
+        ])
+    };
+    let (code, plus) = run("jps-plus");
+    assert_eq!(code, 0);
+    assert_eq!(plus["algorithm"], "jps-plus");
+    assert_eq!(plus["scenarios"], 470);
+    assert_eq!(plus["matches"], 470);
+    assert!(plus["table_time_s"].as_f64().unwrap() >= 0.0);
+    let (_, jps) = run("jps");
+    assert!(jps["table_time_s"].is_null());
+    let (a, b) = (
+        plus["results"].as_array().unwrap(),
+        jps["results"].as_array().unwrap(),
+    );
+    assert_eq!(a.len(), b.len());
+    for (p, j) in a.iter().zip(b) {
+        assert_eq!(p["length"], j["length"]);
+        assert_eq!(p["expansions"], j["expansions"]);
+    }
+    // Like JPS, JPS+ is defined for 8-connected moves only.
+    let (code, _) = piano(&[
+        "grid",
+        "fixtures/movingai/arena.map",
+        "--start",
+        "1,1",
+        "--goal",
+        "5,5",
+        "--algo",
+        "jps-plus",
+        "--four",
+    ]);
+    assert_eq!(code, 2);
+}
+
 #[test]
 fn grid_reports_bad_input_with_exit_2() {
     let (code, _) = piano(&[
@@ -84,7 +131,7 @@ fn visgraph_matches_the_reference_lengths() {
         );
         assert!((len - want).abs() < 1e-9, "{name}: {len} vs {want}");
         assert_eq!(v["method"], "sweep");
-        assert!(v["edges"].as_array().unwrap().len() > 0);
+        assert!(!v["edges"].as_array().unwrap().is_empty());
         // The scene-file version of the same world gives the same length.
         let (_, s) = piano(&[
             "visgraph",

@@ -1,7 +1,7 @@
 //! `piano grid`: search a Moving AI grid map, one query or every scenario of a `.scen`.
 //!
 //! ```text
-//! piano grid MAP [--scen FILE | --start X,Y --goal X,Y] [--algo astar|dijkstra|bfs|jps|wastar|dstar-lite]
+//! piano grid MAP [--scen FILE | --start X,Y --goal X,Y] [--algo astar|dijkstra|bfs|jps|jps-plus|wastar|dstar-lite]
 //!                [--weight W] [--four] [--sensor R] [--picture N] [--svg FILE] [--json]
 //! ```
 //!
@@ -12,6 +12,8 @@
 //! knowing nothing and senses cells within `--sensor` cells: its `length` is the length it
 //! drove, which need not be optimal. The picture shows the expanded cells of one
 //! scenario (`--picture N`, default the last one) as a heat map in expansion order.
+//! `jps-plus` builds the map's jump table once, before the searches: its build time is
+//! `table_time_s` in the JSON object and not part of `search_time_s`.
 
 use crate::{CliError, Outcome};
 use piano_geom::svg::{Style, Svg};
@@ -21,6 +23,7 @@ use piano_search::grid::{
     Connectivity, Grid, GridResult, GridSearcher, Heuristic, Scenario, check_scenarios,
     load_scenarios,
 };
+use piano_search::jps::JumpTable;
 use serde_json::json;
 use std::path::PathBuf;
 use std::time::Instant;
@@ -39,7 +42,8 @@ pub struct Args {
     /// Goal cell `X,Y` of the single query.
     #[arg(long, value_parser = parse_cell)]
     pub goal: Option<(usize, usize)>,
-    /// The search: astar, dijkstra, bfs, jps, wastar (weighted A*), dstar-lite.
+    /// The search: astar, dijkstra, bfs, jps, jps-plus (JPS with a precomputed jump
+    /// table), wastar (weighted A*), dstar-lite.
     #[arg(long, default_value = "astar")]
     pub algo: String,
     /// Weight of weighted A* (≥ 1).
@@ -140,15 +144,25 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
         Connectivity::Eight
     };
     let algo = args.algo.as_str();
-    if !["astar", "dijkstra", "bfs", "jps", "wastar", "dstar-lite"].contains(&algo) {
+    const ALGOS: [&str; 7] = [
+        "astar",
+        "dijkstra",
+        "bfs",
+        "jps",
+        "jps-plus",
+        "wastar",
+        "dstar-lite",
+    ];
+    if !ALGOS.contains(&algo) {
         return Err(CliError::Input(format!(
-            "piano grid: unknown --algo {algo:?} (astar, dijkstra, bfs, jps, wastar, dstar-lite)"
+            "piano grid: unknown --algo {algo:?} ({})",
+            ALGOS.join(", ")
         )));
     }
-    if algo == "jps" && args.four {
-        return Err(CliError::Input(
-            "piano grid: jps needs 8-connected moves (drop --four)".into(),
-        ));
+    if (algo == "jps" || algo == "jps-plus") && args.four {
+        return Err(CliError::Input(format!(
+            "piano grid: {algo} needs 8-connected moves (drop --four)"
+        )));
     }
     if algo == "dstar-lite" && args.four {
         return Err(CliError::Input(
@@ -157,6 +171,13 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
     }
     let picture = args.picture.unwrap_or(scenarios.len().saturating_sub(1));
     let mut searcher = GridSearcher::new(&grid);
+    let t0 = Instant::now();
+    let table = if algo == "jps-plus" {
+        Some(JumpTable::new(&grid).map_err(input)?)
+    } else {
+        None
+    };
+    let table_time = t0.elapsed().as_secs_f64();
     let mut rows = Vec::with_capacity(scenarios.len());
     let mut search_time = 0.0;
     for (k, s) in scenarios.iter().enumerate() {
@@ -181,6 +202,10 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
                     args.weight,
                 ),
                 "bfs" => searcher.bfs(&grid, s.start, s.goal, conn),
+                "jps-plus" => {
+                    let table = table.as_ref().expect("built for jps-plus");
+                    searcher.jps_plus(table, s.start, s.goal)
+                }
                 _ => searcher.jps(&grid, s.start, s.goal),
             }
             .map_err(input)?;
@@ -225,7 +250,7 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
                 })
             })
             .collect();
-        let out = json!({
+        let mut out = json!({
             "map": args.map.display().to_string(),
             "algorithm": algo,
             "connectivity": if args.four { 4 } else { 8 },
@@ -234,6 +259,9 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
             "matches": matches,
             "search_time_s": search_time,
         });
+        if table.is_some() {
+            out["table_time_s"] = json!(table_time);
+        }
         println!("{out}");
     } else {
         for r in &rows {
