@@ -123,6 +123,12 @@ pub fn progress(total: u64, label: &str) -> indicatif::ProgressBar {
     bar
 }
 
+/// CPU seconds used by the calling thread so far (for timings on a loaded machine).
+pub fn thread_cpu_seconds() -> f64 {
+    let t = rustix::time::clock_gettime(rustix::time::ClockId::ThreadCPUTime);
+    t.tv_sec as f64 + t.tv_nsec as f64 * 1e-9
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -138,10 +144,4 @@ mod tests {
         assert_eq!(median(&[]), None);
         assert_eq!(csv_field("a,b"), "\"a,b\"");
     }
-}
-
-/// CPU seconds used by the calling thread so far (for timings on a loaded machine).
-pub fn thread_cpu_seconds() -> f64 {
-    let t = rustix::time::clock_gettime(rustix::time::ClockId::ThreadCPUTime);
-    t.tv_sec as f64 + t.tv_nsec as f64 * 1e-9
 }

@@ -8,6 +8,7 @@
 //!   peer's figures and the ratios when a peer ran side by side),
 //! * `<problem>_times.svg`, a box plot of the solve times.
 
+use super::convergence;
 use crate::BenchArgs;
 use crate::report::{
     Quartiles, csv_field, machine_description, markdown_table, progress, quartiles,
@@ -16,7 +17,7 @@ use crate::report::{
 use piano_cli::planners::{PlannerSetup, canonical_name, make_planner_with};
 use piano_cspace::problem::PlanningProblem;
 use piano_cspace::{Real, StateSpace, seeded_rng};
-use piano_sampling::{PlannerStatus, Termination, simplify};
+use piano_sampling::{PlannerStatus, ProgressPoint, Termination, simplify};
 use rayon::prelude::*;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -59,6 +60,10 @@ pub struct RunRecord {
     pub valid_strict: Option<bool>,
     /// The path as coordinates (for validation by the peer).
     pub path: Option<Vec<Vec<Real>>>,
+    /// Planner iterations.
+    pub iterations: u64,
+    /// Every improvement of the best cost (anytime planners; empty for the others).
+    pub progress: Vec<ProgressPoint>,
 }
 
 impl RunRecord {
@@ -92,6 +97,7 @@ pub fn run_once<S: StateSpace + Clone + 'static>(
     let outcome = p.solve(&problem, &mut termination, &mut rng);
     let time = clock.elapsed().as_secs_f64();
     let cpu_time = thread_cpu_seconds() - cpu0;
+    let progress = p.progress();
     let collision_checks = si.counts().state_checks;
     let space = problem.space();
     let length = outcome.path.as_ref().map(|p| si.path_length(p));
@@ -135,8 +141,14 @@ pub fn run_once<S: StateSpace + Clone + 'static>(
             .path
             .as_ref()
             .map(|p| p.iter().map(|s| space.coordinates(s)).collect()),
+        iterations: outcome.stats.iterations,
+        progress,
     })
 }
+
+/// Runs one planner once: `run(planner, setup, seed, limit)`.
+pub type RunFn =
+    Box<dyn Fn(&str, &PlannerSetup, u64, Real) -> Result<RunRecord, String> + Send + Sync>;
 
 /// A problem of any space, type-erased for the suite: `run(planner, setup, seed, limit)`.
 pub struct BenchProblem {
@@ -147,7 +159,7 @@ pub struct BenchProblem {
     /// The space's name.
     pub space: String,
     /// Runs one planner once.
-    pub run: Box<dyn Fn(&str, &PlannerSetup, u64, Real) -> Result<RunRecord, String> + Send + Sync>,
+    pub run: RunFn,
     /// Planner settings from the problem file (`rrt.range=10`): (planner, key, value).
     pub planner_params: Vec<(String, String, String)>,
     /// The problem's valid-state sampler, if not uniform.
@@ -199,6 +211,9 @@ pub struct PeerResult {
     pub checks: Vec<Real>,
     /// Path lengths of solved runs.
     pub lengths: Vec<Real>,
+    /// Per run, the best cost over time `(seconds, cost)` from the log's progress
+    /// properties (or the final solution alone, for planners that have none).
+    pub progress: Vec<Vec<(Real, Real)>>,
 }
 
 /// Runs every planner on every problem and writes the outputs.
@@ -264,11 +279,25 @@ pub fn run_suite(
             &format!("{}_times.svg", sanitize(&problem.name)),
             &box_plot(problem, &planners, &records, &peers, args.time_limit),
         )?;
+        if records.iter().any(|r| !r.progress.is_empty()) {
+            write_file(
+                &out,
+                &format!("{}_convergence.svg", sanitize(&problem.name)),
+                &convergence::plot(problem, &planners, &records, &peers, args.time_limit),
+            )?;
+        }
         all.extend(records);
     }
     bar.finish_and_clear();
     write_file(&out, "runs.csv", &csv(&all))?;
-    let summary = summary(suite, problems, &planners, &all, &peers, args);
+    let mut summary = summary(suite, problems, &planners, &all, &peers, args);
+    summary.push_str(&convergence::table(
+        problems,
+        &planners,
+        &all,
+        &peers,
+        args.time_limit,
+    ));
     write_file(&out, "summary.md", &summary)?;
     println!("{summary}");
     Ok(())
@@ -379,7 +408,7 @@ fn ompl_log(
             writeln!(s, "{p}").unwrap();
         }
         writeln!(s, "{} runs", runs.len()).unwrap();
-        for r in runs {
+        for r in &runs {
             let status = match r.status {
                 PlannerStatus::InvalidStart => 1,
                 PlannerStatus::InvalidGoal => 2,
@@ -414,9 +443,33 @@ fn ompl_log(
             )
             .unwrap();
         }
+        write_progress(&mut s, &runs);
         writeln!(s, ".").unwrap();
     }
     s
+}
+
+/// OMPL's progress properties of anytime planners (`best cost REAL`, `iterations INTEGER`,
+/// `time REAL`, in OMPL's sorted order): every improvement of a run and its end, one run
+/// per line, points separated by `;`. Nothing for planners without progress.
+fn write_progress(s: &mut String, runs: &[&RunRecord]) {
+    if runs.iter().all(|r| r.progress.is_empty()) {
+        return;
+    }
+    writeln!(s, "3 progress properties for each run").unwrap();
+    for p in ["best cost REAL", "iterations INTEGER", "time REAL"] {
+        writeln!(s, "{p}").unwrap();
+    }
+    writeln!(s, "{} runs", runs.len()).unwrap();
+    for r in runs {
+        let mut line = String::new();
+        for p in &r.progress {
+            write!(line, "{},{},{},;", p.best_cost, p.iterations, p.time).unwrap();
+        }
+        let last = r.progress.last().map_or(Real::INFINITY, |p| p.best_cost);
+        write!(line, "{last},{},{},;", r.iterations, r.time).unwrap();
+        writeln!(s, "{line}").unwrap();
+    }
 }
 
 fn csv(records: &[RunRecord]) -> String {
@@ -584,7 +637,12 @@ fn box_plot(
             series.push((format!("OMPL {planner}"), p.times.clone()));
         }
     }
-    let w = 120.0 * series.len() as Real + 80.0;
+    let title = format!(
+        "{}: solve time per run (s, log scale; failures at the {limit} s limit)",
+        problem.name
+    );
+    // Wide enough for the title (about 7.5 px per character at 14 px sans-serif).
+    let w = (120.0 * series.len() as Real + 80.0).max(7.5 * title.chars().count() as Real + 20.0);
     let h = 360.0;
     let top = limit
         .max(
@@ -601,7 +659,12 @@ fn box_plot(
     let mut s = format!(
         "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w}\" height=\"{h}\" viewBox=\"0 0 {w} {h}\">\n<rect width=\"{w}\" height=\"{h}\" fill=\"white\"/>\n"
     );
-    writeln!(s, "<text x=\"10\" y=\"20\" font-family=\"sans-serif\" font-size=\"14\">{}: solve time per run (s, log scale; failures at the {limit} s limit)</text>", problem.name).unwrap();
+    writeln!(
+        s,
+        "<text x=\"10\" y=\"20\" font-family=\"sans-serif\" font-size=\"14\">{}</text>",
+        title.replace('&', "&amp;").replace('<', "&lt;")
+    )
+    .unwrap();
     for tick in [1e-3, 1e-2, 1e-1, 1.0, 10.0, 100.0] {
         if tick <= top * 1.0001 {
             let yt = y(tick);
@@ -638,6 +701,44 @@ fn box_plot(
     s
 }
 
+/// The progress section after a planner's runs (`N progress properties for each run`,
+/// names, `R runs`, one line per run of `v,v,v,;` points): per run the `(time, best cost)`
+/// points with a finite cost. `None` when the planner has no such section.
+fn parse_progress(lines: &[&str]) -> Option<Vec<Vec<(Real, Real)>>> {
+    let start = lines
+        .iter()
+        .take_while(|l| l.trim() != ".")
+        .position(|l| l.ends_with("progress properties for each run"))?;
+    let n: usize = lines[start].split_whitespace().next()?.parse().ok()?;
+    let names: Vec<&str> = lines[start + 1..start + 1 + n].to_vec();
+    // OMPL's RRTstar and PRMstar declare `best cost REAL`, its BITstar `best cost DOUBLE`.
+    let cost = names
+        .iter()
+        .position(|x| *x == "best cost REAL" || *x == "best cost DOUBLE")?;
+    let time = names.iter().position(|x| *x == "time REAL")?;
+    let runs: usize = lines[start + 1 + n]
+        .split_whitespace()
+        .next()?
+        .parse()
+        .ok()?;
+    let mut out = Vec::with_capacity(runs);
+    for l in lines.get(start + 2 + n..start + 2 + n + runs)? {
+        let mut h = Vec::new();
+        for point in l.split(';') {
+            let f: Vec<&str> = point.split(',').map(str::trim).collect();
+            if let (Some(c), Some(t)) = (
+                f.get(cost).and_then(|x| x.parse::<Real>().ok()),
+                f.get(time).and_then(|x| x.parse::<Real>().ok()),
+            ) && c.is_finite()
+            {
+                h.push((t, c));
+            }
+        }
+        out.push(h);
+    }
+    Some(out)
+}
+
 /// Reads a peer's OMPL benchmark log: per-run `time`, `solved`, `validity checks`,
 /// `solution length`, `cpu time` (when present).
 pub fn parse_ompl_log(path: &Path, time_limit: Real) -> Option<PeerResult> {
@@ -666,6 +767,9 @@ pub fn parse_ompl_log(path: &Path, time_limit: Real) -> Option<PeerResult> {
     let ci = col("cpu time incl simplify");
     let wi = col("wall time incl simplify");
     let mut out = PeerResult::default();
+    let logged_progress = parse_progress(&lines[start + 2 + n + runs..]);
+    let has_progress = logged_progress.is_some();
+    out.progress = logged_progress.unwrap_or_default();
     for l in &lines[start + 2 + n..start + 2 + n + runs] {
         let f: Vec<&str> = l.split(';').map(str::trim).collect();
         let solved = f.get(si).is_some_and(|x| *x == "1");
@@ -676,8 +780,16 @@ pub fn parse_ompl_log(path: &Path, time_limit: Real) -> Option<PeerResult> {
             out.checks.push(v);
         }
         if solved {
-            if let Some(v) = li.and_then(|i| f.get(i)).and_then(|x| x.parse().ok()) {
+            if let Some(v) = li
+                .and_then(|i| f.get(i))
+                .and_then(|x| x.parse::<Real>().ok())
+            {
                 out.lengths.push(v);
+                // Planners without progress properties: the final solution is the history.
+                if !has_progress {
+                    out.progress.resize(out.solved.len() - 1, Vec::new());
+                    out.progress.push(vec![(t, v)]);
+                }
             }
             // As the harness does: the solve time scaled by the run's CPU share.
             let cpu = ci
@@ -692,6 +804,11 @@ pub fn parse_ompl_log(path: &Path, time_limit: Real) -> Option<PeerResult> {
                 out.cpu_times_solved.push(t * c / w);
             }
         }
+    }
+    if !has_progress && out.lengths.is_empty() {
+        out.progress.clear();
+    } else if !has_progress {
+        out.progress.resize(out.solved.len(), Vec::new());
     }
     Some(out)
 }

@@ -2,6 +2,7 @@
 
 use crate::BenchArgs;
 
+pub mod convergence;
 pub mod geometric;
 pub mod kinodynamic;
 pub mod movingai;
@@ -16,6 +17,10 @@ pub const SUITES: &[(&str, &str)] = &[
     (
         "omplapp",
         "OMPL.app rigid-body problems (--data DIR), optionally side by side with OMPL (--peer ompl_bench)",
+    ),
+    (
+        "convergence",
+        "asymptotically optimal planners: best cost over time (plots, OMPL progress properties), on fixtures/visgraph or OMPL.app (--data DIR), vs OMPL (--peer ompl_bench)",
     ),
     (
         "scenes",
@@ -47,6 +52,7 @@ pub const SUITES: &[(&str, &str)] = &[
 pub fn run(args: &BenchArgs) -> Result<(), String> {
     match args.suite.as_str() {
         "omplapp" => omplapp::run(args),
+        "convergence" => convergence::run(args),
         "scenes" => scenes::run(args),
         "kinodynamic" => kinodynamic::run(args),
         "movingai" => movingai::run(args),

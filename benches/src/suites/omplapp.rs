@@ -57,7 +57,7 @@ pub fn load(data: &Path, filter: &[String]) -> Result<Vec<BenchProblem>, String>
 }
 
 fn ompl_planner(planner: &str) -> String {
-    planner.replace('-', "")
+    piano_cli::planners::ompl_name(planner)
 }
 
 /// Runs the OMPL harness on one problem and planner.
@@ -146,6 +146,12 @@ fn validate_with_peer(
 
 /// Runs the suite.
 pub fn run(args: &BenchArgs) -> Result<(), String> {
+    run_as("omplapp", args)
+}
+
+/// Runs the OMPL.app problems under another suite's name (its outputs and summary
+/// title), as `--suite convergence --data ...` does.
+pub fn run_as(suite: &str, args: &BenchArgs) -> Result<(), String> {
     let data: PathBuf = args
         .data
         .clone()
@@ -169,5 +175,5 @@ pub fn run(args: &BenchArgs) -> Result<(), String> {
             .as_ref()
             .and_then(|b| validate_with_peer(b, &out, p, r))
     };
-    run_suite("omplapp", &problems, args, &peer, &validate)
+    run_suite(suite, &problems, args, &peer, &validate)
 }

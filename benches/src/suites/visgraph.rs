@@ -134,10 +134,10 @@ pub fn run(args: &BenchArgs) -> Result<(), String> {
             failures.push(format!("{}: naive and sweep edge sets differ", p.name));
         }
         let length = sweep.shortest_path().map(|s| s.1);
-        if let (Some(e), Some(l)) = (p.expected, length) {
-            if (e - l).abs() > 1e-9 {
-                failures.push(format!("{}: length {l} vs reference {e}", p.name));
-            }
+        if let (Some(e), Some(l)) = (p.expected, length)
+            && (e - l).abs() > 1e-9
+        {
+            failures.push(format!("{}: length {l} vs reference {e}", p.name));
         }
         let (tn, ts) = (
             median(&times[0]).unwrap_or(f64::NAN),

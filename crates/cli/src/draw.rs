@@ -308,10 +308,10 @@ impl ChainView {
                 let s = picture.space.interpolate(a, b, k as Real / 8.0);
                 let q = joints(&s);
                 let p = Vec2::new(q[0], q[1]);
-                if let Some(last) = out.last().and_then(|l: &Vec<Vec2>| l.last().copied()) {
-                    if (p - last).abs().max_element() > PI {
-                        out.push(vec![]);
-                    }
+                if let Some(last) = out.last().and_then(|l: &Vec<Vec2>| l.last().copied())
+                    && (p - last).abs().max_element() > PI
+                {
+                    out.push(vec![]);
                 }
                 out.last_mut().unwrap().push(p);
             }

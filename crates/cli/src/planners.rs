@@ -30,11 +30,20 @@ pub const GEOMETRIC_PLANNERS: &[(&str, &str)] = &[
         "lazy-prm",
         "Lazy PRM (Bohlin & Kavraki 2000): collision checks only on candidate paths",
     ),
+    // The asymptotically optimal planners of piano-optimal.
+    ("rrt-star", piano_optimal::registry::PLANNERS[0].1),
+    ("informed-rrt-star", piano_optimal::registry::PLANNERS[1].1),
+    ("prm-star", piano_optimal::registry::PLANNERS[2].1),
+    ("bit-star", piano_optimal::registry::PLANNERS[3].1),
+    ("fmt-star", piano_optimal::registry::PLANNERS[4].1),
 ];
 
 /// The canonical name of a planner given in piano's or OMPL.app's spelling
 /// (`rrtconnect` → `rrt-connect`).
 pub fn canonical_name(name: &str) -> String {
+    if let Some(optimal) = piano_optimal::registry::canonical_name(name) {
+        return optimal.into();
+    }
     match name.to_ascii_lowercase().as_str() {
         "rrtconnect" | "rrt-connect" | "rrt_connect" => "rrt-connect".into(),
         "lazyprm" | "lazy-prm" | "lazy_prm" => "lazy-prm".into(),
@@ -45,6 +54,9 @@ pub fn canonical_name(name: &str) -> String {
 /// The OMPL.app spelling of a planner name (`rrt-connect` → `rrtconnect`), used to look
 /// up a cfg's `[planner]` settings.
 pub fn ompl_name(name: &str) -> String {
+    if let Some(optimal) = piano_optimal::registry::ompl_name(name) {
+        return optimal.into();
+    }
     canonical_name(name).replace('-', "")
 }
 
@@ -191,6 +203,13 @@ pub fn make_planner_with<S: StateSpace + 'static>(
                     default_nearest::<S>(),
                 )))
             }
+        }
+        optimal if piano_optimal::registry::canonical_name(optimal).is_some() => {
+            let valid = match &setup.sampler {
+                Some(_) => Some(sampler(true)?),
+                None => None,
+            };
+            piano_optimal::registry::make_planner::<S>(optimal, p, valid).map_err(|e| e.to_string())
         }
         other => Err(format!(
             "unknown planner {other:?}; known planners: {}",

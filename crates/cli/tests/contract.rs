@@ -52,7 +52,9 @@ fn with_start(p: &Problem, start: [f64; 2]) -> Problem {
 #[test]
 fn every_planner_keeps_the_contract() {
     let forest = scene("disc_forest.scene.json").r2_problem().unwrap();
-    let enclosed = scene("unsolvable/enclosed_goal.scene.json").r2_problem().unwrap();
+    let enclosed = scene("unsolvable/enclosed_goal.scene.json")
+        .r2_problem()
+        .unwrap();
     for name in planners() {
         let mut planner = make_planner(name, &[]).unwrap();
         // Solve, clear, solve again.

@@ -84,13 +84,13 @@ fn planar_valid(scene: &Scene, q: &[Real]) -> bool {
             }
         }
     }
-    if let Robot::Chain(c) = &scene.robot {
-        if c.self_collision {
-            for i in 0..polys.len() {
-                for j in (i + 2)..polys.len() {
-                    if polys[i].intersects(&polys[j]) {
-                        return false;
-                    }
+    if let Robot::Chain(c) = &scene.robot
+        && c.self_collision
+    {
+        for i in 0..polys.len() {
+            for j in (i + 2)..polys.len() {
+                if polys[i].intersects(&polys[j]) {
+                    return false;
                 }
             }
         }

@@ -201,10 +201,10 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
         )
     };
     let time_s = t0.elapsed().as_secs_f64();
-    if args.search == "sat" && args.svg.is_some() {
-        if let Some(svg) = draw::blocks_svg(&task, &plan).filter(|_| solved) {
-            write_text(args.svg.as_ref().unwrap(), &svg)?;
-        }
+    if let Some(svg_path) = args.svg.as_ref().filter(|_| args.search == "sat")
+        && let Some(svg) = draw::blocks_svg(&task, &plan).filter(|_| solved)
+    {
+        write_text(svg_path, &svg)?;
     }
     if solved {
         // Every plan is checked before it is reported.
@@ -228,12 +228,12 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
         .map(|&o| task.operators[o].name.as_str())
         .collect();
     let cost = task.plan_cost(&plan);
-    if let Some(path) = &args.plan_out {
-        if solved {
-            let mut text = names.join("\n");
-            text.push('\n');
-            write_text(path, &text)?;
-        }
+    if let Some(path) = &args.plan_out
+        && solved
+    {
+        let mut text = names.join("\n");
+        text.push('\n');
+        write_text(path, &text)?;
     }
     if args.json {
         let mut obj = serde_json::json!({

@@ -80,6 +80,20 @@ struct PlanReport {
     simplified_path: Option<Vec<Vec<Real>>>,
     #[serde(skip_serializing_if = "Option::is_none")]
     simplified_length: Option<Real>,
+    /// The best cost found (the last improvement of an optimising planner; the path
+    /// length otherwise).
+    best_cost: Option<Real>,
+    /// Every improvement of the best cost: `[seconds, cost]` (optimising planners).
+    cost_history: Vec<[Real; 2]>,
+    /// The certified optimum (point or disc robot among polygons, path length): no path
+    /// is shorter than `optimum`, and one of length `optimum_upper` exists.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    optimum: Option<Real>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    optimum_upper: Option<Real>,
+    /// `(best_cost − optimum) / optimum`: the relative gap is at most this.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    gap: Option<Real>,
 }
 
 /// Runs `piano plan`.
@@ -196,7 +210,7 @@ fn plan_cfg(args: &Args) -> Result<Outcome, CliError> {
     let view = TopView::mesh(&problem.robot, &problem.bounds_min, &problem.bounds_max);
     let label = SceneLabel {
         name: problem.name.clone(),
-        source: problem.source.clone(),
+        optimum: None,
     };
     match problem.space {
         OmplSpace::SE2 => {
@@ -220,8 +234,44 @@ fn plan_cfg(args: &Args) -> Result<Outcome, CliError> {
 pub struct SceneLabel {
     /// Display name.
     pub name: String,
-    /// The file it came from.
-    pub source: String,
+    /// The certified shortest length `(lower, upper)`, where it is known.
+    pub optimum: Option<(Real, Real)>,
+}
+
+/// The certified optimum of a point or disc robot among the obstacles of an R2 scene
+/// (`None` for other scenes, or when there is no path): `(lower, upper)`.
+fn certified_optimum(scene: &Scene) -> Option<(Real, Real)> {
+    use piano_optimal::certify::{PlanarObstacle, PlanarWorld, certify};
+    let radius = match (&scene.robot, scene.kind) {
+        (Robot::Point(_), SpaceKind::R2) => 0.0,
+        (Robot::Disc(d), SpaceKind::R2) => d.radius,
+        _ => return None,
+    };
+    let Workspace::Planar(world) = &scene.workspace else {
+        return None;
+    };
+    let obstacles = world
+        .obstacles()
+        .iter()
+        .map(|o| match &o.shape {
+            piano_collision::Shape2::Circle { center, radius } => PlanarObstacle::Circle {
+                center: *center,
+                radius: *radius,
+            },
+            shape => PlanarObstacle::Polygon(shape.to_polygon().expect("boxes and polygons")),
+        })
+        .collect();
+    let v = |c: &[Real]| piano_geom::Vec2::new(c[0], c[1]);
+    let world = PlanarWorld {
+        obstacles,
+        bounds: Some(bounds2(scene)),
+        radius,
+        start: v(&scene.start),
+        goal: v(&scene.goal),
+    };
+    let c = certify(&world, 64).ok()?;
+    // A goal tolerance lets a path stop short of the goal by at most that much.
+    Some(((c.lower - scene.goal_tolerance).max(0.0), c.upper))
 }
 
 fn bounds2(scene: &Scene) -> Aabb2 {
@@ -236,12 +286,12 @@ pub fn termination_of(
     time: Option<Real>,
     iterations: Option<u64>,
 ) -> Result<Termination, CliError> {
-    if let Some(t) = time {
-        if !(t > 0.0 && t.is_finite()) {
-            return Err(CliError::Input(format!(
-                "--time must be a positive number of seconds, got {t}"
-            )));
-        }
+    if let Some(t) = time
+        && !(t > 0.0 && t.is_finite())
+    {
+        return Err(CliError::Input(format!(
+            "--time must be a positive number of seconds, got {t}"
+        )));
     }
     Ok(match (time, iterations) {
         (None, None) => Termination::time(10.0),
@@ -259,7 +309,7 @@ fn plan_problem<S: StateSpace + 'static>(
 ) -> Result<Outcome, CliError> {
     let label = SceneLabel {
         name: scene.name.clone(),
-        source: scene.source.clone(),
+        optimum: certified_optimum(scene),
     };
     run_planner(problem, view, &label, args)
 }
@@ -287,12 +337,32 @@ fn run_planner<S: StateSpace + 'static>(
     let simplified = match (&outcome.path, args.simplify) {
         (Some(p), true) => {
             let mut q = p.clone();
-            piano_sampling::simplify::simplify(&problem.si, &mut q, &mut Termination::time(1.0).with_iterations(1000), &mut rng);
+            piano_sampling::simplify::simplify(
+                &problem.si,
+                &mut q,
+                &mut Termination::time(1.0).with_iterations(1000),
+                &mut rng,
+            );
             Some(q)
         }
         _ => None,
     };
     let simplified_length = simplified.as_ref().map(|p| problem.si.path_length(p));
+    let progress = planner.progress();
+    let best_cost = match progress.last() {
+        Some(p) => Some(p.best_cost),
+        None if solved => length,
+        None => None,
+    };
+    let length_objective = args
+        .params
+        .iter()
+        .all(|(k, v)| k != "objective" || v == "length" || v == "path_length");
+    let optimum = scene.optimum.filter(|_| length_objective);
+    let gap = match (optimum, best_cost) {
+        (Some((lower, _)), Some(c)) if lower > 0.0 => Some((c - lower) / lower),
+        _ => None,
+    };
     if args.json {
         let report = PlanReport {
             solved,
@@ -311,8 +381,15 @@ fn run_planner<S: StateSpace + 'static>(
             iterations: outcome.stats.iterations,
             graph_states: outcome.stats.graph_states,
             seed: args.seed,
-            simplified_path: simplified.as_ref().map(|p| p.iter().map(|s| space.coordinates(s)).collect()),
+            simplified_path: simplified
+                .as_ref()
+                .map(|p| p.iter().map(|s| space.coordinates(s)).collect()),
             simplified_length,
+            best_cost,
+            cost_history: progress.iter().map(|p| [p.time, p.best_cost]).collect(),
+            optimum: optimum.map(|o| o.0),
+            optimum_upper: optimum.map(|o| o.1),
+            gap,
         };
         println!(
             "{}",
@@ -345,6 +422,20 @@ fn run_planner<S: StateSpace + 'static>(
     }
     if let (Some(l), false) = (simplified_length, args.json) {
         println!("simplified: length {l:.4}");
+    }
+    if !args.json && !progress.is_empty() {
+        print!(
+            "best cost {:.4} after {} improvements",
+            best_cost.unwrap_or(Real::INFINITY),
+            progress.len()
+        );
+        match (optimum, gap) {
+            (Some((lower, _)), Some(g)) => println!(
+                " (certified optimum {lower:.4}, gap at most {:.2}%)",
+                100.0 * g
+            ),
+            _ => println!(),
+        }
     }
     if let Some(svg_path) = &args.svg {
         let graph = planner.graph();
