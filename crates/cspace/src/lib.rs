@@ -224,7 +224,7 @@ pub trait StateSpace: Send + Sync {
 /// ⌈distance / step⌉ (0 for a zero distance), guarding degenerate steps.
 #[inline]
 pub(crate) fn segment_count(distance: Real, step: Real) -> usize {
-    if !(step > 0.0) || !distance.is_finite() {
+    if step.is_nan() || step <= 0.0 || !distance.is_finite() {
         return 1;
     }
     (distance / step).ceil() as usize

@@ -138,10 +138,10 @@ impl<S: StateSpace> Gnat<S> {
             let mut best = 0usize;
             let mut best_d = Real::INFINITY;
             let mut dists = [0.0; 64];
-            for i in 0..deg {
+            for (i, dist) in dists.iter_mut().enumerate().take(deg) {
                 let pivot = self.nodes[self.nodes[n].children[i]].pivot;
                 let d = space.distance(&self.items[pivot].0, &self.items[x].0);
-                dists[i] = d;
+                *dist = d;
                 if d < best_d {
                     best_d = d;
                     best = i;
@@ -240,6 +240,9 @@ impl<S: StateSpace> Gnat<S> {
 
     /// Searches under node `n` (whose pivot is at distance `d_pivot` from the query,
     /// already offered as a candidate). `radius` gives the current search radius.
+    // The search state is threaded through the recursion as arguments; a struct for
+    // it would only rename them.
+    #[allow(clippy::too_many_arguments)]
     fn search(
         &self,
         space: &S,
@@ -280,22 +283,20 @@ impl<S: StateSpace> Gnat<S> {
                 continue;
             }
             let r = radius(heap);
-            for j in 0..deg {
-                if active[j] {
+            for (j, on) in active.iter_mut().enumerate().take(deg) {
+                if *on {
                     let (lo, hi) = node.ranges[i * deg + j];
                     if dists[i] - r > hi || dists[i] + r < lo {
-                        active[j] = false;
+                        *on = false;
                     }
                 }
             }
         }
         let mut order: [usize; 64] = [0; 64];
         let mut m = 0;
-        for i in 0..deg {
-            if active[i] {
-                order[m] = i;
-                m += 1;
-            }
+        for (i, _) in active.iter().enumerate().take(deg).filter(|(_, on)| **on) {
+            order[m] = i;
+            m += 1;
         }
         order[..m].sort_unstable_by(|&a, &b| dists[a].total_cmp(&dists[b]).then(a.cmp(&b)));
         for &i in &order[..m] {

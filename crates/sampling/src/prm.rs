@@ -258,9 +258,11 @@ impl<S: StateSpace> Roadmap<S> {
     }
 
     fn graph(&self, labels: impl FnMut(usize) -> u32) -> PlannerGraph<S::State> {
-        let mut g = PlannerGraph::default();
-        g.states = self.states.clone();
-        g.labels = (0..self.states.len()).map(labels).collect();
+        let mut g = PlannerGraph {
+            states: self.states.clone(),
+            labels: (0..self.states.len()).map(labels).collect(),
+            ..PlannerGraph::default()
+        };
         for (a, adj) in self.adjacency.iter().enumerate() {
             for &(b, _) in adj {
                 if a < b as usize {
@@ -507,12 +509,12 @@ impl<S: StateSpace + 'static> Planner<S> for Prm<S> {
             }
             self.iterations += 1;
             // Two growth steps for every expansion step, as OMPL's time split.
-            if self.iterations % 3 == 0 {
+            if self.iterations.is_multiple_of(3) {
                 self.expand(si, range, rng, &mut near);
-            } else if let Some(s) = self.sampler.sample(si, rng) {
-                if self.sampler.returns_valid_states() || si.is_valid(&s) {
-                    self.add_milestone(si, s, &mut near);
-                }
+            } else if let Some(s) = self.sampler.sample(si, rng)
+                && (self.sampler.returns_valid_states() || si.is_valid(&s))
+            {
+                self.add_milestone(si, s, &mut near);
             }
         }
         PlannerOutcome::failure(PlannerStatus::Timeout, self.stats())

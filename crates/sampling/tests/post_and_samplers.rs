@@ -35,6 +35,7 @@ fn simplification_keeps_paths_valid_and_never_longer() {
             let path = out.path.expect("RRT solves the piano movers' scene");
             let length = problem.si.path_length(&path);
             let mut rng = seeded_rng(100 + seed);
+            #[allow(clippy::type_complexity)]
             let steps: [(&str, &dyn Fn(&mut Vec<_>, &mut dyn piano_cspace::Rng)); 4] = [
                 ("reduce_vertices", &|p, r| {
                     let n = p.len();
