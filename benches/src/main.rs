@@ -27,7 +27,7 @@ pub struct BenchArgs {
     /// Folder of external problems (for example ../shared/benchmarks/omplapp).
     #[arg(long)]
     pub data: Option<PathBuf>,
-    /// Output folder (default: bench-results/<suite>).
+    /// Output folder (default: `bench-results/<suite>`).
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Runs per planner and problem.

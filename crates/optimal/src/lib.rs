@@ -11,7 +11,7 @@
 //!
 //! ## The key decision: one objective interface, costs compared only through it
 //!
-//! What "optimal" means is an [`Objective`](objective::Objective): path length,
+//! What "optimal" means is an [`Objective`]: path length,
 //! maximum minimum clearance, or the integral of a state cost. Planners never compare
 //! costs with `<`; they ask the objective which of two costs is better and how two
 //! costs combine. So one RRT* minimises length and maximises clearance, the informed

@@ -697,7 +697,7 @@ impl<S: StateSpace + 'static> Planner<S> for RrtStar<S> {
 }
 
 /// Informed RRT*: RRT* with informed sampling, tree pruning and the pruned measure
-/// (see the [module documentation](self)).
+/// ([`RrtStar`] with [`RrtStarParams::informed`] set; described there).
 pub struct InformedRrtStar<S: StateSpace>(RrtStar<S>);
 
 impl<S: StateSpace + 'static> InformedRrtStar<S> {
