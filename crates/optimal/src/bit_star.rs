@@ -41,9 +41,7 @@
 //! k-nearest, rewire factor 1.1) these follow.
 
 use crate::common::Progress;
-use crate::connection::{
-    estimate_free_measure, k_nearest, k_rrt_star, rrt_star_gamma, rrt_star_radius,
-};
+use crate::connection::{estimate_free_measure, k_nearest, k_rrg, rrt_star_gamma, rrt_star_radius};
 use crate::informed::{InformedSampler, InformedSet, default_informed_sampler};
 use crate::objective::{Cost, Objective, default_objective};
 use piano_cspace::problem::PlanningProblem;
@@ -376,7 +374,7 @@ impl<S: StateSpace + 'static> Planner<S> for BitStar<S> {
         let space = si.space();
         let p = self.params.clone();
         let dim = space.dimension();
-        let k_const = k_rrt_star(dim);
+        let k_const = k_rrg(dim);
         let gamma = if p.use_k_nearest {
             0.0
         } else {

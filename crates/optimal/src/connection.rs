@@ -107,10 +107,21 @@ pub fn rrt_star_radius(
     r.min(range)
 }
 
-/// The k-nearest constant `e(1 + 1/d)` of RRT*, RRG and PRM* (Karaman & Frazzoli 2011,
-/// Theorems 35 and 40).
-pub fn k_rrt_star(dimension: usize) -> Real {
+/// The k-nearest constant `e(1 + 1/d)` of RRG and PRM* (Karaman & Frazzoli 2011,
+/// Theorems 35 and 40), also BIT*'s (as OMPL's `BITstar`).
+pub fn k_rrg(dimension: usize) -> Real {
     E * (1.0 + 1.0 / dimension.max(1) as Real)
+}
+
+/// The k-nearest constant `2^{d+1} e (1 + 1/d)` that piano's RRT* uses, the one OMPL's
+/// `RRTstar` uses (`calculateRewiringLowerBounds`, OMPL 1.5.2). Karaman & Frazzoli's
+/// Theorem 40 states the bound with [`k_rrg`]'s `e(1 + 1/d)`; the larger constant
+/// satisfies it too, and measured side by side with OMPL it gives the better costs per
+/// second (docs/benchmarks.md). A `rewire_factor` of `1.1 / 2^{d+1}` gives the
+/// theorem's constant back.
+pub fn k_rrt_star(dimension: usize) -> Real {
+    let d = dimension.max(1) as Real;
+    2f64.powf(d + 1.0) * E * (1.0 + 1.0 / d)
 }
 
 /// `⌈factor · k_constant · log n⌉` neighbours for `n` states (at least 1).
@@ -180,8 +191,12 @@ mod tests {
         let prm = 2.0 * (1.5f64 * 100.0 / PI).sqrt() * ((1000f64).ln() / 1000.0).sqrt();
         assert!((prm_star_radius(2, 100.0, 1000, 1.0) - prm).abs() < 1e-12);
         assert_eq!(
-            k_nearest(k_rrt_star(2), 1000, 1.0),
+            k_nearest(k_rrg(2), 1000, 1.0),
             (1.5 * E * (1000f64).ln()).ceil() as usize
+        );
+        assert_eq!(
+            k_nearest(k_rrt_star(2), 1000, 1.0),
+            (8.0 * 1.5 * E * (1000f64).ln()).ceil() as usize
         );
     }
 }

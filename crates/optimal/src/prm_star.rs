@@ -28,7 +28,7 @@
 //! high-dimensional configuration spaces", IEEE T-RA 12(4), 1996.
 
 use crate::common::{Progress, uniform01};
-use crate::connection::{estimate_free_measure, k_nearest, k_rrt_star, prm_star_radius};
+use crate::connection::{estimate_free_measure, k_nearest, k_rrg, prm_star_radius};
 use crate::objective::{Cost, Objective, default_objective};
 use piano_cspace::problem::PlanningProblem;
 use piano_cspace::{Real, Rng, StateSpace};
@@ -339,7 +339,7 @@ impl<S: StateSpace + 'static> Planner<S> for PrmStar<S> {
         let space = si.space();
         let p = self.params.clone();
         let dim = space.dimension();
-        let k_const = k_rrt_star(dim);
+        let k_const = k_rrg(dim);
         let free = if p.use_k_nearest {
             space.measure()
         } else {

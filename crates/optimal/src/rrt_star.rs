@@ -27,7 +27,8 @@
 //!
 //! # Guarantees
 //! Asymptotically optimal for the radius rule with `γ > γ*` and for the k-nearest rule
-//! with `k > e(1 + 1/d)` (rewire factor > 1): the best cost converges to the optimum
+//! with `k > e(1 + 1/d)` (piano's default, OMPL's `1.1 · 2^{d+1} e (1 + 1/d)`, is far
+//! above it; see [`k_rrt_star`](crate::connection::k_rrt_star)): the best cost converges to the optimum
 //! almost surely as the iterations grow. The best cost never gets worse during a run.
 //! Probabilistically complete. Every tree edge has passed the motion validator.
 //!
