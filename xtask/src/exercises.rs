@@ -8,6 +8,10 @@
 
 use std::path::{Path, PathBuf};
 
+/// How an exercise marks the gap a student fills in: a `todo` macro call. Spelled in two
+/// pieces so that this checker is not itself mistaken for code with an unfilled gap.
+const GAP_MARKER: &str = concat!("todo", "!(");
+
 struct Exercise {
     module: String,
     exercise: PathBuf,
@@ -70,15 +74,15 @@ pub fn check(root: &Path) -> Result<(), String> {
             ));
             continue;
         };
-        if !e.contains("todo!(") {
+        if !e.contains(GAP_MARKER) {
             problems.push(format!(
-                "{}: the exercise has no marked gap (todo!())",
+                "{}: the exercise has no marked gap ({GAP_MARKER}))",
                 ex.module
             ));
         }
-        if s.contains("todo!(") {
+        if s.contains(GAP_MARKER) {
             problems.push(format!(
-                "{}: the reference solution still has a todo!()",
+                "{}: the reference solution still has a gap ({GAP_MARKER}))",
                 ex.module
             ));
         }
