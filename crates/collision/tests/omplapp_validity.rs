@@ -1,8 +1,10 @@
-//! Opt-in: piano's collision checker against FCL's verdicts on OMPL.app's problems.
+//! piano's collision checker against FCL's verdicts on OMPL.app's problems.
 //!
-//! Set `PIANO_OMPLAPP` to the folder of OMPL.app's benchmark problems (for example
-//! `../shared/benchmarks/omplapp`); its files may not be copied into this repository, so
-//! without the variable the test says so and passes without checking.
+//! OMPL.app's files may not be copied into this repository, so the test is ignored by
+//! default and reads them from `../shared/benchmarks/omplapp` beside the workspace (or from
+//! `PIANO_OMPLAPP`); `.ci/run` runs it when that folder exists. Run it with
+//! `cargo test -p piano-collision --test omplapp_validity -- --ignored`; it fails when the
+//! data are missing.
 
 use piano_collision::StateValidityChecker;
 use piano_collision::omplapp::{OmplAppProblem, OmplSpace};
@@ -10,19 +12,29 @@ use piano_cspace::{Se2, Se3};
 use piano_geom::{Quat, Vec3};
 use std::path::PathBuf;
 
-fn data_dir() -> Option<PathBuf> {
-    let dir = std::env::var_os("PIANO_OMPLAPP").map(PathBuf::from)?;
-    dir.join("problems.json").exists().then_some(dir)
+/// The OMPL.app problem folder: `PIANO_OMPLAPP`, else `../shared/benchmarks/omplapp`
+/// beside the workspace. Panics (the test fails) when it has no `problems.json`.
+fn data_dir() -> PathBuf {
+    let dir = std::env::var_os("PIANO_OMPLAPP")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| {
+            PathBuf::from(concat!(
+                env!("CARGO_MANIFEST_DIR"),
+                "/../../../shared/benchmarks/omplapp"
+            ))
+        });
+    assert!(
+        dir.join("problems.json").exists(),
+        "no OMPL.app problems at {} (set PIANO_OMPLAPP or provide ../shared/benchmarks/omplapp)",
+        dir.display()
+    );
+    dir
 }
 
 #[test]
+#[ignore = "needs ../shared/benchmarks/omplapp"]
 fn verdicts_agree_with_fcl() {
-    let Some(dir) = data_dir() else {
-        eprintln!(
-            "PIANO_OMPLAPP is not set (or has no problems.json): skipping the FCL agreement check"
-        );
-        return;
-    };
+    let dir = data_dir();
     let cases = [
         "2D/BugTrap_planar",
         "2D/Maze_planar",

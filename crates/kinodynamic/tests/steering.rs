@@ -201,3 +201,44 @@ fn side_step_example_of_the_module_page() {
     let ahead = Se2::new(3.0, 0.0, 0.0);
     assert!((piano_kinodynamic::dubins::shortest(&o, &ahead, 1.0).length() - 3.0).abs() < 1e-12);
 }
+
+/// Reeds–Shepp optimality against an independent reference: OMPL 2.0.1's
+/// `ReedsSheppStateSpace::distance` on 1 200 seeded pairs (three turning radii, a quarter of
+/// the pairs close together), stored in `fixtures/kinodynamic/reeds_shepp_ompl.csv` by
+/// `make_reeds_shepp_reference.py`. piano's shortest word must have OMPL's length (neither
+/// longer: a missed word; nor shorter: an invalid one) and end at the goal.
+#[test]
+fn reeds_shepp_lengths_equal_ompls() {
+    let text = include_str!("../../../fixtures/kinodynamic/reeds_shepp_ompl.csv");
+    let mut checked = 0;
+    for (line_no, line) in text.lines().enumerate() {
+        if line.starts_with('#') || line.starts_with("rho") || line.trim().is_empty() {
+            continue;
+        }
+        let v: Vec<f64> = line
+            .split(',')
+            .map(|x| x.parse().unwrap_or_else(|e| panic!("line {}: {e}", line_no + 1)))
+            .collect();
+        let (rho, a, b, expected) = (
+            v[0],
+            Se2::new(v[1], v[2], v[3]),
+            Se2::new(v[4], v[5], v[6]),
+            v[7],
+        );
+        let ours = piano_kinodynamic::reeds_shepp::shortest(&a, &b, rho);
+        assert!(
+            (ours.length() - expected).abs() < 1e-6 * (1.0 + expected),
+            "line {}: {a:?} → {b:?}, ρ = {rho}: piano {} , OMPL {expected}",
+            line_no + 1,
+            ours.length()
+        );
+        let end = ours.end();
+        assert!(
+            (end.x - b.x).abs() < 1e-7 && (end.y - b.y).abs() < 1e-7,
+            "line {}: the word ends at {end:?}, not {b:?}",
+            line_no + 1
+        );
+        checked += 1;
+    }
+    assert_eq!(checked, 1200);
+}
