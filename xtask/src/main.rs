@@ -7,11 +7,13 @@
 //! cargo xtask exercises   every exercise: solution passes, unsolved fails, tests identical
 //! cargo xtask fixtures    parse every fixture and check that start and goal are valid
 //! cargo xtask bench ...   the benchmark runner (release build); see `cargo xtask bench --help`
+//! cargo xtask fuzz ...    every cargo-fuzz target for a while (nightly); see `cargo xtask fuzz --help`
 //! ```
 //!
 //! Each task is a module; they shell out to cargo and need no dependencies.
 
 mod exercises;
+mod fuzz;
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
@@ -30,6 +32,7 @@ fn main() -> ExitCode {
         "exercises" => exercises::check(&root()),
         "fixtures" => fixtures(),
         "bench" => bench(rest),
+        "fuzz" => fuzz::fuzz(rest),
         "-h" | "--help" | "help" => {
             println!("{}", USAGE);
             Ok(())
@@ -45,13 +48,14 @@ fn main() -> ExitCode {
     }
 }
 
-const USAGE: &str = "usage: cargo xtask <test|ci|exercises|fixtures|bench> [args]
+const USAGE: &str = "usage: cargo xtask <test|ci|lint|exercises|fixtures|bench|fuzz> [args]
   test       cargo test for the whole workspace (extra args go to cargo test)
   ci         tests, then everything `lint` does
   lint       fmt check, clippy with warnings denied, doc build, exercises, fixtures
   exercises  check every exercise the rustlings way
   fixtures   parse every fixture and check start and goal
-  bench      run the benchmark runner in release mode (args go to piano-bench; try --help)";
+  bench      run the benchmark runner in release mode (args go to piano-bench; try --help)
+  fuzz       run every fuzz target briefly (nightly, cargo-fuzz): --time SECONDS, --target NAME";
 
 /// The workspace root (the parent of this crate's folder).
 pub(crate) fn root() -> PathBuf {

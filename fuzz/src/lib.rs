@@ -1,0 +1,80 @@
+//! The bodies of piano's fuzz targets, one function per reader.
+//!
+//! Each takes the fuzzer's bytes, reads them as the format would be read from a file and,
+//! where reading succeeds, goes on to what a user would do next (building the planning
+//! problem, grounding the task), so the validation behind the reader is fuzzed too. A
+//! function returns normally on every input: a panic, an abort, an allocation over
+//! libFuzzer's `-rss_limit_mb` or a run over `-timeout` is a finding. The targets in
+//! `fuzz_targets/` only call these.
+
+use std::path::Path;
+
+/// The input as text, or `None` (readers take UTF-8 text; other bytes cannot reach them).
+fn text(data: &[u8]) -> Option<&str> {
+    std::str::from_utf8(data).ok()
+}
+
+/// A scene file (`docs/scene-format.md`): parse, then build the typed problem of its space,
+/// then the kinodynamic problem if it has a `system`.
+pub fn scene_json(data: &[u8]) {
+    use piano_collision::scene::{Scene, SpaceKind};
+    let Some(text) = text(data) else { return };
+    let Ok(scene) = Scene::parse(text, "fuzz.scene.json", None) else {
+        return;
+    };
+    let _ = match scene.kind() {
+        SpaceKind::R2 => scene.r2_problem().map(drop),
+        SpaceKind::SE2 => scene.se2_problem().map(drop),
+        SpaceKind::R3 => scene.r3_problem().map(drop),
+        SpaceKind::SE3 => scene.se3_problem().map(drop),
+        SpaceKind::Rn => scene.rn_problem::<3>().map(drop),
+        SpaceKind::Tn => scene.tn_problem::<2>().map(drop),
+    };
+    let _ = piano_kinodynamic::spec::problem_from_scene(&scene);
+}
+
+/// An OMPL.app `.cfg` problem file (the INI layer; its meshes are files of their own).
+pub fn omplapp_cfg(data: &[u8]) {
+    let Some(text) = text(data) else { return };
+    let _ = piano_collision::omplapp::CfgFile::parse(text, "fuzz.cfg");
+}
+
+/// A Moving AI `.map` file.
+pub fn movingai_map(data: &[u8]) {
+    let Some(text) = text(data) else { return };
+    let _ = piano_search::grid::Grid::parse_movingai(text, Path::new("fuzz.map"));
+}
+
+/// A Moving AI `.scen` file.
+pub fn movingai_scen(data: &[u8]) {
+    let Some(text) = text(data) else { return };
+    let _ = piano_search::grid::parse_scenarios(text, Path::new("fuzz.scen"));
+}
+
+/// A PDDL domain and problem, separated by the first NUL byte (a domain alone when there
+/// is none): parse both, then ground.
+pub fn pddl(data: &[u8]) {
+    let Some(text) = text(data) else { return };
+    let (domain_text, problem_text) = text.split_once('\0').unwrap_or((text, ""));
+    let Ok(domain) = piano_tamp::pddl::parse_domain(domain_text, "fuzz-domain.pddl") else {
+        return;
+    };
+    let Ok(problem) = piano_tamp::pddl::parse_problem(problem_text, "fuzz-problem.pddl", &domain)
+    else {
+        return;
+    };
+    let _ = piano_tamp::ground(&domain, &problem);
+}
+
+/// A plain Cassandra `.pomdp` model with the default options.
+pub fn pomdp(data: &[u8]) {
+    use piano_uncertainty::pomdp::{ModelOptions, parse_pomdp};
+    let Some(text) = text(data) else { return };
+    let _ = parse_pomdp(text, "fuzz.pomdp", &ModelOptions::default());
+}
+
+/// An MDP in piano's JSON format.
+pub fn mdp_json(data: &[u8]) {
+    let Some(text) = text(data) else { return };
+    let _ = piano_uncertainty::mdp::parse_mdp_json(text, "fuzz.mdp.json");
+}
