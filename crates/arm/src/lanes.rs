@@ -329,13 +329,13 @@ impl LaneRobot {
             let link = &self.links[li];
             let [bx, by, bz] = s.bounds[li];
             let br = f32x8::splat(link.bound[3]);
-            hit |= self.link_env(env.spheres.as_slice(), li, [bx, by, bz], br, s, !hit);
+            hit |= self.link_env::<_, ANY>(env.spheres.as_slice(), li, [bx, by, bz], br, s, !hit);
             done!();
-            hit |= self.link_env(env.cuboids.as_slice(), li, [bx, by, bz], br, s, !hit);
+            hit |= self.link_env::<_, ANY>(env.cuboids.as_slice(), li, [bx, by, bz], br, s, !hit);
             done!();
-            hit |= self.link_env(env.capsules.as_slice(), li, [bx, by, bz], br, s, !hit);
+            hit |= self.link_env::<_, ANY>(env.capsules.as_slice(), li, [bx, by, bz], br, s, !hit);
             done!();
-            hit |= self.link_env(env.cylinders.as_slice(), li, [bx, by, bz], br, s, !hit);
+            hit |= self.link_env::<_, ANY>(env.cylinders.as_slice(), li, [bx, by, bz], br, s, !hit);
             done!();
         }
         for &(a, b) in &self.self_pairs {
@@ -370,7 +370,7 @@ impl LaneRobot {
 
     /// The lanes (among `open`) where a sphere of link `li` hits an obstacle of `items`.
     #[inline]
-    fn link_env<T: LaneShape>(
+    fn link_env<T: LaneShape, const ANY: bool>(
         &self,
         items: &[T],
         li: usize,
@@ -388,7 +388,9 @@ impl LaneRobot {
             for k in self.links[li].spheres.clone() {
                 hit |= o.hits(&s.world[k], f32x8::splat(self.spheres[k][3]));
             }
-            if (hit & open).any() {
+            // Any mode stops at the first hit; mask mode goes on while some lane that
+            // was open is still free.
+            if (ANY && (hit & open).any()) || (!ANY && !(open & !hit).any()) {
                 return hit;
             }
         }

@@ -1,0 +1,191 @@
+//! Plans the MotionBenchMaker Panda problems with piano-sampling's generic RRT-Connect
+//! through [`ArmChecker`] (f64 state checks, raked f32 lane motion checks), and prints
+//! per set the solved count and the median and 95th-percentile planning time.
+//!
+//! ```text
+//! cargo run --release -p piano-arm --example mbm [-- --set cage --set box --seed 1
+//!     --time 10 --data ../shared/benchmarks/mbm]
+//! ```
+//!
+//! Timed: `solve` only (the scene is compiled into lanes before the clock starts, as
+//! VAMP builds its environment before planning). Every returned path is re-checked in
+//! f64 at the planner's resolution (32) and at 4× (128); the invalid ones are counted.
+//! Each problem's generator is seeded from (seed, set, problem index), so a run is
+//! reproducible. The SIMD width used is printed: build with
+//! `RUSTFLAGS="-C target-feature=+avx2,+fma"` for one AVX register per `f32x8`.
+
+use piano_arm::{
+    ArmChecker, ArmModel, DisabledPairs, PANDA_RESOLUTION, ProblemSet, Robot, SphereModel,
+};
+use piano_cspace::seeded_rng;
+use piano_sampling::{Planner, RrtConnect, Termination};
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::sync::Arc;
+use std::time::Instant;
+
+struct Args {
+    sets: Vec<String>,
+    data: PathBuf,
+    seed: u64,
+    time: f64,
+}
+
+fn parse_args() -> Result<Args, String> {
+    let mut args = Args {
+        sets: Vec::new(),
+        data: PathBuf::from(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../../shared/benchmarks/mbm"
+        )),
+        seed: 1,
+        time: 10.0,
+    };
+    let mut it = std::env::args().skip(1);
+    while let Some(flag) = it.next() {
+        let mut value = || it.next().ok_or(format!("{flag} needs a value"));
+        match flag.as_str() {
+            "--set" => args.sets.push(value()?),
+            "--data" => args.data = PathBuf::from(value()?),
+            "--seed" => {
+                args.seed = value()?
+                    .parse()
+                    .map_err(|_| "--seed takes a non-negative integer".to_string())?
+            }
+            "--time" => {
+                args.time = value()?
+                    .parse()
+                    .ok()
+                    .filter(|t: &f64| t.is_finite() && *t > 0.0)
+                    .ok_or("--time takes a positive number of seconds")?
+            }
+            other => {
+                return Err(format!(
+                    "unknown flag {other} (--set, --data, --seed, --time)"
+                ));
+            }
+        }
+    }
+    if args.sets.is_empty() {
+        args.sets = piano_arm::mbm::MBM_PANDA_SETS
+            .iter()
+            .map(|s| s.to_string())
+            .collect();
+    }
+    Ok(args)
+}
+
+fn percentile(sorted: &[f64], p: f64) -> f64 {
+    if sorted.is_empty() {
+        return f64::NAN;
+    }
+    let k = ((sorted.len() - 1) as f64 * p).round() as usize;
+    sorted[k]
+}
+
+fn main() -> ExitCode {
+    let args = match parse_args() {
+        Ok(a) => a,
+        Err(e) => {
+            eprintln!("mbm: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    let raw = args.data.join("panda/raw");
+    let model = (|| -> Result<ArmModel, piano_arm::ArmError> {
+        let robot = Robot::from_urdf_file(&raw.join("panda.urdf"))?;
+        let spheres = SphereModel::from_urdf_file(&raw.join("panda_spherized.urdf"))?;
+        let srdf = DisabledPairs::from_srdf_file(&raw.join("panda.srdf"))?;
+        ArmModel::new(&robot, &spheres, Some(&srdf))
+    })();
+    let model = match model {
+        Ok(m) => Arc::new(m),
+        Err(e) => {
+            eprintln!("mbm: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    println!(
+        "piano-arm MBM Panda, RRT-Connect (piano-sampling, default range), resolution {PANDA_RESOLUTION}, \
+         limit {} s/problem, seed {}, avx {}, fma {}",
+        args.time,
+        args.seed,
+        cfg!(target_feature = "avx"),
+        cfg!(target_feature = "fma")
+    );
+    println!(
+        "{:<18} {:>7} {:>7} {:>11} {:>11} {:>11} {:>9} {:>9}",
+        "set", "valid", "solved", "median µs", "p95 µs", "mean µs", "bad@32", "bad@128"
+    );
+    let mut all_times = Vec::new();
+    let mut total = (0usize, 0usize, 0usize, 0usize);
+    for (si_set, set) in args.sets.iter().enumerate() {
+        let file = args.data.join(format!("panda/problems/{set}.json"));
+        let ps = match ProblemSet::load(&file).and_then(|ps| ps.check_robot(&model).map(|_| ps)) {
+            Ok(ps) => ps,
+            Err(e) => {
+                eprintln!("mbm: {e}");
+                return ExitCode::from(2);
+            }
+        };
+        let mut times = Vec::new();
+        let (mut valid, mut solved, mut bad32, mut bad128) = (0, 0, 0, 0);
+        for p in ps.problems.iter().filter(|p| p.valid) {
+            valid += 1;
+            let checker = Arc::new(
+                ArmChecker::<7>::new(model.clone(), ps.environment(p), PANDA_RESOLUTION)
+                    .expect("the Panda has 7 joints"),
+            );
+            let si = Arc::new(checker.clone().space_information());
+            let problem = p.planning_problem(si).expect("7 joints per problem");
+            let mut planner = RrtConnect::new(Default::default());
+            let mut rng = seeded_rng(args.seed ^ ((si_set as u64) << 32) ^ p.index as u64);
+            let mut termination = Termination::time(args.time);
+            let t0 = Instant::now();
+            let outcome = planner.solve(&problem, &mut termination, &mut rng);
+            let dt = t0.elapsed().as_secs_f64() * 1e6;
+            if let (true, Some(path)) = (outcome.status.is_exact(), outcome.path) {
+                solved += 1;
+                times.push(dt);
+                if !checker.check_path_f64(&path, PANDA_RESOLUTION) {
+                    bad32 += 1;
+                }
+                if !checker.check_path_f64(&path, 4.0 * PANDA_RESOLUTION) {
+                    bad128 += 1;
+                }
+            }
+        }
+        times.sort_by(f64::total_cmp);
+        let mean = times.iter().sum::<f64>() / times.len().max(1) as f64;
+        println!(
+            "{:<18} {:>7} {:>7} {:>11.1} {:>11.1} {:>11.1} {:>9} {:>9}",
+            set,
+            valid,
+            solved,
+            percentile(&times, 0.5),
+            percentile(&times, 0.95),
+            mean,
+            bad32,
+            bad128
+        );
+        all_times.extend(times);
+        total.0 += valid;
+        total.1 += solved;
+        total.2 += bad32;
+        total.3 += bad128;
+    }
+    all_times.sort_by(f64::total_cmp);
+    let mean = all_times.iter().sum::<f64>() / all_times.len().max(1) as f64;
+    println!(
+        "{:<18} {:>7} {:>7} {:>11.1} {:>11.1} {:>11.1} {:>9} {:>9}",
+        "all",
+        total.0,
+        total.1,
+        percentile(&all_times, 0.5),
+        percentile(&all_times, 0.95),
+        mean,
+        total.2,
+        total.3
+    );
+    ExitCode::SUCCESS
+}
