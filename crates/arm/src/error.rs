@@ -53,11 +53,11 @@ pub enum ArmError {
         /// The element.
         element: String,
         /// The attribute.
-        attribute: String,
+        attribute: &'static str,
         /// The value found.
         value: String,
         /// What was expected instead.
-        expected: String,
+        expected: &'static str,
     },
     /// A joint type piano-arm does not model.
     #[error(

@@ -141,14 +141,20 @@ impl Ctx<'_> {
         }
     }
 
-    fn bad(&self, node: Node, attribute: &str, value: &str, expected: &str) -> ArmError {
+    fn bad(
+        &self,
+        node: Node,
+        attribute: &'static str,
+        value: &str,
+        expected: &'static str,
+    ) -> ArmError {
         ArmError::BadValue {
             file: self.file.to_string(),
             line: self.line(node),
             element: node.tag_name().name().to_string(),
-            attribute: attribute.to_string(),
+            attribute,
             value: value.to_string(),
-            expected: expected.to_string(),
+            expected,
         }
     }
 
@@ -160,24 +166,34 @@ impl Ctx<'_> {
         }
     }
 
-    fn attr<'n>(&self, node: Node<'n, '_>, name: &str) -> Result<&'n str, ArmError> {
+    fn attr<'n>(&self, node: Node<'n, '_>, name: &'static str) -> Result<&'n str, ArmError> {
         node.attribute(name)
             .ok_or_else(|| self.missing(node, format!("attribute \"{name}\"")))
     }
 
-    fn number(&self, node: Node, name: &str) -> Result<f64, ArmError> {
+    fn number(&self, node: Node, name: &'static str) -> Result<f64, ArmError> {
         let text = self.attr(node, name)?;
         parse_finite(text).ok_or_else(|| self.bad(node, name, text, "expected a finite number"))
     }
 
-    fn optional_number(&self, node: Node, name: &str, default: f64) -> Result<f64, ArmError> {
+    fn optional_number(
+        &self,
+        node: Node,
+        name: &'static str,
+        default: f64,
+    ) -> Result<f64, ArmError> {
         match node.attribute(name) {
             None => Ok(default),
             Some(_) => self.number(node, name),
         }
     }
 
-    fn triple(&self, node: Node, name: &str, default: [f64; 3]) -> Result<[f64; 3], ArmError> {
+    fn triple(
+        &self,
+        node: Node,
+        name: &'static str,
+        default: [f64; 3],
+    ) -> Result<[f64; 3], ArmError> {
         let Some(text) = node.attribute(name) else {
             return Ok(default);
         };
