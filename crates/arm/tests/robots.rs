@@ -103,7 +103,7 @@ fn tree_poses(q: &[f64; 4]) -> std::collections::HashMap<&'static str, DAffine3>
     let t_torso = t_lift * origin([0.0, 0.0, 0.2], [0.0, 0.0, 0.3]) * rot(DVec3::Z, torso);
     let t_shelf = t_torso * origin([0.0, 0.0, 0.5], [0.2, -0.1, 0.4]);
     let t_left = t_shelf * origin([0.0, 0.2, 0.0], [0.0; 3]) * rot(DVec3::new(0.0, 1.0, 1.0), left);
-    let t_right = t_shelf * origin([0.0, -0.2, 0.0], [0.0, 0.0, 3.14159]) * rot(-DVec3::Y, right);
+    let t_right = t_shelf * origin([0.0, -0.2, 0.0], [0.0, 0.0, 3.0]) * rot(-DVec3::Y, right);
     let t_wrist = t_left
         * origin([0.35, 0.0, 0.0], [0.0, std::f64::consts::FRAC_PI_2, 0.0])
         * rot(DVec3::X, wrist);
