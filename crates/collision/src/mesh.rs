@@ -42,34 +42,61 @@ impl TriangleMesh {
         })
     }
 
-    /// Reads a Wavefront `.obj` file (all objects merged; polygons triangulated).
+    /// Reads a Wavefront `.obj` file (all objects merged; polygons triangulated); see
+    /// [`TriangleMesh::parse_obj`] for what is accepted.
     pub fn load_obj(path: &Path) -> Result<Self, CollisionError> {
+        let bytes = std::fs::read(path).map_err(|e| CollisionError::File {
+            path: path.display().to_string(),
+            message: format!("cannot read the OBJ mesh: {e}"),
+        })?;
+        Self::parse_obj(&bytes, &path.display().to_string())
+    }
+
+    /// Parses Wavefront OBJ text (`source` names it in messages): every object merged,
+    /// polygons fan-triangulated, materials ignored.
+    ///
+    /// # Size
+    /// The mesh is at most proportional to the input: every triangle needs a face
+    /// reference of at least two bytes (`1 `) and every vertex a distinct reference, so a
+    /// mesh read from `n` bytes has at most `n / 2` vertices and `n / 2` triangles (checked
+    /// by the reader tests in `tests/readers.rs`).
+    ///
+    /// # Errors
+    /// [`CollisionError::File`] naming `source`: not OBJ, an index out of range, a
+    /// non-finite vertex, no triangles.
+    pub fn parse_obj(bytes: &[u8], source: &str) -> Result<Self, CollisionError> {
         let options = tobj::LoadOptions {
             triangulate: true,
             single_index: true,
             ..Default::default()
         };
-        let (models, _materials) =
-            tobj::load_obj(path, &options).map_err(|e| CollisionError::File {
-                path: path.display().to_string(),
-                message: format!("cannot read the OBJ mesh: {e}"),
-            })?;
+        let file_error = |message: String| CollisionError::File {
+            path: source.to_string(),
+            message,
+        };
+        // Materials are never used: a loader that finds none keeps the reader off the disk.
+        let (models, _materials) = tobj::load_obj_buf(&mut &bytes[..], &options, |_| {
+            Err(tobj::LoadError::OpenFileFailed)
+        })
+        .map_err(|e| file_error(format!("cannot read the OBJ mesh: {e}")))?;
         let mut vertices = Vec::new();
         let mut triangles = Vec::new();
         for m in &models {
-            let base = vertices.len() as u32;
+            let base = u32::try_from(vertices.len())
+                .map_err(|_| file_error("more than 2^32 vertices".into()))?;
             let mesh = &m.mesh;
             for p in mesh.positions.chunks_exact(3) {
                 vertices.push(Vec3::new(p[0] as f64, p[1] as f64, p[2] as f64));
             }
             for t in mesh.indices.chunks_exact(3) {
-                triangles.push([base + t[0], base + t[1], base + t[2]]);
+                let index = |k: u32| {
+                    base.checked_add(k)
+                        .ok_or_else(|| file_error(format!("vertex index {k} is out of range")))
+                };
+                triangles.push([index(t[0])?, index(t[1])?, index(t[2])?]);
             }
         }
-        Self::new(vertices, triangles).map_err(|e| CollisionError::File {
-            path: path.display().to_string(),
-            message: e.to_string(),
-        })
+        Self::new(vertices, triangles).map_err(|e| file_error(e.to_string()))
     }
 
     /// The mesh with every vertex moved by `offset`.

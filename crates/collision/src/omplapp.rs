@@ -21,6 +21,7 @@
 use crate::robot::MeshRobot;
 use crate::{CollisionError, Shape3, TriangleMesh, World3};
 use piano_cspace::problem::{Goal, PlanningProblem};
+use piano_cspace::text::{Num, nums, quoted};
 use piano_cspace::validity::SpaceInformation;
 use piano_cspace::{Real, SE2Space, SE3Space, Se2, Se3};
 use piano_geom::{Quat, Vec3};
@@ -65,7 +66,7 @@ impl CfgFile {
                     return Err(CfgError {
                         file: file.into(),
                         line: Some(line),
-                        message: format!("expected `[section]`, got {l:?}"),
+                        message: format!("expected `[section]`, got {}", quoted(l)),
                     });
                 };
                 section = name.trim().to_string();
@@ -75,7 +76,7 @@ impl CfgFile {
                 return Err(CfgError {
                     file: file.into(),
                     line: Some(line),
-                    message: format!("expected `key = value`, got {l:?}"),
+                    message: format!("expected `key = value`, got {}", quoted(l)),
                 });
             };
             let (key, value) = (key.trim().to_string(), value.trim().to_string());
@@ -90,7 +91,9 @@ impl CfgFile {
                                     file: file.into(),
                                     line: Some(line),
                                     message: format!(
-                                        "parameter {key:?} for planner {planner:?}, which is not declared above it"
+                                        "parameter {} for planner {}, which is not declared above it",
+                                        quoted(&key),
+                                        quoted(planner)
                                     ),
                                 });
                             }
@@ -112,10 +115,7 @@ impl CfgFile {
     fn number(&self, key: &str, file: &str) -> Result<Option<Real>, CfgError> {
         match self.values.get(key) {
             None => Ok(None),
-            Some((v, line)) if v.is_empty() => {
-                let _ = line;
-                Ok(None)
-            }
+            Some((v, _)) if v.is_empty() => Ok(None),
             Some((v, line)) => v
                 .parse::<Real>()
                 .ok()
@@ -124,9 +124,23 @@ impl CfgFile {
                 .ok_or_else(|| CfgError {
                     file: file.into(),
                     line: Some(*line),
-                    message: format!("{key}: expected a number, got {v:?}"),
+                    message: format!("{key}: expected a finite number, got {}", quoted(v)),
                 }),
         }
+    }
+
+    /// The line a key was set on.
+    pub fn line_of(&self, key: &str) -> Option<usize> {
+        self.values.get(key).map(|(_, l)| *l)
+    }
+
+    /// A required key's value.
+    fn key(&self, key: &str, file: &str) -> Result<&str, CfgError> {
+        self.get(key).ok_or_else(|| CfgError {
+            file: file.into(),
+            line: None,
+            message: format!("missing key {key}"),
+        })
     }
 
     fn required(&self, key: &str, file: &str) -> Result<Real, CfgError> {
@@ -256,7 +270,9 @@ fn robot_centre(cfg_path: &Path, name: &str, robot: &str) -> Result<Vec3, CfgErr
 }
 
 impl OmplAppProblem {
-    /// Loads a cfg and its meshes.
+    /// Loads a cfg and its meshes (the `.obj` next to each mesh the cfg names) and the
+    /// robot's reference point (`problems.json`); see [`OmplAppProblem::from_cfg`] for
+    /// what is checked.
     pub fn load(path: &Path) -> Result<Self, CfgError> {
         let file = path.display().to_string();
         let text = std::fs::read_to_string(path).map_err(|e| CfgError {
@@ -271,84 +287,180 @@ impl OmplAppProblem {
             message,
         };
         let name = cfg.get("problem.name").unwrap_or("unnamed").to_string();
-        let robot_name = cfg
-            .get("problem.robot")
-            .ok_or_else(|| err("missing key problem.robot".into()))?
-            .to_string();
-        let world_name = cfg
-            .get("problem.world")
-            .ok_or_else(|| err("missing key problem.world".into()))?
-            .to_string();
+        let robot_name = cfg.key("problem.robot", &file)?.to_string();
+        let world_name = cfg.key("problem.world", &file)?.to_string();
         let dir = path.parent().unwrap_or(Path::new("."));
         let mesh = |n: &str| -> Result<TriangleMesh, CfgError> {
             let p = find_mesh(dir, n).ok_or_else(|| {
                 err(format!(
-                    "mesh {n:?}: its .obj conversion was not found next to the cfg"
+                    "mesh {}: its .obj conversion was not found next to the cfg",
+                    quoted(n)
                 ))
             })?;
             TriangleMesh::load_obj(&p).map_err(|e| err(e.to_string()))
         };
+        let centre = robot_centre(path, &name, &robot_name)?;
+        Self::from_cfg(&cfg, &file, mesh(&robot_name)?, mesh(&world_name)?, centre)
+    }
+
+    /// Reads a cfg's text with the meshes and the reference point given (what
+    /// [`OmplAppProblem::load`] does after reading the files; no IO).
+    pub fn from_text(
+        text: &str,
+        file: &str,
+        robot: TriangleMesh,
+        world: TriangleMesh,
+        robot_centre: Vec3,
+    ) -> Result<Self, CfgError> {
+        Self::from_cfg(
+            &CfgFile::parse(text, file)?,
+            file,
+            robot,
+            world,
+            robot_centre,
+        )
+    }
+
+    /// The problem of a parsed cfg, with its robot and world meshes and the robot's
+    /// reference point (its z is ignored in 2D problems).
+    ///
+    /// # Errors
+    /// Naming the key and, where it has one, its line: a missing `problem.robot`,
+    /// `problem.world` or start/goal coordinate, a value that is not a number, bounds
+    /// with `problem.volume.min.a ≥ problem.volume.max.a` (every axis needs a positive
+    /// width), a non-positive `problem.threshold`, a `benchmark.run_count` that is not a
+    /// whole number ≥ 1, a `benchmark.time_limit` that is not positive.
+    pub fn from_cfg(
+        cfg: &CfgFile,
+        file: &str,
+        robot: TriangleMesh,
+        world: TriangleMesh,
+        robot_centre: Vec3,
+    ) -> Result<Self, CfgError> {
+        let err = |message: String| CfgError {
+            file: file.to_string(),
+            line: None,
+            message,
+        };
+        let name = cfg.get("problem.name").unwrap_or("unnamed").to_string();
+        cfg.key("problem.robot", file)?;
+        cfg.key("problem.world", file)?;
         let is_3d = cfg.values.contains_key("problem.start.z");
         let space = if is_3d {
             OmplSpace::SE3
         } else {
             OmplSpace::SE2
         };
-        let mut centre = robot_centre(path, &name, &robot_name)?;
+        let mut centre = robot_centre;
         if space == OmplSpace::SE2 {
             centre.z = 0.0;
         }
-        let robot_mesh = Arc::new(mesh(&robot_name)?.translated(-centre));
-        let world_mesh = Arc::new(mesh(&world_name)?);
+        if !centre.is_finite() {
+            return Err(err(format!(
+                "the robot's reference point {centre:?} is not finite"
+            )));
+        }
+        let robot_mesh = Arc::new(robot.translated(-centre));
+        let world_mesh = Arc::new(world);
         let axes: &[&str] = if is_3d { &["x", "y", "z"] } else { &["x", "y"] };
         let mut bounds_min = Vec::new();
         let mut bounds_max = Vec::new();
-        for a in axes {
-            match (
-                cfg.number(&format!("problem.volume.min.{a}"), &file)?,
-                cfg.number(&format!("problem.volume.max.{a}"), &file)?,
-            ) {
-                (Some(lo), Some(hi)) => {
-                    bounds_min.push(lo);
-                    bounds_max.push(hi);
-                }
+        for (k, a) in axes.iter().enumerate() {
+            let (min_key, max_key) = (
+                format!("problem.volume.min.{a}"),
+                format!("problem.volume.max.{a}"),
+            );
+            let (lo, hi) = match (cfg.number(&min_key, file)?, cfg.number(&max_key, file)?) {
+                (Some(lo), Some(hi)) => (lo, hi),
                 _ => {
                     // OMPL.app infers missing bounds from the environment's bounding box.
                     let b = world_mesh.aabb();
-                    let k = match *a {
-                        "x" => 0,
-                        "y" => 1,
-                        _ => 2,
-                    };
-                    bounds_min.push(b.min.to_array()[k]);
-                    bounds_max.push(b.max.to_array()[k]);
+                    (b.min.to_array()[k], b.max.to_array()[k])
                 }
+            };
+            // Both are finite (`number` refuses anything else).
+            if lo >= hi {
+                return Err(CfgError {
+                    file: file.to_string(),
+                    line: cfg.line_of(&min_key),
+                    message: format!(
+                        "{min_key} = {} must be below {max_key} = {} (every axis of the volume needs a positive width)",
+                        Num(lo),
+                        Num(hi)
+                    ),
+                });
             }
+            bounds_min.push(lo);
+            bounds_max.push(hi);
         }
         let state = |prefix: &str| -> Result<Vec<Real>, CfgError> {
-            let x = cfg.required(&format!("problem.{prefix}.x"), &file)?;
-            let y = cfg.required(&format!("problem.{prefix}.y"), &file)?;
+            let x = cfg.required(&format!("problem.{prefix}.x"), file)?;
+            let y = cfg.required(&format!("problem.{prefix}.y"), file)?;
             let theta = cfg
-                .number(&format!("problem.{prefix}.theta"), &file)?
+                .number(&format!("problem.{prefix}.theta"), file)?
                 .unwrap_or(0.0);
             if !is_3d {
                 return Ok(vec![x, y, theta]);
             }
-            let z = cfg.required(&format!("problem.{prefix}.z"), &file)?;
+            let z = cfg.required(&format!("problem.{prefix}.z"), file)?;
             let axis = Vec3::new(
-                cfg.number(&format!("problem.{prefix}.axis.x"), &file)?
+                cfg.number(&format!("problem.{prefix}.axis.x"), file)?
                     .unwrap_or(1.0),
-                cfg.number(&format!("problem.{prefix}.axis.y"), &file)?
+                cfg.number(&format!("problem.{prefix}.axis.y"), file)?
                     .unwrap_or(0.0),
-                cfg.number(&format!("problem.{prefix}.axis.z"), &file)?
+                cfg.number(&format!("problem.{prefix}.axis.z"), file)?
                     .unwrap_or(0.0),
             );
-            let q = if axis.length() > 0.0 {
-                Quat::from_axis_angle(axis.normalize(), theta)
-            } else {
+            // An axis too long or too short to normalise leaves the rotation undefined.
+            let unit = axis.normalize_or_zero();
+            let q = if unit != Vec3::ZERO {
+                Quat::from_axis_angle(unit, theta)
+            } else if axis == Vec3::ZERO {
                 Quat::IDENTITY
+            } else {
+                return Err(err(format!(
+                    "problem.{prefix}.axis {} cannot be normalised",
+                    nums(&axis.to_array())
+                )));
             };
             Ok(vec![x, y, z, q.x, q.y, q.z, q.w])
+        };
+        let threshold = cfg.number("problem.threshold", file)?.unwrap_or(1e-6);
+        if threshold <= 0.0 {
+            return Err(CfgError {
+                file: file.to_string(),
+                line: cfg.line_of("problem.threshold"),
+                message: format!(
+                    "problem.threshold must be a positive number, got {}",
+                    Num(threshold)
+                ),
+            });
+        }
+        let time_limit = cfg.number("benchmark.time_limit", file)?;
+        if let Some(t) = time_limit.filter(|t| *t <= 0.0) {
+            return Err(CfgError {
+                file: file.to_string(),
+                line: cfg.line_of("benchmark.time_limit"),
+                message: format!(
+                    "benchmark.time_limit must be a positive number of seconds, got {}",
+                    Num(t)
+                ),
+            });
+        }
+        let run_count = match cfg.number("benchmark.run_count", file)? {
+            None => None,
+            Some(n) if n >= 1.0 && n.fract() == 0.0 && n <= u32::MAX as Real => Some(n as usize),
+            Some(n) => {
+                return Err(CfgError {
+                    file: file.to_string(),
+                    line: cfg.line_of("benchmark.run_count"),
+                    message: format!(
+                        "benchmark.run_count must be a whole number from 1 to {}, got {}",
+                        u32::MAX,
+                        Num(n)
+                    ),
+                });
+            }
         };
         let world =
             Arc::new(World3::new(vec![Shape3::Mesh(world_mesh)]).map_err(|e| err(e.to_string()))?);
@@ -356,14 +468,14 @@ impl OmplAppProblem {
             MeshRobot::new(world, robot_mesh).map_err(|e: CollisionError| err(e.to_string()))?;
         Ok(Self {
             name,
-            source: file.clone(),
+            source: file.to_string(),
             space,
             bounds_min,
             bounds_max,
             robot,
             start: state("start")?,
             goal: state("goal")?,
-            goal_threshold: cfg.number("problem.threshold", &file)?.unwrap_or(1e-6),
+            goal_threshold: threshold,
             sampler: cfg
                 .get("problem.sampler")
                 .filter(|s| !s.is_empty())
@@ -377,10 +489,8 @@ impl OmplAppProblem {
                 .get("problem.control")
                 .filter(|s| !s.is_empty())
                 .map(str::to_string),
-            time_limit: cfg.number("benchmark.time_limit", &file)?,
-            run_count: cfg
-                .number("benchmark.run_count", &file)?
-                .map(|x| x as usize),
+            time_limit,
+            run_count,
             planners: cfg.planners.clone(),
             robot_centre: centre,
         })
@@ -473,7 +583,7 @@ mod tests {
             cfg.number("problem.start.x", "w.cfg")
                 .unwrap_err()
                 .to_string(),
-            "w.cfg:2: problem.start.x: expected a number, got \"abc\""
+            "w.cfg:2: problem.start.x: expected a finite number, got \"abc\""
         );
     }
 }

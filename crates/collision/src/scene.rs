@@ -30,6 +30,7 @@ use crate::robot::{ChainRobot, DiscRobot, MeshRobot, PointRobot, RigidPolygonRob
 use crate::{Shape2, Shape3, TriangleMesh, World2, World3};
 use piano_cspace::arm::PlanarArm;
 use piano_cspace::problem::{Goal, PlanningProblem};
+use piano_cspace::text::{Num, cap_tokens};
 use piano_cspace::validity::{SpaceInformation, StateValidityChecker};
 use piano_cspace::{Real, RealVectorSpace, SE2Space, SE3Space, StateSpace, TorusSpace};
 use piano_geom::{Polygon, Quat, Vec2, Vec3};
@@ -249,8 +250,14 @@ pub struct Scene {
 
 fn json_error(file: &str, e: serde_path_to_error::Error<serde_json::Error>) -> SceneError {
     let path = e.path().to_string();
+    // serde_path_to_error writes `?` for a segment it could not follow (inside a tagged
+    // robot or obstacle): keep the part of the path that is known.
+    let path = match path.find('?') {
+        Some(i) => path[..i].trim_end_matches(['.', '[']).to_string(),
+        None => path,
+    };
     let inner = e.inner();
-    let message = strip_position(&inner.to_string());
+    let message = cap_tokens(&strip_position(&inner.to_string()));
     let location = if path.is_empty() || path == "." {
         format!("line {} column {}: ", inner.line(), inner.column())
     } else {
@@ -275,7 +282,7 @@ fn finite(file: &str, field: &str, values: &[Real]) -> Result<(), SceneError> {
         return Err(SceneError::at(
             file,
             &format!("{field}[{i}]"),
-            format!("{v} is not a finite number"),
+            format!("{} is not a finite number", Num(*v)),
         ));
     }
     Ok(())
@@ -288,7 +295,7 @@ fn positive(file: &str, field: &str, v: Real) -> Result<(), SceneError> {
         Err(SceneError::at(
             file,
             field,
-            format!("must be a positive number, got {v}"),
+            format!("must be a positive number, got {}", Num(v)),
         ))
     }
 }
@@ -581,7 +588,7 @@ impl Scene {
                     return Err(SceneError::at(
                         file,
                         "robot.width",
-                        format!("must be a non-negative number, got {width}"),
+                        format!("must be a non-negative number, got {}", Num(width)),
                     ));
                 }
                 let arm = PlanarArm::new(Vec2::from(base), links.clone());
@@ -595,7 +602,7 @@ impl Scene {
                     return Err(SceneError::at(
                         file,
                         "robot.radius",
-                        format!("must be a non-negative number, got {radius}"),
+                        format!("must be a non-negative number, got {}", Num(*radius)),
                     ));
                 }
                 Robot::Sphere(SphereRobot::new(w.clone(), *radius))
@@ -636,11 +643,17 @@ impl Scene {
                 finite(file, "bounds.min", &b.min)?;
                 finite(file, "bounds.max", &b.max)?;
                 for i in 0..n {
-                    if b.min[i] > b.max[i] {
+                    // An empty interval leaves nothing to plan in and no extent to scale
+                    // ranges and resolutions by.
+                    if b.min[i] >= b.max[i] {
                         return Err(SceneError::at(
                             file,
                             "bounds",
-                            format!("min[{i}] = {} is above max[{i}] = {}", b.min[i], b.max[i]),
+                            format!(
+                                "min[{i}] = {} must be below max[{i}] = {} (every axis needs a positive width)",
+                                Num(b.min[i]),
+                                Num(b.max[i])
+                            ),
                         ));
                     }
                 }
@@ -692,6 +705,22 @@ impl Scene {
                 ));
             }
             finite(file, field, v)?;
+            // Positions (and limited joints) must lie inside the bounds: a start outside
+            // them is a mistake in the file, not a problem without a solution.
+            for (i, &x) in v.iter().enumerate().take(bounds_min.len()) {
+                if !(bounds_min[i] <= x && x <= bounds_max[i]) {
+                    return Err(SceneError::at(
+                        file,
+                        &format!("{field}[{i}]"),
+                        format!(
+                            "{} is outside the bounds [{}, {}]",
+                            Num(x),
+                            Num(bounds_min[i]),
+                            Num(bounds_max[i])
+                        ),
+                    ));
+                }
+            }
         }
         let resolution = doc
             .resolution
@@ -702,7 +731,7 @@ impl Scene {
             return Err(SceneError::at(
                 file,
                 "goal_tolerance",
-                format!("must be a non-negative number, got {goal_tolerance}"),
+                format!("must be a non-negative number, got {}", Num(goal_tolerance)),
             ));
         }
         let default_weight = if matches!(kind, SpaceKind::SE3) {

@@ -56,6 +56,7 @@ mod se2;
 mod se3;
 mod so2;
 mod so3;
+pub mod text;
 mod torus;
 pub mod validity;
 
@@ -96,7 +97,7 @@ pub enum CspaceError {
         layout: &'static str,
     },
     /// A coordinate is NaN or infinite.
-    #[error("coordinate {index} is not a finite number ({value})")]
+    #[error("coordinate {index} is not a finite number ({value})", value = text::Num(*value))]
     NonFinite {
         /// Which coordinate.
         index: usize,
@@ -104,10 +105,10 @@ pub enum CspaceError {
         value: Real,
     },
     /// A quaternion of (nearly) zero length was given.
-    #[error("the quaternion has length {0}, it cannot be normalised")]
+    #[error("the quaternion has length {}, it cannot be normalised", text::Num(*.0))]
     ZeroQuaternion(Real),
     /// Bounds with `low > high` or non-finite values.
-    #[error("bounds of axis {axis} are invalid: low {low}, high {high}")]
+    #[error("bounds of axis {axis} are invalid: low {}, high {} (both finite, low ≤ high)", text::Num(*low), text::Num(*high))]
     InvalidBounds {
         /// Which axis.
         axis: usize,
@@ -117,7 +118,7 @@ pub enum CspaceError {
         high: Real,
     },
     /// A weight that is negative or not finite.
-    #[error("weight {0} is invalid: weights must be finite and positive")]
+    #[error("weight {} is invalid: weights must be finite and positive", text::Num(*.0))]
     InvalidWeight(Real),
 }
 

@@ -269,8 +269,8 @@ impl<Sys: ControlSystem> KinoPlanner<Sys> for Kpiece<Sys> {
                 Some(0.0),
             );
         }
-        let mut buf = Vec::with_capacity(max_steps as usize);
-        let mut coords = Vec::with_capacity(max_steps as usize);
+        let mut buf = Vec::with_capacity(max_steps.min(1024) as usize);
+        let mut coords = Vec::with_capacity(max_steps.min(1024) as usize);
         while !termination.should_stop() {
             iteration += 1;
             // Choose the motion to expand and its cell.

@@ -100,6 +100,14 @@ pub enum KinoError {
         /// What is wrong.
         message: String,
     },
+    /// A propagation setting out of range (the field of [`Propagation`] is named).
+    #[error("{field}: {message}")]
+    Propagation {
+        /// `step`, `integration_step` or `duration`.
+        field: &'static str,
+        /// What is wrong and the allowed range.
+        message: String,
+    },
     /// A problem that is not a kinodynamic one, or a robot a system cannot drive.
     #[error("{0}")]
     Unsupported(String),

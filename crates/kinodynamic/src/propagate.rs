@@ -20,7 +20,9 @@
 //! [`Propagation::substeps`] counts them the same way. After the step the state is
 //! normalised by [`ControlSystem::state_from_vector`] (θ wrapped); no wrapping happens inside.
 
+use crate::KinoError;
 use crate::system::ControlSystem;
+use piano_cspace::text::Num;
 use piano_cspace::validity::SpaceInformation;
 use piano_cspace::{Real, StateSpace};
 
@@ -76,34 +78,86 @@ impl Propagation {
         n.max(1)
     }
 
-    /// Checks the numbers: positive finite step and substep, `1 ≤ min ≤ max`.
-    pub fn validate(&self) -> Result<(), String> {
+    /// The longest control duration allowed, in propagation steps. OMPL's default is 10
+    /// and its OMPL.app problems use at most a few hundred; the planners keep a buffer of
+    /// one state per step, so this bounds their memory per extension (a few tens of MB).
+    pub const MAX_STEPS: u32 = 1_000_000;
+
+    /// The most integrator substeps one control may take (`max_steps × substeps`):
+    /// bounds the work of a single extension, which no termination condition interrupts.
+    pub const MAX_SUBSTEPS_PER_CONTROL: Real = 1e9;
+
+    /// Checks the numbers: positive finite step and substep, substep no longer than the
+    /// step, `1 ≤ min_steps ≤ max_steps ≤` [`Propagation::MAX_STEPS`], at most 10⁷
+    /// substeps per step and [`Propagation::MAX_SUBSTEPS_PER_CONTROL`] per control.
+    ///
+    /// # Errors
+    /// [`KinoError::Propagation`] naming the field (`step`, `integration_step`,
+    /// `duration`) and the allowed range.
+    pub fn validate(&self) -> Result<(), KinoError> {
+        let bad =
+            |field: &'static str, message: String| Err(KinoError::Propagation { field, message });
         if !(self.step.is_finite() && self.step > 0.0) {
-            return Err(format!(
-                "the propagation step must be positive, got {}",
-                self.step
-            ));
+            return bad(
+                "step",
+                format!("must be a positive number, got {}", Num(self.step)),
+            );
         }
         if !(self.integration_step.is_finite() && self.integration_step > 0.0) {
-            return Err(format!(
-                "the integration step must be positive, got {}",
-                self.integration_step
-            ));
+            return bad(
+                "integration_step",
+                format!(
+                    "must be a positive number, got {}",
+                    Num(self.integration_step)
+                ),
+            );
         }
         if self.integration_step > self.step * (1.0 + 1e-12) {
-            return Err(format!(
-                "the integration step {} is longer than the propagation step {}",
-                self.integration_step, self.step
-            ));
+            return bad(
+                "integration_step",
+                format!(
+                    "{} is longer than the propagation step {}",
+                    Num(self.integration_step),
+                    Num(self.step)
+                ),
+            );
         }
-        if self.step / self.integration_step > 1e7 {
-            return Err("more than 10^7 integration substeps per propagation step".into());
+        let per_step = self.step / self.integration_step;
+        if per_step > 1e7 {
+            return bad(
+                "integration_step",
+                format!(
+                    "{} gives {} substeps per propagation step; at most 10^7 are allowed",
+                    Num(self.integration_step),
+                    Num(per_step.floor())
+                ),
+            );
         }
-        if self.min_steps == 0 || self.min_steps > self.max_steps {
-            return Err(format!(
-                "control durations must satisfy 1 ≤ min ≤ max, got [{}, {}]",
-                self.min_steps, self.max_steps
-            ));
+        if self.min_steps == 0
+            || self.min_steps > self.max_steps
+            || self.max_steps > Self::MAX_STEPS
+        {
+            return bad(
+                "duration",
+                format!(
+                    "control durations must satisfy 1 ≤ min ≤ max ≤ {} steps, got [{}, {}]",
+                    Self::MAX_STEPS,
+                    self.min_steps,
+                    self.max_steps
+                ),
+            );
+        }
+        let per_control = per_step.floor().max(1.0) * self.max_steps as Real;
+        if per_control > Self::MAX_SUBSTEPS_PER_CONTROL {
+            return bad(
+                "duration",
+                format!(
+                    "{} steps of {} substeps each make {} substeps per control; at most 10^9 are allowed",
+                    self.max_steps,
+                    Num(per_step.floor()),
+                    Num(per_control)
+                ),
+            );
         }
         Ok(())
     }
@@ -205,7 +259,8 @@ impl<'a, Sys: ControlSystem> Propagator<'a, Sys> {
         per_step: usize,
     ) -> Vec<StateOf<Sys>> {
         let per_step = per_step.clamp(1, self.substeps);
-        let mut out = Vec::with_capacity(steps as usize * per_step);
+        // Reserve for a bounded number of points only: `steps` comes from the caller.
+        let mut out = Vec::with_capacity((steps as usize).saturating_mul(per_step).min(1 << 16));
         let mut s = state.clone();
         for _ in 0..steps {
             let mut x = self.system.to_vector(&s);
@@ -248,6 +303,21 @@ mod tests {
             max_steps: 2,
             ..p
         };
-        assert!(bad.validate().unwrap_err().contains("1 ≤ min ≤ max"));
+        let e = bad.validate().unwrap_err().to_string();
+        assert!(
+            e.starts_with("duration: ") && e.contains("1 ≤ min ≤ max"),
+            "{e}"
+        );
+        // The regression of issue 11: [1, 4e9] steps asked the planners for 96 GB.
+        let huge = Propagation {
+            max_steps: 4_000_000_000,
+            ..p
+        };
+        assert!(
+            huge.validate()
+                .unwrap_err()
+                .to_string()
+                .contains("≤ 1000000 steps")
+        );
     }
 }

@@ -6,6 +6,7 @@ use crate::rrt::{Extension, KinoRrt, KinoRrtParams};
 use crate::sst::{Sst, SstCost, SstParams};
 use crate::system::ControlSystem;
 use piano_cspace::Real;
+use piano_cspace::text::quoted;
 
 /// The planners `piano plan --planner NAME` knows for kinodynamic problems, with a line
 /// each.
@@ -47,13 +48,60 @@ fn number(planner: &str, key: &str, value: &str) -> Result<Real, String> {
         .ok()
         .filter(|x| x.is_finite())
         .ok_or_else(|| {
-            format!("planner {planner}: parameter {key} must be a number, got {value:?}")
+            format!(
+                "planner {planner}: parameter {key} must be a number, got {}",
+                quoted(value.trim())
+            )
+        })
+}
+
+/// A number within `[low, high]` (`open_low`: strictly above `low`), the range named in
+/// the error.
+fn ranged(
+    planner: &str,
+    key: &str,
+    value: &str,
+    low: Real,
+    open_low: bool,
+    high: Real,
+) -> Result<Real, String> {
+    let x = number(planner, key, value)?;
+    let above = if open_low { x > low } else { x >= low };
+    if above && x <= high {
+        return Ok(x);
+    }
+    let range = match (open_low, high.is_finite()) {
+        (true, true) => format!("in ({low}, {high}]"),
+        (false, true) => format!("in [{low}, {high}]"),
+        (true, false) => format!("above {low}"),
+        (false, false) => format!("at least {low}"),
+    };
+    Err(format!(
+        "planner {planner}: parameter {key} must be a number {range}, got {}",
+        quoted(value.trim())
+    ))
+}
+
+/// A whole number from 1 to `u32::MAX`.
+fn count(planner: &str, key: &str, value: &str) -> Result<u32, String> {
+    value
+        .trim()
+        .parse::<u32>()
+        .ok()
+        .filter(|&n| n >= 1)
+        .ok_or_else(|| {
+            format!(
+                "planner {planner}: parameter {key} must be a whole number from 1 to {}, got {}",
+                u32::MAX,
+                quoted(value.trim())
+            )
         })
 }
 
 fn unknown(planner: &str, key: &str, known: &[&str]) -> String {
     format!(
-        "planner {planner} has no parameter {key:?}; its parameters are: {}",
+        "planner {planner} has no parameter {}; its parameters are: {}",
+        quoted(key),
         known.join(", ")
     )
 }
@@ -61,13 +109,19 @@ fn unknown(planner: &str, key: &str, known: &[&str]) -> String {
 /// A planner by name with OMPL's defaults, overridden by `params` (OMPL's names:
 /// `goal_bias`, `controls_tried`, `border_fraction`, `selection_radius`,
 /// `pruning_radius`, `cost` = `duration` | `distance`, …).
+///
+/// Ranges: `goal_bias` in `[0, 1]`; `border_fraction`, `good_score_factor`,
+/// `bad_score_factor` in `(0, 1]`; `controls_tried`, `max_close_samples` whole numbers
+/// ≥ 1; `cells_per_axis` a whole number from 1 to 65 536; `selection_radius`,
+/// `pruning_radius` ≥ 0. A value outside its range is an error naming it.
 pub fn make_planner<Sys: ControlSystem>(
     name: &str,
     params: &[(String, String)],
 ) -> Result<Box<dyn KinoPlanner<Sys>>, String> {
     let Some(canonical) = canonical_name(name) else {
         return Err(format!(
-            "unknown kinodynamic planner {name:?}; known: {}",
+            "unknown kinodynamic planner {}; known: {}",
+            quoted(name),
             PLANNERS.iter().map(|p| p.0).collect::<Vec<_>>().join(", ")
         ));
     };
@@ -77,16 +131,8 @@ pub fn make_planner<Sys: ControlSystem>(
             let mut m = if canonical == "kino-rrt-best" { 5 } else { 1 };
             for (k, v) in params {
                 match k.as_str() {
-                    "goal_bias" => p.goal_bias = number(canonical, k, v)?,
-                    "controls_tried" | "m" => {
-                        let x = number(canonical, k, v)?;
-                        if !(x >= 1.0 && x.fract() == 0.0) {
-                            return Err(format!(
-                                "planner {canonical}: {k} must be a whole number ≥ 1, got {v}"
-                            ));
-                        }
-                        m = x as u32;
-                    }
+                    "goal_bias" => p.goal_bias = ranged(canonical, k, v, 0.0, false, 1.0)?,
+                    "controls_tried" | "m" => m = count(canonical, k, v)?,
                     _ => return Err(unknown(canonical, k, &["goal_bias", "controls_tried"])),
                 }
             }
@@ -101,12 +147,27 @@ pub fn make_planner<Sys: ControlSystem>(
             let mut p = KpieceParams::default();
             for (k, v) in params {
                 match k.as_str() {
-                    "goal_bias" => p.goal_bias = number(canonical, k, v)?,
-                    "border_fraction" => p.border_fraction = number(canonical, k, v)?,
-                    "good_score_factor" => p.good_score_factor = number(canonical, k, v)?,
-                    "bad_score_factor" => p.bad_score_factor = number(canonical, k, v)?,
-                    "max_close_samples" => p.max_close_samples = number(canonical, k, v)? as usize,
-                    "cells_per_axis" => p.cells_per_axis = number(canonical, k, v)?.max(1.0) as u32,
+                    "goal_bias" => p.goal_bias = ranged(canonical, k, v, 0.0, false, 1.0)?,
+                    "border_fraction" => {
+                        p.border_fraction = ranged(canonical, k, v, 0.0, true, 1.0)?;
+                    }
+                    "good_score_factor" => {
+                        p.good_score_factor = ranged(canonical, k, v, 0.0, true, 1.0)?;
+                    }
+                    "bad_score_factor" => {
+                        p.bad_score_factor = ranged(canonical, k, v, 0.0, true, 1.0)?;
+                    }
+                    "max_close_samples" => p.max_close_samples = count(canonical, k, v)? as usize,
+                    // The grid has cells_per_axis² cells: 2^16 per axis at most.
+                    "cells_per_axis" => {
+                        p.cells_per_axis = count(canonical, k, v)?;
+                        if p.cells_per_axis > 65_536 {
+                            return Err(format!(
+                                "planner kpiece: parameter cells_per_axis must be a whole number from 1 to 65536, got {}",
+                                quoted(v.trim())
+                            ));
+                        }
+                    }
                     _ => {
                         return Err(unknown(
                             canonical,
@@ -129,16 +190,21 @@ pub fn make_planner<Sys: ControlSystem>(
             let mut p = SstParams::default();
             for (k, v) in params {
                 match k.as_str() {
-                    "goal_bias" => p.goal_bias = number(canonical, k, v)?,
-                    "selection_radius" => p.selection_radius = number(canonical, k, v)?,
-                    "pruning_radius" => p.pruning_radius = number(canonical, k, v)?,
+                    "goal_bias" => p.goal_bias = ranged(canonical, k, v, 0.0, false, 1.0)?,
+                    "selection_radius" => {
+                        p.selection_radius = ranged(canonical, k, v, 0.0, false, Real::INFINITY)?;
+                    }
+                    "pruning_radius" => {
+                        p.pruning_radius = ranged(canonical, k, v, 0.0, false, Real::INFINITY)?;
+                    }
                     "cost" => {
                         p.cost = match v.as_str() {
                             "duration" => SstCost::Duration,
                             "distance" => SstCost::Distance,
                             _ => {
                                 return Err(format!(
-                                    "planner sst: cost must be duration or distance, got {v:?}"
+                                    "planner sst: cost must be duration or distance, got {}",
+                                    quoted(v)
                                 ));
                             }
                         }

@@ -139,8 +139,8 @@ impl<Sys: ControlSystem> KinoPlanner<Sys> for KinoRrt<Sys> {
                 Some(0.0),
             );
         }
-        let mut buf = Vec::with_capacity(max_steps as usize);
-        let mut best_buf = Vec::with_capacity(max_steps as usize);
+        let mut buf = Vec::with_capacity(max_steps.min(1024) as usize);
+        let mut best_buf = Vec::with_capacity(max_steps.min(1024) as usize);
         while !termination.should_stop() {
             let target = if rng.random::<Real>() < self.params.goal_bias {
                 problem.goal.clone()

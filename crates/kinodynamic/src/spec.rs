@@ -28,6 +28,7 @@ use crate::systems::{DoubleIntegrator, DynamicCar, KinematicCar, Unicycle};
 use crate::{ControlBounds, ControlSystem, KinoError};
 use piano_collision::omplapp::{CfgFile, OmplAppProblem, OmplSpace};
 use piano_collision::scene::{Robot, Scene, SpaceKind};
+use piano_cspace::text::{Num, cap_tokens, quoted};
 use piano_cspace::validity::{SpaceInformation, StateValidityChecker};
 use piano_cspace::{Real, SE2Space, Se2, StateSpace};
 use serde::Deserialize;
@@ -148,8 +149,12 @@ fn propagation_of(file: &str, d: &PropagationDoc) -> Result<Propagation, KinoErr
         integrator: d.integrator.unwrap_or(Integrator::Rk4),
         integration_step: d.integration_step.unwrap_or(0.01_f64.min(d.step)),
     };
-    p.validate()
-        .map_err(|m| spec_err(file, "system.propagation", m))?;
+    p.validate().map_err(|e| match e {
+        KinoError::Propagation { field, message } => {
+            spec_err(file, &format!("system.propagation.{field}"), message)
+        }
+        other => other,
+    })?;
     Ok(p)
 }
 
@@ -161,7 +166,8 @@ fn bounds_of(file: &str, field: &str, b: &BoxDoc) -> Result<ControlBounds<[Real;
                 field,
                 format!(
                     "min[{i}] = {} must be finite and at most max[{i}] = {}",
-                    b.min[i], b.max[i]
+                    Num(b.min[i]),
+                    Num(b.max[i])
                 ),
             ));
         }
@@ -179,7 +185,7 @@ fn positive(file: &str, field: &str, v: Real) -> Result<Real, KinoError> {
         Err(spec_err(
             file,
             field,
-            format!("must be a positive number, got {v}"),
+            format!("must be a positive number, got {}", Num(v)),
         ))
     }
 }
@@ -205,7 +211,7 @@ pub fn problem_from_scene(scene: &Scene) -> Result<Option<AnyProblem>, KinoError
             return Err(spec_err(
                 file,
                 "system.type",
-                format!("expected a string, got {other}"),
+                format!("expected a string, got {}", cap_tokens(&other.to_string())),
             ));
         }
     };
@@ -218,7 +224,7 @@ pub fn problem_from_scene(scene: &Scene) -> Result<Option<AnyProblem>, KinoError
             None if path == kind => "system".to_string(),
             _ => "system.type".to_string(),
         };
-        spec_err(file, &field, e.inner().to_string())
+        spec_err(file, &field, cap_tokens(&e.inner().to_string()))
     })?;
     let tolerance = scene.goal_tolerance;
     if tolerance.is_nan() || tolerance <= 0.0 {
@@ -412,12 +418,17 @@ pub fn cfg_goal_tolerance(cfg_path: &Path, tolerance: Option<Real>) -> Result<Re
     let cfg = read_cfg(cfg_path)?;
     match cfg.get("problem.threshold").filter(|s| !s.is_empty()) {
         None => Ok(1.0),
-        Some(v) => v.parse::<Real>().ok().filter(|x| *x > 0.0).ok_or_else(|| {
-            KinoError::Unsupported(format!(
-                "{}: problem.threshold: expected a positive number, got {v:?}",
-                cfg_path.display()
-            ))
-        }),
+        Some(v) => v
+            .parse::<Real>()
+            .ok()
+            .filter(|x| *x > 0.0 && x.is_finite())
+            .ok_or_else(|| {
+                KinoError::Unsupported(format!(
+                    "{}: problem.threshold: expected a positive number, got {}",
+                    cfg_path.display(),
+                    quoted(v)
+                ))
+            }),
     }
 }
 
@@ -453,9 +464,17 @@ pub fn problem_from_cfg(
     let number = |key: &str| -> Result<Option<Real>, KinoError> {
         match cfg.get(key).filter(|s| !s.is_empty()) {
             None => Ok(None),
-            Some(v) => v.parse::<Real>().map(Some).map_err(|_| {
-                KinoError::Unsupported(format!("{file}: {key}: expected a number, got {v:?}"))
-            }),
+            Some(v) => v
+                .parse::<Real>()
+                .ok()
+                .filter(|x| x.is_finite())
+                .map(Some)
+                .ok_or_else(|| {
+                    KinoError::Unsupported(format!(
+                        "{file}: {key}: expected a finite number, got {}",
+                        quoted(v)
+                    ))
+                }),
         }
     };
     let low = [problem.bounds_min[0], problem.bounds_min[1]];
@@ -467,14 +486,37 @@ pub fn problem_from_cfg(
         if let Some(s) = number("problem.propagation_step_size")? {
             p.step = s;
         }
-        if let Some(m) = number("problem.min_control_duration")? {
-            p.min_steps = m as u32;
+        // Durations are whole numbers of steps; anything else is refused, not rounded.
+        let steps = |key: &str| -> Result<Option<u32>, KinoError> {
+            match number(key)? {
+                None => Ok(None),
+                Some(m) if m >= 1.0 && m <= Propagation::MAX_STEPS as Real && m.fract() == 0.0 => {
+                    Ok(Some(m as u32))
+                }
+                Some(m) => Err(KinoError::Unsupported(format!(
+                    "{file}: {key}: expected a whole number of steps from 1 to {}, got {}",
+                    Propagation::MAX_STEPS,
+                    Num(m)
+                ))),
+            }
+        };
+        if let Some(m) = steps("problem.min_control_duration")? {
+            p.min_steps = m;
         }
-        if let Some(m) = number("problem.max_control_duration")? {
-            p.max_steps = m as u32;
+        if let Some(m) = steps("problem.max_control_duration")? {
+            p.max_steps = m;
         }
-        p.validate()
-            .map_err(|m| KinoError::Unsupported(format!("{file}: {m}")))?;
+        p.validate().map_err(|e| match e {
+            KinoError::Propagation { field, message } => KinoError::Unsupported(format!(
+                "{file}: {}: {message}",
+                match field {
+                    "step" => "problem.propagation_step_size",
+                    "duration" => "problem.min_control_duration/max_control_duration",
+                    _ => "propagation",
+                }
+            )),
+            other => other,
+        })?;
         Ok(p)
     };
     let robot = problem.robot.clone();
@@ -508,7 +550,8 @@ pub fn problem_from_cfg(
             }))
         }
         other => Err(KinoError::Unsupported(format!(
-            "{file}: problem.control = {other:?}; piano knows kinematic_car and dynamic_car"
+            "{file}: problem.control = {}; piano knows kinematic_car and dynamic_car",
+            quoted(other)
         ))),
     }
 }

@@ -226,7 +226,7 @@ impl<Sys: ControlSystem> KinoPlanner<Sys> for Sst<Sys> {
             first_time = Some(0.0);
         }
         let mut approx_distance = d0;
-        let mut buf = Vec::with_capacity(max_steps as usize);
+        let mut buf = Vec::with_capacity(max_steps.min(1024) as usize);
         let mut near = Vec::new();
         while best.as_ref().is_none_or(|b| b.cost > 0.0) && !termination.should_stop() {
             let target = if rng.random::<Real>() < p.goal_bias {

@@ -17,7 +17,7 @@ pub enum OptimalError {
     #[error("robot radius {0} is not a finite non-negative number")]
     BadRadius(Real),
     /// No planner of this name.
-    #[error("unknown planner {name:?}; the optimal planners are: {known}")]
+    #[error("unknown planner {name}; the optimal planners are: {known}")]
     UnknownPlanner {
         /// The name asked for.
         name: String,
@@ -25,7 +25,7 @@ pub enum OptimalError {
         known: String,
     },
     /// A planner has no parameter of this name.
-    #[error("planner {planner} has no parameter {key:?}; its parameters are: {known}")]
+    #[error("planner {planner} has no parameter {key}; its parameters are: {known}")]
     UnknownParameter {
         /// The planner.
         planner: String,
@@ -34,8 +34,16 @@ pub enum OptimalError {
         /// Its parameters, comma-separated.
         known: String,
     },
-    /// A parameter value cannot be read.
-    #[error("planner {planner}: parameter {key} must be {expected}, got {value:?}")]
+    /// A sampler was given to a planner that draws its own samples.
+    #[error(
+        "planner {planner} draws its own samples and would ignore a valid-state sampler; samplers apply to prm-star and fmt-star"
+    )]
+    SamplerIgnored {
+        /// The planner.
+        planner: String,
+    },
+    /// A parameter value cannot be read or is outside its range.
+    #[error("planner {planner}: parameter {key} must be {expected}, got {value}")]
     BadParameter {
         /// The planner.
         planner: String,

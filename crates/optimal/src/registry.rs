@@ -69,6 +69,13 @@ pub fn canonical_name(name: &str) -> Option<&'static str> {
     )
 }
 
+/// Whether an optimal planner draws its samples through a valid-state sampler (PRM*,
+/// FMT*), so that a sampler passed to [`make_planner`] has an effect; the tree planners
+/// (RRT*, Informed RRT*, BIT*) draw their own.
+pub fn uses_valid_sampler(name: &str) -> bool {
+    matches!(canonical_name(name), Some("prm-star" | "fmt-star"))
+}
+
 /// The OMPL class name of a planner (`rrt-star` → `RRTstar`), as the OMPL harness and
 /// OMPL.app's cfg files spell it in lower case (`rrtstar`, `fmt`).
 pub fn ompl_name(name: &str) -> Option<&'static str> {
@@ -103,13 +110,20 @@ impl Reader<'_> {
             .ok_or_else(|| self.bad(key, value, "a positive number"))
     }
 
+    fn probability(&self, key: &str, value: &str) -> Result<Real, OptimalError> {
+        self.number(key, value)
+            .ok()
+            .filter(|x| (0.0..=1.0).contains(x))
+            .ok_or_else(|| self.bad(key, value, "a number in [0, 1]"))
+    }
+
     fn count(&self, key: &str, value: &str) -> Result<usize, OptimalError> {
         value
             .trim()
             .parse::<usize>()
             .ok()
-            .filter(|&x| x > 0)
-            .ok_or_else(|| self.bad(key, value, "a positive integer"))
+            .filter(|&x| x > 0 && x <= u32::MAX as usize)
+            .ok_or_else(|| self.bad(key, value, "a whole number from 1 to 4294967295"))
     }
 
     fn flag(&self, key: &str, value: &str) -> Result<bool, OptimalError> {
@@ -124,7 +138,7 @@ impl Reader<'_> {
         OptimalError::BadParameter {
             planner: self.planner.to_string(),
             key: key.to_string(),
-            value: value.to_string(),
+            value: piano_cspace::text::quoted(value.trim()),
             expected,
         }
     }
@@ -132,7 +146,7 @@ impl Reader<'_> {
     fn unknown(&self, key: &str) -> OptimalError {
         OptimalError::UnknownParameter {
             planner: self.planner.to_string(),
-            key: key.to_string(),
+            key: piano_cspace::text::quoted(key),
             known: self.known.join(", "),
         }
     }
@@ -243,9 +257,14 @@ const FMT_STAR_KEYS: &[&str] = &[
 /// `params`. `sampler` is the valid-state sampler for PRM* and FMT* (default: uniform
 /// valid states); the tree planners draw their own samples.
 ///
+/// Ranges: `range`, `rewire_factor`, `radius_multiplier` positive; `goal_bias`,
+/// `prune_threshold`, `prune_threshold_as_fractional_cost_change` in `[0, 1]`; counts
+/// (`samples_per_batch`, `num_samples`, …) whole numbers ≥ 1; flags 0/1.
+///
 /// # Errors
 /// [`OptimalError::UnknownPlanner`], [`OptimalError::UnknownParameter`] or
-/// [`OptimalError::BadParameter`], naming the planner and the parameter.
+/// [`OptimalError::BadParameter`] (naming the planner, the parameter and its range),
+/// [`OptimalError::SamplerIgnored`] for a sampler given to a tree planner.
 pub fn make_planner<S: StateSpace + 'static>(
     name: &str,
     params: &[(String, String)],
@@ -253,7 +272,7 @@ pub fn make_planner<S: StateSpace + 'static>(
 ) -> Result<Box<dyn Planner<S>>, OptimalError> {
     let Some(canonical) = canonical_name(name) else {
         return Err(OptimalError::UnknownPlanner {
-            name: name.to_string(),
+            name: piano_cspace::text::quoted(name),
             known: PLANNERS
                 .iter()
                 .map(|(n, _)| *n)
@@ -261,6 +280,11 @@ pub fn make_planner<S: StateSpace + 'static>(
                 .join(", "),
         });
     };
+    if sampler.is_some() && !uses_valid_sampler(canonical) {
+        return Err(OptimalError::SamplerIgnored {
+            planner: canonical.to_string(),
+        });
+    }
     let mut objective = ObjectiveSetting::default();
     let valid_sampler = || sampler.unwrap_or_else(|| Box::new(UniformValidSampler::default()));
     match canonical {
@@ -288,12 +312,12 @@ pub fn make_planner<S: StateSpace + 'static>(
                 }
                 match k.as_str() {
                     "range" => q.range = Some(r.positive(k, v)?),
-                    "goal_bias" => q.goal_bias = r.number(k, v)?.clamp(0.0, 1.0),
+                    "goal_bias" => q.goal_bias = r.probability(k, v)?,
                     "rewire_factor" => q.rewire_factor = r.positive(k, v)?,
                     "use_k_nearest" => q.use_k_nearest = r.flag(k, v)?,
                     "delay_collision_checking" => q.delay_collision_checking = r.flag(k, v)?,
                     "tree_pruning" => q.tree_pruning = r.flag(k, v)?,
-                    "prune_threshold" => q.prune_threshold = r.number(k, v)?,
+                    "prune_threshold" => q.prune_threshold = r.probability(k, v)?,
                     "pruned_measure" => q.pruned_measure = r.flag(k, v)?,
                     "informed_sampling" => q.informed_sampling = r.flag(k, v)?,
                     "sample_rejection" => q.sample_rejection = r.flag(k, v)?,
@@ -355,7 +379,7 @@ pub fn make_planner<S: StateSpace + 'static>(
                     "use_k_nearest" => q.use_k_nearest = r.flag(k, v)?,
                     "use_graph_pruning" => q.use_graph_pruning = r.flag(k, v)?,
                     "prune_threshold_as_fractional_cost_change" => {
-                        q.prune_threshold_as_fractional_cost_change = r.number(k, v)?;
+                        q.prune_threshold_as_fractional_cost_change = r.probability(k, v)?;
                     }
                     "number_sampling_attempts" => q.number_sampling_attempts = r.count(k, v)?,
                     "free_space_samples" => q.free_space_samples = r.count(k, v)?,

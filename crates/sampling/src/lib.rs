@@ -40,6 +40,7 @@ pub mod nn;
 pub mod pdf;
 pub mod planner;
 pub mod prm;
+pub mod registry;
 mod rrt;
 mod rrt_connect;
 pub mod sampler;
@@ -55,3 +56,81 @@ pub use prm::{LazyPrm, Prm, PrmParams, RoadmapFile};
 pub use rrt::{Rrt, RrtParams};
 pub use rrt_connect::{RrtConnect, RrtConnectParams};
 pub use termination::Termination;
+
+/// Everything that can go wrong in piano-sampling: configuring a planner by name
+/// ([`registry`]) or loading a roadmap ([`Prm::load_roadmap`]).
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum SamplingError {
+    /// No planner of this name.
+    #[error("unknown planner {name}; known planners: {known}")]
+    UnknownPlanner {
+        /// The name asked for (quoted, capped).
+        name: String,
+        /// The names known, comma-separated.
+        known: String,
+    },
+    /// A planner has no parameter of this name.
+    #[error("planner {planner} has no parameter {key}; its parameters are: {known}")]
+    UnknownParameter {
+        /// The planner.
+        planner: String,
+        /// The parameter asked for (quoted, capped).
+        key: String,
+        /// Its parameters, comma-separated.
+        known: String,
+    },
+    /// A parameter value outside its range.
+    #[error("planner {planner}: parameter {key} must be {expected}, got {value}")]
+    BadParameter {
+        /// The planner.
+        planner: String,
+        /// The parameter.
+        key: String,
+        /// The value given (quoted, capped).
+        value: String,
+        /// The allowed range, in words.
+        expected: String,
+    },
+    /// No valid-state sampler of this name.
+    #[error("unknown sampler {name}; known samplers: {known}")]
+    UnknownSampler {
+        /// The name asked for (quoted, capped).
+        name: String,
+        /// The samplers known.
+        known: String,
+    },
+    /// A sampler was given to a planner that draws its own samples.
+    #[error(
+        "planner {planner} draws its own uniform samples and would ignore a valid-state sampler; samplers apply to prm, lazy-prm, est, biest, prm-star and fmt-star"
+    )]
+    SamplerIgnored {
+        /// The planner.
+        planner: String,
+    },
+    /// The roadmap file is for another space.
+    #[error("the roadmap is for space {found}, this planner plans in {expected}")]
+    WrongSpace {
+        /// The planner's space.
+        expected: String,
+        /// The file's space.
+        found: String,
+    },
+    /// A roadmap state cannot be read.
+    #[error("state {index}: {source}")]
+    BadState {
+        /// Which state.
+        index: usize,
+        /// Why.
+        source: piano_cspace::CspaceError,
+    },
+    /// A roadmap edge names a state that does not exist.
+    #[error("edge {index} refers to state {state}, but there are {count} states")]
+    BadEdge {
+        /// Which edge.
+        index: usize,
+        /// The missing state.
+        state: usize,
+        /// How many there are.
+        count: usize,
+    },
+}

@@ -23,16 +23,16 @@
 //! path planning in high-dimensional configuration spaces", IEEE T-RA 12(4), 1996.
 //! R. Bohlin and L. E. Kavraki, "Path planning using lazy PRM", ICRA 2000.
 
-use crate::Termination;
 use crate::nn::NearestNeighbors;
 use crate::pdf::WeightedSampler;
 use crate::planner::{
     Planner, PlannerGraph, PlannerOutcome, PlannerStats, PlannerStatus, check_start_and_goal,
 };
 use crate::sampler::{Sampler, UniformSampler, UniformValidSampler, uniform01};
+use crate::{SamplingError, Termination};
 use piano_cspace::problem::PlanningProblem;
 use piano_cspace::validity::{MotionCheck, SpaceInformation};
-use piano_cspace::{CspaceError, Real, Rng, StateSpace};
+use piano_cspace::{Real, Rng, StateSpace};
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
@@ -112,37 +112,6 @@ pub struct RoadmapFile {
     pub states: Vec<Vec<Real>>,
     /// The edges (each once, `a < b`).
     pub edges: Vec<(usize, usize)>,
-}
-
-/// Why a roadmap file cannot be loaded.
-#[derive(Clone, Debug, PartialEq, thiserror::Error)]
-pub enum RoadmapError {
-    /// The file is for another space.
-    #[error("the roadmap is for space {found}, this planner plans in {expected}")]
-    WrongSpace {
-        /// The planner's space.
-        expected: String,
-        /// The file's space.
-        found: String,
-    },
-    /// A state cannot be read.
-    #[error("state {index}: {source}")]
-    BadState {
-        /// Which state.
-        index: usize,
-        /// Why.
-        source: CspaceError,
-    },
-    /// An edge names a state that does not exist.
-    #[error("edge {index} refers to state {state}, but there are {count} states")]
-    BadEdge {
-        /// Which edge.
-        index: usize,
-        /// The missing state.
-        state: usize,
-        /// How many there are.
-        count: usize,
-    },
 }
 
 /// The roadmap data shared by PRM and Lazy PRM.
@@ -337,9 +306,9 @@ impl<S: StateSpace + 'static> Prm<S> {
 
     /// Replaces the roadmap by a saved one (its edges are trusted to be valid for the
     /// space information they were built with).
-    pub fn load_roadmap(&mut self, space: &S, file: &RoadmapFile) -> Result<(), RoadmapError> {
+    pub fn load_roadmap(&mut self, space: &S, file: &RoadmapFile) -> Result<(), SamplingError> {
         if file.space != space.name() {
-            return Err(RoadmapError::WrongSpace {
+            return Err(SamplingError::WrongSpace {
                 expected: space.name(),
                 found: file.space.clone(),
             });
@@ -351,13 +320,13 @@ impl<S: StateSpace + 'static> Prm<S> {
             .map(|(index, c)| {
                 space
                     .state_from_coordinates(c)
-                    .map_err(|source| RoadmapError::BadState { index, source })
+                    .map_err(|source| SamplingError::BadState { index, source })
             })
             .collect::<Result<Vec<_>, _>>()?;
         for (index, &(a, b)) in file.edges.iter().enumerate() {
             for state in [a, b] {
                 if state >= states.len() {
-                    return Err(RoadmapError::BadEdge {
+                    return Err(SamplingError::BadEdge {
                         index,
                         state,
                         count: states.len(),

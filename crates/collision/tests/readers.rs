@@ -1,0 +1,481 @@
+//! The readers of this crate never panic and build nothing larger than their input
+//! justifies, on random bytes and on the fixtures mutated at random; and each mistake
+//! issue 11 found is refused with a message naming the file and the field or key.
+//!
+//! Readers (the entry points the fuzz targets call, no IO):
+//! * scene JSON: `Scene::parse(text, source, base_dir)`;
+//! * OMPL.app `.cfg`: `CfgFile::parse(text, file)` and
+//!   `OmplAppProblem::from_text(text, file, robot, world, robot_centre)`;
+//! * Wavefront OBJ: `TriangleMesh::parse_obj(bytes, source)`.
+//!
+//! Size caps checked here: a mesh from `n` bytes has at most `n / 2` vertices and `n / 2`
+//! triangles; a scene has at most one obstacle per 10 bytes of JSON; every loaded problem
+//! can build its space and check its start.
+
+use piano_collision::TriangleMesh;
+use piano_collision::omplapp::{CfgFile, OmplAppProblem};
+use piano_collision::scene::{Scene, SpaceKind, Workspace};
+use piano_geom::Vec3;
+use proptest::prelude::*;
+use std::path::{Path, PathBuf};
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn read(rel: &str) -> String {
+    std::fs::read_to_string(root().join(rel)).unwrap()
+}
+
+const SCENES: &[&str] = &[
+    "fixtures/scenes/point_maze.scene.json",
+    "fixtures/scenes/piano_movers.scene.json",
+    "fixtures/scenes/two_link_arm.scene.json",
+    "fixtures/scenes/four_link_arm.scene.json",
+    "fixtures/scenes/sphere_cage.scene.json",
+    "fixtures/scenes/cart_pillars.scene.json",
+    "fixtures/scenes/window_se3.scene.json",
+    "fixtures/scenes/disc_forest.scene.json",
+    "fixtures/kinodynamic/car_maze.scene.json",
+];
+
+const MESHES: &[&str] = &[
+    "fixtures/meshes/cart.obj",
+    "fixtures/meshes/pillars.obj",
+    "fixtures/meshes/l_robot.obj",
+    "fixtures/meshes/window_wall.obj",
+];
+
+/// An OMPL.app-style cfg for the cart among the pillars (the meshes are passed in).
+const CFG: &str = "[problem]
+name = cart
+robot = cart.dae
+world = pillars.dae
+start.x = -4
+start.y = -4
+start.theta = 0
+goal.x = 4
+goal.y = 4.2
+goal.theta = 1.57
+volume.min.x = -5
+volume.max.x = 5
+volume.min.y = -5
+volume.max.y = 5
+threshold = 0.01
+
+[benchmark]
+time_limit = 5
+run_count = 3
+
+[planner]
+rrtconnect=
+rrtconnect.range=2
+";
+
+/// The same problem in 3D (SE(3): `start.z` present).
+const CFG3: &str = "[problem]
+robot = cart.dae
+world = pillars.dae
+start.x = -4
+start.y = -4
+start.z = 0
+start.axis.x = 0
+start.axis.y = 0
+start.axis.z = 1
+start.theta = 0
+goal.x = 4
+goal.y = 4
+goal.z = 0
+volume.min.x = -5
+volume.max.x = 5
+volume.min.y = -5
+volume.max.y = 5
+volume.min.z = -1
+volume.max.z = 1
+";
+
+fn mesh(rel: &str) -> TriangleMesh {
+    TriangleMesh::load_obj(&root().join(rel)).unwrap()
+}
+
+/// Tokens that provoke the readers: huge, tiny, negative and non-finite numbers, broken
+/// structure, long runs.
+const TOKENS: &[&str] = &[
+    "1e300",
+    "-1e300",
+    "1e-300",
+    "-0",
+    "0",
+    "-1",
+    "4000000000",
+    "18446744073709551616",
+    "NaN",
+    "nan",
+    "inf",
+    "\"",
+    "[",
+    "]",
+    "{",
+    "}",
+    ",",
+    ":",
+    "null",
+    "[]",
+    "{}",
+    "\"x\"",
+    "true",
+    "=",
+    "#",
+    "\n",
+    "f 1 2 3\n",
+    "v 1e38 1e38 1e38\n",
+    "f -1 -2 -3\n",
+    "f 1/1/1 2//2 3/3\n",
+    "f 1\n",
+    "v\n",
+    "[problem]\n",
+    "volume.min.x = 9\n",
+    "start.z = 0\n",
+    "\u{0}",
+    "é",
+];
+
+/// One edit of a text: replace, insert or delete a range, or duplicate a piece.
+#[derive(Clone, Debug)]
+enum Edit {
+    Insert(usize, usize),
+    Replace(usize, usize, usize),
+    Delete(usize, usize),
+    Duplicate(usize, usize),
+    Byte(usize, u8),
+}
+
+fn edit_strategy() -> impl Strategy<Value = Edit> {
+    prop_oneof![
+        (any::<usize>(), 0..TOKENS.len()).prop_map(|(a, t)| Edit::Insert(a, t)),
+        (any::<usize>(), 1usize..12, 0..TOKENS.len()).prop_map(|(a, n, t)| Edit::Replace(a, n, t)),
+        (any::<usize>(), 1usize..40).prop_map(|(a, n)| Edit::Delete(a, n)),
+        (any::<usize>(), 1usize..200).prop_map(|(a, n)| Edit::Duplicate(a, n)),
+        (any::<usize>(), any::<u8>()).prop_map(|(a, b)| Edit::Byte(a, b)),
+    ]
+}
+
+/// Applies edits to bytes (positions taken modulo the length).
+fn mutate(text: &[u8], edits: &[Edit]) -> Vec<u8> {
+    let mut v = text.to_vec();
+    for e in edits {
+        let at = |a: usize, v: &Vec<u8>| if v.is_empty() { 0 } else { a % (v.len() + 1) };
+        match *e {
+            Edit::Insert(a, t) => {
+                let i = at(a, &v);
+                v.splice(i..i, TOKENS[t].bytes());
+            }
+            Edit::Replace(a, n, t) => {
+                let i = at(a, &v);
+                let j = (i + n).min(v.len());
+                v.splice(i..j, TOKENS[t].bytes());
+            }
+            Edit::Delete(a, n) => {
+                let i = at(a, &v);
+                let j = (i + n).min(v.len());
+                v.drain(i..j);
+            }
+            Edit::Duplicate(a, n) => {
+                let i = at(a, &v);
+                let j = (i + n).min(v.len());
+                let piece = v[i..j].to_vec();
+                v.splice(j..j, piece);
+            }
+            Edit::Byte(a, b) => {
+                if !v.is_empty() {
+                    let i = a % v.len();
+                    v[i] = b;
+                }
+            }
+        }
+    }
+    v
+}
+
+/// Parses a scene and, if it loads, builds its problem and checks the start: must not
+/// panic, and the scene must be no larger than its text.
+fn exercise_scene(text: &str) {
+    let base = root().join("fixtures/scenes");
+    let Ok(scene) = Scene::parse(text, "fuzz.scene.json", Some(&base)) else {
+        return;
+    };
+    let obstacles = match &scene.workspace {
+        Workspace::Planar(w) => w.obstacles().len(),
+        Workspace::Spatial(w) => w.obstacles().len(),
+    };
+    assert!(
+        obstacles * 10 <= text.len(),
+        "{obstacles} obstacles from {} bytes",
+        text.len()
+    );
+    assert!(
+        scene
+            .bounds_min
+            .iter()
+            .zip(&scene.bounds_max)
+            .all(|(l, h)| l < h)
+    );
+    let ok = match scene.kind() {
+        SpaceKind::R2 => scene.r2_problem().map(|p| p.si.is_valid(&p.start)).is_ok(),
+        SpaceKind::SE2 => scene.se2_problem().map(|p| p.si.is_valid(&p.start)).is_ok(),
+        SpaceKind::R3 => scene.r3_problem().map(|p| p.si.is_valid(&p.start)).is_ok(),
+        SpaceKind::SE3 => scene.se3_problem().map(|p| p.si.is_valid(&p.start)).is_ok(),
+        SpaceKind::Rn | SpaceKind::Tn => true,
+    };
+    assert!(ok, "a loaded scene builds its problem");
+}
+
+fn exercise_obj(bytes: &[u8]) {
+    if let Ok(m) = TriangleMesh::parse_obj(bytes, "fuzz.obj") {
+        assert!(
+            m.vertices.len() <= bytes.len() / 2,
+            "{} vertices",
+            m.vertices.len()
+        );
+        assert!(
+            m.triangles.len() <= bytes.len() / 2,
+            "{} triangles",
+            m.triangles.len()
+        );
+        assert!(m.vertices.iter().all(|v| v.is_finite()));
+        let n = m.vertices.len() as u32;
+        assert!(m.triangles.iter().flatten().all(|&k| k < n));
+    }
+}
+
+fn exercise_cfg(text: &str) {
+    let Ok(cfg) = CfgFile::parse(text, "fuzz.cfg") else {
+        return;
+    };
+    assert!(cfg.values.len() <= text.len());
+    let (robot, world) = (mesh(MESHES[0]), mesh(MESHES[1]));
+    if let Ok(p) = OmplAppProblem::from_cfg(&cfg, "fuzz.cfg", robot, world, Vec3::ZERO) {
+        assert!(p.bounds_min.iter().zip(&p.bounds_max).all(|(l, h)| l < h));
+        // The spaces the CLI builds from a loaded cfg exist.
+        let built = p.se2_problem().is_some() || p.se3_problem().is_some();
+        assert!(built, "a loaded cfg builds its space");
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(300))]
+
+    #[test]
+    fn scene_reader_survives_mutated_fixtures(
+        which in 0..SCENES.len(),
+        edits in prop::collection::vec(edit_strategy(), 1..6),
+    ) {
+        let bytes = mutate(read(SCENES[which]).as_bytes(), &edits);
+        exercise_scene(&String::from_utf8_lossy(&bytes));
+    }
+
+    #[test]
+    fn obj_reader_survives_mutated_fixtures(
+        which in 0..MESHES.len(),
+        edits in prop::collection::vec(edit_strategy(), 1..8),
+    ) {
+        exercise_obj(&mutate(read(MESHES[which]).as_bytes(), &edits));
+    }
+
+    #[test]
+    fn cfg_reader_survives_mutated_fixtures(
+        three_d in any::<bool>(),
+        edits in prop::collection::vec(edit_strategy(), 1..6),
+    ) {
+        let text = if three_d { CFG3 } else { CFG };
+        let bytes = mutate(text.as_bytes(), &edits);
+        exercise_cfg(&String::from_utf8_lossy(&bytes));
+    }
+
+    #[test]
+    fn readers_survive_random_input(bytes in prop::collection::vec(any::<u8>(), 0..400)) {
+        let text = String::from_utf8_lossy(&bytes);
+        exercise_scene(&text);
+        exercise_obj(&bytes);
+        exercise_cfg(&text);
+    }
+}
+
+#[test]
+fn the_unmutated_inputs_load() {
+    for s in SCENES {
+        Scene::load(&root().join(s)).unwrap();
+    }
+    for m in MESHES {
+        let bytes = std::fs::read(root().join(m)).unwrap();
+        assert_eq!(TriangleMesh::parse_obj(&bytes, m).unwrap(), mesh(m));
+    }
+    for text in [CFG, CFG3] {
+        OmplAppProblem::from_text(text, "t.cfg", mesh(MESHES[0]), mesh(MESHES[1]), Vec3::ZERO)
+            .unwrap();
+    }
+}
+
+// ---------- the regressions of issue 11, by name ----------
+
+fn cfg_error(text: &str) -> String {
+    match OmplAppProblem::from_text(text, "t.cfg", mesh(MESHES[0]), mesh(MESHES[1]), Vec3::ZERO) {
+        Ok(_) => panic!("accepted:\n{text}"),
+        Err(e) => e.to_string(),
+    }
+}
+
+#[test]
+fn cfg_volume_min_above_max_is_refused_in_se2_and_se3() {
+    // It used to load and then panic at the CLI's `expect`s.
+    let e = cfg_error(&CFG.replace("volume.min.x = -5", "volume.min.x = 7"));
+    assert_eq!(
+        e,
+        "t.cfg:11: problem.volume.min.x = 7 must be below problem.volume.max.x = 5 (every axis of the volume needs a positive width)"
+    );
+    let e = cfg_error(&CFG3.replace("volume.min.z = -1", "volume.min.z = 2"));
+    assert!(
+        e.starts_with("t.cfg:18: problem.volume.min.z = 2 must be below"),
+        "{e}"
+    );
+    let e = cfg_error(&CFG.replace("volume.min.y = -5", "volume.min.y = 5"));
+    assert!(e.contains("problem.volume.min.y = 5 must be below"), "{e}");
+}
+
+#[test]
+fn cfg_numbers_and_counts_name_their_key() {
+    let e = cfg_error(&CFG.replace("threshold = 0.01", "threshold = -1"));
+    assert!(
+        e.starts_with("t.cfg:15: problem.threshold must be a positive number"),
+        "{e}"
+    );
+    let e = cfg_error(&CFG.replace("run_count = 3", "run_count = 2.5"));
+    assert!(
+        e.contains("benchmark.run_count must be a whole number"),
+        "{e}"
+    );
+    let e = cfg_error(&CFG.replace("start.x = -4", &format!("start.x = {}", "9".repeat(400))));
+    // 10^400 overflows to infinity, which is refused; the echo of the digits is capped.
+    assert!(
+        e.contains("problem.start.x: expected a finite number"),
+        "{e}"
+    );
+    assert!(e.len() < 200, "{} bytes: {e}", e.len());
+}
+
+fn scene_error(text: &str) -> String {
+    match Scene::parse(text, "t.scene.json", None) {
+        Ok(_) => panic!("accepted:\n{text}"),
+        Err(e) => e.to_string(),
+    }
+}
+
+const R2: &str = r#"{"space": "R2", "bounds": {"min": [0, 0], "max": [10, 10]},
+    "robot": {"type": "point"}, "start": [1, 1], "goal": [9, 9]}"#;
+
+#[test]
+fn scene_bounds_of_zero_width_are_refused() {
+    // min = max used to be "solved" with length -0.0000.
+    let e = scene_error(&R2.replace(r#""max": [10, 10]"#, r#""max": [0, 10]"#));
+    assert_eq!(
+        e,
+        "t.scene.json: bounds: min[0] = 0 must be below max[0] = 0 (every axis needs a positive width)"
+    );
+}
+
+#[test]
+fn scene_start_outside_the_bounds_is_refused() {
+    // It used to be planned and reported as "no solution" (exit 1).
+    let e = scene_error(&R2.replace(r#""start": [1, 1]"#, r#""start": [1, 11]"#));
+    assert_eq!(
+        e,
+        "t.scene.json: start[1]: 11 is outside the bounds [0, 10]"
+    );
+    let e = scene_error(&R2.replace(r#""goal": [9, 9]"#, r#""goal": [-1e300, 9]"#));
+    assert_eq!(
+        e,
+        "t.scene.json: goal[0]: -1e300 is outside the bounds [0, 10]"
+    );
+}
+
+#[test]
+fn scene_messages_are_short_readable_and_never_say_where_is_unknown() {
+    let huge = format!(r#"{{"type": "{}"}}"#, "z".repeat(100_000));
+    let e = scene_error(&R2.replace(r#"{"type": "point"}"#, &huge));
+    assert!(e.len() < 400, "{} bytes", e.len());
+    assert!(e.starts_with("t.scene.json: robot"), "{e}");
+    assert!(!e.contains('?'), "{e}");
+    let e = scene_error(&R2.replace(
+        r#"{"type": "point"}"#,
+        r#"{"type": "disc", "radius": -1e300}"#,
+    ));
+    assert_eq!(
+        e,
+        "t.scene.json: robot.radius: must be a positive number, got -1e300"
+    );
+    // A mistake inside a tagged obstacle: the path stops at the obstacle, no `?`.
+    let e = scene_error(&R2.replace(
+        r#""start""#,
+        r#""obstacles": [{"type": "circle", "center": [1, 1], "radius": "r"}], "start""#,
+    ));
+    assert!(e.starts_with("t.scene.json: obstacles[0] (line"), "{e}");
+    assert!(!e.contains('?'), "{e}");
+}
+
+#[test]
+fn obj_indices_out_of_range_and_empty_meshes_name_the_source() {
+    let e = TriangleMesh::parse_obj(b"v 0 0 0\nv 1 0 0\nf 1 2 3\n", "m.obj").unwrap_err();
+    assert!(e.to_string().starts_with("m.obj: "), "{e}");
+    let e = TriangleMesh::parse_obj(b"v 0 0 0\n", "m.obj").unwrap_err();
+    assert!(e.to_string().starts_with("m.obj: "), "{e}");
+}
+
+/// The mutation tests above are not vacuous: single random edits leave a fair share of
+/// inputs loadable (so the checks after loading run) and break a fair share.
+#[test]
+fn single_edits_keep_some_inputs_loadable_and_break_others() {
+    use rand::RngExt;
+    let mut rng = piano_cspace::seeded_rng(5);
+    let random_edit = |rng: &mut piano_cspace::SeededRng| match rng.random_range(0..4) {
+        0 => Edit::Insert(
+            rng.random::<u32>() as usize,
+            rng.random_range(0..TOKENS.len()),
+        ),
+        1 => Edit::Replace(
+            rng.random::<u32>() as usize,
+            rng.random_range(1..4),
+            rng.random_range(0..TOKENS.len()),
+        ),
+        2 => Edit::Delete(rng.random::<u32>() as usize, rng.random_range(1..4)),
+        _ => Edit::Byte(rng.random::<u32>() as usize, rng.random()),
+    };
+    let (mut scenes_ok, mut objs_ok, mut cfgs_ok) = (0, 0, 0);
+    let n = 400;
+    for i in 0..n {
+        let edit = [random_edit(&mut rng)];
+        let scene = mutate(read(SCENES[i % SCENES.len()]).as_bytes(), &edit);
+        let text = String::from_utf8_lossy(&scene);
+        exercise_scene(&text);
+        scenes_ok +=
+            Scene::parse(&text, "x", Some(&root().join("fixtures/scenes"))).is_ok() as usize;
+        let obj = mutate(read(MESHES[i % MESHES.len()]).as_bytes(), &edit);
+        exercise_obj(&obj);
+        objs_ok += TriangleMesh::parse_obj(&obj, "x").is_ok() as usize;
+        let cfg = String::from_utf8_lossy(&mutate(CFG.as_bytes(), &edit)).to_string();
+        exercise_cfg(&cfg);
+        cfgs_ok +=
+            OmplAppProblem::from_text(&cfg, "x", mesh(MESHES[0]), mesh(MESHES[1]), Vec3::ZERO)
+                .is_ok() as usize;
+    }
+    for (what, ok) in [
+        ("scenes", scenes_ok),
+        ("meshes", objs_ok),
+        ("cfgs", cfgs_ok),
+    ] {
+        eprintln!("{what}: {ok} of {n} loadable after one edit");
+        assert!(
+            ok > n / 20 && ok < n - n / 20,
+            "{what}: {ok} of {n} loadable"
+        );
+    }
+}
