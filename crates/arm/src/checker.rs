@@ -196,11 +196,13 @@ impl<const N: usize> ArmChecker<N> {
     pub fn check_motion_f64(&self, a: &[f64; N], b: &[f64; N], resolution: f64) -> bool {
         let n = Self::rake_rounds(dist(a, b), resolution);
         let total = LANES * n;
-        (1..=total).all(|m| {
+        // The last configuration is `b` itself: `a + (b − a)·1` can round past a joint
+        // limit that `b` sits exactly on.
+        (1..total).all(|m| {
             let t = m as f64 / total as f64;
             let q: [f64; N] = std::array::from_fn(|j| a[j] + (b[j] - a[j]) * t);
             self.is_valid_f64(&q)
-        })
+        }) && self.is_valid_f64(b)
     }
 
     /// Whether a path's first state and every motion are valid in f64 at `resolution`.
