@@ -33,7 +33,38 @@ pub fn read_text(path: &std::path::Path) -> Result<String, CliError> {
     std::fs::read_to_string(path).map_err(|e| CliError::io(path, e))
 }
 
-/// Writes a whole file, with the path in the error.
+/// Writes a whole file, with the path in the error. Every picture, policy and JSON file
+/// the CLI writes goes through here.
+///
+/// The text goes to a new temporary file in the same folder (created exclusively, so
+/// nothing already there is followed or overwritten), which is then renamed onto `path`.
+/// The rename replaces a symlink at `path` by the new file instead of writing through it
+/// onto whatever it points to, and a reader never sees a half-written file.
 pub fn write_text(path: &std::path::Path, text: &str) -> Result<(), CliError> {
-    std::fs::write(path, text).map_err(|e| CliError::io(path, e))
+    use std::io::Write as _;
+    let name = path
+        .file_name()
+        .ok_or_else(|| CliError::Input(format!("{}: not a file name", path.display())))?;
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    let mut tmp_name = std::ffi::OsString::from(".");
+    tmp_name.push(name);
+    tmp_name.push(format!(".piano-{}.tmp", std::process::id()));
+    let tmp = dir.join(tmp_name);
+    let mut file = std::fs::OpenOptions::new()
+        .write(true)
+        .create_new(true)
+        .open(&tmp)
+        .map_err(|e| CliError::io(path, e))?;
+    if let Err(e) = file.write_all(text.as_bytes()) {
+        let _ = std::fs::remove_file(&tmp);
+        return Err(CliError::io(path, e));
+    }
+    drop(file);
+    std::fs::rename(&tmp, path).map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        CliError::io(path, e)
+    })
 }

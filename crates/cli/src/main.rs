@@ -74,7 +74,14 @@ fn main() -> ExitCode {
     match result {
         Ok(outcome) => outcome.exit_code(),
         Err(error) => {
-            eprintln!("piano: {error}");
+            // One `piano:` prefix even where a message already starts with `piano …:`,
+            // and no runaway token echoed from the input.
+            let message = piano_cspace::text::cap_tokens(&error.to_string());
+            let message = message.strip_prefix("piano: ").unwrap_or(&message);
+            match message.strip_prefix("piano ") {
+                Some(rest) => eprintln!("piano: {rest}"),
+                None => eprintln!("piano: {message}"),
+            }
             ExitCode::from(2)
         }
     }

@@ -1,6 +1,7 @@
 //! `piano check`: parse input files and check their start and goal.
 
 use crate::{CliError, Outcome};
+use piano_cspace::text::cap_tokens;
 use std::path::PathBuf;
 
 /// Arguments of `piano check`.
@@ -17,38 +18,54 @@ pub struct Args {
 pub fn run(args: Args) -> Result<Outcome, CliError> {
     let mut files = args.files.clone();
     if let Some(dir) = &args.all {
+        let before = files.len();
         collect(dir, &mut files)?;
+        if files.len() == before {
+            return Err(CliError::Input(format!(
+                "{}: no input files of a kind piano check knows ({KNOWN}) under this folder",
+                dir.display()
+            )));
+        }
     }
     files.sort();
+    files.dedup();
     if files.is_empty() {
-        return Err(CliError::Input("piano check: no files given".into()));
+        return Err(CliError::Input(
+            "check: no files given (piano check FILE... or piano check --all DIR)".into(),
+        ));
     }
-    let mut failures = Vec::new();
-    let mut checked = 0usize;
+    let mut failed = 0usize;
     for file in &files {
         match check_file(file) {
-            Ok(Some(summary)) => {
-                checked += 1;
-                println!("ok    {}: {summary}", file.display());
-            }
-            Ok(None) => {}
+            Ok(summary) => println!("ok    {}: {summary}", file.display()),
             Err(e) => {
-                println!("FAIL  {}: {e}", file.display());
-                failures.push(file.clone());
+                failed += 1;
+                // Most messages start with the file already.
+                let message = cap_tokens(&e.to_string());
+                let shown = file.display().to_string();
+                if message.starts_with(&shown) {
+                    println!("FAIL  {message}");
+                } else {
+                    println!("FAIL  {shown}: {message}");
+                }
             }
         }
     }
-    println!("{checked} files checked, {} failed", failures.len());
-    if failures.is_empty() {
+    // One count for both lines: every file named or found is checked, ok or failed.
+    println!("{} files checked, {failed} failed", files.len());
+    if failed == 0 {
         Ok(Outcome::Success)
     } else {
         Err(CliError::Input(format!(
-            "{} of {} files failed the check",
-            failures.len(),
-            checked + failures.len()
+            "{failed} of {} files failed the check",
+            files.len()
         )))
     }
 }
+
+/// The file names `piano check` knows, for messages.
+const KNOWN: &str =
+    "*.scene.json, *.cfg, *.pddl, *.map, *.map.scen, *.pomdp, *.pomdp.gz, *.mdp.json, *.policy";
 
 fn collect(dir: &std::path::Path, out: &mut Vec<PathBuf>) -> Result<(), CliError> {
     let rd = std::fs::read_dir(dir).map_err(|e| CliError::io(dir, e))?;
@@ -68,6 +85,8 @@ fn kind_of(path: &std::path::Path) -> Option<&'static str> {
     let name = path.file_name()?.to_string_lossy().to_lowercase();
     if name.ends_with(".scene.json") {
         Some("scene")
+    } else if name.ends_with(".cfg") {
+        Some("cfg")
     } else if name.ends_with(".pddl") {
         Some("pddl")
     } else if name.ends_with(".map.scen") {
@@ -85,16 +104,21 @@ fn kind_of(path: &std::path::Path) -> Option<&'static str> {
     }
 }
 
-/// Checks one file; `Ok(None)` for files of no known kind.
-fn check_file(path: &std::path::Path) -> Result<Option<String>, CliError> {
+/// Checks one file; a file of no known kind is a failure (it was named, so it was meant
+/// to be checked).
+fn check_file(path: &std::path::Path) -> Result<String, CliError> {
     match kind_of(path) {
-        Some("scene") => crate::cmd::plan::check_scene_file(path).map(Some),
-        Some("pddl") => crate::cmd::pddl::check_pddl_file(path).map(Some),
-        Some("movingai-map") => crate::cmd::grid::check_map_file(path).map(Some),
-        Some("movingai-scen") => crate::cmd::grid::check_scen_file(path).map(Some),
-        Some("pomdp") => crate::cmd::pomdp::check_pomdp_file(path).map(Some),
-        Some("mdp") => crate::cmd::mdp::check_mdp_file(path).map(Some),
-        Some("policy") => crate::cmd::pomdp::check_policy_file(path).map(Some),
-        _ => Ok(None),
+        Some("scene") => crate::cmd::plan::check_scene_file(path),
+        Some("cfg") => crate::cmd::plan::check_cfg_file(path),
+        Some("pddl") => crate::cmd::pddl::check_pddl_file(path),
+        Some("movingai-map") => crate::cmd::grid::check_map_file(path),
+        Some("movingai-scen") => crate::cmd::grid::check_scen_file(path),
+        Some("pomdp") => crate::cmd::pomdp::check_pomdp_file(path),
+        Some("mdp") => crate::cmd::mdp::check_mdp_file(path),
+        Some("policy") => crate::cmd::pomdp::check_policy_file(path),
+        _ => Err(CliError::Input(format!(
+            "{}: not a kind of file piano check knows ({KNOWN})",
+            path.display()
+        ))),
     }
 }

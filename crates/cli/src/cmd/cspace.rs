@@ -32,7 +32,21 @@ pub struct Args {
 
 /// Runs `piano cspace`.
 pub fn run(args: Args) -> Result<Outcome, CliError> {
+    if let Some(t) = args.theta
+        && !t.is_finite()
+    {
+        return Err(CliError::Input(format!(
+            "--theta must be a finite angle in radians, got {}",
+            piano_cspace::text::Num(t)
+        )));
+    }
     let scene = Scene::load(&args.scene).map_err(|e| CliError::Input(e.to_string()))?;
+    if args.theta.is_some() && !matches!(scene.robot, Robot::Polygon(_)) {
+        return Err(CliError::Input(format!(
+            "{}: --theta fixes the heading of a polygon robot (SE2 scenes); this scene's robot has none",
+            scene.source
+        )));
+    }
     let svg = match (&scene.robot, &scene.workspace) {
         (Robot::Chain(c), _) if c.joint_count() == 2 => {
             let limits = (scene.kind == SpaceKind::Rn)

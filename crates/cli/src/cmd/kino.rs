@@ -14,6 +14,7 @@ use crate::{CliError, Outcome};
 use piano_cli::draw::{DiscView, GOAL, PATH, PolygonView, START, SceneView, TREES, TopView};
 use piano_collision::omplapp::OmplAppProblem;
 use piano_collision::scene::{Robot, Scene};
+use piano_cspace::text::{Num, nums};
 use piano_cspace::{Real, RealVectorSpace, SE2Space, Se2, StateSpace, seeded_rng};
 use piano_geom::svg::{Style, Svg};
 use piano_geom::{Aabb2, Vec2};
@@ -44,7 +45,8 @@ pub fn dispatch(args: &Args) -> Result<Option<Outcome>, CliError> {
         && kino
     {
         return Err(input(format!(
-            "--goal-tolerance must be a positive number for kinodynamic planning, got {t}"
+            "--goal-tolerance must be a positive number for kinodynamic planning, got {}",
+            Num(t)
         )));
     }
     if args.scene.extension().is_some_and(|e| e == "cfg") {
@@ -69,7 +71,7 @@ pub fn dispatch(args: &Args) -> Result<Option<Outcome>, CliError> {
         let any = problem_from_cfg(&cfg, &args.scene, args.goal_tolerance)
             .map_err(|e| input(e.to_string()))?;
         let view = View::Top(TopView::mesh(&cfg.robot, &cfg.bounds_min, &cfg.bounds_max));
-        return run_any(any, &view, &cfg.name, args).map(Some);
+        return run_any(any, &view, &cfg.name, &cfg.source, args).map(Some);
     }
     let mut scene = Scene::load(&args.scene).map_err(|e| input(e.to_string()))?;
     if scene.system.is_none() {
@@ -91,9 +93,9 @@ pub fn dispatch(args: &Args) -> Result<Option<Outcome>, CliError> {
     if let Some(t) = args.goal_tolerance {
         scene.goal_tolerance = t;
     }
-    let any = problem_from_scene(&scene)
-        .map_err(|e| input(e.to_string()))?
-        .expect("the scene has a system");
+    let Some(any) = problem_from_scene(&scene).map_err(|e| input(e.to_string()))? else {
+        return Ok(None);
+    };
     let b = |v: &[Real]| Aabb2::new(Vec2::new(v[0], v[1]), Vec2::new(v[0], v[1]));
     let view = match &scene.robot {
         Robot::Polygon(r) => View::Polygon(PolygonView {
@@ -109,7 +111,7 @@ pub fn dispatch(args: &Args) -> Result<Option<Outcome>, CliError> {
         }),
         _ => unreachable!("problem_from_scene accepts only these robots"),
     };
-    run_any(any, &view, &scene.name, args).map(Some)
+    run_any(any, &view, &scene.name, &scene.source, args).map(Some)
 }
 
 /// `piano check` for a scene's `system` field: parse it and check the full start and goal
@@ -139,6 +141,23 @@ pub fn check_system(scene: &Scene) -> Result<Option<String>, CliError> {
         any.system_name(),
         any.propagation().step
     )))
+}
+
+/// `piano check` for an OMPL.app control cfg: build the problem as `piano plan` does
+/// (propagation settings, goal threshold) and check the start and goal states.
+pub fn check_cfg_system(cfg: &OmplAppProblem, path: &std::path::Path) -> Result<String, CliError> {
+    let any = problem_from_cfg(cfg, path, None).map_err(|e| CliError::Input(e.to_string()))?;
+    match &any {
+        AnyProblem::KinematicCar(p) => endpoints_valid(p, &cfg.source)?,
+        AnyProblem::Unicycle(p) => endpoints_valid(p, &cfg.source)?,
+        AnyProblem::DynamicCar(p) => endpoints_valid(p, &cfg.source)?,
+        AnyProblem::DoubleIntegrator(p) => endpoints_valid(p, &cfg.source)?,
+    }
+    Ok(format!(
+        "; system {}, propagation step {}",
+        any.system_name(),
+        Num(any.propagation().step)
+    ))
 }
 
 /// How the scene is drawn.
@@ -174,13 +193,40 @@ impl View {
     }
 }
 
-fn run_any(any: AnyProblem, view: &View, name: &str, args: &Args) -> Result<Outcome, CliError> {
+fn run_any(
+    any: AnyProblem,
+    view: &View,
+    name: &str,
+    source: &str,
+    args: &Args,
+) -> Result<Outcome, CliError> {
     match any {
-        AnyProblem::KinematicCar(p) => run(&p, view, name, args),
-        AnyProblem::Unicycle(p) => run(&p, view, name, args),
-        AnyProblem::DynamicCar(p) => run(&p, view, name, args),
-        AnyProblem::DoubleIntegrator(p) => run(&p, view, name, args),
+        AnyProblem::KinematicCar(p) => run(&p, view, name, source, args),
+        AnyProblem::Unicycle(p) => run(&p, view, name, source, args),
+        AnyProblem::DynamicCar(p) => run(&p, view, name, source, args),
+        AnyProblem::DoubleIntegrator(p) => run(&p, view, name, source, args),
     }
+}
+
+/// A start or goal state (velocities included) outside the bounds or in collision is a
+/// mistake in the input (exit status 2), named with the file.
+fn endpoints_valid<Sys: ControlSystem>(p: &KinoProblem<Sys>, source: &str) -> Result<(), CliError> {
+    let space = p.si.space();
+    for (what, s) in [("start", &p.start), ("goal", &p.goal)] {
+        let at = nums(&space.coordinates(s));
+        if !space.satisfies_bounds(s) {
+            return Err(CliError::Input(format!(
+                "{source}: {what}: {at} is outside the bounds of the space {} (velocities included)",
+                space.name()
+            )));
+        }
+        if !p.si.checker().is_valid(s) {
+            return Err(CliError::Input(format!(
+                "{source}: {what}: {at} is in collision"
+            )));
+        }
+    }
+    Ok(())
 }
 
 #[derive(Serialize)]
@@ -230,10 +276,12 @@ fn run<Sys: ControlSystem>(
     problem: &KinoProblem<Sys>,
     view: &View,
     name: &str,
+    source: &str,
     args: &Args,
 ) -> Result<Outcome, CliError> {
     let mut planner = make_planner::<Sys>(&args.planner, &args.params).map_err(CliError::Input)?;
     let mut termination = termination_of(args.time, args.iterations)?;
+    endpoints_valid(problem, source)?;
     let mut rng = seeded_rng(args.seed);
     let clock = Instant::now();
     let outcome = planner.solve(problem, &mut termination, &mut rng);

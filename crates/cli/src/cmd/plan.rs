@@ -7,6 +7,7 @@ use piano_cli::planners::{PlannerSetup, make_planner_with, ompl_name};
 use piano_collision::omplapp::{OmplAppProblem, OmplSpace};
 use piano_collision::scene::{MAX_JOINTS, Robot, Scene, SpaceKind, Workspace};
 use piano_cspace::problem::PlanningProblem;
+use piano_cspace::text::{Num, nums, quoted};
 use piano_cspace::{Real, StateSpace, seeded_rng};
 use piano_geom::Aabb2;
 use piano_sampling::{PlannerStatus, Termination};
@@ -98,6 +99,7 @@ struct PlanReport {
 
 /// Runs `piano plan`.
 pub fn run(args: Args) -> Result<Outcome, CliError> {
+    check_flags(&args)?;
     // Kinodynamic planners and problems (a scene's `system`, a cfg's `control`).
     if let Some(outcome) = super::kino::dispatch(&args)? {
         return Ok(outcome);
@@ -107,14 +109,38 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
     }
     let mut scene = Scene::load(&args.scene).map_err(|e| CliError::Input(e.to_string()))?;
     if let Some(t) = args.goal_tolerance {
-        if !(t >= 0.0 && t.is_finite()) {
-            return Err(CliError::Input(format!(
-                "--goal-tolerance must be a non-negative number, got {t}"
-            )));
-        }
         scene.goal_tolerance = t;
     }
     plan_scene(&scene, &args)
+}
+
+/// The checks of flags that need no file: numbers in range, a sampler only for the
+/// planners that use one.
+fn check_flags(args: &Args) -> Result<(), CliError> {
+    if let Some(t) = args.goal_tolerance
+        && !(t >= 0.0 && t.is_finite())
+    {
+        return Err(CliError::Input(format!(
+            "--goal-tolerance must be a non-negative number, got {}",
+            Num(t)
+        )));
+    }
+    if args.iterations == Some(0) {
+        return Err(CliError::Input(
+            "--iterations must be at least 1 (0 stops every planner before it starts)".into(),
+        ));
+    }
+    if let Some(s) = &args.sampler
+        && !piano_cli::planners::uses_valid_sampler(&args.planner)
+    {
+        return Err(CliError::Input(format!(
+            "--sampler {}: planner {} draws its own samples and would ignore it; --sampler applies to prm, lazy-prm, est, biest, prm-star and fmt-star",
+            quoted(s),
+            quoted(&args.planner)
+        )));
+    }
+    termination_of(args.time, args.iterations)?;
+    Ok(())
 }
 
 /// Plans on a loaded scene (also used by `piano demo`).
@@ -210,20 +236,23 @@ fn plan_cfg(args: &Args) -> Result<Outcome, CliError> {
     let view = TopView::mesh(&problem.robot, &problem.bounds_min, &problem.bounds_max);
     let label = SceneLabel {
         name: problem.name.clone(),
+        source: problem.source.clone(),
         optimum: None,
     };
+    // The loader has checked the bounds, so both spaces can be built; say so if not.
+    let unbuildable = || no_space(&problem);
     match problem.space {
         OmplSpace::SE2 => {
             let p = problem
                 .se2_problem()
-                .expect("an SE(2) cfg")
+                .ok_or_else(unbuildable)?
                 .with_goal_tolerance(tolerance);
             run_planner(p, &view, &label, &args)
         }
         OmplSpace::SE3 => {
             let p = problem
                 .se3_problem()
-                .expect("an SE(3) cfg")
+                .ok_or_else(unbuildable)?
                 .with_goal_tolerance(tolerance);
             run_planner(p, &view, &label, &args)
         }
@@ -234,6 +263,8 @@ fn plan_cfg(args: &Args) -> Result<Outcome, CliError> {
 pub struct SceneLabel {
     /// Display name.
     pub name: String,
+    /// The file, for messages.
+    pub source: String,
     /// The certified shortest length `(lower, upper)`, where it is known.
     pub optimum: Option<(Real, Real)>,
 }
@@ -290,7 +321,8 @@ pub fn termination_of(
         && !(t > 0.0 && t.is_finite())
     {
         return Err(CliError::Input(format!(
-            "--time must be a positive number of seconds, got {t}"
+            "--time must be a positive number of seconds, got {}",
+            Num(t)
         )));
     }
     Ok(match (time, iterations) {
@@ -309,6 +341,7 @@ fn plan_problem<S: StateSpace + 'static>(
 ) -> Result<Outcome, CliError> {
     let label = SceneLabel {
         name: scene.name.clone(),
+        source: scene.source.clone(),
         optimum: certified_optimum(scene),
     };
     run_planner(problem, view, &label, args)
@@ -326,6 +359,7 @@ fn run_planner<S: StateSpace + 'static>(
     };
     let mut planner = make_planner_with::<S>(&args.planner, &setup).map_err(CliError::Input)?;
     let mut termination = termination_of(args.time, args.iterations)?;
+    endpoints_valid(&problem, &scene.source)?;
     let mut rng = seeded_rng(args.seed);
     let clock = Instant::now();
     let outcome = planner.solve(&problem, &mut termination, &mut rng);
@@ -333,7 +367,11 @@ fn run_planner<S: StateSpace + 'static>(
     let counts = problem.si.counts();
     let space = problem.space();
     let solved = outcome.status.is_exact();
-    let length = outcome.path.as_ref().map(|p| problem.si.path_length(p));
+    // `+ 0.0` turns a length of -0 into 0.
+    let length = outcome
+        .path
+        .as_ref()
+        .map(|p| problem.si.path_length(p) + 0.0);
     let simplified = match (&outcome.path, args.simplify) {
         (Some(p), true) => {
             let mut q = p.clone();
@@ -347,7 +385,7 @@ fn run_planner<S: StateSpace + 'static>(
         }
         _ => None,
     };
-    let simplified_length = simplified.as_ref().map(|p| problem.si.path_length(p));
+    let simplified_length = simplified.as_ref().map(|p| problem.si.path_length(p) + 0.0);
     let progress = planner.progress();
     let best_cost = match progress.last() {
         Some(p) => Some(p.best_cost),
@@ -472,6 +510,37 @@ fn run_planner<S: StateSpace + 'static>(
     Ok(Outcome::from_found(solved))
 }
 
+/// A start or goal outside the space's bounds or in collision is a mistake in the input
+/// (exit status 2), not a problem without a solution: the error names the file, the state
+/// and what is wrong with it.
+fn endpoints_valid<S: StateSpace>(
+    problem: &PlanningProblem<S>,
+    source: &str,
+) -> Result<(), CliError> {
+    let space = problem.space();
+    let states = [
+        ("start", Some(&problem.start)),
+        ("goal", problem.goal.state()),
+    ];
+    for (what, state) in states {
+        let Some(state) = state else { continue };
+        let at = nums(&space.coordinates(state));
+        if !space.satisfies_bounds(state) {
+            return Err(CliError::Input(format!(
+                "{source}: {what}: {at} is outside the bounds of the space {}",
+                space.name()
+            )));
+        }
+        // The checker itself, so the reported collision-check counts stay the planner's.
+        if !problem.si.checker().is_valid(state) {
+            return Err(CliError::Input(format!(
+                "{source}: {what}: {at} is in collision"
+            )));
+        }
+    }
+    Ok(())
+}
+
 /// A human description of a status.
 pub fn status_text(status: PlannerStatus) -> &'static str {
     match status {
@@ -538,5 +607,43 @@ pub fn check_scene_file(path: &Path) -> Result<String, CliError> {
     Ok(format!(
         "scene {:?} in {:?}, {} obstacles; start and goal valid{system}",
         scene.name, scene.kind, obstacles
+    ))
+}
+
+/// `piano check` for OMPL.app `.cfg` files: the same loading and checks as `piano plan`
+/// (meshes, bounds, start and goal inside the bounds and collision-free; for control
+/// problems the propagation settings too).
+pub fn check_cfg_file(path: &Path) -> Result<String, CliError> {
+    let problem = OmplAppProblem::load(path).map_err(|e| CliError::Input(e.to_string()))?;
+    let extra = match &problem.control {
+        Some(_) => super::kino::check_cfg_system(&problem, path)?,
+        None => {
+            match problem.space {
+                OmplSpace::SE2 => endpoints_valid(
+                    &problem.se2_problem().ok_or_else(|| no_space(&problem))?,
+                    &problem.source,
+                )?,
+                OmplSpace::SE3 => endpoints_valid(
+                    &problem.se3_problem().ok_or_else(|| no_space(&problem))?,
+                    &problem.source,
+                )?,
+            }
+            String::new()
+        }
+    };
+    Ok(format!(
+        "OMPL.app problem {} in {:?}, robot of {} triangles; start and goal valid{extra}",
+        quoted(&problem.name),
+        problem.space,
+        problem.robot.mesh.triangles.len()
+    ))
+}
+
+fn no_space(problem: &OmplAppProblem) -> CliError {
+    CliError::Input(format!(
+        "{}: problem.volume: the bounds {} .. {} do not make a space",
+        problem.source,
+        nums(&problem.bounds_min),
+        nums(&problem.bounds_max)
     ))
 }
