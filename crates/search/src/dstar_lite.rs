@@ -8,7 +8,10 @@
 //! order consistent as the heuristic's reference point (the robot) moves.
 //!
 //! Movement follows [`crate::grid`]'s 8-connected rules (√2 diagonals, no corner
-//! cutting) on the **known** map.
+//! cutting) on the **known** map. The search core is [LPA*](crate::lpa_star)'s, run from
+//! the goal towards the robot, with lengths kept exactly as `a + b√2`: with `f64` keys an
+//! ulp decided ties between the robot's key and a queued cell's, the search stopped too
+//! early and the robot drove in circles (den312d, (10, 12) → (41, 10), sensor range 2).
 //!
 //! # Guarantees
 //! After [`DStarLite::compute`], `g(robot)` is the optimal cost to the goal on the known
@@ -20,301 +23,112 @@
 //! distance changed, usually a small fraction.
 //!
 //! # References
-//! S. Koenig, M. Likhachev, "D* Lite", AAAI 2002 (the optimised version, Fig. 4).
+//! S. Koenig, M. Likhachev, "D* Lite", AAAI 2002 (the basic version with `k_m`, Fig. 3).
 
 use crate::SearchError;
-use crate::grid::{Grid, SQRT2, octile};
-use std::cmp::Ordering;
-use std::collections::BinaryHeap;
-
-#[derive(Clone, Copy, Debug, PartialEq)]
-struct Key(f64, f64);
-
-impl Key {
-    fn less(self, other: Key) -> bool {
-        self.0 < other.0 || (self.0 == other.0 && self.1 < other.1)
-    }
-}
-
-#[derive(Clone, Copy, Debug)]
-struct Entry {
-    key: Key,
-    cell: u32,
-}
-impl PartialEq for Entry {
-    fn eq(&self, o: &Self) -> bool {
-        self.cmp(o) == Ordering::Equal
-    }
-}
-impl Eq for Entry {}
-impl PartialOrd for Entry {
-    fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
-        Some(self.cmp(o))
-    }
-}
-impl Ord for Entry {
-    fn cmp(&self, o: &Self) -> Ordering {
-        o.key
-            .0
-            .total_cmp(&self.key.0)
-            .then(o.key.1.total_cmp(&self.key.1))
-            .then(o.cell.cmp(&self.cell))
-    }
-}
+use crate::grid::{Grid, SQRT2};
+use crate::incremental::{Core, check_cell};
 
 /// A D* Lite planner on a known (partial) map.
+///
+/// The incremental core searches from the goal (its source) towards the robot (its
+/// target); moving the robot grows the key modifier `k_m` instead of re-keying the queue.
 #[derive(Clone, Debug)]
 pub struct DStarLite {
-    known: Grid,
-    g: Vec<f64>,
-    rhs: Vec<f64>,
-    /// The key each cell is queued with (`None`: not in the queue). Heap entries whose
-    /// key differs are stale and skipped.
-    queued: Vec<Option<Key>>,
-    heap: BinaryHeap<Entry>,
-    km: f64,
-    start: usize,
+    core: Core,
+    /// The robot's cell at the last map change (`s_last` of the paper).
     last: usize,
-    goal: usize,
-    /// Cells expanded (popped and processed) so far, over all searches.
-    pub expansions: usize,
 }
-
-const OFFSETS: [(isize, isize); 8] = [
-    (1, 0),
-    (-1, 0),
-    (0, 1),
-    (0, -1),
-    (1, 1),
-    (1, -1),
-    (-1, 1),
-    (-1, -1),
-];
 
 impl DStarLite {
     /// A planner from `start` to `goal` on the robot's current knowledge `known`.
+    ///
+    /// # Errors
+    /// [`SearchError::OutOfBounds`] when `start` or `goal` is not on the grid.
     pub fn new(
         known: Grid,
         start: (usize, usize),
         goal: (usize, usize),
     ) -> Result<Self, SearchError> {
-        for (what, (x, y)) in [("start", start), ("goal", goal)] {
-            if !known.in_bounds(x, y) {
-                return Err(SearchError::OutOfBounds {
-                    x,
-                    y,
-                    width: known.width(),
-                    height: known.height(),
-                });
-            }
-            let _ = what;
-        }
-        let n = known.padded_len();
-        let s = known.index(start.0, start.1);
-        let t = known.index(goal.0, goal.1);
-        let mut d = Self {
-            known,
-            g: vec![f64::INFINITY; n],
-            rhs: vec![f64::INFINITY; n],
-            queued: vec![None; n],
-            heap: BinaryHeap::new(),
-            km: 0.0,
-            start: s,
-            last: s,
-            goal: t,
-            expansions: 0,
-        };
-        d.rhs[t] = 0.0;
-        let k = Key(d.h(s, t), 0.0);
-        d.push(t, k);
-        Ok(d)
+        check_cell(&known, "start", start)?;
+        check_cell(&known, "goal", goal)?;
+        let core = Core::new(known, goal, start);
+        Ok(Self {
+            last: core.target,
+            core,
+        })
     }
 
     /// The robot's map.
     pub fn known(&self) -> &Grid {
-        &self.known
+        &self.core.known
     }
 
     /// The robot's cell.
     pub fn position(&self) -> (usize, usize) {
-        self.known.cell(self.start)
+        self.core.known.cell(self.core.target)
     }
 
-    fn h(&self, a: usize, b: usize) -> f64 {
-        let pw = self.known.pw;
-        octile(
-            (a % pw) as f64 - (b % pw) as f64,
-            (a / pw) as f64 - (b / pw) as f64,
-        )
-    }
-
-    fn key(&self, s: usize) -> Key {
-        let m = self.g[s].min(self.rhs[s]);
-        Key(m + self.h(self.start, s) + self.km, m)
-    }
-
-    fn push(&mut self, s: usize, k: Key) {
-        self.queued[s] = Some(k);
-        self.heap.push(Entry {
-            key: k,
-            cell: s as u32,
-        });
-    }
-
-    /// The smallest valid key in the queue.
-    fn top(&mut self) -> Option<(Key, usize)> {
-        while let Some(e) = self.heap.peek() {
-            let c = e.cell as usize;
-            if self.queued[c] == Some(e.key) {
-                return Some((e.key, c));
-            }
-            self.heap.pop();
-        }
-        None
-    }
-
-    /// The cost of the step `a → b` on the known map (∞ when illegal).
-    fn cost(&self, a: usize, b: usize) -> f64 {
-        let pw = self.known.pw as isize;
-        let free = &self.known.free;
-        if !free[a] || !free[b] {
-            return f64::INFINITY;
-        }
-        let d = b as isize - a as isize;
-        let dx = ((d + pw + 1).rem_euclid(pw)) - 1;
-        let dy = (d - dx) / pw;
-        if dx != 0 && dy != 0 {
-            if free[(a as isize + dx) as usize] && free[(a as isize + dy * pw) as usize] {
-                SQRT2
-            } else {
-                f64::INFINITY
-            }
-        } else {
-            1.0
-        }
-    }
-
-    fn neighbours(&self, s: usize) -> impl Iterator<Item = usize> + '_ {
-        let pw = self.known.pw as isize;
-        let n = self.known.padded_len() as isize;
-        OFFSETS.iter().filter_map(move |&(dx, dy)| {
-            let m = s as isize + dx + dy * pw;
-            let (x, y) = (m % pw, m / pw);
-            (m >= 0 && m < n && x >= 1 && x < pw - 1 && y >= 1 && y < n / pw - 1)
-                .then_some(m as usize)
-        })
-    }
-
-    fn update_vertex(&mut self, u: usize) {
-        if u != self.goal {
-            let mut best = f64::INFINITY;
-            for s in self.neighbours(u) {
-                let v = self.cost(u, s) + self.g[s];
-                if v < best {
-                    best = v;
-                }
-            }
-            self.rhs[u] = best;
-        }
-        self.queued[u] = None;
-        if self.g[u] != self.rhs[u] {
-            let k = self.key(u);
-            self.push(u, k);
-        }
+    /// Cells expanded (popped and processed) so far, over all searches.
+    pub fn expansions(&self) -> usize {
+        self.core.expansions
     }
 
     /// (Re)computes the shortest path from the robot to the goal; returns the number of
     /// expansions of this call.
     pub fn compute(&mut self) -> usize {
-        let before = self.expansions;
-        while let Some((k_old, u)) = self.top() {
-            let ks = self.key(self.start);
-            if !(k_old.less(ks) || self.rhs[self.start] != self.g[self.start]) {
-                break;
-            }
-            self.expansions += 1;
-            let k_new = self.key(u);
-            if k_old.less(k_new) {
-                self.push(u, k_new);
-            } else if self.g[u] > self.rhs[u] {
-                self.g[u] = self.rhs[u];
-                self.queued[u] = None;
-                let ns: Vec<usize> = self.neighbours(u).collect();
-                for s in ns {
-                    self.update_vertex(s);
-                }
-            } else {
-                self.g[u] = f64::INFINITY;
-                let ns: Vec<usize> = self.neighbours(u).collect();
-                for s in ns {
-                    self.update_vertex(s);
-                }
-                self.update_vertex(u);
-            }
-        }
-        self.expansions - before
+        self.core.compute()
     }
 
     /// The optimal cost from the robot to the goal on the known map after
     /// [`DStarLite::compute`] (∞ when unreachable).
     pub fn cost_to_goal(&self) -> f64 {
-        self.rhs[self.start].min(self.g[self.start])
+        self.core.distance().to_f64()
     }
 
     /// The best next cell from the robot (`None` at the goal or when unreachable).
     pub fn next_step(&self) -> Option<(usize, usize)> {
-        if self.start == self.goal || !self.cost_to_goal().is_finite() {
+        if self.core.distance().is_inf() {
             return None;
         }
-        let mut best = (f64::INFINITY, usize::MAX);
-        for s in self.neighbours(self.start) {
-            let v = self.cost(self.start, s) + self.g[s];
-            if v < best.0 {
-                best = (v, s);
-            }
-        }
-        (best.1 != usize::MAX).then(|| self.known.cell(best.1))
+        self.core
+            .step_towards_source(self.core.target)
+            .map(|i| self.core.known.cell(i))
     }
 
     /// The path the robot would follow now (greedy on g), from its cell to the goal.
     pub fn planned_path(&self) -> Vec<(usize, usize)> {
-        let mut probe = self.clone();
-        let mut path = vec![probe.position()];
-        while let Some(n) = probe.next_step() {
-            probe.start = probe.known.index(n.0, n.1);
-            path.push(n);
-            if path.len() > probe.known.padded_len() {
-                break;
-            }
-        }
-        path
+        self.core.trace()
     }
 
     /// Moves the robot to `cell` (normally [`DStarLite::next_step`]).
-    pub fn move_to(&mut self, cell: (usize, usize)) {
-        self.start = self.known.index(cell.0, cell.1);
+    ///
+    /// # Errors
+    /// [`SearchError::OutOfBounds`] when `cell` is not on the grid.
+    pub fn move_to(&mut self, cell: (usize, usize)) -> Result<(), SearchError> {
+        check_cell(&self.core.known, "robot", cell)?;
+        self.core.target = self.core.known.index(cell.0, cell.1);
+        Ok(())
     }
 
     /// Tells the planner that `cell` is free or blocked; call [`DStarLite::compute`]
     /// after a batch of changes. Returns whether the map changed.
-    pub fn set_cell(&mut self, cell: (usize, usize), free: bool) -> bool {
-        if self.known.is_free(cell.0, cell.1) == free {
-            return false;
+    ///
+    /// # Errors
+    /// [`SearchError::OutOfBounds`] when `cell` is not on the grid.
+    pub fn set_cell(&mut self, cell: (usize, usize), free: bool) -> Result<bool, SearchError> {
+        check_cell(&self.core.known, "changed", cell)?;
+        if self.core.known.is_free(cell.0, cell.1) == free {
+            return Ok(false);
         }
-        if self.last != self.start {
-            self.km += self.h(self.last, self.start);
-            self.last = self.start;
+        // Keys already queued were computed from the robot's cell at the last change;
+        // raising k_m by the distance moved since keeps them lower bounds.
+        let here = self.core.target;
+        if self.last != here {
+            self.core.km = self.core.km.add(self.core.h(self.last, here));
+            self.last = here;
         }
-        self.known.set_free(cell.0, cell.1, free);
-        let c = self.known.index(cell.0, cell.1);
-        // Every edge whose cost depends on `c` joins two cells of {c} ∪ N8(c) (a diagonal
-        // through the corner c joins two of its neighbours).
-        let ns: Vec<usize> = self.neighbours(c).collect();
-        self.update_vertex(c);
-        for s in ns {
-            self.update_vertex(s);
-        }
-        true
+        Ok(self.core.set_cell(cell, free))
     }
 }
 
@@ -353,31 +167,30 @@ pub fn navigate(
     goal: (usize, usize),
     sensor_range: usize,
 ) -> Result<Navigation, SearchError> {
-    for (what, (x, y)) in [("start", start), ("goal", goal)] {
-        if !truth.in_bounds(x, y) {
-            return Err(SearchError::OutOfBounds {
-                x,
-                y,
-                width: truth.width(),
-                height: truth.height(),
+    for (what, cell) in [("start", start), ("goal", goal)] {
+        check_cell(truth, what, cell)?;
+        if !truth.is_free(cell.0, cell.1) {
+            return Err(SearchError::Blocked {
+                what,
+                x: cell.0,
+                y: cell.1,
             });
         }
-        if !truth.is_free(x, y) {
-            return Err(SearchError::Blocked { what, x, y });
-        }
     }
+    // A range past the map's sides senses the whole map; clamping keeps the loops short.
+    let r = sensor_range.min(truth.width().max(truth.height()));
     let mut d = DStarLite::new(Grid::new(truth.width(), truth.height()), start, goal)?;
-    let sense = |d: &mut DStarLite| -> bool {
+    let sense = |d: &mut DStarLite| -> Result<bool, SearchError> {
         let (x, y) = d.position();
         let mut changed = false;
-        for yy in y.saturating_sub(sensor_range)..=(y + sensor_range).min(truth.height() - 1) {
-            for xx in x.saturating_sub(sensor_range)..=(x + sensor_range).min(truth.width() - 1) {
-                changed |= d.set_cell((xx, yy), truth.is_free(xx, yy));
+        for yy in y.saturating_sub(r)..=(y + r).min(truth.height() - 1) {
+            for xx in x.saturating_sub(r)..=(x + r).min(truth.width() - 1) {
+                changed |= d.set_cell((xx, yy), truth.is_free(xx, yy))?;
             }
         }
-        changed
+        Ok(changed)
     };
-    sense(&mut d);
+    sense(&mut d)?;
     let e = d.compute();
     let mut replans = vec![Replan {
         position: start,
@@ -386,7 +199,11 @@ pub fn navigate(
     }];
     let mut path = vec![start];
     let mut length = 0.0;
-    let limit = 4 * truth.width() * truth.height() + 4;
+    // A guard that cannot trip: between two map changes the robot walks a shortest known
+    // path (at most 2 per cell), and the map changes at most once per blocked cell.
+    let cells = truth.width() * truth.height();
+    let blocked = cells - truth.free_count();
+    let limit = (blocked + 1).saturating_mul(2 * cells + 2);
     while d.position() != goal && path.len() < limit {
         let Some(next) = d.next_step() else { break };
         let here = d.position();
@@ -395,9 +212,9 @@ pub fn navigate(
         } else {
             1.0
         };
-        d.move_to(next);
+        d.move_to(next)?;
         path.push(next);
-        if sense(&mut d) {
+        if sense(&mut d)? {
             let e = d.compute();
             replans.push(Replan {
                 position: next,
@@ -411,7 +228,7 @@ pub fn navigate(
         path,
         length,
         replans,
-        known: d.known.clone(),
+        known: d.known().clone(),
     })
 }
 
@@ -456,7 +273,7 @@ mod tests {
                 let mut changed = false;
                 for yy in y.saturating_sub(range)..=(y + range).min(19) {
                     for xx in x.saturating_sub(range)..=(x + range).min(29) {
-                        changed |= d.set_cell((xx, yy), truth.is_free(xx, yy));
+                        changed |= d.set_cell((xx, yy), truth.is_free(xx, yy)).unwrap();
                     }
                 }
                 if changed || steps == 0 {
@@ -474,7 +291,7 @@ mod tests {
                     checks += 1;
                 }
                 match d.next_step() {
-                    Some(n) => d.move_to(n),
+                    Some(n) => d.move_to(n).unwrap(),
                     None => break,
                 }
                 steps += 1;

@@ -40,8 +40,12 @@ pub enum SearchError {
     #[error("weighted A* needs a finite weight >= 1, got {0}")]
     BadWeight(f64),
     /// A cell outside the grid.
-    #[error("cell ({x}, {y}) is outside the {width} x {height} grid")]
+    #[error(
+        "the {what} cell ({x}, {y}) is outside the {width} x {height} grid (x < {width}, y < {height})"
+    )]
     OutOfBounds {
+        /// Which cell: `"start"`, `"goal"`, `"changed"`, ...
+        what: &'static str,
         /// Column.
         x: usize,
         /// Row.

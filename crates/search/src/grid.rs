@@ -736,6 +736,7 @@ impl GridSearcher {
         for (what, (x, y)) in [("start", start), ("goal", goal)] {
             if !grid.in_bounds(x, y) {
                 return Err(SearchError::OutOfBounds {
+                    what,
                     x,
                     y,
                     width: grid.width(),

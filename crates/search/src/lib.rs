@@ -11,8 +11,9 @@
 //!   the Manhattan, octile and Euclidean heuristics, the Moving AI `.map` and
 //!   `.map.scen` readers, and [`grid::GridSearcher`], a fast A*/Dijkstra/BFS with
 //!   [jump point search](jps).
-//! * [`dstar_lite`]: D* Lite, incremental replanning for a robot that discovers
-//!   obstacles as it moves.
+//! * [`lpa_star`] and [`dstar_lite`]: LPA*, a shortest path repaired after map changes,
+//!   and D* Lite, the same repair for a robot that discovers obstacles as it moves (both
+//!   with exact `a + b√2` lengths).
 //! * [`visgraph`]: visibility graphs of polygonal obstacles (Lee's O(n² log n) sweep and
 //!   the O(n³) reference), exact in every geometric decision, and obstacle growing for
 //!   a disc robot.
@@ -54,7 +55,9 @@ mod generic;
 
 pub mod dstar_lite;
 pub mod grid;
+mod incremental;
 pub mod jps;
+pub mod lpa_star;
 pub mod visgraph;
 
 pub use error::SearchError;

@@ -11,8 +11,13 @@
 //! expands 70 and 67 jump points where A* expands 65 and 62 cells (the same with the
 //! JPS of commit ffbc2d0, before JPS+). So the count is compared per map, in total.
 //!
-//! Set `PIANO_MOVINGAI=/path/to/movingai` (a folder searched recursively for
-//! `*.map.scen`) to run A*, JPS and JPS+ over every scenario of a full benchmark set.
+//! The ignored test `full_moving_ai_set` (`cargo test -p piano-search --test movingai --
+//! --ignored`) runs A*, JPS and JPS+ over the benchmark set at
+//! `../shared/benchmarks/movingai` (next to the workspace; `PIANO_MOVINGAI=/path` names
+//! another folder, searched recursively for `*.map.scen`). It fails when the folder is
+//! missing or holds no scenario file. On the 10 maps and 29 275 scenarios of that set it
+//! takes about 150 s of CPU in the dev profile (2.5 min alone, 5 min on a shared
+//! machine), well inside CI's budget, so it checks every scenario.
 
 use piano_search::grid::{
     Connectivity, Grid, GridSearcher, Heuristic, Scenario, check_scenarios, load_scenarios, octile,
@@ -180,22 +185,36 @@ fn find_scens(dir: &Path, out: &mut Vec<PathBuf>) {
     }
 }
 
+/// The benchmark folder: `PIANO_MOVINGAI`, else `../shared/benchmarks/movingai` beside
+/// the workspace.
+fn movingai_dir() -> PathBuf {
+    match std::env::var_os("PIANO_MOVINGAI") {
+        Some(d) => PathBuf::from(d),
+        None => PathBuf::from(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../../shared/benchmarks/movingai"
+        )),
+    }
+}
+
 #[test]
-fn opt_in_full_moving_ai_set() {
-    let Some(dir) = std::env::var_os("PIANO_MOVINGAI") else {
-        println!("PIANO_MOVINGAI is not set: skipping the full Moving AI check");
-        return;
-    };
-    let mut scens = Vec::new();
-    find_scens(Path::new(&dir), &mut scens);
+#[ignore = "needs ../shared/benchmarks/movingai"]
+fn full_moving_ai_set() {
+    let dir = movingai_dir();
     assert!(
-        !scens.is_empty(),
-        "no .map.scen under {}",
-        Path::new(&dir).display()
+        dir.is_dir(),
+        "the Moving AI set is missing: {} is not a folder (set PIANO_MOVINGAI)",
+        dir.display()
     );
+    let mut scens = Vec::new();
+    find_scens(&dir, &mut scens);
+    assert!(!scens.is_empty(), "no .map.scen under {}", dir.display());
+    let mut checked = 0;
     for scen in scens {
         let (grid, scenarios) = load(&scen);
         check_all(&grid, &scenarios, &scen.display().to_string(), false);
         println!("{}: {} scenarios optimal", scen.display(), scenarios.len());
+        checked += scenarios.len();
     }
+    assert!(checked > 0);
 }
