@@ -6,6 +6,12 @@
 use crate::model::{ArmModel, Transform};
 use glam::{DMat3, DVec3};
 
+/// `Rᵀ v`: `v` in the frame whose axes are the columns of `r`.
+#[inline]
+fn local(r: &DMat3, v: DVec3) -> DVec3 {
+    DVec3::new(r.x_axis.dot(v), r.y_axis.dot(v), r.z_axis.dot(v))
+}
+
 /// A world obstacle.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Obstacle {
@@ -60,7 +66,7 @@ impl Obstacle {
                 rotation,
                 half_extents,
             } => {
-                let u = rotation.transpose() * (c - center);
+                let u = local(&rotation, c - center);
                 let d = (u.abs() - half_extents).max(DVec3::ZERO);
                 (d.length_squared(), 0.0)
             }
@@ -80,7 +86,7 @@ impl Obstacle {
                 radius,
                 half_length,
             } => {
-                let u = rotation.transpose() * (c - center);
+                let u = local(&rotation, c - center);
                 let radial = (u.x * u.x + u.y * u.y).sqrt();
                 let dr = (radial - radius).max(0.0);
                 let dz = (u.z.abs() - half_length).max(0.0);
@@ -216,7 +222,7 @@ impl ArmModel {
         let poses = self.link_poses(q);
         let links = self.sphere_links();
         let spheres = self.spheres();
-        for i in self.check_order() {
+        for &i in self.check_order() {
             let sl = &links[i];
             let pose = &poses[sl.link];
             let bc = pose.apply(sl.bound_center);

@@ -151,7 +151,7 @@ impl LaneRobot {
             joints,
             spheres,
             links,
-            check_order: model.check_order(),
+            check_order: model.check_order().to_vec(),
             self_pairs: model.self_pairs().to_vec(),
         }
     }
@@ -329,13 +329,52 @@ impl LaneRobot {
             let link = &self.links[li];
             let [bx, by, bz] = s.bounds[li];
             let br = f32x8::splat(link.bound[3]);
-            hit |= self.link_env::<_, ANY>(env.spheres.as_slice(), li, [bx, by, bz], br, s, !hit);
+            // How far from the base origin any lane's link can reach.
+            let reach = dist2(&[bx, by, bz], &[f32x8::ZERO; 3])
+                .sqrt()
+                .to_array()
+                .into_iter()
+                .fold(0.0f32, f32::max)
+                + link.bound[3];
+            hit |= self.link_env::<_, ANY>(
+                env.spheres.as_slice(),
+                li,
+                [bx, by, bz],
+                br,
+                reach,
+                s,
+                !hit,
+            );
             done!();
-            hit |= self.link_env::<_, ANY>(env.cuboids.as_slice(), li, [bx, by, bz], br, s, !hit);
+            hit |= self.link_env::<_, ANY>(
+                env.cuboids.as_slice(),
+                li,
+                [bx, by, bz],
+                br,
+                reach,
+                s,
+                !hit,
+            );
             done!();
-            hit |= self.link_env::<_, ANY>(env.capsules.as_slice(), li, [bx, by, bz], br, s, !hit);
+            hit |= self.link_env::<_, ANY>(
+                env.capsules.as_slice(),
+                li,
+                [bx, by, bz],
+                br,
+                reach,
+                s,
+                !hit,
+            );
             done!();
-            hit |= self.link_env::<_, ANY>(env.cylinders.as_slice(), li, [bx, by, bz], br, s, !hit);
+            hit |= self.link_env::<_, ANY>(
+                env.cylinders.as_slice(),
+                li,
+                [bx, by, bz],
+                br,
+                reach,
+                s,
+                !hit,
+            );
             done!();
         }
         for &(a, b) in &self.self_pairs {
@@ -347,7 +386,14 @@ impl LaneRobot {
             }
             self.ensure_placed(a, s);
             self.ensure_placed(b, s);
+            let rb = f32x8::splat(lb.bound[3]);
             for i in la.spheres.clone() {
+                // Sphere i against b's bounding sphere before b's spheres.
+                let ri = f32x8::splat(self.spheres[i][3]);
+                let reach = ri + rb;
+                if !(dist2(&s.world[i], &s.bounds[b]).simd_lt(reach * reach) & near).any() {
+                    continue;
+                }
                 for k in lb.spheres.clone() {
                     let rr = f32x8::splat(self.spheres[i][3] + self.spheres[k][3]);
                     hit |= dist2(&s.world[i], &s.world[k]).simd_lt(rr * rr);
@@ -370,17 +416,23 @@ impl LaneRobot {
 
     /// The lanes (among `open`) where a sphere of link `li` hits an obstacle of `items`.
     #[inline]
+    #[allow(clippy::too_many_arguments)]
     fn link_env<T: LaneShape, const ANY: bool>(
         &self,
-        items: &[T],
+        items: &[Near<T>],
         li: usize,
         bound: [f32x8; 3],
         bound_r: f32x8,
+        reach: f32,
         s: &mut Scratch,
         open: f32x8,
     ) -> f32x8 {
         let mut hit = f32x8::ZERO;
-        for o in items {
+        for item in items {
+            if item.near >= reach {
+                break;
+            }
+            let o = &item.shape;
             if !(o.hits(&bound, bound_r) & open).any() {
                 continue;
             }
@@ -514,10 +566,19 @@ impl LaneShape for LaneCylinder {
 /// A scene's obstacles broadcast into lanes, grouped by kind.
 #[derive(Clone, Debug, Default)]
 pub struct LaneEnvironment {
-    spheres: Vec<LaneSphere>,
-    cuboids: Vec<LaneCuboid>,
-    capsules: Vec<LaneCapsule>,
-    cylinders: Vec<LaneCylinder>,
+    spheres: Vec<Near<LaneSphere>>,
+    cuboids: Vec<Near<LaneCuboid>>,
+    capsules: Vec<Near<LaneCapsule>>,
+    cylinders: Vec<Near<LaneCylinder>>,
+}
+
+/// A shape with its distance from the robot's base origin: the obstacles of each kind
+/// are sorted by it, so the scan for a link stops at the first obstacle farther away
+/// than the link can be (VAMP sorts its obstacles the same way).
+#[derive(Clone, Copy, Debug)]
+struct Near<T> {
+    near: f32,
+    shape: T,
 }
 
 fn splat3(v: glam::DVec3) -> [f32x8; 3] {
@@ -530,47 +591,62 @@ fn axes(m: &glam::DMat3) -> [f32x8; 9] {
 }
 
 impl LaneEnvironment {
-    /// Broadcasts the scene. Obstacles are kept in the scene's order within each kind.
+    /// Broadcasts the scene, each kind of obstacle sorted by its distance from the
+    /// base origin.
     pub fn new(env: &Environment) -> LaneEnvironment {
         let mut out = LaneEnvironment::default();
         for o in &env.obstacles {
+            // Slack for f32 rounding: the cut may only ever keep too many obstacles.
+            let near = (o.separation(glam::DVec3::ZERO, 0.0) - 1e-4).max(0.0) as f32;
+            macro_rules! near {
+                ($shape:expr) => {
+                    Near {
+                        near,
+                        shape: $shape,
+                    }
+                };
+            }
             match *o {
-                Obstacle::Sphere { center, radius } => out.spheres.push(LaneSphere {
+                Obstacle::Sphere { center, radius } => out.spheres.push(near!(LaneSphere {
                     c: splat3(center),
                     r: f32x8::splat(radius as f32),
-                }),
+                })),
                 Obstacle::Cuboid {
                     center,
                     rotation,
                     half_extents,
-                } => out.cuboids.push(LaneCuboid {
+                } => out.cuboids.push(near!(LaneCuboid {
                     c: splat3(center),
                     axes: axes(&rotation),
                     h: splat3(half_extents),
-                }),
+                })),
                 Obstacle::Capsule { a, b, radius } => {
                     let ab = b - a;
                     let len2 = ab.length_squared();
-                    out.capsules.push(LaneCapsule {
+                    out.capsules.push(near!(LaneCapsule {
                         a: splat3(a),
                         ab: splat3(ab),
                         inv_len2: f32x8::splat(if len2 > 0.0 { (1.0 / len2) as f32 } else { 0.0 }),
                         r: f32x8::splat(radius as f32),
-                    })
+                    }))
                 }
                 Obstacle::Cylinder {
                     center,
                     rotation,
                     radius,
                     half_length,
-                } => out.cylinders.push(LaneCylinder {
+                } => out.cylinders.push(near!(LaneCylinder {
                     c: splat3(center),
                     axes: axes(&rotation),
                     r: f32x8::splat(radius as f32),
                     hl: f32x8::splat(half_length as f32),
-                }),
+                })),
             }
         }
+        out.spheres.sort_by(|a, b| a.near.total_cmp(&b.near));
+        out.cuboids.sort_by(|a, b| a.near.total_cmp(&b.near));
+        out.capsules.sort_by(|a, b| a.near.total_cmp(&b.near));
+        out.cylinders.sort_by(|a, b| a.near.total_cmp(&b.near));
         out
     }
 }

@@ -145,6 +145,7 @@ pub struct ArmModel {
     spheres: Vec<(DVec3, f64)>,
     sphere_links: Vec<SphereLink>,
     self_pairs: Vec<(usize, usize)>,
+    check_order: Vec<usize>,
 }
 
 impl ArmModel {
@@ -319,6 +320,8 @@ impl ArmModel {
                 }
             }
         }
+        let mut check_order: Vec<usize> = (0..sphere_links.len()).collect();
+        check_order.sort_by_key(|&i| std::cmp::Reverse(sphere_links[i].link));
         Ok(ArmModel {
             name: robot.name.clone(),
             joint_names,
@@ -328,6 +331,7 @@ impl ArmModel {
             spheres: all_spheres,
             sphere_links,
             self_pairs,
+            check_order,
         })
     }
 
@@ -457,12 +461,11 @@ impl ArmModel {
         out
     }
 
-    /// The order in which links are checked: the far end of the tree first (VAMP's
+    /// The order in which links are checked, as indices into
+    /// [`ArmModel::sphere_links`]: the far end of the tree first (VAMP's
     /// order: the hand moves most and collides most often).
-    pub fn check_order(&self) -> Vec<usize> {
-        let mut order: Vec<usize> = (0..self.sphere_links.len()).collect();
-        order.sort_by_key(|&i| std::cmp::Reverse(self.sphere_links[i].link));
-        order
+    pub fn check_order(&self) -> &[usize] {
+        &self.check_order
     }
 
     /// For every link, the nearest ancestor (or itself) whose frame moves with a joint
