@@ -55,7 +55,7 @@ pub use planner::{
 pub use prm::{LazyPrm, Prm, PrmParams, RoadmapFile};
 pub use rrt::{Rrt, RrtParams};
 pub use rrt_connect::{RrtConnect, RrtConnectParams};
-pub use termination::Termination;
+pub use termination::{Clock, ManualClock, StopReason, Stopwatch, Termination};
 
 /// Everything that can go wrong in piano-sampling: configuring a planner by name
 /// ([`registry`]) or loading a roadmap ([`Prm::load_roadmap`]).
