@@ -20,21 +20,20 @@ fn agree<S: StateSpace>(
     let mut linear = LinearNearest::<S>::new();
     let mut a = Vec::new();
     let mut b = Vec::new();
+    let mut states: Vec<S::State> = Vec::with_capacity(n);
     for id in 0..n {
-        // Half the states clustered near earlier ones, as in a growing tree.
+        // Half the states clustered near earlier ones, as in a growing tree: the state
+        // nearest to a random sample is extended by a short random step (RRT's pattern,
+        // which piles states up along the tree and stresses the GNAT's pivots).
         let s = if id > 0 && id % 2 == 0 {
             let (near, _) = linear
                 .nearest(space, &space.sample_uniform(&mut rng))
                 .unwrap();
-            let _ = near;
-            space.sample_uniform_near(
-                &space.sample_uniform(&mut rng),
-                0.05 * space.maximum_extent(),
-                &mut rng,
-            )
+            space.sample_uniform_near(&states[near], 0.05 * space.maximum_extent(), &mut rng)
         } else {
             space.sample_uniform(&mut rng)
         };
+        states.push(s.clone());
         gnat.add(space, s.clone(), id);
         linear.add(space, s, id);
         if id % 97 == 0 || id == n - 1 {
