@@ -323,12 +323,19 @@ impl Grid {
     /// Parses a Moving AI `.map` file's text (`type octile`, `height H`, `width W`,
     /// `map`, then H rows). `.`, `G` and `S` are free; `@`, `O`, `T` and `W` blocked.
     /// `file` names the text in error messages.
+    ///
+    /// # Limits
+    /// `H` and `W` are at least 1 and `H × W` at most [`MAX_CELLS`]; the declared size is
+    /// checked against the text's length (every cell needs a character) before anything
+    /// is allocated, so memory stays proportional to the input. Each error names the
+    /// file and the 1-based line and echoes at most 60 characters of the input.
     pub fn parse_movingai(text: &str, file: &Path) -> Result<Self, SearchError> {
         let err = |line: usize, message: String| SearchError::Parse {
             file: file.to_path_buf(),
             line,
             message,
         };
+        let last_line = text.lines().count().max(1);
         let mut lines = text
             .lines()
             .enumerate()
@@ -338,38 +345,74 @@ impl Grid {
                 Some((n, l)) => {
                     let mut parts = l.split_whitespace();
                     if parts.next() != Some(want) {
-                        return Err(err(n, format!("expected `{want} ...`, found {l:?}")));
+                        return Err(err(n, format!("expected `{want} ...`, found {}", echo(l))));
                     }
                     Ok((n, parts.collect::<Vec<_>>().join(" ")))
                 }
-                None => Err(err(0, format!("file ends before the `{want}` line"))),
+                None => Err(err(
+                    last_line,
+                    format!("the file ends before the `{want}` line"),
+                )),
             }
         };
         let (n, ty) = header("type")?;
         if ty != "octile" {
             return Err(err(
                 n,
-                format!("unsupported map type {ty:?} (only `octile`)"),
+                format!("unsupported map type {} (only `octile`)", echo(&ty)),
             ));
         }
-        let (n, h) = header("height")?;
-        let height: usize = h
-            .parse()
-            .map_err(|_| err(n, format!("height {h:?} is not a number")))?;
-        let (n, w) = header("width")?;
-        let width: usize = w
-            .parse()
-            .map_err(|_| err(n, format!("width {w:?} is not a number")))?;
+        let mut side = |what: &str| -> Result<(usize, usize), SearchError> {
+            let (n, v) = header(what)?;
+            match v.parse::<usize>() {
+                Ok(x) if (1..=MAX_CELLS).contains(&x) => Ok((n, x)),
+                _ => Err(err(
+                    n,
+                    format!(
+                        "{what} {} is not a whole number from 1 to {MAX_CELLS}",
+                        echo(&v)
+                    ),
+                )),
+            }
+        };
+        let (_, height) = side("height")?;
+        let (n, width) = side("width")?;
+        match width.checked_mul(height) {
+            Some(c) if c <= MAX_CELLS => {}
+            _ => {
+                return Err(err(
+                    n,
+                    format!(
+                        "a {width} x {height} map has more than {MAX_CELLS} cells (the most this reader accepts)"
+                    ),
+                ));
+            }
+        }
+        // Every cell needs a character: reject a header that promises more than the text
+        // holds before allocating the grid.
+        if width * height > text.len() {
+            return Err(err(
+                n,
+                format!(
+                    "the header declares a {width} x {height} map ({} cells) but the file has only {} bytes",
+                    width * height,
+                    text.len()
+                ),
+            ));
+        }
         let (n, rest) = header("map")?;
         if !rest.is_empty() {
-            return Err(err(n, "unexpected text after `map`".into()));
+            return Err(err(
+                n,
+                format!("unexpected text {} after `map`", echo(&rest)),
+            ));
         }
         let mut grid = Grid::new(width, height);
         for y in 0..height {
             let Some((n, row)) = lines.next() else {
                 return Err(err(
-                    0,
-                    format!("the map has {y} rows, the header says {height}"),
+                    last_line,
+                    format!("the map has {y} rows, the header says height {height}"),
                 ));
             };
             if row.len() != width {
@@ -385,13 +428,13 @@ impl Grid {
                 let free = match c {
                     b'.' | b'G' | b'S' => true,
                     b'@' | b'O' | b'T' | b'W' => false,
-                    other => {
+                    _ => {
+                        let ch = row[x..].chars().next().unwrap_or('?');
                         return Err(err(
                             n,
                             format!(
-                                "column {}: unknown terrain character {:?}",
-                                x + 1,
-                                other as char
+                                "column {}: unknown terrain character {ch:?} (allowed: . G S @ O T W)",
+                                x + 1
                             ),
                         ));
                     }
@@ -409,14 +452,54 @@ impl Grid {
         Ok(grid)
     }
 
+    /// [`Grid::parse_movingai`] on raw bytes (the entry point for fuzzing): text that is
+    /// not UTF-8 is an error naming its line.
+    pub fn parse_movingai_bytes(bytes: &[u8], file: &Path) -> Result<Self, SearchError> {
+        Self::parse_movingai(utf8(bytes, file)?, file)
+    }
+
     /// Reads a Moving AI `.map` file.
     pub fn load_movingai(path: &Path) -> Result<Self, SearchError> {
-        let text = std::fs::read_to_string(path).map_err(|e| SearchError::Io {
-            file: path.to_path_buf(),
-            message: e.to_string(),
-        })?;
-        Self::parse_movingai(&text, path)
+        Self::parse_movingai_bytes(&read(path)?, path)
     }
+}
+
+/// The most cells a `.map` (and a `.map.scen`'s declared map) may have: 2^26, an
+/// 8192 × 8192 map (the largest Moving AI maps have about 1.5 million cells). The
+/// searchers' tables then stay below 1.5 GB and cell indices fit in 32 bits.
+pub const MAX_CELLS: usize = 1 << 26;
+
+/// How many characters of an input token an error message repeats.
+const ECHO_CHARS: usize = 60;
+
+/// A token quoted for an error message, cut to [`ECHO_CHARS`] characters with `…`.
+pub(crate) fn echo(s: &str) -> String {
+    if s.chars().count() <= ECHO_CHARS {
+        format!("{s:?}")
+    } else {
+        let cut: String = s.chars().take(ECHO_CHARS).collect();
+        format!("{:?}…", cut)
+    }
+}
+
+/// Reads a file's bytes, naming it in the error.
+fn read(path: &Path) -> Result<Vec<u8>, SearchError> {
+    std::fs::read(path).map_err(|e| SearchError::Io {
+        file: path.to_path_buf(),
+        message: e.to_string(),
+    })
+}
+
+/// The text of `bytes`, or an error naming the line of the first byte that is not UTF-8.
+fn utf8<'a>(bytes: &'a [u8], file: &Path) -> Result<&'a str, SearchError> {
+    std::str::from_utf8(bytes).map_err(|e| SearchError::Parse {
+        file: file.to_path_buf(),
+        line: 1 + bytes[..e.valid_up_to()]
+            .iter()
+            .filter(|&&b| b == b'\n')
+            .count(),
+        message: "the text is not UTF-8".into(),
+    })
 }
 
 /// One problem of a Moving AI `.map.scen` file.
@@ -460,6 +543,12 @@ impl Scenario {
 
 /// Parses the text of a Moving AI `.map.scen` file (`version 1` then tab- or
 /// space-separated lines of 9 fields). `file` names the text in error messages.
+///
+/// # Limits
+/// The declared map has sides of at least 1 and at most [`MAX_CELLS`] cells; start and
+/// goal lie inside it; the optimal length is finite, non-negative and at most twice the
+/// map's cells (longer than any path). Memory is proportional to the text. Errors name
+/// the file and the 1-based line and echo at most 60 characters of a token.
 pub fn parse_scenarios(text: &str, file: &Path) -> Result<Vec<Scenario>, SearchError> {
     let err = |line: usize, message: String| SearchError::Parse {
         file: file.to_path_buf(),
@@ -477,11 +566,22 @@ pub fn parse_scenarios(text: &str, file: &Path) -> Result<Vec<Scenario>, SearchE
         if !seen_version {
             let mut p = line.split_whitespace();
             if p.next() != Some("version") {
-                return Err(err(n, format!("expected `version 1`, found {line:?}")));
+                return Err(err(
+                    n,
+                    format!("expected `version 1`, found {}", echo(line)),
+                ));
             }
             match p.next() {
                 Some("1") | Some("1.0") => {}
-                v => return Err(err(n, format!("unsupported scenario version {v:?}"))),
+                v => {
+                    return Err(err(
+                        n,
+                        format!(
+                            "unsupported scenario version {} (only 1)",
+                            echo(v.unwrap_or(""))
+                        ),
+                    ));
+                }
             }
             seen_version = true;
             continue;
@@ -494,20 +594,24 @@ pub fn parse_scenarios(text: &str, file: &Path) -> Result<Vec<Scenario>, SearchE
             f[k].parse().map_err(|_| {
                 err(
                     n,
-                    format!("field {} ({what}) {:?} is not a whole number", k + 1, f[k]),
+                    format!(
+                        "field {} ({what}) {} is not a whole number",
+                        k + 1,
+                        echo(f[k])
+                    ),
                 )
             })
         };
         let optimal: f64 = f[8].parse().map_err(|_| {
             err(
                 n,
-                format!("field 9 (optimal length) {:?} is not a number", f[8]),
+                format!("field 9 (optimal length) {} is not a number", echo(f[8])),
             )
         })?;
         if !(optimal.is_finite() && optimal >= 0.0) {
             return Err(err(
                 n,
-                format!("optimal length {optimal} is not a non-negative number"),
+                format!("optimal length {optimal:?} is not a non-negative number"),
             ));
         }
         let s = Scenario {
@@ -518,9 +622,32 @@ pub fn parse_scenarios(text: &str, file: &Path) -> Result<Vec<Scenario>, SearchE
             start: (num(4, "start x")?, num(5, "start y")?),
             goal: (num(6, "goal x")?, num(7, "goal y")?),
             optimal,
-            decimals: f[8].split('.').nth(1).map_or(0, str::len),
+            decimals: f[8].split('.').nth(1).map_or(0, str::len).min(17),
             line: n,
         };
+        match s.map_width.checked_mul(s.map_height) {
+            Some(c) if (1..=MAX_CELLS).contains(&c) => {}
+            _ => {
+                return Err(err(
+                    n,
+                    format!(
+                        "a {} x {} map: both sides must be at least 1 and the map at most {MAX_CELLS} cells",
+                        s.map_width, s.map_height
+                    ),
+                ));
+            }
+        }
+        // A shortest path visits each cell at most once, in steps of at most √2.
+        let bound = 2.0 * (s.map_width * s.map_height) as f64;
+        if s.optimal > bound {
+            return Err(err(
+                n,
+                format!(
+                    "optimal length {:?} exceeds {bound}, twice the map's cells (no path is that long)",
+                    s.optimal
+                ),
+            ));
+        }
         for (what, (x, y)) in [("start", s.start), ("goal", s.goal)] {
             if x >= s.map_width || y >= s.map_height {
                 return Err(err(
@@ -540,13 +667,15 @@ pub fn parse_scenarios(text: &str, file: &Path) -> Result<Vec<Scenario>, SearchE
     Ok(out)
 }
 
+/// [`parse_scenarios`] on raw bytes (the entry point for fuzzing): text that is not
+/// UTF-8 is an error naming its line.
+pub fn parse_scenarios_bytes(bytes: &[u8], file: &Path) -> Result<Vec<Scenario>, SearchError> {
+    parse_scenarios(utf8(bytes, file)?, file)
+}
+
 /// Reads a Moving AI `.map.scen` file.
 pub fn load_scenarios(path: &Path) -> Result<Vec<Scenario>, SearchError> {
-    let text = std::fs::read_to_string(path).map_err(|e| SearchError::Io {
-        file: path.to_path_buf(),
-        message: e.to_string(),
-    })?;
-    parse_scenarios(&text, path)
+    parse_scenarios_bytes(&read(path)?, path)
 }
 
 /// The map file a scenario file refers to: the file name of its first scenario's `map`
