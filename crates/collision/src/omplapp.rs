@@ -378,6 +378,17 @@ impl OmplAppProblem {
                     (b.min.to_array()[k], b.max.to_array()[k])
                 }
             };
+            if lo.abs().max(hi.abs()) > piano_cspace::MAX_BOUND {
+                return Err(CfgError {
+                    file: file.to_string(),
+                    line: cfg.line_of(&min_key).or(cfg.line_of(&max_key)),
+                    message: format!(
+                        "{min_key} = {}, {max_key} = {}: bounds must lie within ±10^12",
+                        Num(lo),
+                        Num(hi)
+                    ),
+                });
+            }
             // Both are finite (`number` refuses anything else).
             if lo >= hi {
                 return Err(CfgError {

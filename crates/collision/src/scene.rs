@@ -32,7 +32,7 @@ use piano_cspace::arm::PlanarArm;
 use piano_cspace::problem::{Goal, PlanningProblem};
 use piano_cspace::text::{Num, cap_tokens};
 use piano_cspace::validity::{SpaceInformation, StateValidityChecker};
-use piano_cspace::{Real, RealVectorSpace, SE2Space, SE3Space, StateSpace, TorusSpace};
+use piano_cspace::{MAX_BOUND, Real, RealVectorSpace, SE2Space, SE3Space, StateSpace, TorusSpace};
 use piano_geom::{Polygon, Quat, Vec2, Vec3};
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
@@ -642,6 +642,20 @@ impl Scene {
                 }
                 finite(file, "bounds.min", &b.min)?;
                 finite(file, "bounds.max", &b.max)?;
+                for (field, values) in [("bounds.min", &b.min), ("bounds.max", &b.max)] {
+                    if let Some((i, v)) =
+                        values.iter().enumerate().find(|(_, v)| v.abs() > MAX_BOUND)
+                    {
+                        return Err(SceneError::at(
+                            file,
+                            &format!("{field}[{i}]"),
+                            format!(
+                                "{} is beyond ±10^12, the largest bound piano plans in",
+                                Num(*v)
+                            ),
+                        ));
+                    }
+                }
                 for i in 0..n {
                     // An empty interval leaves nothing to plan in and no extent to scale
                     // ranges and resolutions by.

@@ -220,12 +220,31 @@ fn exercise_scene(text: &str) {
             .zip(&scene.bounds_max)
             .all(|(l, h)| l < h)
     );
+    // Build the problem, check the start and a few random states and motions (a width
+    // that overflowed made the uniform sampler panic).
+    fn probe<S: piano_cspace::StateSpace>(p: &piano_cspace::problem::PlanningProblem<S>) {
+        let mut rng = piano_cspace::seeded_rng(1);
+        let space = p.si.space();
+        assert!(space.maximum_extent().is_finite());
+        let mut last = p.start.clone();
+        p.si.is_valid(&last);
+        for _ in 0..4 {
+            let s = space.sample_uniform(&mut rng);
+            assert!(space.satisfies_bounds(&s));
+            p.si.check_motion(&last, &s);
+            last = s;
+        }
+    }
     let ok = match scene.kind() {
-        SpaceKind::R2 => scene.r2_problem().map(|p| p.si.is_valid(&p.start)).is_ok(),
-        SpaceKind::SE2 => scene.se2_problem().map(|p| p.si.is_valid(&p.start)).is_ok(),
-        SpaceKind::R3 => scene.r3_problem().map(|p| p.si.is_valid(&p.start)).is_ok(),
-        SpaceKind::SE3 => scene.se3_problem().map(|p| p.si.is_valid(&p.start)).is_ok(),
-        SpaceKind::Rn | SpaceKind::Tn => true,
+        SpaceKind::R2 => scene.r2_problem().map(|p| probe(&p)).is_ok(),
+        SpaceKind::SE2 => scene.se2_problem().map(|p| probe(&p)).is_ok(),
+        SpaceKind::R3 => scene.r3_problem().map(|p| probe(&p)).is_ok(),
+        SpaceKind::SE3 => scene.se3_problem().map(|p| probe(&p)).is_ok(),
+        SpaceKind::Rn => {
+            scene.rn_problem::<2>().map(|p| probe(&p)).is_ok()
+                || scene.rn_problem::<4>().map(|p| probe(&p)).is_ok()
+        }
+        SpaceKind::Tn => true,
     };
     assert!(ok, "a loaded scene builds its problem");
 }
@@ -380,6 +399,21 @@ fn scene_bounds_of_zero_width_are_refused() {
     assert_eq!(
         e,
         "t.scene.json: bounds: min[0] = 0 must be below max[0] = 0 (every axis needs a positive width)"
+    );
+}
+
+#[test]
+fn scene_bounds_beyond_the_limit_are_refused() {
+    // Bounds of ±1e308 overflowed the width to infinity and the sampler panicked.
+    let e = scene_error(&R2.replace(r#""min": [0, 0]"#, r#""min": [-1e308, 0]"#));
+    assert_eq!(
+        e,
+        "t.scene.json: bounds.min[0]: -1e308 is beyond ±10^12, the largest bound piano plans in"
+    );
+    let e = cfg_error(&CFG.replace("volume.max.x = 5", "volume.max.x = 1e300"));
+    assert!(
+        e.starts_with("t.cfg:11: problem.volume.min.x = -5, problem.volume.max.x = 1e300"),
+        "{e}"
     );
 }
 

@@ -107,8 +107,8 @@ pub enum CspaceError {
     /// A quaternion of (nearly) zero length was given.
     #[error("the quaternion has length {}, it cannot be normalised", text::Num(*.0))]
     ZeroQuaternion(Real),
-    /// Bounds with `low > high` or non-finite values.
-    #[error("bounds of axis {axis} are invalid: low {}, high {} (both finite, low ≤ high)", text::Num(*low), text::Num(*high))]
+    /// Bounds with `low > high`, or beyond ±[`MAX_BOUND`], or not finite.
+    #[error("bounds of axis {axis} are invalid: low {}, high {} (low ≤ high, both within ±10^12)", text::Num(*low), text::Num(*high))]
     InvalidBounds {
         /// Which axis.
         axis: usize,
@@ -252,10 +252,15 @@ pub(crate) fn check_coordinates(
     Ok(())
 }
 
-/// Checks bounds: finite, `low ≤ high` on every axis.
+/// The largest magnitude a bound may have. Widths, extents and squared distances of
+/// spaces within it stay finite (a width of 2·10³⁰⁸ overflowed to infinity and the
+/// uniform sampler panicked); no workspace needs more.
+pub const MAX_BOUND: Real = 1e12;
+
+/// Checks bounds: finite and within ±[`MAX_BOUND`], `low ≤ high` on every axis.
 pub(crate) fn check_bounds(low: &[Real], high: &[Real]) -> Result<(), CspaceError> {
     for (axis, (&l, &h)) in low.iter().zip(high).enumerate() {
-        if !(l.is_finite() && h.is_finite() && l <= h) {
+        if !(l.abs() <= MAX_BOUND && h.abs() <= MAX_BOUND && l <= h) {
             return Err(CspaceError::InvalidBounds {
                 axis,
                 low: l,
