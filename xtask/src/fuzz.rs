@@ -138,8 +138,8 @@ fn executions(log: &str) -> Option<u64> {
     None
 }
 
-/// Copies the files whose names end in one of `suffixes` from `from` (recursively, if it
-/// exists) into `corpus`, if not there yet.
+/// Copies the files no longer than `MAX_LEN` whose names end in one of `suffixes` from
+/// `from` (recursively, if it exists) into `corpus`, if not there yet.
 fn seed_corpus(corpus: &Path, from: &Path, suffixes: &[&str]) -> std::io::Result<()> {
     std::fs::create_dir_all(corpus)?;
     if !from.is_dir() {
@@ -154,7 +154,9 @@ fn seed_corpus(corpus: &Path, from: &Path, suffixes: &[&str]) -> std::io::Result
                 continue;
             }
             let name = path.file_name().unwrap_or_default().to_string_lossy();
-            if !suffixes.iter().any(|s| name.ends_with(s)) {
+            // Inputs longer than libFuzzer's -max_len would only slow every mutation down.
+            let small = std::fs::metadata(&path)?.len() <= u64::from(MAX_LEN);
+            if !small || !suffixes.iter().any(|s| name.ends_with(s)) {
                 continue;
             }
             let flat = path
@@ -186,7 +188,8 @@ fn seed_pddl(corpus: &Path, from: &Path) -> std::io::Result<()> {
             }
             let name = path.file_name().unwrap_or_default().to_string_lossy();
             let Some(domain) = &domain else { continue };
-            if !name.ends_with(".pddl") || name == "domain.pddl" {
+            let small = domain.len() as u64 + std::fs::metadata(&path)?.len() < u64::from(MAX_LEN);
+            if !small || !name.ends_with(".pddl") || name == "domain.pddl" {
                 continue;
             }
             let flat = path
