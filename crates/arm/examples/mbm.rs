@@ -1,10 +1,11 @@
 //! Plans the MotionBenchMaker Panda problems with piano-sampling's generic RRT-Connect
-//! through [`ArmChecker`] (f64 state checks, raked f32 lane motion checks), and prints
-//! per set the solved count and the median and 95th-percentile planning time.
+//! through [`ArmChecker`] (f64 state checks, raked f32 lane motion checks) and with
+//! piano-arm's specialised [`ArmRrtConnect`], and prints per set the solved count and
+//! the median and 95th-percentile planning time.
 //!
 //! ```text
 //! cargo run --release -p piano-arm --example mbm [-- --set cage --set box --seed 1
-//!     --time 10 --data ../shared/benchmarks/mbm]
+//!     --time 10 --range 2 --planner generic|arm|both --data ../shared/benchmarks/mbm]
 //! ```
 //!
 //! Timed: `solve` only (the scene is compiled into lanes before the clock starts, as
@@ -15,10 +16,11 @@
 //! `RUSTFLAGS="-C target-feature=+avx2,+fma"` for one AVX register per `f32x8`.
 
 use piano_arm::{
-    ArmChecker, ArmModel, DisabledPairs, PANDA_RESOLUTION, ProblemSet, Robot, SphereModel,
+    ArmChecker, ArmModel, ArmRrtConnect, ArmRrtConnectParams, DisabledPairs, PANDA_RESOLUTION,
+    ProblemSet, Robot, SphereModel,
 };
 use piano_cspace::seeded_rng;
-use piano_sampling::{Planner, RrtConnect, Termination};
+use piano_sampling::{Planner, RrtConnect, RrtConnectParams, Termination};
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::sync::Arc;
@@ -29,6 +31,21 @@ struct Args {
     data: PathBuf,
     seed: u64,
     time: f64,
+    range: f64,
+    planner: Which,
+}
+
+#[derive(Clone, Copy, PartialEq)]
+enum Which {
+    Generic,
+    Arm,
+    Both,
+}
+
+impl Which {
+    fn accepts(self, generic: bool) -> bool {
+        self == Which::Both || (self == Which::Generic) == generic
+    }
 }
 
 fn parse_args() -> Result<Args, String> {
@@ -40,6 +57,10 @@ fn parse_args() -> Result<Args, String> {
         )),
         seed: 1,
         time: 10.0,
+        // VAMP's RRTCSettings::range (rrtc_settings.hh); piano's default would be
+        // 0.2 × the joint box's diagonal, 2.7 rad for the Panda.
+        range: 2.0,
+        planner: Which::Both,
     };
     let mut it = std::env::args().skip(1);
     while let Some(flag) = it.next() {
@@ -59,9 +80,24 @@ fn parse_args() -> Result<Args, String> {
                     .filter(|t: &f64| t.is_finite() && *t > 0.0)
                     .ok_or("--time takes a positive number of seconds")?
             }
+            "--range" => {
+                args.range = value()?
+                    .parse()
+                    .ok()
+                    .filter(|r: &f64| r.is_finite() && *r > 0.0)
+                    .ok_or("--range takes a positive joint-space distance")?
+            }
+            "--planner" => {
+                args.planner = match value()?.as_str() {
+                    "generic" => Which::Generic,
+                    "arm" => Which::Arm,
+                    "both" => Which::Both,
+                    _ => return Err("--planner takes generic, arm or both".to_string()),
+                }
+            }
             other => {
                 return Err(format!(
-                    "unknown flag {other} (--set, --data, --seed, --time)"
+                    "unknown flag {other} (--set, --data, --seed, --time, --range, --planner)"
                 ));
             }
         }
@@ -106,86 +142,116 @@ fn main() -> ExitCode {
         }
     };
     println!(
-        "piano-arm MBM Panda, RRT-Connect (piano-sampling, default range), resolution {PANDA_RESOLUTION}, \
+        "piano-arm MBM Panda, RRT-Connect (piano-sampling, range {}), resolution {PANDA_RESOLUTION}, \
          limit {} s/problem, seed {}, avx {}, fma {}",
+        args.range,
         args.time,
         args.seed,
         cfg!(target_feature = "avx"),
         cfg!(target_feature = "fma")
     );
-    println!(
-        "{:<18} {:>7} {:>7} {:>11} {:>11} {:>11} {:>9} {:>9}",
-        "set", "valid", "solved", "median µs", "p95 µs", "mean µs", "bad@32", "bad@128"
-    );
-    let mut all_times = Vec::new();
-    let mut total = (0usize, 0usize, 0usize, 0usize);
-    for (si_set, set) in args.sets.iter().enumerate() {
-        let file = args.data.join(format!("panda/problems/{set}.json"));
-        let ps = match ProblemSet::load(&file).and_then(|ps| ps.check_robot(&model).map(|_| ps)) {
-            Ok(ps) => ps,
-            Err(e) => {
-                eprintln!("mbm: {e}");
-                return ExitCode::from(2);
+    for generic in [true, false]
+        .into_iter()
+        .filter(|&g| args.planner.accepts(g))
+    {
+        println!(
+            "\n{}",
+            if generic {
+                "piano-sampling RrtConnect through SpaceInformation (generic)"
+            } else {
+                "piano-arm ArmRrtConnect (specialised: dynamic domain, balance, rake only)"
             }
-        };
-        let mut times = Vec::new();
-        let (mut valid, mut solved, mut bad32, mut bad128) = (0, 0, 0, 0);
-        for p in ps.problems.iter().filter(|p| p.valid) {
-            valid += 1;
-            let checker = Arc::new(
-                ArmChecker::<7>::new(model.clone(), ps.environment(p), PANDA_RESOLUTION)
-                    .expect("the Panda has 7 joints"),
+        );
+        println!(
+            "{:<18} {:>7} {:>7} {:>11} {:>11} {:>11} {:>9} {:>9}",
+            "set", "valid", "solved", "median µs", "p95 µs", "mean µs", "bad@32", "bad@128"
+        );
+        let mut all_times = Vec::new();
+        let mut total = (0usize, 0usize, 0usize, 0usize);
+        for (si_set, set) in args.sets.iter().enumerate() {
+            let file = args.data.join(format!("panda/problems/{set}.json"));
+            let ps = match ProblemSet::load(&file).and_then(|ps| ps.check_robot(&model).map(|_| ps))
+            {
+                Ok(ps) => ps,
+                Err(e) => {
+                    eprintln!("mbm: {e}");
+                    return ExitCode::from(2);
+                }
+            };
+            let mut times = Vec::new();
+            let (mut valid, mut solved, mut bad32, mut bad128) = (0, 0, 0, 0);
+            for p in ps.problems.iter().filter(|p| p.valid) {
+                valid += 1;
+                let checker = Arc::new(
+                    ArmChecker::<7>::new(model.clone(), ps.environment(p), PANDA_RESOLUTION)
+                        .expect("the Panda has 7 joints"),
+                );
+                let mut rng = seeded_rng(args.seed ^ ((si_set as u64) << 32) ^ p.index as u64);
+                let mut termination = Termination::time(args.time);
+                let (outcome, dt) = if generic {
+                    let si = Arc::new(checker.clone().space_information());
+                    let problem = p.planning_problem(si).expect("7 joints per problem");
+                    let mut planner = RrtConnect::new(RrtConnectParams {
+                        range: Some(args.range),
+                    });
+                    let t0 = Instant::now();
+                    let outcome = planner.solve(&problem, &mut termination, &mut rng);
+                    (outcome, t0.elapsed().as_secs_f64() * 1e6)
+                } else {
+                    let start = p.start::<7>().expect("7 joints per problem");
+                    let goals = p.goals::<7>().expect("7 joints per problem");
+                    let mut planner = ArmRrtConnect::new(ArmRrtConnectParams {
+                        range: args.range,
+                        ..Default::default()
+                    });
+                    let t0 = Instant::now();
+                    let outcome =
+                        planner.solve(&checker, &start, &goals, &mut termination, &mut rng);
+                    (outcome, t0.elapsed().as_secs_f64() * 1e6)
+                };
+                if let (true, Some(path)) = (outcome.status.is_exact(), outcome.path) {
+                    solved += 1;
+                    times.push(dt);
+                    if !checker.check_path_f64(&path, PANDA_RESOLUTION) {
+                        bad32 += 1;
+                    }
+                    if !checker.check_path_f64(&path, 4.0 * PANDA_RESOLUTION) {
+                        bad128 += 1;
+                    }
+                }
+            }
+            times.sort_by(f64::total_cmp);
+            let mean = times.iter().sum::<f64>() / times.len().max(1) as f64;
+            println!(
+                "{:<18} {:>7} {:>7} {:>11.1} {:>11.1} {:>11.1} {:>9} {:>9}",
+                set,
+                valid,
+                solved,
+                percentile(&times, 0.5),
+                percentile(&times, 0.95),
+                mean,
+                bad32,
+                bad128
             );
-            let si = Arc::new(checker.clone().space_information());
-            let problem = p.planning_problem(si).expect("7 joints per problem");
-            let mut planner = RrtConnect::new(Default::default());
-            let mut rng = seeded_rng(args.seed ^ ((si_set as u64) << 32) ^ p.index as u64);
-            let mut termination = Termination::time(args.time);
-            let t0 = Instant::now();
-            let outcome = planner.solve(&problem, &mut termination, &mut rng);
-            let dt = t0.elapsed().as_secs_f64() * 1e6;
-            if let (true, Some(path)) = (outcome.status.is_exact(), outcome.path) {
-                solved += 1;
-                times.push(dt);
-                if !checker.check_path_f64(&path, PANDA_RESOLUTION) {
-                    bad32 += 1;
-                }
-                if !checker.check_path_f64(&path, 4.0 * PANDA_RESOLUTION) {
-                    bad128 += 1;
-                }
-            }
+            all_times.extend(times);
+            total.0 += valid;
+            total.1 += solved;
+            total.2 += bad32;
+            total.3 += bad128;
         }
-        times.sort_by(f64::total_cmp);
-        let mean = times.iter().sum::<f64>() / times.len().max(1) as f64;
+        all_times.sort_by(f64::total_cmp);
+        let mean = all_times.iter().sum::<f64>() / all_times.len().max(1) as f64;
         println!(
             "{:<18} {:>7} {:>7} {:>11.1} {:>11.1} {:>11.1} {:>9} {:>9}",
-            set,
-            valid,
-            solved,
-            percentile(&times, 0.5),
-            percentile(&times, 0.95),
+            "all",
+            total.0,
+            total.1,
+            percentile(&all_times, 0.5),
+            percentile(&all_times, 0.95),
             mean,
-            bad32,
-            bad128
+            total.2,
+            total.3
         );
-        all_times.extend(times);
-        total.0 += valid;
-        total.1 += solved;
-        total.2 += bad32;
-        total.3 += bad128;
     }
-    all_times.sort_by(f64::total_cmp);
-    let mean = all_times.iter().sum::<f64>() / all_times.len().max(1) as f64;
-    println!(
-        "{:<18} {:>7} {:>7} {:>11.1} {:>11.1} {:>11.1} {:>9} {:>9}",
-        "all",
-        total.0,
-        total.1,
-        percentile(&all_times, 0.5),
-        percentile(&all_times, 0.95),
-        mean,
-        total.2,
-        total.3
-    );
     ExitCode::SUCCESS
 }

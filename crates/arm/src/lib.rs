@@ -19,6 +19,8 @@
 //!   [`SpaceInformation`](piano_cspace::validity::SpaceInformation) that plugs it into
 //!   every planner.
 //! * [`mbm`]: the MotionBenchMaker problem format, also for a user's own problems.
+//! * [`rrtc`]: [`ArmRrtConnect`], a specialised RRT-Connect for speed (VAMP's shape);
+//!   the generic planners need no such thing to plan for arms.
 //!
 //! ## The key decision: one checker, two precisions
 //!
@@ -88,6 +90,7 @@ mod error;
 pub mod lanes;
 pub mod mbm;
 pub mod model;
+pub mod rrtc;
 pub mod urdf;
 
 pub use checker::{ArmChecker, PANDA_RESOLUTION, RakeCounts};
@@ -96,6 +99,7 @@ pub use error::ArmError;
 pub use lanes::{LANES, LaneEnvironment, LaneRobot};
 pub use mbm::{CylinderRule, GoalSet, MbmProblem, ObstacleSpec, ProblemSet};
 pub use model::{ArmModel, Transform};
+pub use rrtc::{ArmRrtConnect, ArmRrtConnectParams};
 pub use urdf::{DisabledPairs, Joint, JointKind, Robot, Sphere, SphereModel};
 /// The lane type: 8 f32 values.
 pub use wide::f32x8;

@@ -106,3 +106,27 @@ fn seeded_runs_are_reproducible() {
         assert_ne!(a, c, "another seed, another path");
     }
 }
+
+#[test]
+fn specialised_rrt_connect_solves_reproducibly_with_paths_valid_in_f64() {
+    let (checker, _) = problem();
+    let run = |seed| {
+        piano_arm::ArmRrtConnect::new(Default::default())
+            .solve(
+                &checker,
+                &START,
+                &[GOAL],
+                &mut Termination::iterations(20_000),
+                &mut seeded_rng(seed),
+            )
+            .path
+            .expect("solved")
+    };
+    let (a, b, c) = (run(4), run(4), run(5));
+    assert_eq!(a, b);
+    assert_ne!(a, c);
+    for path in [&a, &c] {
+        assert_eq!((path.first(), path.last()), (Some(&START), Some(&GOAL)));
+        assert!(checker.check_path_f64(path, 32.0));
+    }
+}
