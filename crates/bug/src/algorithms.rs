@@ -1,7 +1,7 @@
 //! The four algorithms and the simulation loop.
 
 use crate::BugError;
-use crate::world::{BoundaryPos, FollowSide, World};
+use crate::world::{BoundaryPos, FollowSide, MAX_COORD, World, check_coordinate};
 use piano_geom::{Segment2, Turn, Vec2, turn};
 
 /// Which bug algorithm to run.
@@ -214,11 +214,18 @@ fn pos_on_piece(world: &World, b: BoundaryPos, side: FollowSide, u: f64) -> Boun
     world.canonical(BoundaryPos { edge: e, t, ..b })
 }
 
+/// The most steps TangentBug may need to drive its length budget: 10⁶ (which bounds the
+/// run's time and its trace to a few tens of megabytes).
+pub const MAX_STEPS: f64 = 1e6;
+
 /// Runs `algorithm` from `start` to `goal` in `world`.
 ///
 /// # Errors
 /// [`BugError::StartInObstacle`] for a start strictly inside an obstacle, and
-/// [`BugError::BadParameter`] for a non-positive step or sensor range. A goal inside an
+/// [`BugError::BadParameter`] for a step outside (0, 10⁶], a non-positive sensor range,
+/// a non-positive or infinite `max_length`, or (TangentBug) a step so small that the
+/// length budget would take more than [`MAX_STEPS`] steps; [`BugError::BadCoordinate`]
+/// for a start or goal coordinate outside ±[`MAX_COORD`]. A goal inside an
 /// obstacle is not an error: it is what the algorithms must discover
 /// ([`Status::Unreachable`], or [`Status::LoopDetected`] for Bug0).
 pub fn simulate(
@@ -228,6 +235,10 @@ pub fn simulate(
     algorithm: Algorithm,
     params: &BugParams,
 ) -> Result<Run, BugError> {
+    for (what, p) in [("start", start), ("goal", goal)] {
+        check_coordinate(p.x, || format!("{what} x"))?;
+        check_coordinate(p.y, || format!("{what} y"))?;
+    }
     if let Some(o) = world.inside(start) {
         return Err(BugError::StartInObstacle {
             x: start.x,
@@ -235,16 +246,24 @@ pub fn simulate(
             obstacle: o,
         });
     }
-    if !(params.step > 0.0 && params.step.is_finite()) {
+    if !(params.step > 0.0 && params.step <= MAX_COORD) {
         return Err(BugError::BadParameter {
             name: "step",
-            message: format!("must be positive, got {}", params.step),
+            message: format!("must be in (0, 1e6], got {:?}", params.step),
         });
     }
     if params.sensor_range.is_nan() || params.sensor_range <= 0.0 {
         return Err(BugError::BadParameter {
             name: "sensor_range",
-            message: format!("must be positive, got {}", params.sensor_range),
+            message: format!("must be positive, got {:?}", params.sensor_range),
+        });
+    }
+    if let Some(m) = params.max_length
+        && !(m > 0.0 && m.is_finite())
+    {
+        return Err(BugError::BadParameter {
+            name: "max_length",
+            message: format!("must be positive and finite, got {m:?}"),
         });
     }
     let perimeters: f64 = (0..world.obstacles().len())
@@ -253,6 +272,18 @@ pub fn simulate(
     let budget = params
         .max_length
         .unwrap_or(4.0 * (start.distance(goal) + 2.0 * perimeters) + 10.0);
+    // TangentBug drives in steps: bound their number (and the trace's size) up front.
+    let steps = budget / params.step;
+    if algorithm == Algorithm::TangentBug && steps > MAX_STEPS {
+        return Err(BugError::BadParameter {
+            name: "step",
+            message: format!(
+                "{:?} is too small for this world: the length budget {budget:.6} would take {steps:.3e} steps (at most {MAX_STEPS:e}); use a step of at least {:.3e}",
+                params.step,
+                budget / MAX_STEPS
+            ),
+        });
+    }
     let mut sim = Sim {
         world,
         goal,

@@ -47,8 +47,8 @@
 mod algorithms;
 mod world;
 
-pub use algorithms::{Algorithm, BugParams, Event, EventKind, Run, Status, simulate};
-pub use world::{BoundaryPos, EPS, FollowSide, World, enters_wedge};
+pub use algorithms::{Algorithm, BugParams, Event, EventKind, MAX_STEPS, Run, Status, simulate};
+pub use world::{BoundaryPos, EPS, FollowSide, MAX_COORD, World, enters_wedge};
 
 /// Errors of `piano-bug`: bad worlds and impossible queries.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -70,7 +70,7 @@ pub enum BugError {
         b: usize,
     },
     /// The start inside an obstacle.
-    #[error("the start ({x}, {y}) is inside obstacle {obstacle}")]
+    #[error("the start ({x:?}, {y:?}) is inside obstacle {obstacle}")]
     StartInObstacle {
         /// x.
         x: f64,
@@ -78,6 +78,15 @@ pub enum BugError {
         y: f64,
         /// The obstacle.
         obstacle: usize,
+    },
+    /// A coordinate (of the start, the goal or an obstacle vertex) outside
+    /// ±[`MAX_COORD`] or not finite.
+    #[error("{what} = {value:?} is outside the coordinate range |c| <= 1e6")]
+    BadCoordinate {
+        /// Which coordinate, e.g. `start x` or `obstacle 2 vertex 5 y`.
+        what: String,
+        /// Its value.
+        value: f64,
     },
     /// A parameter out of range.
     #[error("parameter {name}: {message}")]

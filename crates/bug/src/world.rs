@@ -50,6 +50,24 @@ impl FollowSide {
     }
 }
 
+/// The largest coordinate magnitude a world, a start or a goal may have: 10⁶ (the same
+/// range as `piano_search::visgraph::MAX_COORD`). It keeps every length and perimeter
+/// finite and [`EPS`] well above the rounding error of the coordinates (about 10⁻¹⁰ at
+/// 10⁶).
+pub const MAX_COORD: f64 = 1e6;
+
+/// Checks one coordinate against [`MAX_COORD`].
+pub(crate) fn check_coordinate(value: f64, what: impl FnOnce() -> String) -> Result<(), BugError> {
+    if value.abs() <= MAX_COORD {
+        Ok(())
+    } else {
+        Err(BugError::BadCoordinate {
+            what: what(),
+            value,
+        })
+    }
+}
+
 /// Planar obstacles: simple polygons, pairwise disjoint (not even touching), stored
 /// counter-clockwise.
 #[derive(Clone, Debug)]
@@ -62,8 +80,15 @@ impl World {
     ///
     /// # Errors
     /// A polygon that is not simple, or two obstacles that touch or overlap (boundary
-    /// following needs each obstacle's boundary to be a separate loop).
+    /// following needs each obstacle's boundary to be a separate loop); a vertex
+    /// coordinate outside ±[`MAX_COORD`] ([`BugError::BadCoordinate`]).
     pub fn new(obstacles: Vec<Polygon>) -> Result<Self, BugError> {
+        for (k, p) in obstacles.iter().enumerate() {
+            for (v, q) in p.vertices().iter().enumerate() {
+                check_coordinate(q.x, || format!("obstacle {k} vertex {v} x"))?;
+                check_coordinate(q.y, || format!("obstacle {k} vertex {v} y"))?;
+            }
+        }
         let mut polys = Vec::with_capacity(obstacles.len());
         for (i, p) in obstacles.iter().enumerate() {
             p.check_simple().map_err(|e| BugError::BadObstacle {

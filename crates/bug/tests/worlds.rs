@@ -211,3 +211,80 @@ fn tangent_bug_is_shorter_than_bug1_here() {
         b1.length
     );
 }
+
+#[test]
+fn coordinates_beyond_the_range_are_errors() {
+    // Issue 11: a start at [1e308, 1e308] was "reached after inf" with exit 0.
+    let (world, s, g) = load("bug_field.scene.json");
+    for algo in [
+        Algorithm::Bug0,
+        Algorithm::Bug1,
+        Algorithm::Bug2,
+        Algorithm::TangentBug,
+    ] {
+        let far = Vec2::new(1e308, 1e308);
+        let e = simulate(&world, far, g, algo, &BugParams::default()).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "start x = 1e308 is outside the coordinate range |c| <= 1e6"
+        );
+        let e = simulate(
+            &world,
+            s,
+            Vec2::new(0.0, f64::NAN),
+            algo,
+            &BugParams::default(),
+        );
+        assert!(e.unwrap_err().to_string().starts_with("goal y = NaN"));
+    }
+    let huge = Polygon::rectangle(Vec2::new(0.0, 0.0), Vec2::new(1.0, 2e6));
+    let e = World::new(vec![huge]).unwrap_err().to_string();
+    assert!(
+        e.starts_with("obstacle 0 vertex") && e.contains("2000000.0"),
+        "{e}"
+    );
+}
+
+#[test]
+fn tangent_bug_step_is_bounded() {
+    // Issue 11: --step 1e-9 was accepted and ran for ever.
+    let (world, s, g) = load("bug_field.scene.json");
+    let p = BugParams {
+        step: 1e-9,
+        ..BugParams::default()
+    };
+    let e = simulate(&world, s, g, Algorithm::TangentBug, &p)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("too small for this world") && e.contains("at least"),
+        "{e}"
+    );
+    // The step the message asks for works; the contact algorithms ignore the step.
+    let ok = BugParams {
+        step: 1e-3,
+        ..BugParams::default()
+    };
+    assert_eq!(
+        simulate(&world, s, g, Algorithm::TangentBug, &ok)
+            .unwrap()
+            .status,
+        Status::Reached
+    );
+    assert!(simulate(&world, s, g, Algorithm::Bug2, &p).is_ok());
+    for step in [f64::INFINITY, 2e6, -1.0, f64::NAN] {
+        let p = BugParams {
+            step,
+            ..BugParams::default()
+        };
+        assert!(
+            simulate(&world, s, g, Algorithm::Bug1, &p).is_err(),
+            "{step}"
+        );
+    }
+    let p = BugParams {
+        max_length: Some(f64::INFINITY),
+        ..BugParams::default()
+    };
+    assert!(simulate(&world, s, g, Algorithm::Bug1, &p).is_err());
+}

@@ -161,6 +161,11 @@ pub struct Navigation {
 /// Simulates a robot on the true map `truth` that starts knowing nothing (every cell
 /// assumed free), senses the cells within Chebyshev distance `sensor_range` of itself
 /// after each step, and replans with D* Lite.
+///
+/// # Errors
+/// [`SearchError::OutOfBounds`] / [`SearchError::Blocked`] for a start or goal off the
+/// grid or blocked, [`SearchError::OutOfRange`] for a sensor range of 0 (a range beyond
+/// the map's sides senses the whole map).
 pub fn navigate(
     truth: &Grid,
     start: (usize, usize),
@@ -176,6 +181,14 @@ pub fn navigate(
                 y: cell.1,
             });
         }
+    }
+    if sensor_range == 0 {
+        // The robot would step onto cells it never sensed, walls included.
+        return Err(SearchError::OutOfRange {
+            name: "sensor range",
+            value: "0".into(),
+            range: "1.. (cells, Chebyshev distance)",
+        });
     }
     // A range past the map's sides senses the whole map; clamping keeps the loops short.
     let r = sensor_range.min(truth.width().max(truth.height()));

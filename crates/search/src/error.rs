@@ -25,19 +25,19 @@ pub enum SearchError {
         message: String,
     },
     /// An edge cost is negative, NaN or infinite.
-    #[error("edge cost {cost} is not a finite non-negative number")]
+    #[error("edge cost {cost:?} is not a finite non-negative number")]
     BadCost {
         /// The offending cost.
         cost: f64,
     },
     /// A heuristic value is negative or NaN.
-    #[error("heuristic value {value} is not a non-negative number")]
+    #[error("heuristic value {value:?} is not a non-negative number")]
     BadHeuristic {
         /// The offending value.
         value: f64,
     },
     /// A weighted-A* weight below 1 or not finite.
-    #[error("weighted A* needs a finite weight >= 1, got {0}")]
+    #[error("weighted A* needs a finite weight >= 1, got {0:?}")]
     BadWeight(f64),
     /// A cell outside the grid.
     #[error(
@@ -86,7 +86,7 @@ pub enum SearchError {
         message: String,
     },
     /// A query point strictly inside an obstacle.
-    #[error("the {what} ({x}, {y}) is inside obstacle {obstacle}")]
+    #[error("the {what} ({x:?}, {y:?}) is inside obstacle {obstacle}")]
     InsideObstacle {
         /// `"start"` or `"goal"`.
         what: &'static str,
@@ -96,5 +96,24 @@ pub enum SearchError {
         y: f64,
         /// Index of the obstacle.
         obstacle: usize,
+    },
+    /// A coordinate outside the range visibility graphs accept (see
+    /// [`crate::visgraph::MAX_COORD`]).
+    #[error("{what} = {value:?} is outside the coordinate range (0, or 1e-100 <= |c| <= 1e6)")]
+    BadCoordinate {
+        /// Which coordinate, e.g. `start x` or `obstacle 2 vertex 5 y`.
+        what: String,
+        /// Its value.
+        value: f64,
+    },
+    /// A parameter outside its documented range.
+    #[error("{name} = {value} is outside {range}")]
+    OutOfRange {
+        /// The parameter.
+        name: &'static str,
+        /// Its value, as given.
+        value: String,
+        /// The allowed range.
+        range: &'static str,
     },
 }

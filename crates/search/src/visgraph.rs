@@ -48,6 +48,33 @@ use crate::{Graph, SearchError};
 use piano_geom::{PointLocation, Polygon, Segment2, Turn, Vec2, turn};
 use std::cmp::Ordering;
 
+/// The largest coordinate magnitude [`VisibilityGraph::build`] and [`grow_obstacles`]
+/// accept: 10⁶. Within it, every length is finite and every product in the orientation
+/// predicates is far from overflow, so the predicates stay exact and the sorts see a total
+/// order.
+pub const MAX_COORD: f64 = 1e6;
+
+/// The smallest non-zero coordinate magnitude accepted: 10⁻¹⁰⁰. Coordinate differences
+/// are then either 0 or above 10⁻¹¹⁶, whose products and their rounding errors stay far
+/// above the underflow threshold, which the exact predicates need.
+pub const MIN_COORD: f64 = 1e-100;
+
+/// The polygon sides [`grow_obstacles`] accepts for the disc (and the CLI for a circle).
+pub const SEGMENTS: std::ops::RangeInclusive<usize> = 3..=1024;
+
+/// Checks one coordinate against [`MAX_COORD`] and [`MIN_COORD`].
+pub fn check_coordinate(value: f64, what: impl FnOnce() -> String) -> Result<(), SearchError> {
+    let a = value.abs();
+    if value == 0.0 || (MIN_COORD..=MAX_COORD).contains(&a) {
+        Ok(())
+    } else {
+        Err(SearchError::BadCoordinate {
+            what: what(),
+            value,
+        })
+    }
+}
+
 /// Which visibility-graph builder to use.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Method {
@@ -186,6 +213,16 @@ fn prepare(
     start: Vec2,
     goal: Vec2,
 ) -> Result<(Vec<Polygon>, Vec<NodeKind>), SearchError> {
+    for (what, pt) in [("start", start), ("goal", goal)] {
+        check_coordinate(pt.x, || format!("{what} x"))?;
+        check_coordinate(pt.y, || format!("{what} y"))?;
+    }
+    for (k, p) in obstacles.iter().enumerate() {
+        for (v, q) in p.vertices().iter().enumerate() {
+            check_coordinate(q.x, || format!("obstacle {k} vertex {v} x"))?;
+            check_coordinate(q.y, || format!("obstacle {k} vertex {v} y"))?;
+        }
+    }
     let mut polys = Vec::with_capacity(obstacles.len());
     for (k, p) in obstacles.iter().enumerate() {
         p.check_simple().map_err(|e| SearchError::BadPolygon {
@@ -195,12 +232,6 @@ fn prepare(
         polys.push(p.to_ccw());
     }
     for (what, pt) in [("start", start), ("goal", goal)] {
-        if !pt.is_finite() {
-            return Err(SearchError::BadPolygon {
-                index: usize::MAX,
-                message: format!("the {what} has a non-finite coordinate"),
-            });
-        }
         if let Some(o) = polys
             .iter()
             .position(|p| p.locate(pt) == PointLocation::Inside)
@@ -298,6 +329,8 @@ impl VisibilityGraph {
     /// [`SearchError::InsideObstacle`] for a start or goal strictly inside an obstacle (on
     /// the boundary is fine), and [`SearchError::BadPolygon`] when [`Method::Sweep`] is
     /// asked for obstacles whose boundaries cross.
+    /// [`SearchError::BadCoordinate`] for a coordinate outside [`MAX_COORD`] /
+    /// [`MIN_COORD`], naming it (`start x`, `obstacle 2 vertex 5 y`).
     ///
     /// # Complexity
     /// O(n² log n) for [`Method::Sweep`], O(n³) for [`Method::Naive`], n the number of
@@ -357,9 +390,8 @@ impl VisibilityGraph {
         edges.dedup();
         let mut graph = Graph::new(n);
         for &(i, j) in &edges {
-            graph
-                .add_undirected_edge(i, j, sc.points[i].distance(sc.points[j]))
-                .expect("finite lengths");
+            // Finite: every coordinate is within MAX_COORD.
+            graph.add_undirected_edge(i, j, sc.points[i].distance(sc.points[j]))?;
         }
         let points = sc.points;
         Ok(Self {
@@ -740,12 +772,37 @@ fn blocked_beyond(
 /// the true shortest length by a factor that tends to 1 as `segments` grows. The point
 /// robot's visibility graph on the grown obstacles is then exact for that polygonal
 /// approximation.
+///
+/// # Errors
+/// [`SearchError::OutOfRange`] for `segments` outside [`SEGMENTS`] or a radius outside
+/// (0, [`MAX_COORD`]]; [`SearchError::BadCoordinate`] for a vertex outside the coordinate
+/// range; [`SearchError::BadPolygon`] for a polygon that is not simple.
 pub fn grow_obstacles(
     obstacles: &[Polygon],
     radius: f64,
     segments: usize,
 ) -> Result<Vec<Polygon>, SearchError> {
-    let n = segments.max(3);
+    if !SEGMENTS.contains(&segments) {
+        return Err(SearchError::OutOfRange {
+            name: "segments",
+            value: segments.to_string(),
+            range: "3..=1024",
+        });
+    }
+    if !(radius > 0.0 && radius <= MAX_COORD) {
+        return Err(SearchError::OutOfRange {
+            name: "radius",
+            value: format!("{radius:?}"),
+            range: "(0, 1e6]",
+        });
+    }
+    for (k, p) in obstacles.iter().enumerate() {
+        for (v, q) in p.vertices().iter().enumerate() {
+            check_coordinate(q.x, || format!("obstacle {k} vertex {v} x"))?;
+            check_coordinate(q.y, || format!("obstacle {k} vertex {v} y"))?;
+        }
+    }
+    let n = segments;
     let r = radius / (std::f64::consts::PI / n as f64).cos();
     let disc = Polygon::new(
         (0..n)
@@ -880,9 +937,53 @@ mod tests {
             )
             .is_err()
         );
-        let auto =
-            VisibilityGraph::build(&[sq, other], v(-1.0, 1.0), v(5.0, 5.0), Method::Auto).unwrap();
+        let auto = VisibilityGraph::build(
+            &[sq.clone(), other],
+            v(-1.0, 1.0),
+            v(5.0, 5.0),
+            Method::Auto,
+        )
+        .unwrap();
         assert_eq!(auto.method, Method::Naive);
+        // Issue 11: a start at 1e308 panicked ("finite lengths"), a goal there made the
+        // angular sort panic (no total order).
+        for (s, g) in [
+            (v(1e308, 1e308), v(5.0, 5.0)),
+            (v(-1.0, 1.0), v(1e308, 1e308)),
+        ] {
+            let e = VisibilityGraph::build(std::slice::from_ref(&sq), s, g, Method::Auto);
+            assert!(matches!(e, Err(SearchError::BadCoordinate { .. })), "{e:?}");
+        }
+        let e = VisibilityGraph::build(
+            std::slice::from_ref(&sq),
+            v(1e-200, 0.5),
+            v(5.0, 5.0),
+            Method::Auto,
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(e.starts_with("start x = 1e-200 is outside"), "{e}");
+        let far = Polygon::rectangle(v(0.0, 0.0), v(2e6, 1.0));
+        let e = VisibilityGraph::build(
+            std::slice::from_ref(&far),
+            v(-1.0, 1.0),
+            v(5.0, 5.0),
+            Method::Auto,
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(
+            e.contains("obstacle 0 vertex") && e.contains("2000000.0"),
+            "{e}"
+        );
+        assert!(grow_obstacles(&[far], 1.0, 8).is_err());
+        for segments in [0, 2, 1025, 10_000_000] {
+            let e = grow_obstacles(std::slice::from_ref(&sq), 0.5, segments).unwrap_err();
+            assert!(e.to_string().contains("segments"), "{e}");
+        }
+        for r in [0.0, -1.0, f64::NAN, 1e7] {
+            assert!(grow_obstacles(std::slice::from_ref(&sq), r, 8).is_err());
+        }
         // Four walls that only touch at their ends leave zero-width slits, and a path may
         // slide along boundaries: the "enclosure" is open (the path squeezes between two
         // touching walls along their shared side).

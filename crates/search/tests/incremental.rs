@@ -290,4 +290,5 @@ fn cells_off_the_grid_are_errors_not_panics() {
     let truth = Grid::from_fn(6, 6, |x, y| !(x == 3 && y < 5));
     let nav = navigate(&truth, (0, 0), (5, 0), usize::MAX).unwrap();
     assert!(nav.reached && nav.replans.len() == 1);
+    assert!(navigate(&truth, (0, 0), (5, 0), 0).is_err());
 }
