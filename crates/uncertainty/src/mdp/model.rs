@@ -206,8 +206,13 @@ impl Mdp {
     }
 
     /// The greedy policy with respect to `values` (`None` at terminal states).
+    /// States are independent, so they run in parallel on rayon's current pool (the
+    /// result does not depend on the number of threads).
     pub fn greedy_policy(&self, values: &[f64]) -> Vec<Option<usize>> {
+        use rayon::prelude::*;
         (0..self.num_states())
+            .into_par_iter()
+            .with_min_len(crate::mdp::value_iteration::STATES_PER_TASK)
             .map(|s| self.backup(s, values).1)
             .collect()
     }

@@ -1,6 +1,18 @@
 //! Value iteration with the Bellman-residual stopping rule.
+//!
+//! The sweeps are synchronous (Jacobi): every state's new value is computed from the
+//! previous sweep's vector only, so the states of a sweep are independent and run in
+//! parallel on rayon's current thread pool — with bit-identical results on any number of
+//! threads, since each value is computed by the same sequence of operations whichever
+//! thread does it, and the residual is a maximum (order-free). Run the call inside
+//! `rayon::ThreadPool::install` to choose the number of threads.
 
 use crate::mdp::Mdp;
+use rayon::prelude::*;
+
+/// States per parallel task: below this many a sweep stays on one thread, where splitting
+/// it would cost more than it saves.
+pub(crate) const STATES_PER_TASK: usize = 2048;
 
 /// Parameters of [`value_iteration`].
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -69,6 +81,10 @@ pub fn residual_bounds(discount: f64, residual: f64) -> (Option<f64>, Option<f64
 /// # Complexity
 /// `O(nnz(T))` per sweep; `O(log(1/ε(1−γ)) / (1−γ))` sweeps.
 ///
+/// # Parallelism
+/// Each sweep runs its states in parallel on rayon's current pool (chunks of at least
+/// 2 048 states); the result is bit-identical on any number of threads.
+///
 /// # References
 /// Bellman, *Dynamic Programming* (1957); Puterman, *Markov Decision Processes* (1994),
 /// §6.3; Russell & Norvig, *AIMA*, §17.2.
@@ -86,11 +102,15 @@ pub fn value_iteration(mdp: &Mdp, params: &ValueIterationParams) -> MdpSolution 
     let mut iterations = 0;
     while iterations < params.max_iterations {
         iterations += 1;
-        residual = 0.0;
-        for (s, out) in next.iter_mut().enumerate() {
-            *out = mdp.backup(s, &v).0;
-            residual = f64::max(residual, (*out - v[s]).abs());
-        }
+        residual = next
+            .par_iter_mut()
+            .enumerate()
+            .with_min_len(STATES_PER_TASK)
+            .map(|(s, out)| {
+                *out = mdp.backup(s, &v).0;
+                (*out - v[s]).abs()
+            })
+            .reduce(|| 0.0, f64::max);
         std::mem::swap(&mut v, &mut next);
         if residual < threshold {
             break;
