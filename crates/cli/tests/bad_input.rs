@@ -277,6 +277,19 @@ fn bounds_with_min_equal_to_max_are_refused() {
 }
 
 #[test]
+fn bounds_too_large_to_sample_are_refused_not_a_panic() {
+    let mut doc = maze();
+    doc["bounds"]["min"] = serde_json::json!([-1e308, -1e308]);
+    doc["bounds"]["max"] = serde_json::json!([1e308, 1e308]);
+    let f = scene_file("huge-bounds", &doc);
+    let f = f.to_str().unwrap();
+    refused(
+        &["plan", f, "--iterations", "100"],
+        &[f, "bounds.min[0]", "10^12"],
+    );
+}
+
+#[test]
 fn a_start_outside_the_bounds_is_bad_input_not_no_path() {
     let mut doc = maze();
     doc["start"][0] = serde_json::json!(-100.0);
@@ -349,6 +362,11 @@ fn messages_cap_echoed_tokens_and_print_numbers_readably() {
     assert!(err.len() < 400, "{} bytes", err.len());
     let err = refused(&["plan", MAZE, "--time=-1e300"], &["--time", "-1e300"]);
     assert!(err.len() < 200, "{err}");
+    // A limit beyond 1e9 s would be capped silently: refused, with the range.
+    refused(
+        &["plan", MAZE, "--time", "1e300"],
+        &["--time", "<= 1e9", "1e300"],
+    );
     let err = refused(&["plan", MAZE, "--goal-tolerance=-1e300"], &["-1e300"]);
     assert!(err.len() < 200, "{err}");
     let mut doc = maze();

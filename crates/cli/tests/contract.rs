@@ -111,7 +111,7 @@ fn every_planner_keeps_the_contract() {
         let signal = Arc::new(AtomicBool::new(true));
         let stopped = planner.solve(
             &forest,
-            &mut Termination::unlimited().with_signal(signal),
+            &mut Termination::unlimited().with_cancel(signal),
             &mut seeded_rng(1),
         );
         assert_eq!(

@@ -317,11 +317,12 @@ pub fn termination_of(
     time: Option<Real>,
     iterations: Option<u64>,
 ) -> Result<Termination, CliError> {
+    // Longer limits would be capped silently by the termination condition.
     if let Some(t) = time
-        && !(t > 0.0 && t.is_finite())
+        && !(t > 0.0 && t <= 1e9)
     {
         return Err(CliError::Input(format!(
-            "--time must be a positive number of seconds, got {}",
+            "--time must be a number of seconds > 0 and <= 1e9, got {}",
             Num(t)
         )));
     }
