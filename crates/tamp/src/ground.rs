@@ -16,7 +16,9 @@
 //! kept in the operators, except those on facts that are never reachable (always true).
 
 use crate::TampError;
+use crate::error::{ECHO_LIMIT, clip, clip_to};
 use crate::pddl::{CostExpr, Domain, Literal, Problem, Term};
+use crate::search::{Limits, Termination};
 use crate::task::{Operator, Task};
 use std::collections::{HashMap, HashSet, VecDeque};
 
@@ -43,6 +45,56 @@ struct Schema {
 
 const NONE: u32 = u32::MAX;
 
+/// How many units of join work pass between two looks at the clock.
+const CLOCK_EVERY: u64 = 1024;
+
+/// Bytes of one hash-table slot beyond its key and value (control byte, spare capacity
+/// of a table at most 7/8 full, rounded up).
+const HASH_SLACK: usize = 16;
+
+/// The budget of one grounding: the clock and an estimate of the bytes held.
+struct Budget {
+    term: Termination,
+    limits: Limits,
+    work: u64,
+    bytes: usize,
+}
+
+impl Budget {
+    /// Counts `bytes` more and fails when the memory budget is exceeded.
+    fn grow(&mut self, bytes: usize, operators: usize) -> Result<(), TampError> {
+        self.bytes = self.bytes.saturating_add(bytes);
+        match self.limits.max_memory_bytes {
+            Some(m) if self.bytes > m => Err(TampError::GroundingMemoryLimit {
+                limit_bytes: m,
+                operators,
+            }),
+            _ => Ok(()),
+        }
+    }
+
+    /// Counts one unit of work; looks at the clock every [`CLOCK_EVERY`] units.
+    fn tick(&mut self, operators: usize) -> Result<(), TampError> {
+        self.work += 1;
+        if self.work.is_multiple_of(CLOCK_EVERY) && self.term.out_of_time() {
+            return Err(TampError::GroundingTimeLimit {
+                limit: self.limits.time.unwrap_or_default(),
+                operators,
+            });
+        }
+        Ok(())
+    }
+}
+
+/// One level of the backtracking join: the precondition atom being matched, its
+/// candidate facts, the next candidate to try, and the parameters the current one bound.
+struct Frame {
+    atom: usize,
+    cands: Vec<u32>,
+    next: usize,
+    newly: Vec<usize>,
+}
+
 struct Grounder<'a> {
     schemas: &'a [Schema],
     obj_is: &'a [Vec<bool>], // [type][object]
@@ -56,16 +108,33 @@ struct Grounder<'a> {
     action_seen: HashSet<(usize, Vec<u32>)>,
     static_pred: &'a [bool],
     init_static: HashSet<(u32, Vec<u32>)>,
+    budget: Budget,
+    /// Lengths of the names, for the estimate of the task's strings.
+    obj_len: &'a [usize],
+    pred_len: &'a [usize],
+    schema_len: &'a [usize],
 }
 
 impl Grounder<'_> {
-    fn intern(&mut self, pred: u32, args: Vec<u32>) {
+    fn intern(&mut self, pred: u32, args: Vec<u32>) -> Result<(), TampError> {
         if !self.fact_id.contains_key(&(pred, args.clone())) {
+            let k = args.len();
+            let names: usize = args.iter().map(|&o| self.obj_len[o as usize]).sum();
+            let key = std::mem::size_of::<(u32, Vec<u32>)>() + 4 * k;
+            // The fact list, its hash index (twice: here and the renumbering), the
+            // argument indices, the queue, and the task's two renderings of the fact.
+            let bytes = 2 * (key + 4 + HASH_SLACK)
+                + key
+                + 4 * (k + 2)
+                + 2 * (24 + self.pred_len[pred as usize] + names + k + 2)
+                + 24 * (k + 1);
+            self.budget.grow(bytes, self.actions.len())?;
             let id = self.facts.len() as u32;
             self.facts.push((pred, args.clone()));
             self.fact_id.insert((pred, args), id);
             self.queue.push_back(id);
         }
+        Ok(())
     }
 
     fn type_ok(&self, s: usize, p: usize, o: u32) -> bool {
@@ -74,14 +143,16 @@ impl Grounder<'_> {
             .any(|&t| self.obj_is[t][o as usize])
     }
 
-    fn process(&mut self, f: u32, triggers: &[Vec<(usize, usize)>]) {
+    fn process(&mut self, f: u32, triggers: &[Vec<(usize, usize)>]) -> Result<(), TampError> {
         let (pred, args) = self.facts[f as usize].clone();
         self.by_pred[pred as usize].push(f);
         for (pos, &o) in args.iter().enumerate() {
             self.by_arg[pred as usize][pos][o as usize].push(f);
         }
+        let schemas = self.schemas;
         for &(s, j) in &triggers[pred as usize] {
-            let schema = &self.schemas[s];
+            self.budget.tick(self.actions.len())?;
+            let schema = &schemas[s];
             let mut binding = vec![NONE; schema.params.len()];
             if self
                 .unify(s, &schema.pos[j].args, &args, &mut binding)
@@ -91,8 +162,9 @@ impl Grounder<'_> {
             }
             let mut matched = vec![false; schema.pos.len()];
             matched[j] = true;
-            self.join(s, &mut binding, &mut matched);
+            self.join(s, &mut binding, &mut matched)?;
         }
+        Ok(())
     }
 
     /// Binds `atom` to `args`; returns the parameters newly bound (to undo), or `None`.
@@ -125,11 +197,10 @@ impl Grounder<'_> {
         Some(newly)
     }
 
-    fn join(&mut self, s: usize, binding: &mut Vec<u32>, matched: &mut Vec<bool>) {
-        let schema = &self.schemas[s];
-        // The unmatched atom with the most bound arguments.
+    /// The unmatched atom with the most bound arguments, if any.
+    fn best_atom(&self, s: usize, binding: &[u32], matched: &[bool]) -> Option<usize> {
         let mut best: Option<(usize, usize)> = None;
-        for (i, a) in schema.pos.iter().enumerate() {
+        for (i, a) in self.schemas[s].pos.iter().enumerate() {
             if matched[i] {
                 continue;
             }
@@ -142,13 +213,13 @@ impl Grounder<'_> {
                 best = Some((i, bound));
             }
         }
-        let Some((i, _)) = best else {
-            self.complete(s, binding, 0);
-            return;
-        };
-        let atom = &schema.pos[i];
+        best.map(|(i, _)| i)
+    }
+
+    /// The shortest candidate list among the bound positions of atom `i`.
+    fn candidates(&self, s: usize, i: usize, binding: &[u32]) -> Vec<u32> {
+        let atom = &self.schemas[s].pos[i];
         let pred = atom.pred as usize;
-        // The shortest candidate list among the bound positions.
         let mut cands: &[u32] = &self.by_pred[pred];
         for (pos, t) in atom.args.iter().enumerate() {
             let o = match *t {
@@ -161,59 +232,160 @@ impl Grounder<'_> {
                 cands = l;
             }
         }
-        let cands: Vec<u32> = cands.to_vec();
-        matched[i] = true;
-        let atom_args = atom.args.clone();
-        for c in cands {
-            let args = self.facts[c as usize].1.clone();
-            if let Some(newly) = self.unify(s, &atom_args, &args, binding) {
-                self.join(s, binding, matched);
-                for p in newly {
-                    binding[p] = NONE;
-                }
-            }
-        }
-        matched[i] = false;
+        cands.to_vec()
     }
 
-    /// Enumerates parameters not bound by any positive precondition, then emits.
-    fn complete(&mut self, s: usize, binding: &mut Vec<u32>, from: usize) {
-        let schema = &self.schemas[s];
-        if let Some(p) = (from..binding.len()).find(|&p| binding[p] == NONE) {
-            let mut objs: Vec<u32> = schema.params[p]
-                .iter()
-                .flat_map(|&t| self.type_objects[t].iter().copied())
-                .collect();
-            objs.sort_unstable();
-            objs.dedup();
-            for o in objs {
-                binding[p] = o;
-                self.complete(s, binding, p + 1);
+    /// Completes `binding` over the unmatched positive precondition atoms by a
+    /// backtracking join (always the atom with the most bound arguments next), emitting
+    /// every full binding. Iterative, with an explicit stack of [`Frame`]s, so that a
+    /// schema with thousands of precondition atoms cannot overflow the call stack.
+    fn join(
+        &mut self,
+        s: usize,
+        binding: &mut [u32],
+        matched: &mut [bool],
+    ) -> Result<(), TampError> {
+        let schemas = self.schemas;
+        let mut stack: Vec<Frame> = Vec::new();
+        let mut descend = true;
+        loop {
+            if descend {
+                match self.best_atom(s, binding, matched) {
+                    None => self.complete(s, binding)?,
+                    Some(i) => {
+                        let cands = self.candidates(s, i, binding);
+                        matched[i] = true;
+                        stack.push(Frame {
+                            atom: i,
+                            cands,
+                            next: 0,
+                            newly: Vec::new(),
+                        });
+                    }
+                }
             }
-            binding[p] = NONE;
-            return;
+            // Move the innermost level on to its next consistent candidate.
+            let Some(top) = stack.last_mut() else {
+                return Ok(());
+            };
+            for &p in &top.newly {
+                binding[p] = NONE;
+            }
+            top.newly.clear();
+            descend = false;
+            while top.next < top.cands.len() {
+                let c = top.cands[top.next];
+                top.next += 1;
+                self.budget.tick(self.actions.len())?;
+                let args = &self.facts[c as usize].1;
+                if let Some(newly) = self.unify(s, &schemas[s].pos[top.atom].args, args, binding) {
+                    top.newly = newly;
+                    descend = true;
+                    break;
+                }
+            }
+            if !descend {
+                matched[top.atom] = false;
+                stack.pop();
+            }
         }
+    }
+
+    /// Enumerates the parameters no positive precondition binds (an odometer over their
+    /// objects, the first parameter slowest), emitting each full binding.
+    fn complete(&mut self, s: usize, binding: &mut [u32]) -> Result<(), TampError> {
+        let free: Vec<usize> = (0..binding.len()).filter(|&p| binding[p] == NONE).collect();
+        if free.is_empty() {
+            return self.emit(s, binding);
+        }
+        let schema = &self.schemas[s];
+        let domains: Vec<Vec<u32>> = free
+            .iter()
+            .map(|&p| {
+                let mut objs: Vec<u32> = schema.params[p]
+                    .iter()
+                    .flat_map(|&t| self.type_objects[t].iter().copied())
+                    .collect();
+                objs.sort_unstable();
+                objs.dedup();
+                objs
+            })
+            .collect();
+        if domains.iter().any(Vec::is_empty) {
+            return Ok(());
+        }
+        let mut idx = vec![0usize; free.len()];
+        let result = loop {
+            for (k, &p) in free.iter().enumerate() {
+                binding[p] = domains[k][idx[k]];
+            }
+            if let Err(e) = self
+                .budget
+                .tick(self.actions.len())
+                .and_then(|()| self.emit(s, binding))
+            {
+                break Err(e);
+            }
+            let mut k = free.len();
+            let more = loop {
+                if k == 0 {
+                    break false;
+                }
+                k -= 1;
+                idx[k] += 1;
+                if idx[k] < domains[k].len() {
+                    break true;
+                }
+                idx[k] = 0;
+            };
+            if !more {
+                break Ok(());
+            }
+        };
+        for &p in &free {
+            binding[p] = NONE;
+        }
+        result
+    }
+
+    /// Records the ground action of a full binding (if its equalities and static negative
+    /// preconditions hold and it is new) and queues its add effects.
+    fn emit(&mut self, s: usize, binding: &[u32]) -> Result<(), TampError> {
+        let schema = &self.schemas[s];
         let val = |t: T| match t {
             T::O(c) => c,
             T::P(p) => binding[p],
         };
         for &(positive, a, b) in &schema.eq {
             if (val(a) == val(b)) != positive {
-                return;
+                return Ok(());
             }
         }
         for n in &schema.neg {
             if self.static_pred[n.pred as usize] {
                 let args: Vec<u32> = n.args.iter().map(|&t| val(t)).collect();
                 if self.init_static.contains(&(n.pred, args)) {
-                    return;
+                    return Ok(());
                 }
             }
         }
-        let key = (s, binding.clone());
+        let key = (s, binding.to_vec());
         if self.action_seen.contains(&key) {
-            return;
+            return Ok(());
         }
+        let p = binding.len();
+        let names: usize = binding.iter().map(|&o| self.obj_len[o as usize]).sum();
+        let lits = schema.pos.len() + schema.neg.len() + schema.add.len() + schema.del.len();
+        // The action list and its hash set, then the operator the task will hold.
+        let bytes = 2 * (std::mem::size_of::<(usize, Vec<u32>)>() + 4 * p)
+            + HASH_SLACK
+            + std::mem::size_of::<Operator>()
+            + self.schema_len[s]
+            + names
+            + p
+            + 2
+            + 4 * lits;
+        self.budget.grow(bytes, self.actions.len())?;
         self.action_seen.insert(key.clone());
         let adds: Vec<(u32, Vec<u32>)> = schema
             .add
@@ -222,8 +394,9 @@ impl Grounder<'_> {
             .collect();
         self.actions.push(key);
         for (p, args) in adds {
-            self.intern(p, args);
+            self.intern(p, args)?;
         }
+        Ok(())
     }
 }
 
@@ -243,6 +416,30 @@ impl Grounder<'_> {
 /// [`TampError::Parse`] (in the domain's file) when a cost function has no value in the
 /// problem's `:init`.
 pub fn ground(domain: &Domain, problem: &Problem) -> Result<Task, TampError> {
+    ground_with(domain, problem, &Limits::default())
+}
+
+/// [`ground()`] within a budget: [`Limits::time`] (on [`Limits::clock`]) and
+/// [`Limits::max_memory_bytes`]; [`Limits::max_expansions`] is ignored.
+///
+/// The memory budget bounds an estimate of the bytes the grounder and the finished task
+/// hold: facts, ground actions, their hash indices, the operators' index lists and the
+/// names of facts and operators. The estimate counts element sizes, not the allocator's
+/// spare capacity, so the process's peak may exceed it (see `docs/benchmarks.md` for a
+/// measurement); it is checked each time a fact or an operator is added, and the clock
+/// every 1024 steps of the join, so both limits hold while the task grows.
+///
+/// # Errors
+/// As [`ground()`], and [`TampError::GroundingTimeLimit`] or
+/// [`TampError::GroundingMemoryLimit`] (with the operators found so far) when a budget
+/// runs out.
+pub fn ground_with(domain: &Domain, problem: &Problem, limits: &Limits) -> Result<Task, TampError> {
+    let mut budget = Budget {
+        term: Termination::start(*limits),
+        limits: *limits,
+        work: 0,
+        bytes: 0,
+    };
     // Objects: domain constants, then the problem's objects.
     let mut obj_names: Vec<String> = Vec::new();
     let mut obj_index: HashMap<String, u32> = HashMap::new();
@@ -292,6 +489,17 @@ pub fn ground(domain: &Domain, problem: &Problem) -> Result<Task, TampError> {
         seen[0] = true; // everything is an object
         (0..type_names.len()).filter(|&i| seen[i]).collect()
     };
+    // The type table and the argument indices are allocated up front: count them first.
+    let arity: Vec<usize> = domain.predicates.iter().map(|p| p.params.len()).collect();
+    budget.grow(
+        type_names.len().saturating_mul(obj_names.len() + 24)
+            + arity
+                .iter()
+                .sum::<usize>()
+                .saturating_mul(obj_names.len())
+                .saturating_mul(std::mem::size_of::<Vec<u32>>()),
+        0,
+    )?;
     let mut obj_is = vec![vec![false; obj_names.len()]; type_names.len()];
     for (o, decl) in obj_decl.iter().enumerate() {
         for t in decl {
@@ -378,7 +586,9 @@ pub fn ground(domain: &Domain, problem: &Problem) -> Result<Task, TampError> {
             triggers[a.pred as usize].push((si, j));
         }
     }
-    let arity: Vec<usize> = domain.predicates.iter().map(|p| p.params.len()).collect();
+    let obj_len: Vec<usize> = obj_names.iter().map(String::len).collect();
+    let pred_len: Vec<usize> = pred_names.iter().map(String::len).collect();
+    let schema_len: Vec<usize> = domain.actions.iter().map(|a| a.name.len()).collect();
     let mut g = Grounder {
         schemas: &schemas,
         obj_is: &obj_is,
@@ -395,6 +605,10 @@ pub fn ground(domain: &Domain, problem: &Problem) -> Result<Task, TampError> {
         action_seen: HashSet::new(),
         static_pred: &static_pred,
         init_static: HashSet::new(),
+        budget,
+        obj_len: &obj_len,
+        pred_len: &pred_len,
+        schema_len: &schema_len,
     };
     for a in &problem.init {
         let p = pred_index[a.predicate.as_str()];
@@ -402,17 +616,17 @@ pub fn ground(domain: &Domain, problem: &Problem) -> Result<Task, TampError> {
         if static_pred[p as usize] {
             g.init_static.insert((p, args.clone()));
         }
-        g.intern(p, args);
+        g.intern(p, args)?;
     }
     // Schemas without positive preconditions fire once, unconditionally.
     for (si, s) in schemas.iter().enumerate() {
         if s.pos.is_empty() {
             let mut binding = vec![NONE; s.params.len()];
-            g.complete(si, &mut binding, 0);
+            g.complete(si, &mut binding)?;
         }
     }
     while let Some(f) = g.queue.pop_front() {
-        g.process(f, &triggers);
+        g.process(f, &triggers)?;
     }
 
     // Keep the fluent facts, sorted.
@@ -450,10 +664,15 @@ pub fn ground(domain: &Domain, problem: &Problem) -> Result<Task, TampError> {
         })
         .collect();
 
+    // The hash indices are not needed any more: free them before the operators are built.
+    g.action_seen = HashSet::new();
+    g.fact_id = HashMap::new();
+    g.by_arg = Vec::new();
     let mut actions = std::mem::take(&mut g.actions);
     actions.sort();
     let mut operators = Vec::with_capacity(actions.len());
     for (si, binding) in actions {
+        g.budget.tick(operators.len())?;
         let s = &schemas[si];
         let a = &domain.actions[si];
         let inst = |atom: &CAtom| -> (u32, Vec<u32>) {
@@ -515,17 +734,18 @@ pub fn ground(domain: &Domain, problem: &Problem) -> Result<Task, TampError> {
                                 .iter()
                                 .map(|&o| obj_names[o as usize].as_str())
                                 .collect();
+                            // The place is the action whose cost needs the value: the
+                            // problem has no position for a value it lacks.
                             return Err(TampError::Parse {
-                                file: problem.file.clone(),
-                                line: 1,
-                                column: 1,
+                                file: domain.file.clone(),
+                                line: a.pos.line,
+                                column: a.pos.column,
                                 message: format!(
-                                    "no value for `({name} {})` in `:init`, needed by action `{}` ({}:{}:{})",
-                                    names.join(" "),
-                                    a.name,
-                                    domain.file,
-                                    a.pos.line,
-                                    a.pos.column
+                                    "the cost of action `{}` needs `({} {})`, which the `:init` of {} does not give",
+                                    clip(&a.name),
+                                    clip(name),
+                                    clip_to(&names.join(" "), 2 * ECHO_LIMIT),
+                                    problem.file
                                 ),
                             });
                         }

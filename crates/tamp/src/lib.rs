@@ -53,12 +53,12 @@ pub mod state;
 pub mod task;
 mod validate;
 
-pub use error::TampError;
-pub use ground::ground;
+pub use error::{ECHO_LIMIT, TampError, clip};
+pub use ground::{ground, ground_with};
 pub use heuristic::{Heuristic, HeuristicKind};
-pub use sat::{SatEncoding, SatParams, SatResult, SatStatus, dimacs, satplan};
+pub use sat::{SatEncoding, SatParams, SatResult, SatStatus, dimacs, dimacs_limited, satplan};
 pub use search::{
-    Limits, SearchAlgorithm, SearchParams, SearchResult, SearchStats, SearchStatus, search,
+    Limit, Limits, SearchAlgorithm, SearchParams, SearchResult, SearchStats, SearchStatus, search,
 };
 pub use task::{Operator, Task};
 pub use validate::{PlanReport, plan_indices, plan_steps, validate, validate_pddl};

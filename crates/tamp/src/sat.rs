@@ -25,7 +25,8 @@
 //! incrementally: clauses of step k are added to the same solver, and the goal of horizon
 //! k enters as assumptions.
 
-use crate::search::{Limits, Termination};
+use crate::TampError;
+use crate::search::{Limit, Limits, Termination};
 use crate::task::Task;
 use batsat::{Callbacks, Lit, SolverInterface, SolverOpts, lbool};
 use std::collections::HashSet;
@@ -47,7 +48,8 @@ pub struct SatParams {
     pub encoding: SatEncoding,
     /// The largest horizon tried.
     pub max_steps: usize,
-    /// Time budget (checked by the solver while it works).
+    /// Time budget (checked by the solver while it works) and memory budget (an estimate
+    /// of the solver's clause and variable storage, checked after each step is encoded).
     pub limits: Limits,
 }
 
@@ -68,7 +70,7 @@ pub enum SatStatus {
     Solved,
     /// Every horizon up to [`SatParams::max_steps`] is unsatisfiable: no plan within that many steps.
     NoPlanWithin(usize),
-    /// The time limit was reached.
+    /// A budget ran out ([`SatResult::limit`] says which).
     LimitReached,
 }
 
@@ -87,6 +89,8 @@ pub struct SatResult {
     pub clauses: usize,
     /// Horizons handed to the solver.
     pub solve_calls: usize,
+    /// The budget that ran out, when the status is [`SatStatus::LimitReached`].
+    pub limit: Option<Limit>,
 }
 
 /// A destination for clauses: the solver, or a DIMACS text.
@@ -110,6 +114,7 @@ struct Encoder<'t> {
     layers: usize,
     clauses: usize,
     vars: usize,
+    lits: usize,
 }
 
 const UNREACHED: usize = usize::MAX;
@@ -220,6 +225,7 @@ impl<'t> Encoder<'t> {
             layers: 0,
             clauses: 0,
             vars: 0,
+            lits: 0,
         }
     }
 
@@ -234,7 +240,20 @@ impl<'t> Encoder<'t> {
 
     fn add(&mut self, sink: &mut dyn Sink, lits: &[i32]) {
         self.clauses += 1;
+        self.lits += lits.len();
         sink.clause(lits);
+    }
+
+    /// An estimate of the bytes the solver and the encoder hold: per clause a header and
+    /// two watchers, per literal 4 bytes, per variable the solver's per-variable arrays
+    /// (value, level, reason, activity, heap slot, two watch lists), plus the variable rows.
+    fn bytes(&self) -> usize {
+        let rows = self.layers * (self.task.facts.len() + self.task.operators.len()) * 4;
+        self.clauses
+            .saturating_mul(48)
+            .saturating_add(self.lits.saturating_mul(4))
+            .saturating_add(self.vars.saturating_mul(96))
+            .saturating_add(rows)
     }
 
     fn var(&mut self, sink: &mut dyn Sink) -> u32 {
@@ -542,6 +561,7 @@ pub fn satplan(task: &Task, params: &SatParams) -> SatResult {
         variables: 0,
         clauses: 0,
         solve_calls: 0,
+        limit: None,
     };
     let bound = if task.goal_reachable {
         enc.lower_bound()
@@ -562,8 +582,9 @@ pub fn satplan(task: &Task, params: &SatParams) -> SatResult {
         }
         result.variables = enc.vars;
         result.clauses = enc.clauses;
-        if term.out_of_time() {
+        if let Some(limit) = term.exceeded(0, enc.bytes()) {
             result.status = SatStatus::LimitReached;
+            result.limit = Some(limit);
             return result;
         }
         if k < bound {
@@ -592,7 +613,9 @@ pub fn satplan(task: &Task, params: &SatParams) -> SatResult {
             return result;
         }
         if r == lbool::UNDEF {
+            // The solver stops only when the deadline callback says so.
             result.status = SatStatus::LimitReached;
+            result.limit = Some(Limit::Time);
             return result;
         }
         if !solver.is_ok() {
@@ -625,15 +648,58 @@ impl Sink for DimacsSink {
 
 /// The SATPlan formula for horizon `k` (goal as unit clauses) in DIMACS CNF, with comment
 /// lines naming each variable (`c fact@t ...`, `c op@t ...`), for an external solver.
+/// Unbounded: the text grows linearly with `k`; [`dimacs_limited`] refuses to exceed a size.
 pub fn dimacs(task: &Task, k: usize, encoding: SatEncoding) -> String {
+    match dimacs_limited(task, k, encoding, usize::MAX) {
+        Ok(text) => text,
+        Err(_) => unreachable!("no text exceeds usize::MAX bytes"),
+    }
+}
+
+/// [`dimacs`], refusing to produce more than `max_bytes` of text: the size is checked
+/// after each step is encoded, so memory stays within about `max_bytes` too.
+///
+/// # Errors
+/// [`TampError::DimacsTooLarge`] with the size reached and the steps encoded by then.
+pub fn dimacs_limited(
+    task: &Task,
+    k: usize,
+    encoding: SatEncoding,
+    max_bytes: usize,
+) -> Result<String, TampError> {
     let mut enc = Encoder::new(task, encoding);
     let mut sink = DimacsSink {
         vars: 0,
         body: String::new(),
     };
+    // Bytes of the `c VAR NAME@T` lines, counted as the variables appear.
+    let digits = |x: usize| x.checked_ilog10().map_or(1, |d| d as usize + 1);
+    let row_bytes = |row: &[u32], names: &dyn Fn(usize) -> usize, t: usize| -> usize {
+        row.iter()
+            .enumerate()
+            .filter(|(_, v)| **v != 0)
+            .map(|(i, &v)| 5 + digits(v as usize) + names(i) + digits(t))
+            .sum()
+    };
+    let fact_name = |f: usize| task.facts[f].len();
+    let op_name = |o: usize| task.operators[o].name.len();
     enc.layer0(&mut sink);
+    let mut comments = row_bytes(&enc.fact_var[0], &fact_name, 0);
     while enc.layers <= k {
+        let size = sink.body.len().saturating_add(comments);
+        if size > max_bytes {
+            return Err(TampError::DimacsTooLarge {
+                horizon: k,
+                limit_bytes: max_bytes,
+                written_bytes: size,
+                layers: enc.layers - 1,
+            });
+        }
         enc.next_layer(&mut sink);
+        // That added operator step `layers - 2` and fact layer `layers - 1`.
+        let t = enc.layers - 1;
+        comments += row_bytes(&enc.op_var[t - 1], &op_name, t - 1)
+            + row_bytes(&enc.fact_var[t], &fact_name, t);
     }
     let mut units = 0;
     match enc.goal_lits(k) {
@@ -649,7 +715,7 @@ pub fn dimacs(task: &Task, k: usize, encoding: SatEncoding) -> String {
             units += 1;
         }
     }
-    let mut out = String::new();
+    let mut out = String::with_capacity(sink.body.len() + comments + 256);
     let _ = writeln!(
         out,
         "c SATPlan encoding of {} / {}, horizon {k}, {:?}",
@@ -671,5 +737,13 @@ pub fn dimacs(task: &Task, k: usize, encoding: SatEncoding) -> String {
     }
     let _ = writeln!(out, "p cnf {} {}", sink.vars, enc.clauses + units);
     out.push_str(&sink.body);
-    out
+    if out.len() > max_bytes {
+        return Err(TampError::DimacsTooLarge {
+            horizon: k,
+            limit_bytes: max_bytes,
+            written_bytes: out.len(),
+            layers: k,
+        });
+    }
+    Ok(out)
 }

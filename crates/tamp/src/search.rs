@@ -63,6 +63,28 @@ pub struct Limits {
     pub clock: Option<fn() -> Duration>,
 }
 
+/// Which budget of [`Limits`] ran out.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Limit {
+    /// [`Limits::time`].
+    Time,
+    /// [`Limits::max_expansions`].
+    Expansions,
+    /// [`Limits::max_memory_bytes`].
+    Memory,
+}
+
+impl Limit {
+    /// `time limit`, `expansion limit` or `memory limit`, for messages.
+    pub fn describe(self) -> &'static str {
+        match self {
+            Limit::Time => "time limit",
+            Limit::Expansions => "expansion limit",
+            Limit::Memory => "memory limit",
+        }
+    }
+}
+
 /// Tracks a [`Limits`] during one run.
 #[derive(Clone, Debug)]
 pub struct Termination {
@@ -99,10 +121,17 @@ impl Termination {
         self.limits.time.map(|t| t.saturating_sub(self.elapsed()))
     }
 
-    fn exceeded(&self, expansions: u64, bytes: usize) -> bool {
-        self.limits.max_expansions.is_some_and(|m| expansions >= m)
-            || self.limits.max_memory_bytes.is_some_and(|m| bytes >= m)
-            || self.out_of_time()
+    /// The first budget that has run out, if any, given the work done so far.
+    pub fn exceeded(&self, expansions: u64, bytes: usize) -> Option<Limit> {
+        if self.limits.max_expansions.is_some_and(|m| expansions >= m) {
+            Some(Limit::Expansions)
+        } else if self.limits.max_memory_bytes.is_some_and(|m| bytes >= m) {
+            Some(Limit::Memory)
+        } else if self.out_of_time() {
+            Some(Limit::Time)
+        } else {
+            None
+        }
     }
 }
 
@@ -143,7 +172,7 @@ pub enum SearchStatus {
     Solved,
     /// The reachable state space (minus proven dead ends) was exhausted: no plan exists.
     Unsolvable,
-    /// A limit of [`Limits`] was reached first.
+    /// A limit of [`Limits`] was reached first ([`SearchResult::limit`] says which).
     LimitReached,
 }
 
@@ -186,6 +215,8 @@ pub struct SearchResult {
     pub cost: u64,
     /// Counters.
     pub stats: SearchStats,
+    /// The budget that ran out, when the status is [`SearchStatus::LimitReached`].
+    pub limit: Option<Limit>,
     /// The recorded search space, when [`SearchParams::record_edges`] > 0.
     pub trace: Option<SearchTrace>,
 }
@@ -212,6 +243,7 @@ struct Space<'t> {
     trace: Option<SearchTrace>,
     record: usize,
     term: Termination,
+    limit: Option<Limit>,
 }
 
 impl<'t> Space<'t> {
@@ -225,6 +257,7 @@ impl<'t> Space<'t> {
             trace: (params.record_edges > 0).then(SearchTrace::default),
             record: params.record_edges,
             term: Termination::start(params.limits),
+            limit: None,
         }
     }
 
@@ -248,12 +281,18 @@ impl<'t> Space<'t> {
         (id, new)
     }
 
-    fn check(&self) -> bool {
-        self.stats.expanded.is_multiple_of(64)
-            && self.term.exceeded(
-                self.stats.expanded,
-                self.reg.bytes() + self.nodes.capacity() * std::mem::size_of::<Node>(),
-            )
+    /// Every 64 expansions: has a budget run out? `open_bytes` is the open list's size.
+    /// The memory counted is the state table, the node table and the open list (the
+    /// heuristic's tables are proportional to the task, which grounding bounded).
+    fn check(&mut self, open_bytes: usize) -> bool {
+        if !self.stats.expanded.is_multiple_of(64) {
+            return false;
+        }
+        let bytes = self.reg.bytes() + self.nodes.capacity() * std::mem::size_of::<Node>();
+        self.limit = self
+            .term
+            .exceeded(self.stats.expanded, bytes.saturating_add(open_bytes));
+        self.limit.is_some()
     }
 
     fn expanded(&mut self, id: u32) {
@@ -300,6 +339,7 @@ impl<'t> Space<'t> {
             plan,
             cost,
             stats: self.stats,
+            limit: self.limit.filter(|_| status == SearchStatus::LimitReached),
             trace: self.trace,
         }
     }
@@ -357,7 +397,7 @@ fn bfs(mut sp: Space, root: u32) -> SearchResult {
     let mut ops = Vec::new();
     let mut child = vec![0u64; sp.task.words()];
     while let Some(id) = queue.pop_front() {
-        if sp.check() {
+        if sp.check(queue.capacity() * 4) {
             return sp.finish(SearchStatus::LimitReached, None);
         }
         sp.expanded(id);
@@ -396,7 +436,7 @@ fn best_first(mut sp: Space, root: u32, h: &mut dyn Heuristic, weight: u64) -> S
     type Entry = Reverse<(u64, u64, u64, u32, u64)>;
     let mut open: BinaryHeap<Entry> = BinaryHeap::new();
     let mut counter = 0u64;
-    open.push(Reverse((weight * h0, h0, counter, root, 0)));
+    open.push(Reverse((weight.saturating_mul(h0), h0, counter, root, 0)));
     let mut ops = Vec::new();
     let mut child = vec![0u64; sp.task.words()];
     while let Some(Reverse((_, _, _, id, g))) = open.pop() {
@@ -404,7 +444,7 @@ fn best_first(mut sp: Space, root: u32, h: &mut dyn Heuristic, weight: u64) -> S
         if g != node.g || node.closed {
             continue;
         }
-        if sp.check() {
+        if sp.check(open.capacity() * std::mem::size_of::<Entry>()) {
             return sp.finish(SearchStatus::LimitReached, None);
         }
         sp.nodes[id as usize].closed = true;
@@ -418,7 +458,7 @@ fn best_first(mut sp: Space, root: u32, h: &mut dyn Heuristic, weight: u64) -> S
             child.copy_from_slice(sp.reg.get(id));
             sp.task.apply(o as usize, &mut child);
             sp.stats.generated += 1;
-            let g2 = g + sp.task.operators[o as usize].cost;
+            let g2 = g.saturating_add(sp.task.operators[o as usize].cost);
             let (cid, new) = sp.insert(&child, id, o, g2);
             let hv = if new {
                 evaluate(&mut sp, h, cid)
@@ -437,7 +477,13 @@ fn best_first(mut sp: Space, root: u32, h: &mut dyn Heuristic, weight: u64) -> S
                 continue;
             }
             counter += 1;
-            open.push(Reverse((g2 + weight * hv, hv, counter, cid, g2)));
+            open.push(Reverse((
+                g2.saturating_add(weight.saturating_mul(hv)),
+                hv,
+                counter,
+                cid,
+                g2,
+            )));
         }
     }
     sp.finish(SearchStatus::Unsolvable, None)
@@ -471,7 +517,8 @@ fn gbfs(mut sp: Space, root: u32, h: &mut dyn Heuristic, use_preferred: bool) ->
         if sp.nodes[id as usize].closed {
             continue;
         }
-        if sp.check() {
+        let entry = std::mem::size_of::<Reverse<(u64, u64, u32)>>();
+        if sp.check((queues[0].capacity() + queues[1].capacity()) * entry) {
             return sp.finish(SearchStatus::LimitReached, None);
         }
         sp.nodes[id as usize].closed = true;
@@ -497,7 +544,8 @@ fn gbfs(mut sp: Space, root: u32, h: &mut dyn Heuristic, use_preferred: bool) ->
             child.copy_from_slice(sp.reg.get(id));
             sp.task.apply(o as usize, &mut child);
             sp.stats.generated += 1;
-            let (cid, new) = sp.insert(&child, id, o, g + sp.task.operators[o as usize].cost);
+            let g2 = g.saturating_add(sp.task.operators[o as usize].cost);
+            let (cid, new) = sp.insert(&child, id, o, g2);
             if new && sp.task.is_goal(&child) {
                 return sp.finish(SearchStatus::Solved, Some(cid));
             }

@@ -125,9 +125,33 @@ impl Task {
             && self.goal_neg.iter().all(|&f| !has(s, f))
     }
 
-    /// The sum of the costs of `plan` (operator indices).
+    /// The sum of the costs of `plan` (operator indices), saturating at `u64::MAX`.
     pub fn plan_cost(&self, plan: &[usize]) -> u64 {
-        plan.iter().map(|&o| self.operators[o].cost).sum()
+        plan.iter()
+            .fold(0u64, |c, &o| c.saturating_add(self.operators[o].cost))
+    }
+
+    /// An estimate of the bytes the task holds (names, index lists, headers), so that a
+    /// caller can give the search what is left of a memory budget.
+    pub fn estimated_bytes(&self) -> usize {
+        let facts: usize = self
+            .facts
+            .iter()
+            .zip(&self.fact_atoms)
+            .map(|(n, (p, args))| {
+                72 + n.len() + p.len() + args.iter().map(|a| 24 + a.len()).sum::<usize>()
+            })
+            .sum();
+        let ops: usize = self
+            .operators
+            .iter()
+            .map(|o| {
+                std::mem::size_of::<Operator>()
+                    + o.name.len()
+                    + 4 * (o.pre.len() + o.pre_neg.len() + o.add.len() + o.del.len())
+            })
+            .sum();
+        facts + ops + 4 * (self.init.len() + self.goal.len() + self.goal_neg.len())
     }
 
     /// Does any operator have a negative precondition?

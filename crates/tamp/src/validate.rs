@@ -3,6 +3,7 @@
 //! argument types and its precondition against the set of true ground atoms).
 
 use crate::TampError;
+use crate::error::{ECHO_LIMIT, clip, clip_to};
 use crate::pddl::{CostExpr, Domain, Literal, PlanStep, Problem, Term};
 use crate::task::Task;
 use std::collections::{HashMap, HashSet};
@@ -20,7 +21,8 @@ pub struct PlanReport {
 /// step is applied, and the goal must hold at the end.
 ///
 /// # Errors
-/// [`TampError::Plan`] naming the first failing step and fact, or the unmet goal.
+/// [`TampError::Plan`] naming the first failing step and fact, or
+/// [`TampError::GoalNotReached`] with the unmet goal facts.
 pub fn validate(task: &Task, plan: &[usize]) -> Result<PlanReport, TampError> {
     let mut s = task.initial_state();
     for (i, &o) in plan.iter().enumerate() {
@@ -33,7 +35,8 @@ pub fn validate(task: &Task, plan: &[usize]) -> Result<PlanReport, TampError> {
                 step: i + 1,
                 message: format!(
                     "{}: precondition {} does not hold",
-                    op.name, task.facts[f as usize]
+                    clip_to(&op.name, 2 * ECHO_LIMIT),
+                    clip_to(&task.facts[f as usize], 2 * ECHO_LIMIT)
                 ),
             });
         }
@@ -42,25 +45,29 @@ pub fn validate(task: &Task, plan: &[usize]) -> Result<PlanReport, TampError> {
                 step: i + 1,
                 message: format!(
                     "{}: negative precondition (not {}) does not hold",
-                    op.name, task.facts[f as usize]
+                    clip_to(&op.name, 2 * ECHO_LIMIT),
+                    clip_to(&task.facts[f as usize], 2 * ECHO_LIMIT)
                 ),
             });
         }
         task.apply(o, &mut s);
     }
     if !task.is_goal(&s) {
-        let missing: Vec<&str> = task
+        let mut missing: Vec<String> = task
             .goal
             .iter()
             .filter(|&&g| !crate::task::has(&s, g))
-            .map(|&g| task.facts[g as usize].as_str())
+            .map(|&g| task.facts[g as usize].clone())
             .collect();
-        return Err(TampError::Plan {
-            step: plan.len(),
-            message: format!(
-                "the goal does not hold at the end; missing: {}",
-                missing.join(" ")
-            ),
+        missing.extend(
+            task.goal_neg
+                .iter()
+                .filter(|&&g| crate::task::has(&s, g))
+                .map(|&g| format!("(not {})", task.facts[g as usize])),
+        );
+        return Err(TampError::GoalNotReached {
+            steps: plan.len(),
+            missing: format!("; missing: {}", clip_to(&missing.join(" "), 4 * ECHO_LIMIT)),
         });
     }
     Ok(PlanReport {
@@ -95,7 +102,8 @@ pub fn plan_indices(task: &Task, steps: &[PlanStep]) -> Result<Vec<usize>, TampE
                 .ok_or_else(|| TampError::Plan {
                     step: i + 1,
                     message: format!(
-                        "{name} (line {}) is not an action reachable in this task",
+                        "{} (line {}) is not an action reachable in this task",
+                        clip_to(&name, 2 * ECHO_LIMIT),
                         st.line
                     ),
                 })
@@ -108,7 +116,8 @@ pub fn plan_indices(task: &Task, steps: &[PlanStep]) -> Result<Vec<usize>, TampE
 ///
 /// # Errors
 /// [`TampError::Plan`] naming the step and the reason: unknown action, wrong arity, an
-/// argument of the wrong type, a false precondition, or the goal unmet at the end.
+/// argument of the wrong type, a false precondition; [`TampError::GoalNotReached`] when
+/// the goal does not hold at the end.
 pub fn validate_pddl(
     domain: &Domain,
     problem: &Problem,
@@ -159,6 +168,7 @@ pub fn validate_pddl(
             message,
         };
         let here = show(&st.action, &st.args);
+        let here = clip_to(&here, 2 * ECHO_LIMIT);
         let a = domain
             .actions
             .iter()
@@ -174,11 +184,12 @@ pub fn validate_pddl(
         for (p, arg) in a.params.iter().zip(&st.args) {
             let ts = obj_types
                 .get(arg.as_str())
-                .ok_or_else(|| err(format!("{here}: unknown object {arg}")))?;
+                .ok_or_else(|| err(format!("{here}: unknown object {}", clip(arg))))?;
             if !p.types.iter().any(|t| ts.contains(t.as_str())) {
                 return Err(err(format!(
-                    "{here}: {arg} is not of type {}",
-                    p.types.join("|")
+                    "{here}: {} is not of type {}",
+                    clip(arg),
+                    clip(&p.types.join("|"))
                 )));
             }
         }
@@ -194,7 +205,12 @@ pub fn validate_pddl(
                     let args: Vec<String> = atom.args.iter().map(val).collect();
                     if state.contains(&(atom.predicate.clone(), args.clone())) != *positive {
                         let f = show(&atom.predicate, &args);
-                        let what = if *positive { f } else { format!("(not {f})") };
+                        let f = clip_to(&f, 2 * ECHO_LIMIT);
+                        let what = if *positive {
+                            f.into_owned()
+                        } else {
+                            format!("(not {f})")
+                        };
                         return Err(err(format!("{here}: precondition {what} does not hold")));
                     }
                 }
@@ -215,7 +231,7 @@ pub fn validate_pddl(
         for ad in &a.add {
             state.insert((ad.predicate.clone(), ad.args.iter().map(val).collect()));
         }
-        cost += if !problem.minimize_total_cost {
+        let step_cost = if !problem.minimize_total_cost {
             1
         } else {
             match &a.cost {
@@ -225,11 +241,15 @@ pub fn validate_pddl(
                     let key: Vec<String> = args.iter().map(val).collect();
                     let key: Vec<&str> = key.iter().map(String::as_str).collect();
                     *fvalues.get(&(name.as_str(), key)).ok_or_else(|| {
-                        err(format!("{here}: no value for the cost function {name}"))
+                        err(format!(
+                            "{here}: no value for the cost function {}",
+                            clip(name)
+                        ))
                     })?
                 }
             }
         };
+        cost = cost.saturating_add(step_cost);
     }
     for l in &problem.goal {
         let ok = match l {
@@ -250,9 +270,31 @@ pub fn validate_pddl(
             Literal::Equal { positive, a, b } => (a == b) == *positive,
         };
         if !ok {
-            return Err(TampError::Plan {
-                step: steps.len(),
-                message: "the goal does not hold at the end of the plan".into(),
+            let what = match l {
+                Literal::Atom { positive, atom } => {
+                    let args: Vec<String> = atom
+                        .args
+                        .iter()
+                        .map(|t| match t {
+                            Term::Object(o) => o.clone(),
+                            Term::Param(i) => format!("?{i}"),
+                        })
+                        .collect();
+                    let f = show(&atom.predicate, &args);
+                    if *positive { f } else { format!("(not {f})") }
+                }
+                Literal::Equal { positive, a, b } => {
+                    let name = |t: &Term| match t {
+                        Term::Object(o) => o.clone(),
+                        Term::Param(i) => format!("?{i}"),
+                    };
+                    let f = format!("(= {} {})", name(a), name(b));
+                    if *positive { f } else { format!("(not {f})") }
+                }
+            };
+            return Err(TampError::GoalNotReached {
+                steps: steps.len(),
+                missing: format!("; missing: {}", clip_to(&what, 2 * ECHO_LIMIT)),
             });
         }
     }

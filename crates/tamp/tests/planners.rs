@@ -8,7 +8,7 @@ use piano_tamp::{
     HeuristicKind, Limits, SatEncoding, SatParams, SatStatus, SearchAlgorithm, SearchParams,
     SearchStatus, dimacs, satplan, search,
 };
-use std::path::Path;
+use std::path::PathBuf;
 
 fn run(
     t: &piano_tamp::Task,
@@ -258,40 +258,78 @@ fn limits_stop_a_search_and_say_so() {
     assert!(r.plan.is_empty());
 }
 
-/// Opt-in: the whole shared benchmark set. `PIANO_PDDL_BENCHMARKS=/work/shared/benchmarks/pddl`.
+/// The shared benchmark set: `PIANO_PDDL_BENCHMARKS` or `../shared/benchmarks/pddl`
+/// beside the workspace.
+fn shared_benchmarks() -> PathBuf {
+    std::env::var_os("PIANO_PDDL_BENCHMARKS")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| {
+            PathBuf::from(concat!(
+                env!("CARGO_MANIFEST_DIR"),
+                "/../../../shared/benchmarks/pddl"
+            ))
+        })
+}
+
+/// The expansion budget of A* with LM-cut per problem of the shared set: the most any
+/// problem of the default run needs is 372 610 (gripper prob05); rovers p05 needs
+/// 262 505 and blocksworld probBLOCKS-10-0 234 726.
+const ASTAR_EXPANSIONS: u64 = 400_000;
+
+/// Problems the default run checks with GBFS only: A* with LM-cut takes more than five
+/// minutes on each in the dev profile. `PIANO_PDDL_FULL=1` checks them too, without an
+/// expansion budget.
+const ASTAR_TOO_SLOW: &[&str] = &["visitall/problem06-full.pddl"];
+
+/// The shared set: GBFS with h_FF solves every problem with a plan both validators
+/// accept, and A* with LM-cut finds the optimal length Fast Downward found, within
+/// [`ASTAR_EXPANSIONS`] (failing, not skipping, when it runs out).
 #[test]
-fn shared_benchmarks_opt_in() {
-    let Some(dir) = std::env::var_os("PIANO_PDDL_BENCHMARKS") else {
-        println!("PIANO_PDDL_BENCHMARKS not set: skipping the shared PDDL benchmark set");
-        return;
-    };
-    let root = Path::new(&dir);
-    for (dom, prob, optimal) in optimal_rows(&root.join("optimal-lengths.csv")) {
+#[ignore = "needs ../shared/benchmarks/pddl"]
+fn shared_benchmarks_gbfs_solves_and_astar_is_optimal() {
+    let root = shared_benchmarks();
+    let csv = root.join("optimal-lengths.csv");
+    assert!(
+        csv.is_file(),
+        "{} not found: put the shared set at ../shared/benchmarks/pddl or set PIANO_PDDL_BENCHMARKS",
+        csv.display()
+    );
+    let full = std::env::var_os("PIANO_PDDL_FULL").is_some_and(|v| v == "1");
+    let rows = optimal_rows(&csv);
+    assert!(rows.len() >= 60, "{} rows in {}", rows.len(), csv.display());
+    let mut optimal_checked = 0;
+    for (dom, prob, optimal) in rows {
         let (d, p, t) = load_from(&root.join(&dom), &prob);
         let g = run(&t, SearchAlgorithm::Gbfs, HeuristicKind::Hff);
-        assert_eq!(g.status, SearchStatus::Solved, "{dom} {prob}");
+        assert_eq!(g.status, SearchStatus::Solved, "{dom} {prob}: GBFS");
         check_plan(&d, &p, &t, &g.plan);
+        if !full && ASTAR_TOO_SLOW.contains(&format!("{dom}/{prob}").as_str()) {
+            continue;
+        }
         let r = search(
             &t,
             &SearchParams {
                 algorithm: SearchAlgorithm::Astar,
                 heuristic: HeuristicKind::LmCut,
                 limits: Limits {
-                    max_expansions: Some(200_000),
+                    max_expansions: (!full).then_some(ASTAR_EXPANSIONS),
                     ..Default::default()
                 },
                 ..Default::default()
             },
         );
-        if r.status == SearchStatus::Solved {
-            assert_eq!(r.plan.len(), optimal, "{dom} {prob}");
-            check_plan(&d, &p, &t, &r.plan);
-        }
-        println!(
-            "{dom} {prob}: gbfs {} astar-lmcut {:?} {}",
-            g.plan.len(),
+        assert_eq!(
             r.status,
-            r.plan.len()
+            SearchStatus::Solved,
+            "{dom} {prob}: A* with LM-cut, {} expansions",
+            r.stats.expanded
         );
+        assert_eq!(r.plan.len(), optimal, "{dom} {prob}: A* is not optimal");
+        check_plan(&d, &p, &t, &r.plan);
+        optimal_checked += 1;
     }
+    assert!(
+        optimal_checked >= 59,
+        "{optimal_checked} optimal lengths checked"
+    );
 }

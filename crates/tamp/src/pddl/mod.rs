@@ -8,11 +8,20 @@
 //! of the construct: disjunction, implication, quantifiers, conditional effects, derived
 //! predicates, numeric conditions and effects other than on `total-cost`, durative actions.
 //! All names are lower-cased: PDDL is case-insensitive.
+//!
+//! A `(:requirements ...)` flag outside [`SUPPORTED_REQUIREMENTS`] (`:fluents`, `:adl`,
+//! `:durative-actions`, ...) is rejected with its place, in the domain and in the problem,
+//! because the file says it needs what this planner lacks. Lists nest at most
+//! [`sexpr::MAX_DEPTH`] (256) levels deep, which bounds every recursion over the tree.
+//! Messages repeat at most [`crate::ECHO_LIMIT`] characters of any token.
+//!
+//! The readers take the text itself, so they serve files, tests and fuzz targets alike:
+//! [`parse_domain`], [`parse_problem`], [`parse_plan`] and the tree reader [`sexpr::read`].
 
 mod parser;
 pub mod sexpr;
 
-pub use parser::{parse_domain, parse_plan, parse_problem};
+pub use parser::{SUPPORTED_REQUIREMENTS, parse_domain, parse_plan, parse_problem};
 pub use sexpr::Pos;
 
 /// A name with its declared type(s): `a b - t` or `x - (either t u)`. Untyped names

@@ -3,6 +3,7 @@
 use super::sexpr::{self, Pos, SExpr};
 use super::*;
 use crate::TampError;
+use crate::error::clip;
 
 struct Ctx<'a> {
     file: &'a str,
@@ -141,6 +142,62 @@ fn unsupported_construct(head: &str) -> Option<&'static str> {
     })
 }
 
+/// The requirement flags this planner implements.
+pub const SUPPORTED_REQUIREMENTS: &[&str] = &[
+    ":strips",
+    ":typing",
+    ":negative-preconditions",
+    ":equality",
+    ":action-costs",
+];
+
+/// Checks one flag of `(:requirements ...)`: a supported flag is returned; any other
+/// PDDL flag is [`TampError::Unsupported`] (the domain says it needs what this planner
+/// lacks), and a word that is no PDDL flag is a [`TampError::Parse`] error.
+fn requirement(cx: &Ctx, r: &SExpr) -> Result<String, TampError> {
+    let s = match r.atom() {
+        Some(s) if s.starts_with(':') => s,
+        _ => return Err(cx.expected("a requirement flag such as `:strips`", r)),
+    };
+    if SUPPORTED_REQUIREMENTS.contains(&s) {
+        return Ok(s.to_string());
+    }
+    let what = match s {
+        ":fluents" | ":numeric-fluents" => "numeric fluents",
+        ":object-fluents" => "object fluents",
+        ":adl" => "ADL: disjunction, quantifiers and conditional effects",
+        ":disjunctive-preconditions" => "disjunctive preconditions",
+        ":existential-preconditions" | ":universal-preconditions" | ":quantified-preconditions" => {
+            "quantified preconditions"
+        }
+        ":conditional-effects" => "conditional effects",
+        ":durative-actions" | ":duration-inequalities" | ":continuous-effects" | ":time" => {
+            "temporal planning"
+        }
+        ":derived-predicates" => "derived predicates",
+        ":timed-initial-literals" => "timed initial literals",
+        ":preferences" => "preferences",
+        ":constraints" => "state trajectory constraints",
+        _ => {
+            return Err(cx.err(
+                r.pos(),
+                format!(
+                    "unknown requirement `{}` (supported: {})",
+                    clip(s),
+                    SUPPORTED_REQUIREMENTS.join(" ")
+                ),
+            ));
+        }
+    };
+    Err(cx.unsupported(
+        r.pos(),
+        format!(
+            "the requirement `{s}` ({what}); supported: {}",
+            SUPPORTED_REQUIREMENTS.join(" ")
+        ),
+    ))
+}
+
 /// Parses a domain file's text; `file` is used in messages.
 ///
 /// # Errors
@@ -176,10 +233,7 @@ pub fn parse_domain(text: &str, file: &str) -> Result<Domain, TampError> {
         match key {
             ":requirements" => {
                 for r in rest {
-                    match r.atom() {
-                        Some(s) if s.starts_with(':') => d.requirements.push(s.to_string()),
-                        _ => return Err(cx.expected("a requirement flag such as `:strips`", r)),
-                    }
+                    d.requirements.push(requirement(&cx, r)?);
                 }
             }
             ":types" => {
@@ -271,7 +325,10 @@ pub fn parse_domain(text: &str, file: &str) -> Result<Domain, TampError> {
     let check_types = |tn: &TypedName| -> Result<(), TampError> {
         for t in &tn.types {
             if !declared(t) {
-                return Err(cx.err(tn.pos, format!("undeclared type `{t}` of `{}`", tn.name)));
+                return Err(cx.err(
+                    tn.pos,
+                    format!("undeclared type `{}` of `{}`", clip(t), clip(&tn.name)),
+                ));
             }
         }
         Ok(())
@@ -348,7 +405,10 @@ fn term(
             Some(i) => Ok(Term::Param(i)),
             None => Err(cx.err(
                 e.pos(),
-                format!("unknown variable `?{v}` (not a parameter of this action)"),
+                format!(
+                    "unknown variable `?{}` (not a parameter of this action)",
+                    clip(v)
+                ),
             )),
         };
     }
@@ -360,7 +420,7 @@ fn term(
         } else {
             "constant"
         };
-        return Err(cx.err(e.pos(), format!("unknown {what} `{s}`")));
+        return Err(cx.err(e.pos(), format!("unknown {what} `{}`", clip(s))));
     }
     Ok(Term::Object(s.to_string()))
 }
@@ -381,16 +441,20 @@ fn atom(
         if d.functions.iter().any(|f| f.0 == pred) {
             return Err(cx.unsupported(
                 e.pos(),
-                format!("the function `{pred}` used as a condition (:numeric-fluents)"),
+                format!(
+                    "the function `{}` used as a condition (:numeric-fluents)",
+                    clip(pred)
+                ),
             ));
         }
-        return Err(cx.err(h.pos(), format!("unknown predicate `{pred}`")));
+        return Err(cx.err(h.pos(), format!("unknown predicate `{}`", clip(pred))));
     };
     if decl.params.len() != items.len() - 1 {
         return Err(cx.err(
             e.pos(),
             format!(
-                "predicate `{pred}` takes {} argument(s), found {}",
+                "predicate `{}` takes {} argument(s), found {}",
+                clip(pred),
                 decl.params.len(),
                 items.len() - 1
             ),
@@ -550,7 +614,10 @@ fn cost_expr(cx: &Ctx, e: &SExpr, params: &[TypedName], d: &Domain) -> Result<Co
             }
             Ok(_) => Err(cx.unsupported(
                 *p,
-                format!("the cost `{s}`: only non-negative integer costs are supported"),
+                format!(
+                    "the cost `{}`: only non-negative integer costs are supported",
+                    clip(s)
+                ),
             )),
             Err(_) => Err(cx.expected("a number or a function term `(f ?x ...)`", e)),
         },
@@ -565,13 +632,14 @@ fn cost_expr(cx: &Ctx, e: &SExpr, params: &[TypedName], d: &Domain) -> Result<Co
                         cx.unsupported(*p, "arithmetic in cost expressions (:numeric-fluents)")
                     );
                 }
-                return Err(cx.err(h.pos(), format!("unknown function `{name}`")));
+                return Err(cx.err(h.pos(), format!("unknown function `{}`", clip(name))));
             };
             if f.1 != items.len() - 1 {
                 return Err(cx.err(
                     *p,
                     format!(
-                        "function `{name}` takes {} argument(s), found {}",
+                        "function `{}` takes {} argument(s), found {}",
+                        clip(name),
                         f.1,
                         items.len() - 1
                     ),
@@ -636,12 +704,17 @@ pub fn parse_problem(text: &str, file: &str, domain: &Domain) -> Result<Problem,
                         n.pos(),
                         format!(
                             "the problem is for domain `{}`, but the domain file defines `{}`",
-                            p.domain, domain.name
+                            clip(&p.domain),
+                            clip(&domain.name)
                         ),
                     ));
                 }
             }
-            ":requirements" => {}
+            ":requirements" => {
+                for r in rest {
+                    requirement(&cx, r)?;
+                }
+            }
             ":objects" => {
                 p.objects = cx.typed_list(rest, false)?;
                 for o in &p.objects {
@@ -649,7 +722,11 @@ pub fn parse_problem(text: &str, file: &str, domain: &Domain) -> Result<Problem,
                         if t != "object" && !domain.types.iter().any(|x| &x.name == t) {
                             return Err(cx.err(
                                 o.pos,
-                                format!("undeclared type `{t}` of object `{}`", o.name),
+                                format!(
+                                    "undeclared type `{}` of object `{}`",
+                                    clip(t),
+                                    clip(&o.name)
+                                ),
                             ));
                         }
                     }
@@ -723,13 +800,14 @@ fn init_entry(cx: &Ctx, f: &SExpr, d: &Domain, p: &mut Problem) -> Result<(), Ta
         };
         let name = cx.name(fh, "a function name")?;
         let Some(decl) = d.functions.iter().find(|x| x.0 == name) else {
-            return Err(cx.err(fh.pos(), format!("unknown function `{name}`")));
+            return Err(cx.err(fh.pos(), format!("unknown function `{}`", clip(name))));
         };
         if decl.1 != fl.len() - 1 {
             return Err(cx.err(
                 fterm.pos(),
                 format!(
-                    "function `{name}` takes {} argument(s), found {}",
+                    "function `{}` takes {} argument(s), found {}",
+                    clip(name),
                     decl.1,
                     fl.len() - 1
                 ),
@@ -756,13 +834,14 @@ fn init_entry(cx: &Ctx, f: &SExpr, d: &Domain, p: &mut Problem) -> Result<(), Ta
         return Ok(()); // `(not p)` in init states the closed-world default
     }
     let Some(decl) = d.predicates.iter().find(|x| x.name == head) else {
-        return Err(cx.err(h.pos(), format!("unknown predicate `{head}`")));
+        return Err(cx.err(h.pos(), format!("unknown predicate `{}`", clip(head))));
     };
     if decl.params.len() != items.len() - 1 {
         return Err(cx.err(
             f.pos(),
             format!(
-                "predicate `{head}` takes {} argument(s), found {}",
+                "predicate `{}` takes {} argument(s), found {}",
+                clip(head),
                 decl.params.len(),
                 items.len() - 1
             ),
@@ -784,7 +863,7 @@ fn object_name(cx: &Ctx, e: &SExpr, d: &Domain, p: &Problem) -> Result<String, T
     if d.constants.iter().any(|c| c.name == s) || p.objects.iter().any(|o| o.name == s) {
         Ok(s.to_string())
     } else {
-        Err(cx.err(e.pos(), format!("unknown object `{s}`")))
+        Err(cx.err(e.pos(), format!("unknown object `{}`", clip(s))))
     }
 }
 
@@ -796,11 +875,15 @@ pub fn parse_plan(text: &str, file: &str) -> Result<Vec<PlanStep>, TampError> {
     let cx = Ctx { file };
     let mut steps = Vec::new();
     for (i, raw) in text.lines().enumerate() {
-        let line = raw.split(';').next().unwrap_or("").trim();
+        let code = raw.split(';').next().unwrap_or("");
+        let line = code.trim();
         if line.is_empty() {
             continue;
         }
-        let lineno = i as u32 + 1;
+        let lineno = u32::try_from(i + 1).unwrap_or(u32::MAX);
+        // Columns count from the start of the raw line, leading blanks included.
+        let lead = u32::try_from(code[..code.len() - code.trim_start().len()].chars().count())
+            .unwrap_or(u32::MAX);
         let e = sexpr::read(line, file).map_err(|err| match err {
             TampError::Parse {
                 file,
@@ -810,14 +893,14 @@ pub fn parse_plan(text: &str, file: &str) -> Result<Vec<PlanStep>, TampError> {
             } => TampError::Parse {
                 file,
                 line: lineno,
-                column,
+                column: column.saturating_add(lead),
                 message,
             },
             other => other,
         })?;
         let at = |pos: Pos| Pos {
             line: lineno,
-            column: pos.column,
+            column: pos.column.saturating_add(lead),
         };
         let items = e
             .list()

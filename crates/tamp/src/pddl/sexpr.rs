@@ -1,8 +1,18 @@
 //! The S-expression reader under the PDDL parser: text to a tree of atoms and lists,
 //! each node carrying its line and column. Comments (`;` to the end of the line) are
 //! skipped; atoms are lower-cased, since PDDL is case-insensitive.
+//!
+//! Lists may nest at most [`MAX_DEPTH`] levels. The reader itself is iterative, but the
+//! parser over the tree, its `Drop`, `Clone` and `Debug` recurse, so the limit is what
+//! keeps every walk over a tree (and the stack it needs) bounded.
 
 use crate::TampError;
+use crate::error::clip;
+
+/// The deepest nesting of lists accepted: 256 levels. Real domains need fewer than 10
+/// (an `and` of `not`s of atoms is 3); a file nesting deeper is rejected with the place
+/// of the first `(` beyond the limit.
+pub const MAX_DEPTH: usize = 256;
 
 /// A 1-based position in a file.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -49,9 +59,9 @@ impl SExpr {
     /// A short description for "found ..." messages.
     pub fn describe(&self) -> String {
         match self {
-            SExpr::Atom(s, _) => format!("`{s}`"),
+            SExpr::Atom(s, _) => format!("`{}`", clip(s)),
             SExpr::List(items, _) => match items.first().and_then(|h| h.atom()) {
-                Some(head) => format!("a list `({head} ...)`"),
+                Some(head) => format!("a list `({} ...)`", clip(head)),
                 None => "a list".to_string(),
             },
         }
@@ -59,6 +69,10 @@ impl SExpr {
 }
 
 /// Reads exactly one S-expression from `text` (anything but comments after it is an error).
+///
+/// # Errors
+/// [`TampError::Parse`] naming `file`, line and column: unbalanced parentheses, text after
+/// the expression, or lists nested deeper than [`MAX_DEPTH`].
 pub fn read(text: &str, file: &str) -> Result<SExpr, TampError> {
     let mut reader = Reader {
         chars: text.chars().collect(),
@@ -96,11 +110,12 @@ impl Reader<'_> {
     fn bump(&mut self) -> Option<char> {
         let c = self.peek()?;
         self.at += 1;
+        // Saturating: a position past 4 G lines or columns is only a worse message.
         if c == '\n' {
-            self.pos.line += 1;
+            self.pos.line = self.pos.line.saturating_add(1);
             self.pos.column = 1;
         } else {
-            self.pos.column += 1;
+            self.pos.column = self.pos.column.saturating_add(1);
         }
         Some(c)
     }
@@ -146,6 +161,12 @@ impl Reader<'_> {
                     ));
                 }
                 Some('(') => {
+                    if stack.len() >= MAX_DEPTH {
+                        return Err(self.error(
+                            start,
+                            format!("lists nested more than {MAX_DEPTH} levels deep (the reader's limit)"),
+                        ));
+                    }
                     self.bump();
                     stack.push((Vec::new(), start));
                     continue;
@@ -197,5 +218,19 @@ mod tests {
         assert!(err.starts_with("d.pddl:2:1: expected `)`"), "{err}");
         let err = read("(a))", "d.pddl").unwrap_err().to_string();
         assert!(err.starts_with("d.pddl:1:4:"), "{err}");
+    }
+
+    #[test]
+    fn nesting_is_limited_and_the_limit_itself_is_accepted() {
+        let ok = format!("{}{}", "(".repeat(MAX_DEPTH), ")".repeat(MAX_DEPTH));
+        assert!(read(&ok, "f").is_ok());
+        let deep = format!("\n  {}{}", "(".repeat(20_000), ")".repeat(20_000));
+        let err = read(&deep, "f.pddl").unwrap_err().to_string();
+        // The first `(` beyond the limit stands at column 3 + MAX_DEPTH of line 2.
+        let at = format!(
+            "f.pddl:2:{}: lists nested more than {MAX_DEPTH}",
+            3 + MAX_DEPTH
+        );
+        assert!(err.starts_with(&at), "{err}");
     }
 }
