@@ -14,6 +14,13 @@
 //! start–goal path, its milestones and then its edges are checked; what fails is deleted
 //! and the search is repeated. Checks are spent only on what a candidate path needs.
 //!
+//! # Parallelism
+//! PRM checks the motions from a new milestone to its neighbours in parallel on rayon's
+//! current pool (run `solve` inside `rayon::ThreadPool::install` to choose the threads);
+//! the roadmap, the path and the counts are the same on any number of threads. Sampling
+//! and the nearest-neighbour queries stay sequential. Lazy PRM is sequential (its checks
+//! are few by design).
+//!
 //! # Guarantees
 //! Probabilistically complete. With the k-nearest or fixed-radius rules here, not
 //! asymptotically optimal (PRM* in piano-optimal scales them with n).
@@ -252,6 +259,31 @@ impl<S: StateSpace> Roadmap<S> {
     }
 }
 
+/// Checks the motion from each neighbour `near[i]` (an index into `states`) to `to`, and
+/// returns the verdicts in `near`'s order.
+///
+/// The checks are independent, so they run in parallel on rayon's current pool when it
+/// has more than one thread; the verdicts, the roadmap built from them and the check
+/// counts are the same on any number of threads.
+pub(crate) fn check_motions_from<S: StateSpace>(
+    si: &SpaceInformation<S>,
+    states: &[S::State],
+    near: &[(usize, Real)],
+    to: &S::State,
+) -> Vec<bool> {
+    use rayon::prelude::*;
+    if rayon::current_num_threads() > 1 && near.len() > 1 {
+        near.par_iter()
+            .with_max_len(1)
+            .map(|&(n, _)| si.check_motion(&states[n], to))
+            .collect()
+    } else {
+        near.iter()
+            .map(|&(n, _)| si.check_motion(&states[n], to))
+            .collect()
+    }
+}
+
 /// The multi-query PRM planner.
 pub struct Prm<S: StateSpace> {
     /// The parameters.
@@ -370,9 +402,10 @@ impl<S: StateSpace + 'static> Prm<S> {
     ) -> usize {
         let space = si.space();
         self.roadmap.neighbours(space, &s, &self.params, near);
+        let valid = check_motions_from(si, &self.roadmap.states, near, &s);
         let id = self.add_vertex(space, s);
-        for &(n, d) in near.iter() {
-            if si.check_motion(&self.roadmap.states[n], &self.roadmap.states[id]) {
+        for (&(n, d), ok) in near.iter().zip(valid) {
+            if ok {
                 self.connect(n, id, d);
             }
         }
