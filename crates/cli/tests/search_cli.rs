@@ -188,3 +188,188 @@ fn bug_statuses_and_bounds() {
         }
     }
 }
+
+/// Exit status and stderr of a run.
+fn piano_err(args: &[&str]) -> (i32, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_piano"))
+        .args(args)
+        .current_dir(root())
+        .output()
+        .expect("run piano");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+/// A scratch folder for this test binary's input files.
+fn scratch(name: &str, text: &str) -> String {
+    let dir = std::env::temp_dir().join(format!("piano-search-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p.display().to_string()
+}
+
+#[test]
+fn grid_dstar_lite_reaches_the_goal_on_den312d() {
+    // Issue 11: reported `length none (unreachable)` after 701 expansions; A* finds
+    // 40.556349.
+    let args = [
+        "grid",
+        "fixtures/movingai/den312d.map",
+        "--start",
+        "10,12",
+        "--goal",
+        "41,10",
+        "--json",
+    ];
+    let (code, v) = piano(&[&args[..], &["--algo", "dstar-lite"]].concat());
+    assert_eq!(code, 0);
+    let driven = v["results"][0]["length"].as_f64().expect("reached");
+    let (_, a) = piano(&args);
+    let opt = a["results"][0]["length"].as_f64().unwrap();
+    assert!((opt - 40.556349).abs() < 1e-6);
+    assert!(driven >= opt - 1e-9 && driven < 2.0 * opt, "{driven}");
+    // Knowing the whole map at once, the robot drives the optimum of every scenario.
+    let (code, v) = piano(&[
+        "grid",
+        "fixtures/movingai/den312d.map",
+        "--scen",
+        "fixtures/movingai/den312d.map.scen",
+        "--algo",
+        "dstar-lite",
+        "--sensor",
+        "100",
+        "--json",
+    ]);
+    assert_eq!(code, 0);
+    assert_eq!(v["matches"], 320);
+}
+
+#[test]
+fn grid_flags_outside_their_ranges_are_bad_input() {
+    let map = "fixtures/movingai/den312d.map";
+    let q = ["grid", map, "--start", "10,12", "--goal", "41,10"];
+    let svg = std::env::temp_dir().join(format!("piano-pic-{}.svg", std::process::id()));
+    let svg = svg.display().to_string();
+    let (code, err) = piano_err(&[&q[..], &["--picture", "9999", "--svg", &svg]].concat());
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("--picture 9999 is outside 0..=0"), "{err}");
+    assert!(!Path::new(&svg).exists());
+    let (code, err) = piano_err(&[&q[..], &["--picture", "0"]].concat());
+    assert!(code == 2 && err.contains("--svg"), "{err}");
+    let (code, err) = piano_err(&["grid", map, "--start", "500,12", "--goal", "41,10"]);
+    assert_eq!(code, 2);
+    assert!(
+        err.contains("--start 500,12 is outside the 65 x 81 grid of fixtures/movingai/den312d.map"),
+        "{err}"
+    );
+    let (code, err) = piano_err(&[&q[..], &["--algo", "dstar-lite", "--sensor", "0"]].concat());
+    assert!(code == 2 && err.contains("--sensor 0"), "{err}");
+    let (code, err) = piano_err(&[&q[..], &["--algo", "wastar", "--weight", "0.5"]].concat());
+    assert!(code == 2 && err.contains("--weight 0.5"), "{err}");
+    let long = format!("1,{}", "9".repeat(100_000));
+    let (code, err) = piano_err(&["grid", map, "--start", &long, "--goal", "41,10"]);
+    assert!(
+        code == 2 && err.contains("--start") && err.len() < 300,
+        "{err:.400}"
+    );
+}
+
+#[test]
+fn huge_or_empty_maps_are_rejected_before_allocating() {
+    // Issue 11: a 50-byte .map declaring 100000 x 100000 took 10 GB (also in check).
+    let huge = scratch(
+        "huge.map",
+        "type octile\nheight 100000\nwidth 100000\nmap\n..\n",
+    );
+    let t0 = std::time::Instant::now();
+    let (code, err) = piano_err(&["grid", &huge, "--start", "0,0", "--goal", "1,0"]);
+    assert_eq!(code, 2);
+    assert!(
+        err.contains("huge.map:3:") && err.contains("67108864 cells"),
+        "{err}"
+    );
+    let (code, err) = piano_err(&["check", &huge]);
+    assert_eq!(code, 2, "{err}");
+    assert!(t0.elapsed().as_secs() < 20);
+    // A 0 x 0 map passed `piano check`.
+    let zero = scratch("zero.map", "type octile\nheight 0\nwidth 0\nmap\n");
+    let (code, _) = piano_err(&["check", &zero]);
+    assert_eq!(code, 2);
+    let (code, err) = piano_err(&["grid", &zero, "--start", "0,0", "--goal", "0,0"]);
+    assert!(
+        code == 2 && err.contains("zero.map:2: height \"0\""),
+        "{err}"
+    );
+}
+
+#[test]
+fn visgraph_and_bug_reject_coordinates_outside_the_range() {
+    // Issue 11: a start at 1e308 panicked in visgraph ("finite lengths") and was
+    // "reached after inf" (exit 0) in bug; a goal there panicked in a sort.
+    let square = "[[0, 0], [1, 0], [1, 1], [0, 1]]";
+    for (file, field) in [
+        (
+            scratch(
+                "far_start.json",
+                &format!(r#"{{"obstacles": [{square}], "start": [1e308, 1e308], "goal": [5, 5]}}"#),
+            ),
+            "start x = 1e308",
+        ),
+        (
+            scratch(
+                "far_goal.json",
+                &format!(
+                    r#"{{"obstacles": [{square}], "start": [-1, 2], "goal": [1e308, 1e308]}}"#
+                ),
+            ),
+            "goal x = 1e308",
+        ),
+    ] {
+        for cmd in ["visgraph", "bug"] {
+            let (code, err) = piano_err(&[cmd, &file]);
+            assert_eq!(code, 2, "{cmd} {file}: {err}");
+            assert!(err.contains(field) && !err.contains("panicked"), "{err}");
+            assert!(err.contains(".json"), "names the file: {err}");
+        }
+    }
+}
+
+#[test]
+fn segments_and_tangent_bug_steps_are_bounded() {
+    let (code, err) = piano_err(&[
+        "visgraph",
+        "fixtures/visgraph/disc_boxes.scene.json",
+        "--segments",
+        "0",
+    ]);
+    assert!(
+        code == 2 && err.contains("--segments 0 is outside 3..=1024"),
+        "{err}"
+    );
+    let (code, err) = piano_err(&[
+        "bug",
+        "fixtures/bug/bug_field.scene.json",
+        "--segments",
+        "10000000",
+    ]);
+    assert!(code == 2 && err.contains("--segments 10000000"), "{err}");
+    let t0 = std::time::Instant::now();
+    let (code, err) = piano_err(&[
+        "bug",
+        "fixtures/bug/bug_field.scene.json",
+        "--algo",
+        "tangent",
+        "--step",
+        "1e-9",
+    ]);
+    assert!(
+        code == 2 && err.contains("--step") && err.contains("at least"),
+        "{err}"
+    );
+    assert!(t0.elapsed().as_secs() < 20);
+    let (code, err) = piano_err(&["bug", "fixtures/bug/bug_field.scene.json", "--range=-1"]);
+    assert!(code == 2 && err.contains("--range -1.0"), "{err}");
+}

@@ -29,13 +29,15 @@ pub struct Args {
     /// Follow boundaries with the obstacle on the robot's `right` (default) or `left`.
     #[arg(long, default_value = "right")]
     pub side: String,
-    /// TangentBug's sensor range.
+    /// TangentBug's sensor range, in (0, 10⁶].
     #[arg(long, default_value_t = 2.0)]
     pub range: f64,
-    /// TangentBug's step length.
+    /// TangentBug's step length, in (0, 10⁶] and at least 10⁻⁶ of the run's length
+    /// budget (the error says how small it may be).
     #[arg(long, default_value_t = 0.05)]
     pub step: f64,
-    /// Sides of the polygon that stands for a circle (circular obstacles, disc robots).
+    /// Sides of the polygon that stands for a circle (circular obstacles, disc robots),
+    /// 3 to 1024.
     #[arg(long, default_value_t = 32)]
     pub segments: usize,
     /// Write a picture of the trace.
@@ -55,7 +57,8 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
         "tangent" | "tangentbug" => Algorithm::TangentBug,
         other => {
             return Err(CliError::Input(format!(
-                "piano bug: unknown --algo {other:?} (bug0, bug1, bug2, tangent)"
+                "piano bug: unknown --algo {:?} (bug0, bug1, bug2, tangent)",
+                other.chars().take(60).collect::<String>()
             )));
         }
     };
@@ -64,10 +67,19 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
         "left" => FollowSide::Left,
         other => {
             return Err(CliError::Input(format!(
-                "piano bug: --side must be right or left, got {other:?}"
+                "piano bug: --side must be right or left, got {:?}",
+                other.chars().take(60).collect::<String>()
             )));
         }
     };
+    super::visgraph::check_segments("bug", args.segments)?;
+    for (flag, v) in [("--step", args.step), ("--range", args.range)] {
+        if !(v > 0.0 && v <= piano_bug::MAX_COORD) {
+            return Err(CliError::Input(format!(
+                "piano bug: {flag} {v:?} is outside (0, 1e6]"
+            )));
+        }
+    }
     let file = args.scene.display().to_string();
     let mut input = super::visgraph::load_planar(&args.scene, args.segments)?;
     if let Some(r) = input.disc {
@@ -83,8 +95,20 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
         step: args.step,
         max_length: None,
     };
-    let run = simulate(&world, input.start, input.goal, algorithm, &params)
-        .map_err(|e| CliError::Input(format!("{file}: {e}")))?;
+    let run = simulate(&world, input.start, input.goal, algorithm, &params).map_err(|e| {
+        CliError::Input(match e {
+            // Name the flag the user typed.
+            piano_bug::BugError::BadParameter { name, message } => {
+                let flag = if name == "sensor_range" {
+                    "range"
+                } else {
+                    name
+                };
+                format!("piano bug: --{flag}: {message} ({file})")
+            }
+            e => format!("{file}: {e}"),
+        })
+    })?;
     let d = input.start.distance(input.goal);
     let m = Segment2::new(input.start, input.goal);
     let perimeters: Vec<f64> = world.obstacles().iter().map(|p| p.perimeter()).collect();

@@ -28,6 +28,10 @@ use serde_json::json;
 use std::path::PathBuf;
 use std::time::Instant;
 
+/// The largest `--weight` accepted (beyond it weighted A* is greedy best-first search
+/// in all but name).
+const MAX_WEIGHT: f64 = 1e6;
+
 /// Arguments of `piano grid`.
 #[derive(clap::Args, Debug)]
 pub struct Args {
@@ -37,25 +41,27 @@ pub struct Args {
     #[arg(long)]
     pub scen: Option<PathBuf>,
     /// One query instead of a scenario file: start cell `X,Y`.
-    #[arg(long, value_parser = parse_cell)]
-    pub start: Option<(usize, usize)>,
+    #[arg(long)]
+    pub start: Option<String>,
     /// Goal cell `X,Y` of the single query.
-    #[arg(long, value_parser = parse_cell)]
-    pub goal: Option<(usize, usize)>,
+    #[arg(long)]
+    pub goal: Option<String>,
     /// The search: astar, dijkstra, bfs, jps, jps-plus (JPS with a precomputed jump
     /// table), wastar (weighted A*), dstar-lite.
     #[arg(long, default_value = "astar")]
     pub algo: String,
-    /// Weight of weighted A* (≥ 1).
+    /// Weight of weighted A* (1 to 10⁶).
     #[arg(long, default_value_t = 2.0)]
     pub weight: f64,
     /// 4-connected moves (default: 8-connected without corner cutting, the Moving AI rules).
     #[arg(long)]
     pub four: bool,
-    /// D* Lite: the robot senses cells within this many cells (Chebyshev distance).
+    /// D* Lite: the robot senses cells within this many cells (Chebyshev distance, at
+    /// least 1; a range beyond the map's sides senses the whole map).
     #[arg(long, default_value_t = 2)]
     pub sensor: usize,
-    /// Which scenario (0-based) the picture shows (default: the last).
+    /// Which scenario (0-based, below the number of scenarios) the `--svg` picture shows
+    /// (default: the last).
     #[arg(long)]
     pub picture: Option<usize>,
     /// Write a picture of the expanded cells and the path.
@@ -69,11 +75,22 @@ pub struct Args {
 fn parse_cell(s: &str) -> Result<(usize, usize), String> {
     let (x, y) = s
         .split_once(',')
-        .ok_or_else(|| format!("expected X,Y, got {s:?}"))?;
-    Ok((
-        x.trim().parse().map_err(|_| format!("bad x in {s:?}"))?,
-        y.trim().parse().map_err(|_| format!("bad y in {s:?}"))?,
-    ))
+        .ok_or_else(|| format!("expected X,Y (two whole numbers), got {}", echo(s)))?;
+    let num = |v: &str, what: &str| {
+        v.trim()
+            .parse()
+            .map_err(|_| format!("{what} {} is not a whole number", echo(v.trim())))
+    };
+    Ok((num(x, "x")?, num(y, "y")?))
+}
+
+/// `s` quoted, cut to 60 characters with `…`.
+fn echo(s: &str) -> String {
+    if s.chars().count() <= 60 {
+        format!("{s:?}")
+    } else {
+        format!("{:?}…", s.chars().take(60).collect::<String>())
+    }
 }
 
 /// One query's outcome.
@@ -115,7 +132,14 @@ pub fn check_scen_file(path: &std::path::Path) -> Result<String, CliError> {
 pub fn run(args: Args) -> Result<Outcome, CliError> {
     let input = |e: piano_search::SearchError| CliError::Input(e.to_string());
     let grid = Grid::load_movingai(&args.map).map_err(input)?;
-    let scenarios: Vec<Scenario> = match (&args.scen, args.start, args.goal) {
+    // Parsed here rather than by clap, whose message would repeat a whole long token.
+    let cell = |flag: &str, v: &Option<String>| -> Result<Option<(usize, usize)>, CliError> {
+        v.as_deref()
+            .map(|s| parse_cell(s).map_err(|e| CliError::Input(format!("piano grid: {flag}: {e}"))))
+            .transpose()
+    };
+    let (start, goal) = (cell("--start", &args.start)?, cell("--goal", &args.goal)?);
+    let scenarios: Vec<Scenario> = match (&args.scen, start, goal) {
         (Some(scen), None, None) => {
             let s = load_scenarios(scen).map_err(input)?;
             check_scenarios(&grid, &s, scen).map_err(input)?;
@@ -138,6 +162,52 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
             ));
         }
     };
+    for (flag, cell) in [("--start", start), ("--goal", goal)] {
+        let Some((x, y)) = cell else { continue };
+        if !grid.in_bounds(x, y) {
+            return Err(CliError::Input(format!(
+                "piano grid: {flag} {x},{y} is outside the {} x {} grid of {} (x < {}, y < {})",
+                grid.width(),
+                grid.height(),
+                args.map.display(),
+                grid.width(),
+                grid.height()
+            )));
+        }
+        if !grid.is_free(x, y) {
+            return Err(CliError::Input(format!(
+                "piano grid: {flag} {x},{y} is a blocked cell of {}",
+                args.map.display()
+            )));
+        }
+    }
+    if let Some(p) = args.picture {
+        if args.svg.is_none() {
+            return Err(CliError::Input(
+                "piano grid: --picture chooses the scenario of the --svg picture; give --svg FILE too"
+                    .into(),
+            ));
+        }
+        if p >= scenarios.len() {
+            return Err(CliError::Input(format!(
+                "piano grid: --picture {p} is outside 0..={} (the run has {} scenario{})",
+                scenarios.len().saturating_sub(1),
+                scenarios.len(),
+                if scenarios.len() == 1 { "" } else { "s" }
+            )));
+        }
+    }
+    if args.algo == "dstar-lite" && args.sensor == 0 {
+        return Err(CliError::Input(
+            "piano grid: --sensor 0 is outside 1.. (the robot must sense its neighbours)".into(),
+        ));
+    }
+    if args.algo == "wastar" && !(args.weight >= 1.0 && args.weight <= MAX_WEIGHT) {
+        return Err(CliError::Input(format!(
+            "piano grid: --weight {:?} is outside [1, {MAX_WEIGHT:e}]",
+            args.weight
+        )));
+    }
     let conn = if args.four {
         Connectivity::Four
     } else {
@@ -155,7 +225,8 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
     ];
     if !ALGOS.contains(&algo) {
         return Err(CliError::Input(format!(
-            "piano grid: unknown --algo {algo:?} ({})",
+            "piano grid: unknown --algo {} ({})",
+            echo(algo),
             ALGOS.join(", ")
         )));
     }

@@ -28,7 +28,8 @@ pub struct Args {
     /// Builder: auto (the sweep unless obstacles overlap), sweep, naive.
     #[arg(long, default_value = "auto")]
     pub method: String,
-    /// Sides of the polygon that stands for a circle (disc robots, circular obstacles).
+    /// Sides of the polygon that stands for a circle (disc robots, circular obstacles),
+    /// 3 to 1024.
     #[arg(long, default_value_t = 32)]
     pub segments: usize,
     /// Print one JSON object instead of text.
@@ -57,7 +58,26 @@ pub struct PlanarInput {
     pub notes: Vec<String>,
 }
 
+/// Checks `--segments` against `piano_search::visgraph::SEGMENTS`; `cmd` names the
+/// command in the error.
+pub fn check_segments(cmd: &str, segments: usize) -> Result<(), CliError> {
+    let r = piano_search::visgraph::SEGMENTS;
+    if r.contains(&segments) {
+        Ok(())
+    } else {
+        Err(CliError::Input(format!(
+            "piano {cmd}: --segments {segments} is outside {}..={} (sides of the polygon standing for a circle)",
+            r.start(),
+            r.end()
+        )))
+    }
+}
+
 /// Reads a scene file (R2, point or disc robot) or a visibility-graph JSON file.
+///
+/// Coordinates must lie within ±`piano_search::visgraph::MAX_COORD` (10⁶; checked by
+/// the planners, which name the field); the scene loader checks that a scene's start and
+/// goal lie inside its bounds.
 pub fn load_planar(path: &Path, segments: usize) -> Result<PlanarInput, CliError> {
     let name = path
         .file_name()
@@ -102,13 +122,14 @@ pub fn load_planar(path: &Path, segments: usize) -> Result<PlanarInput, CliError
             }
         }
         let v = |c: &[f64]| Vec2::new(c[0], c[1]);
+        let bounds = Aabb2::new(v(&scene.bounds_min), v(&scene.bounds_max));
         Ok(PlanarInput {
             obstacles,
             start: v(&scene.start),
             goal: v(&scene.goal),
             disc,
             expected: None,
-            bounds: Some(Aabb2::new(v(&scene.bounds_min), v(&scene.bounds_max))),
+            bounds: Some(bounds),
             notes,
         })
     } else {
@@ -179,10 +200,12 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
         "naive" => Method::Naive,
         other => {
             return Err(CliError::Input(format!(
-                "piano visgraph: unknown --method {other:?} (auto, sweep, naive)"
+                "piano visgraph: unknown --method {:?} (auto, sweep, naive)",
+                other.chars().take(60).collect::<String>()
             )));
         }
     };
+    check_segments("visgraph", args.segments)?;
     let mut input = load_planar(&args.scene, args.segments)?;
     let file = args.scene.display().to_string();
     let original = input.obstacles.clone();
@@ -232,7 +255,10 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
                         .expected
                         .map_or(String::new(), |e| format!(" (expected {e})"))
                 );
-                let pts: Vec<String> = path.iter().map(|p| format!("({}, {})", p.x, p.y)).collect();
+                let pts: Vec<String> = path
+                    .iter()
+                    .map(|p| format!("({:?}, {:?})", p.x, p.y))
+                    .collect();
                 println!("path: {}", pts.join(" -> "));
             }
             None => println!("the goal is unreachable"),
