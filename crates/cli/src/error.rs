@@ -28,9 +28,11 @@ impl CliError {
     }
 }
 
-/// Reads a whole file as text, with the path in the error.
+/// Reads a whole file as text, with the path in the error; at most
+/// `piano_collision::MAX_INPUT_BYTES` (256 MiB), so `/dev/zero` or a runaway file is an
+/// error instead of unbounded memory.
 pub fn read_text(path: &std::path::Path) -> Result<String, CliError> {
-    std::fs::read_to_string(path).map_err(|e| CliError::io(path, e))
+    piano_collision::read_input_text(path).map_err(|e| CliError::io(path, e))
 }
 
 /// Writes a whole file, with the path in the error. Every picture, policy and JSON file

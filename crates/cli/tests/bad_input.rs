@@ -417,3 +417,21 @@ fn svg_writer_replaces_a_symlink_instead_of_writing_through_it() {
         &["p.svg"],
     );
 }
+
+#[test]
+fn an_endless_input_is_refused_not_read_forever() {
+    // `piano plan /dev/zero` used to read until memory ran out.
+    refused(&["plan", "/dev/zero"], &["/dev/zero", "256 MiB"]);
+    // A sparse file of 1 GiB is refused by its size, without reading it.
+    let d = scratch("sparse");
+    let big = d.join("big.scene.json");
+    std::fs::File::create(&big)
+        .unwrap()
+        .set_len(1 << 30)
+        .unwrap();
+    refused(
+        &["plan", big.to_str().unwrap()],
+        &["big.scene.json", "256 MiB"],
+    );
+    let _ = std::fs::remove_dir_all(&d);
+}

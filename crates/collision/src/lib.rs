@@ -50,6 +50,47 @@ pub use piano_cspace::validity::{
 pub use world2::{Obstacle2, Shape2, World2, polygon_shape};
 pub use world3::{Obstacle3, Shape3, World3};
 
+/// The largest input file the loaders read (scenes, cfgs, `problems.json`, meshes): 256
+/// MiB. Reading stops there, so a path such as `/dev/zero` or a runaway file is an error
+/// instead of unbounded memory; OMPL.app's largest mesh is a few MB.
+pub const MAX_INPUT_BYTES: u64 = 256 << 20;
+
+/// Reads at most [`MAX_INPUT_BYTES`] of a file; a longer file is an error
+/// (`InvalidData`, naming the limit).
+pub fn read_input(path: &std::path::Path) -> std::io::Result<Vec<u8>> {
+    use std::io::Read as _;
+    let file = std::fs::File::open(path)?;
+    // A regular file says its size up front; devices and pipes are read up to the limit.
+    let too_long = || {
+        std::io::Error::new(
+            std::io::ErrorKind::InvalidData,
+            format!(
+                "longer than {} MiB, the largest input piano reads",
+                MAX_INPUT_BYTES >> 20
+            ),
+        )
+    };
+    if file.metadata()?.len() > MAX_INPUT_BYTES {
+        return Err(too_long());
+    }
+    let mut bytes = Vec::new();
+    file.take(MAX_INPUT_BYTES + 1).read_to_end(&mut bytes)?;
+    if bytes.len() as u64 > MAX_INPUT_BYTES {
+        return Err(too_long());
+    }
+    Ok(bytes)
+}
+
+/// [`read_input`] as UTF-8 text.
+pub fn read_input_text(path: &std::path::Path) -> std::io::Result<String> {
+    String::from_utf8(read_input(path)?).map_err(|_| {
+        std::io::Error::new(
+            std::io::ErrorKind::InvalidData,
+            "stream did not contain valid UTF-8",
+        )
+    })
+}
+
 /// What can go wrong building worlds and robots.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum CollisionError {

@@ -45,7 +45,7 @@ impl TriangleMesh {
     /// Reads a Wavefront `.obj` file (all objects merged; polygons triangulated); see
     /// [`TriangleMesh::parse_obj`] for what is accepted.
     pub fn load_obj(path: &Path) -> Result<Self, CollisionError> {
-        let bytes = std::fs::read(path).map_err(|e| CollisionError::File {
+        let bytes = crate::read_input(path).map_err(|e| CollisionError::File {
             path: path.display().to_string(),
             message: format!("cannot read the OBJ mesh: {e}"),
         })?;

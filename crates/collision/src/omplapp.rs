@@ -222,7 +222,7 @@ fn robot_centre(cfg_path: &Path, name: &str, robot: &str) -> Result<Vec3, CfgErr
                 .into(),
         });
     };
-    let text = std::fs::read_to_string(json_path).map_err(|e| CfgError {
+    let text = crate::read_input_text(json_path).map_err(|e| CfgError {
         file: json_path.display().to_string(),
         line: None,
         message: e.to_string(),
@@ -275,7 +275,7 @@ impl OmplAppProblem {
     /// what is checked.
     pub fn load(path: &Path) -> Result<Self, CfgError> {
         let file = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| CfgError {
+        let text = crate::read_input_text(path).map_err(|e| CfgError {
             file: file.clone(),
             line: None,
             message: format!("cannot read: {e}"),

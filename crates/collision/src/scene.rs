@@ -330,7 +330,7 @@ impl Scene {
     /// Reads a scene file and the meshes it names.
     pub fn load(path: &Path) -> Result<Self, SceneError> {
         let file = path.display().to_string();
-        let text = std::fs::read_to_string(path)
+        let text = crate::read_input_text(path)
             .map_err(|e| SceneError::at(&file, "", format!("cannot read: {e}")))?;
         Self::parse(&text, &file, Some(path.parent().unwrap_or(Path::new("."))))
     }

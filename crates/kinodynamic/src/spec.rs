@@ -434,7 +434,7 @@ pub fn cfg_goal_tolerance(cfg_path: &Path, tolerance: Option<Real>) -> Result<Re
 
 fn read_cfg(cfg_path: &Path) -> Result<CfgFile, KinoError> {
     let file = cfg_path.display().to_string();
-    let text = std::fs::read_to_string(cfg_path)
+    let text = piano_collision::read_input_text(cfg_path)
         .map_err(|e| KinoError::Unsupported(format!("{file}: cannot read: {e}")))?;
     CfgFile::parse(&text, &file).map_err(|e| KinoError::Unsupported(e.to_string()))
 }
