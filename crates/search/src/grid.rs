@@ -123,6 +123,10 @@ pub struct Grid {
 
 impl Grid {
     /// A grid of `width × height` free cells.
+    ///
+    /// It allocates two bytes per cell of the `(width + 2) × (height + 2)` padded grid,
+    /// whatever the sizes: input-driven sizes go through the readers, which cap them
+    /// at [`MAX_CELLS`] and at the input's length.
     pub fn new(width: usize, height: usize) -> Self {
         let pw = width + 2;
         let mut free = vec![false; pw * (height + 2)];

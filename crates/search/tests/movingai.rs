@@ -15,9 +15,9 @@
 //! --ignored`) runs A*, JPS and JPS+ over the benchmark set at
 //! `../shared/benchmarks/movingai` (next to the workspace; `PIANO_MOVINGAI=/path` names
 //! another folder, searched recursively for `*.map.scen`). It fails when the folder is
-//! missing or holds no scenario file. On the 10 maps and 29 275 scenarios of that set it
-//! takes about 150 s of CPU in the dev profile (2.5 min alone, 5 min on a shared
-//! machine), well inside CI's budget, so it checks every scenario.
+//! missing or holds no scenario file. On the 10 maps (about 29 000 scenarios) of that
+//! set it took 151 s of CPU in the dev profile (4 min 56 s of wall time on a loaded
+//! 2-core machine), well inside CI's budget, so it checks every scenario.
 
 use piano_search::grid::{
     Connectivity, Grid, GridSearcher, Heuristic, Scenario, check_scenarios, load_scenarios, octile,

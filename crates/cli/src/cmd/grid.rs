@@ -130,7 +130,15 @@ pub fn check_scen_file(path: &std::path::Path) -> Result<String, CliError> {
 
 /// Runs `piano grid`.
 pub fn run(args: Args) -> Result<Outcome, CliError> {
-    let input = |e: piano_search::SearchError| CliError::Input(e.to_string());
+    // Reader errors name their file and line; any other error is about the map.
+    let input = |e: piano_search::SearchError| {
+        CliError::Input(match e {
+            piano_search::SearchError::Parse { .. } | piano_search::SearchError::Io { .. } => {
+                e.to_string()
+            }
+            e => format!("{}: {e}", args.map.display()),
+        })
+    };
     let grid = Grid::load_movingai(&args.map).map_err(input)?;
     // Parsed here rather than by clap, whose message would repeat a whole long token.
     let cell = |flag: &str, v: &Option<String>| -> Result<Option<(usize, usize)>, CliError> {
