@@ -7,6 +7,7 @@ pub mod geometric;
 pub mod kinodynamic;
 pub mod movingai;
 pub mod omplapp;
+pub mod parallel;
 pub mod pddl;
 pub mod pomdp;
 pub mod scenes;
@@ -43,6 +44,10 @@ pub const SUITES: &[(&str, &str)] = &[
         "classical planning on PDDL domains, piano vs Fast Downward and pyperplan",
     ),
     (
+        "parallel",
+        "deterministic parallelism: 1 vs 2 threads (value iteration, PRM), answers compared, Amdahl prediction",
+    ),
+    (
         "pomdp",
         "POMDP solvers on the standard models: bounds over time, simulated reward, optionally vs SARSOP (--peer DIR)",
     ),
@@ -59,6 +64,7 @@ pub fn run(args: &BenchArgs) -> Result<(), String> {
         "visgraph" => visgraph::run(args),
         "pddl" => pddl::run(args),
         "pomdp" => pomdp::run(args),
+        "parallel" => parallel::run(args),
         other => Err(format!(
             "unknown suite {other:?}; known suites: {}",
             SUITES

@@ -1,0 +1,176 @@
+//! `--suite parallel`: the speed-up of piano's deterministic parallelism, 1 thread against
+//! 2 (and the machine's cores, if more), side by side in one run, with a check that every
+//! run gives the same answer on every thread count.
+//!
+//! Workloads: value iteration on a large random MDP (synchronous sweeps, states in
+//! parallel) and PRM to a first solution on scene fixtures (a milestone's motions checked in
+//! parallel). From each measured speed-up S on p threads the serial fraction
+//! f = (1/S − 1/p) / (1 − 1/p) follows (Amdahl), and with it the predicted speed-up
+//! 1 / (f + (1 − f)/q) at q = 16 and 64 cores; the table prints both.
+
+use crate::BenchArgs;
+use crate::report::{markdown_table, median, write_file};
+use piano_collision::scene::Scene;
+use piano_cspace::problem::PlanningProblem;
+use piano_cspace::{StateSpace, seeded_rng};
+use piano_sampling::{Planner, Prm, PrmParams, Stopwatch, Termination};
+use piano_uncertainty::mdp::{Mdp, Transition, ValueIterationParams, value_iteration};
+use rand::RngExt;
+use std::path::PathBuf;
+
+/// A random MDP: `n` states, 4 actions, 1–5 successors per action.
+fn random_mdp(n: usize, seed: u64) -> Mdp {
+    let mut rng = seeded_rng(seed);
+    let mut transitions = Vec::new();
+    for from in 0..n {
+        for action in 0..4 {
+            let k = rng.random_range(1..=5);
+            let weights: Vec<f64> = (0..k).map(|_| rng.random_range(0.1..1.0)).collect();
+            let total: f64 = weights.iter().sum();
+            for w in weights {
+                transitions.push(Transition {
+                    from,
+                    action,
+                    to: rng.random_range(0..n),
+                    probability: w / total,
+                    reward: rng.random_range(-1.0..1.0),
+                });
+            }
+        }
+    }
+    let states = (0..n).map(|s| format!("s{s}")).collect();
+    let actions = (0..4).map(|a| format!("a{a}")).collect();
+    Mdp::new(states, actions, &transitions, 0.95).expect("a valid random MDP")
+}
+
+fn pool(threads: usize) -> rayon::ThreadPool {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .expect("a thread pool")
+}
+
+/// Times `work` `runs` times on each thread count; returns the median seconds per count
+/// and checks that every run's answer equals the first one's.
+fn measure(
+    threads: &[usize],
+    runs: usize,
+    work: &(dyn Fn(usize) -> String + Sync),
+) -> Result<Vec<f64>, String> {
+    let mut reference: Option<String> = None;
+    let mut medians = Vec::new();
+    for &t in threads {
+        let p = pool(t);
+        let mut times = Vec::new();
+        for run in 0..runs {
+            let watch = Stopwatch::start();
+            let answer = p.install(|| work(run));
+            times.push(watch.elapsed_s());
+            if run == 0 {
+                match &reference {
+                    None => reference = Some(answer),
+                    Some(r) if *r != answer => {
+                        return Err(format!("the answer on {t} threads differs from 1 thread's"));
+                    }
+                    Some(_) => {}
+                }
+            }
+        }
+        medians.push(median(&times).unwrap_or(f64::NAN));
+    }
+    Ok(medians)
+}
+
+fn prm_answer<S: StateSpace + 'static>(problem: &PlanningProblem<S>, seed: u64) -> String {
+    let mut prm = Prm::new(PrmParams::default());
+    let out = prm.solve(
+        problem,
+        &mut Termination::iterations(200_000),
+        &mut seeded_rng(seed),
+    );
+    format!(
+        "{:?} {} {} {:?}",
+        out.status,
+        prm.milestone_count(),
+        prm.edge_count(),
+        out.path.map(|p| problem.si.path_length(&p).to_bits())
+    )
+}
+
+/// Runs the suite.
+pub fn run(args: &BenchArgs) -> Result<(), String> {
+    let cores = std::thread::available_parallelism().map_or(2, |n| n.get());
+    let mut threads = vec![1, 2];
+    if cores > 2 {
+        threads.push(cores);
+    }
+    let runs = args.runs.max(1);
+    let mut rows = Vec::new();
+    let mut row = |name: &str, medians: &[f64]| {
+        let s2 = medians[0] / medians[1];
+        let serial = ((1.0 / s2 - 0.5) / 0.5).clamp(0.0, 1.0);
+        let predict = |q: f64| 1.0 / (serial + (1.0 - serial) / q);
+        let mut cells = vec![name.to_string()];
+        cells.extend(medians.iter().map(|m| format!("{m:.4}")));
+        cells.push(format!("{s2:.2}"));
+        cells.push(format!("{serial:.3}"));
+        cells.push(format!("{:.1}", predict(16.0)));
+        cells.push(format!("{:.1}", predict(64.0)));
+        eprintln!("{}", cells.join("  "));
+        rows.push(cells);
+    };
+
+    let mdp = random_mdp(200_000, args.seed);
+    let params = ValueIterationParams {
+        epsilon: 1e-3,
+        ..ValueIterationParams::default()
+    };
+    let medians = measure(&threads, runs, &|_| {
+        let s = value_iteration(&mdp, &params);
+        format!(
+            "{} {:?}",
+            s.iterations,
+            s.values.iter().map(|v| v.to_bits()).sum::<u64>()
+        )
+    })?;
+    row("value iteration, 200 000 states x 4 actions", &medians);
+
+    let dir = args
+        .data
+        .clone()
+        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../fixtures/scenes"));
+    let load = |name: &str| Scene::load(&dir.join(name)).map_err(|e| e.to_string());
+    let piano = load("piano_movers.scene.json")?
+        .se2_problem()
+        .map_err(|e| e.to_string())?;
+    let medians = measure(&threads, runs, &|run| {
+        prm_answer(&piano, args.seed + run as u64)
+    })?;
+    row("PRM to a first solution, piano_movers (SE(2))", &medians);
+    let window = load("window_se3.scene.json")?
+        .se3_problem()
+        .map_err(|e| e.to_string())?;
+    let medians = measure(&threads, runs, &|run| {
+        prm_answer(&window, args.seed + run as u64)
+    })?;
+    row(
+        "PRM to a first solution, window_se3 (SE(3) meshes)",
+        &medians,
+    );
+
+    let mut header: Vec<String> = vec!["workload".into()];
+    header.extend(threads.iter().map(|t| format!("median s, {t} thr")));
+    header.extend(
+        [
+            "speed-up at 2",
+            "serial fraction",
+            "predicted at 16",
+            "predicted at 64",
+        ]
+        .map(String::from),
+    );
+    let header: Vec<&str> = header.iter().map(String::as_str).collect();
+    let table = markdown_table(&header, &rows);
+    println!("{table}");
+    write_file(&args.out_dir(), "summary.md", &table)
+}
