@@ -289,3 +289,95 @@ fn check_reads_pomdp_and_mdp_files() {
     assert!(out.contains("valid with --repair-rows"), "{out}");
     assert!(out.contains("4 files checked, 0 failed"), "{out}");
 }
+
+#[test]
+fn out_of_range_flags_exit_2_naming_the_flag_and_range() {
+    let tiger = fixture("pomdp", "tiger.95.POMDP");
+    let mdp = fixture("mdp", "two_states.mdp.json");
+    let cases: &[(&[&str], &str, &str)] = &[
+        (&["pomdp", &tiger, "--time=-1"], "--time", "above 0"),
+        (&["pomdp", &tiger, "--time", "0"], "--time", "above 0"),
+        (&["pomdp", &tiger, "--time", "nan"], "--time", "above 0"),
+        (
+            &["pomdp", &tiger, "--iterations", "0"],
+            "--iterations",
+            "at least 1",
+        ),
+        (
+            &["pomdp", &tiger, "--target-gap=-1"],
+            "--target-gap",
+            "at least 0",
+        ),
+        (
+            &["pomdp", &tiger, "--solver", "pomcp", "--exploration", "nan"],
+            "--exploration",
+            "at least 0",
+        ),
+        (
+            &["pomdp", &tiger, "--solver", "pomcp", "--simulations", "0"],
+            "--simulations",
+            "at least 1",
+        ),
+        (&["pomdp", &tiger, "--steps", "0"], "--steps", "at least 1"),
+        (&["mdp", &mdp, "--epsilon", "0"], "--epsilon", "above 0"),
+        (&["mdp", &mdp, "--epsilon=-1"], "--epsilon", "above 0"),
+        (&["mdp", &mdp, "--epsilon", "nan"], "--epsilon", "above 0"),
+    ];
+    for &(args, flag, range) in cases {
+        let (code, out, err) = piano(args);
+        assert_eq!(code, 2, "{args:?}: {out}{err}");
+        assert!(err.contains(flag) && err.contains(range), "{args:?}: {err}");
+    }
+}
+
+#[test]
+fn rewards_whose_bounds_overflow_are_refused_not_reported_as_inf() {
+    let bad = scratch("huge.pomdp");
+    std::fs::write(
+        &bad,
+        "discount: 0.95\nvalues: reward\nstates: 2\nactions: 1\nobservations: 1\nT: 0 identity\nO: 0 : * : 0 1.0\nR: 0 : * : * : * 1e308\n",
+    )
+    .unwrap();
+    let (code, out, err) = piano(&["pomdp", &bad.display().to_string(), "--json"]);
+    assert_eq!(code, 2, "{out}{err}");
+    assert!(
+        out.is_empty() && err.contains("too large to bound"),
+        "{err}"
+    );
+}
+
+#[test]
+fn sarsop_json_has_a_bound_history_and_the_policy_size() {
+    let file = scratch("tiger-history.policy");
+    let f = file.display().to_string();
+    let v = json(&[
+        "pomdp",
+        &fixture("pomdp", "tiger.95.POMDP"),
+        "--iterations",
+        "50",
+        "--save-policy",
+        &f,
+        "--json",
+    ]);
+    let history = v["bound_history"].as_array().unwrap();
+    assert!(history.len() >= 2);
+    let (mut t, mut lo, mut hi) = (0.0, f64::NEG_INFINITY, f64::INFINITY);
+    for h in history {
+        let (ht, hl, hu) = (
+            h[0].as_f64().unwrap(),
+            h[1].as_f64().unwrap(),
+            h[2].as_f64().unwrap(),
+        );
+        // Time runs forward, the bounds only tighten and never cross.
+        assert!(
+            ht >= t && hl >= lo - 1e-12 && hu <= hi + 1e-12 && hl <= hu + 1e-9,
+            "{h}"
+        );
+        (t, lo, hi) = (ht, hl, hu);
+    }
+    assert_eq!(history.last().unwrap()[1], v["lower_bound"]);
+    assert_eq!(
+        v["policy_bytes"].as_u64().unwrap(),
+        std::fs::metadata(&file).unwrap().len()
+    );
+}

@@ -58,6 +58,13 @@ impl Clock {
             None => self.start.elapsed().as_secs_f64(),
         }
     }
+    /// Whether the time limit (if any) has passed; solvers also ask this inside an
+    /// iteration, so that one long iteration cannot overrun the limit.
+    pub fn time_up(&self) -> bool {
+        self.budget
+            .time_limit_s
+            .is_some_and(|t| self.elapsed_s() >= t)
+    }
     /// Whether the budget is used up after `iterations` iterations.
     pub fn expired(&self, iterations: usize) -> bool {
         self.budget.max_iterations.is_some_and(|m| iterations >= m)

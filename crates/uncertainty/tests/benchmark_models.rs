@@ -1,23 +1,30 @@
-//! Opt-in: reads every model of the shared benchmark set. Set `PIANO_POMDP_DATA` to the
-//! folder (for example `../shared/benchmarks/pomdp`); without it the test says so and
-//! passes without checking anything.
+//! Reads every model of the shared benchmark set, `../shared/benchmarks/pomdp` next to
+//! the workspace (or the folder `PIANO_POMDP_DATA` names). Ignored by default; it fails
+//! when the data is missing.
 
 use piano_uncertainty::pomdp::{ModelOptions, read_pomdp_file};
 use std::path::PathBuf;
 
-fn data() -> Option<PathBuf> {
-    match std::env::var_os("PIANO_POMDP_DATA") {
-        Some(p) => Some(PathBuf::from(p)),
-        None => {
-            println!("PIANO_POMDP_DATA is not set: skipping the shared benchmark models");
-            None
-        }
-    }
+fn data() -> PathBuf {
+    let dir = match std::env::var_os("PIANO_POMDP_DATA") {
+        Some(p) => PathBuf::from(p),
+        None => PathBuf::from(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../../shared/benchmarks/pomdp"
+        )),
+    };
+    assert!(
+        dir.is_dir(),
+        "{}: the shared POMDP benchmark set is missing",
+        dir.display()
+    );
+    dir
 }
 
 #[test]
+#[ignore = "needs ../shared/benchmarks/pomdp"]
 fn every_shared_model_reads_with_its_published_size() {
-    let Some(dir) = data() else { return };
+    let dir = data();
     let expect: &[(&str, usize, usize, usize)] = &[
         ("pomdp-org/tiger.95.POMDP", 2, 3, 2),
         ("pomdp-org/4x3.95.POMDP", 11, 4, 6),

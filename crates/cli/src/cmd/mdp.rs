@@ -31,14 +31,14 @@ pub struct Args {
     /// Solver: vi (value iteration), pi (policy iteration), mpi (modified policy iteration), lrtdp.
     #[arg(long, default_value = "vi")]
     pub solver: String,
-    /// Target accuracy ε (vi, mpi: the greedy policy is ε-optimal when γ < 1; lrtdp: residual).
-    #[arg(long, default_value_t = 1e-6)]
+    /// Target accuracy ε, finite and > 0 (vi, mpi: the greedy policy is ε-optimal when γ < 1; lrtdp: residual).
+    #[arg(long, default_value_t = 1e-6, value_parser = super::pomdp::positive)]
     pub epsilon: f64,
-    /// Iteration cap (sweeps, improvement steps or trials).
-    #[arg(long)]
+    /// Iteration cap, at least 1 (sweeps, improvement steps or trials).
+    #[arg(long, value_parser = super::pomdp::at_least_one)]
     pub iterations: Option<usize>,
-    /// mpi: evaluation sweeps per improvement.
-    #[arg(long, default_value_t = 20)]
+    /// mpi: evaluation sweeps per improvement, at least 1.
+    #[arg(long, default_value_t = 20, value_parser = super::pomdp::at_least_one)]
     pub sweeps: usize,
     /// lrtdp: seed of the sampled trials.
     #[arg(long, default_value_t = 1)]

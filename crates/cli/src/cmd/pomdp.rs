@@ -11,7 +11,10 @@
 //! belief (`null` where the solver has none), `time_s` (solver time; for the online
 //! `pomcp`, the time of planning and simulating all episodes), `simulated`
 //! (`mean`, `ci95`, `runs`, `steps`; `null` without `--simulate`), plus `model`,
-//! `iterations`, `converged` and `vectors`. `--policy FILE` skips solving and simulates a
+//! `iterations`, `converged`, `vectors`, `policy_bytes` (the size of the file
+//! `--save-policy` wrote, else `null`) and `bound_history`: `[time_s, lower, upper]`
+//! triples of the solver's progress (`null` for a bound it lacks), at least the first and
+//! the last, so the time to reach a bound is read from one run. `--policy FILE` skips solving and simulates a
 //! saved policy (SARSOP's `.policy` XML); its bound is the value its vectors claim at b₀.
 
 use crate::error::{read_text, write_text};
@@ -34,17 +37,19 @@ pub struct Args {
     /// Solver: qmdp, fib, blind, pbvi, perseus, sarsop or pomcp.
     #[arg(long, default_value = "sarsop")]
     pub solver: String,
-    /// Solver time limit in seconds (POMCP: per decision, on top of --simulations).
-    #[arg(long)]
+    /// Solver time limit in seconds, > 0 (POMCP: per decision, on top of --simulations).
+    /// sarsop checks it inside each trial too and overshoots by at most one backup, one
+    /// 64-point step of its upper-bound pruning and the final pruning of its vectors.
+    #[arg(long, value_parser = positive_seconds)]
     pub time: Option<f64>,
-    /// Iteration cap: trials (sarsop), expansions (pbvi), stages (perseus), sweeps (qmdp, fib, blind).
-    #[arg(long)]
+    /// Iteration cap, at least 1: trials (sarsop), expansions (pbvi), stages (perseus), sweeps (qmdp, fib, blind).
+    #[arg(long, value_parser = at_least_one)]
     pub iterations: Option<usize>,
     /// Simulate the policy for this many episodes (0: no simulation).
     #[arg(long, default_value_t = 0)]
     pub simulate: usize,
-    /// Steps per simulated episode.
-    #[arg(long, default_value_t = 100)]
+    /// Steps per simulated episode, at least 1.
+    #[arg(long, default_value_t = 100, value_parser = at_least_one)]
     pub steps: usize,
     /// Seed of the randomised solvers and of the simulation.
     #[arg(long, default_value_t = 1)]
@@ -64,18 +69,58 @@ pub struct Args {
     /// Rescale rows that do not sum to 1 and make states with empty transition rows terminal.
     #[arg(long)]
     pub repair_rows: bool,
-    /// sarsop: stop when the gap at the initial belief is at most this.
-    #[arg(long, default_value_t = 1e-3)]
+    /// sarsop: stop when the gap at the initial belief is at most this (finite, >= 0).
+    #[arg(long, default_value_t = 1e-3, value_parser = non_negative)]
     pub target_gap: f64,
-    /// pomcp: simulations per decision.
-    #[arg(long, default_value_t = 1000)]
+    /// pomcp: simulations per decision, at least 1.
+    #[arg(long, default_value_t = 1000, value_parser = at_least_one)]
     pub simulations: usize,
-    /// pomcp: UCB exploration constant (default: the reward range).
-    #[arg(long)]
+    /// pomcp: UCB exploration constant, finite and >= 0 (default: the reward range).
+    #[arg(long, value_parser = non_negative)]
     pub exploration: Option<f64>,
     /// pomcp: leaf values from `mdp` (fully observable policy), `blind` or `uniform` rollouts.
     #[arg(long, default_value = "mdp")]
     pub rollout: String,
+}
+
+/// `--time`: a finite number of seconds above 0.
+pub(crate) fn positive_seconds(s: &str) -> Result<f64, String> {
+    match s.trim().parse::<f64>() {
+        Ok(x) if x.is_finite() && x > 0.0 => Ok(x),
+        _ => Err(format!(
+            "`{s}` is not a time limit: give a finite number of seconds above 0"
+        )),
+    }
+}
+
+/// A finite number above 0 (`mdp --epsilon`).
+pub(crate) fn positive(s: &str) -> Result<f64, String> {
+    match s.trim().parse::<f64>() {
+        Ok(x) if x.is_finite() && x > 0.0 => Ok(x),
+        _ => Err(format!(
+            "`{s}` is out of range: give a finite number above 0"
+        )),
+    }
+}
+
+/// A finite number at least 0.
+pub(crate) fn non_negative(s: &str) -> Result<f64, String> {
+    match s.trim().parse::<f64>() {
+        Ok(x) if x.is_finite() && x >= 0.0 => Ok(x),
+        _ => Err(format!(
+            "`{s}` is out of range: give a finite number at least 0"
+        )),
+    }
+}
+
+/// A whole number at least 1.
+pub(crate) fn at_least_one(s: &str) -> Result<usize, String> {
+    match s.trim().parse::<usize>() {
+        Ok(n) if n >= 1 => Ok(n),
+        _ => Err(format!(
+            "`{s}` is out of range: give a whole number at least 1"
+        )),
+    }
 }
 
 fn input(e: piano_uncertainty::UncertaintyError) -> CliError {
@@ -206,7 +251,7 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
                 serde_json::json!({
                     "solver": "pomcp", "model": model_name, "lower_bound": null, "upper_bound": null,
                     "time_s": time_s, "iterations": args.simulations, "converged": null, "vectors": null,
-                    "simulated": estimate_json(&Some(estimate)),
+                    "simulated": estimate_json(&Some(estimate)), "policy_bytes": null, "bound_history": [],
                 })
             );
         } else {
@@ -262,9 +307,14 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
             )
         }
     };
-    if let Some(path) = &args.save_policy {
-        write_text(path, &policy.to_xml(&model_name))?;
-    }
+    let policy_bytes = match &args.save_policy {
+        Some(path) => {
+            let xml = policy.to_xml(&model_name);
+            write_text(path, &xml)?;
+            Some(xml.len())
+        }
+        None => None,
+    };
     let estimate = if args.simulate > 0 {
         let mut c = AlphaController::new(&pomdp, &policy);
         Some(simulate(&pomdp, &mut c, &sim))
@@ -297,6 +347,8 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
                 "solver": solver, "model": model_name, "lower_bound": lower, "upper_bound": upper,
                 "time_s": time_s, "iterations": iterations, "converged": converged,
                 "vectors": policy.vectors.len(), "simulated": estimate_json(&estimate),
+                "policy_bytes": policy_bytes,
+                "bound_history": trace.iter().map(|t| serde_json::json!([t.time_s, t.lower_bound, t.upper_bound])).collect::<Vec<_>>(),
             })
         );
     } else {
@@ -319,6 +371,13 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
                 ""
             }
         );
+        if let (Some(path), Some(bytes)) = (&args.save_policy, policy_bytes) {
+            println!(
+                "policy written to {}: {} vectors, {bytes} bytes",
+                path.display(),
+                policy.vectors.len()
+            );
+        }
         if let Some(e) = &estimate {
             println!(
                 "simulated: mean discounted reward {:.4} ± {:.4} (95%, {} episodes of {} steps)",

@@ -22,8 +22,9 @@
 //! `vectorLength` is the number of states, `action` a 0-based action index; a
 //! `SparseVector` lists only its non-zero entries. `obsValue` is SARSOP's index of the
 //! fully observed part of a factored (MOMDP) model; for a flat `.pomdp` model it is
-//! always 0 and `numObsValue` 1, and piano rejects anything else. piano writes dense
-//! vectors with every digit needed to read the same `f64` back.
+//! always 0 and `numObsValue` 1, and piano rejects anything else. piano writes each value
+//! with the fewest digits that read the same `f64` back, and a vector sparse when at
+//! least half its entries are zero, so a policy read back is the same policy.
 
 use crate::error::{Position, Result, UncertaintyError};
 use crate::pomdp::{Belief, Pomdp};
@@ -85,6 +86,43 @@ impl AlphaPolicy {
         self.vectors[self.best(b).expect("an empty policy has no action").0].action
     }
 
+    /// Removes every vector that another one dominates entry by entry (`α ≤ β`
+    /// everywhere; of equal vectors the first stays). Returns how many went.
+    ///
+    /// # Guarantees
+    /// `V(b)` is unchanged at every belief, and the greedy policy still earns what the
+    /// value function promises: wherever the dropped α would have been used, β is worth
+    /// at least as much and its own plan keeps its promise.
+    ///
+    /// # Complexity
+    /// `O(n²)` pair tests of `O(|S|)` each, most ending at the first entry that differs.
+    pub fn prune_dominated(&mut self) -> usize {
+        let n = self.vectors.len();
+        let mut keep = vec![true; n];
+        // Compare each pair once; `le(a, b)`: a ≤ b everywhere.
+        let le = |a: &[f64], b: &[f64]| a.iter().zip(b).all(|(x, y)| x <= y);
+        for i in 0..n {
+            if !keep[i] {
+                continue;
+            }
+            for j in (i + 1)..n {
+                if !keep[j] {
+                    continue;
+                }
+                let (a, b) = (&self.vectors[i].values, &self.vectors[j].values);
+                if le(b, a) {
+                    keep[j] = false;
+                } else if le(a, b) {
+                    keep[i] = false;
+                    break;
+                }
+            }
+        }
+        let mut k = keep.iter();
+        self.vectors.retain(|_| *k.next().unwrap());
+        n - self.vectors.len()
+    }
+
     /// Checks that the policy fits `pomdp` (vector lengths and action indices).
     ///
     /// # Errors
@@ -130,11 +168,25 @@ impl AlphaPolicy {
             self.vectors.len()
         );
         for v in &self.vectors {
-            let _ = write!(out, "<Vector action=\"{}\" obsValue=\"0\">", v.action);
-            for x in &v.values {
-                let _ = write!(out, "{x:?} ");
+            // Sparse where at least half the entries are zero: an <Entry> costs about
+            // twice a dense value.
+            let zeros = v.values.iter().filter(|x| **x == 0.0).count();
+            if 2 * zeros >= v.values.len() && !v.values.is_empty() {
+                let _ = write!(out, "<SparseVector action=\"{}\" obsValue=\"0\">", v.action);
+                for (i, x) in v.values.iter().enumerate() {
+                    // -0.0 == 0.0, but it is written, so that it reads back bit for bit.
+                    if *x != 0.0 || x.is_sign_negative() {
+                        let _ = write!(out, "<Entry>{i} {x:?}</Entry>");
+                    }
+                }
+                out.push_str("</SparseVector>\n");
+            } else {
+                let _ = write!(out, "<Vector action=\"{}\" obsValue=\"0\">", v.action);
+                for x in &v.values {
+                    let _ = write!(out, "{x:?} ");
+                }
+                out.push_str("</Vector>\n");
             }
-            out.push_str("</Vector>\n");
         }
         out.push_str("</AlphaVector> </Policy>\n");
         out
@@ -423,6 +475,36 @@ mod tests {
         assert_eq!(q.vectors[1].values, vec![0.0, 0.0, 7.5]);
         assert_eq!(q.action(&Belief::point(2)), 0);
         assert_eq!(q.action(&Belief::point(1)), 2);
+    }
+
+    #[test]
+    fn dominated_vectors_go_and_sparse_vectors_read_back_exactly() {
+        let v = |action, values: &[f64]| AlphaVector {
+            action,
+            values: values.to_vec(),
+        };
+        let mut p = AlphaPolicy::new(vec![
+            v(0, &[1.0, 0.0, 0.0, 0.0]),
+            v(1, &[2.0, 0.0, -0.0, 0.5]),
+            v(2, &[0.0, 3.0, 0.0, 0.0]),
+            v(3, &[2.0, 0.0, -0.0, 0.5]),
+        ]);
+        // The first is below the second everywhere, the fourth equals the second.
+        assert_eq!(p.prune_dominated(), 2);
+        assert_eq!(
+            p.vectors.iter().map(|v| v.action).collect::<Vec<_>>(),
+            [1, 2]
+        );
+        let xml = p.to_xml("m");
+        assert!(
+            xml.contains(
+                "<SparseVector action=\"2\" obsValue=\"0\"><Entry>1 3.0</Entry></SparseVector>"
+            ),
+            "{xml}"
+        );
+        let q = AlphaPolicy::from_xml(&xml, "p").unwrap();
+        assert_eq!(q, p);
+        assert!(q.vectors[0].values[2].is_sign_negative());
     }
 
     #[test]

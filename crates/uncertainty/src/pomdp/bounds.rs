@@ -5,7 +5,7 @@
 //! `R_min/(1−γ)` below), so *every* iterate is a valid bound and stopping early loses
 //! tightness, never validity.
 
-use crate::budget::Clock;
+use crate::budget::{Budget, Clock};
 use crate::error::Result;
 use crate::pomdp::solution::require_discount;
 use crate::pomdp::{AlphaPolicy, AlphaVector, Pomdp, PomdpSolution, TracePoint};
@@ -97,6 +97,11 @@ pub(crate) fn trivial_lower(pomdp: &Pomdp) -> f64 {
 /// # References
 /// Littman, Cassandra & Kaelbling, ICML 1995.
 pub fn qmdp_vectors(pomdp: &Pomdp, params: &BoundParams) -> BoundVectors {
+    qmdp_vectors_until(pomdp, params, &Clock::start(Budget::default()))
+}
+
+/// [`qmdp_vectors`], also stopping between sweeps when `clock`'s time is up.
+fn qmdp_vectors_until(pomdp: &Pomdp, params: &BoundParams, clock: &Clock) -> BoundVectors {
     let (ns, na, gamma) = (pomdp.num_states(), pomdp.num_actions(), pomdp.discount());
     let mut v = vec![trivial_upper(pomdp); ns];
     let mut q = vec![vec![0.0; ns]; na];
@@ -122,7 +127,7 @@ pub fn qmdp_vectors(pomdp: &Pomdp, params: &BoundParams) -> BoundVectors {
             change = f64::max(change, (v[s] - best).abs());
             v[s] = best;
         }
-        if change < params.tolerance {
+        if change < params.tolerance || clock.time_up() {
             break;
         }
     }
@@ -146,13 +151,23 @@ pub fn qmdp_vectors(pomdp: &Pomdp, params: &BoundParams) -> BoundVectors {
 /// # References
 /// Hauskrecht, *JAIR* 13 (2000).
 pub fn fib_vectors(pomdp: &Pomdp, params: &BoundParams) -> BoundVectors {
+    fib_vectors_until(pomdp, params, &Clock::start(Budget::default()))
+}
+
+/// [`fib_vectors`], also stopping between sweeps when `clock`'s time is up (every iterate
+/// is a valid bound).
+pub(crate) fn fib_vectors_until(
+    pomdp: &Pomdp,
+    params: &BoundParams,
+    clock: &Clock,
+) -> BoundVectors {
     let (ns, na, no, gamma) = (
         pomdp.num_states(),
         pomdp.num_actions(),
         pomdp.num_observations(),
         pomdp.discount(),
     );
-    let mut alpha = qmdp_vectors(pomdp, params).vectors;
+    let mut alpha = qmdp_vectors_until(pomdp, params, clock).vectors;
     let mut acc = vec![0.0; no.max(1) * na];
     let mut touched: Vec<u32> = Vec::new();
     let mut seen = vec![false; no.max(1)];
@@ -198,7 +213,7 @@ pub fn fib_vectors(pomdp: &Pomdp, params: &BoundParams) -> BoundVectors {
                 }
             }
         }
-        if change < params.tolerance {
+        if change < params.tolerance || clock.time_up() {
             break;
         }
     }
@@ -221,6 +236,15 @@ pub fn fib_vectors(pomdp: &Pomdp, params: &BoundParams) -> BoundVectors {
 /// # References
 /// Hauskrecht, *JAIR* 13 (2000), §5.
 pub fn blind_vectors(pomdp: &Pomdp, params: &BoundParams) -> BoundVectors {
+    blind_vectors_until(pomdp, params, &Clock::start(Budget::default()))
+}
+
+/// [`blind_vectors`], also stopping between sweeps when `clock`'s time is up.
+pub(crate) fn blind_vectors_until(
+    pomdp: &Pomdp,
+    params: &BoundParams,
+    clock: &Clock,
+) -> BoundVectors {
     let (ns, na, gamma) = (pomdp.num_states(), pomdp.num_actions(), pomdp.discount());
     let mut alpha = vec![vec![trivial_lower(pomdp); ns]; na];
     let mut iterations = 0;
@@ -243,7 +267,7 @@ pub fn blind_vectors(pomdp: &Pomdp, params: &BoundParams) -> BoundVectors {
                 }
             }
         }
-        if change < params.tolerance {
+        if change < params.tolerance || clock.time_up() {
             break;
         }
     }

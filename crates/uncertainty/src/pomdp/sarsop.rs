@@ -30,10 +30,31 @@
 //! Both bounds are valid at every moment, so stopping at any time leaves
 //! `V_L(b₀) ≤ V*(b₀) ≤ V_U(b₀)` (up to rounding and observations of probability below
 //! [`MIN_OBSERVATION_PROBABILITY`](crate::pomdp::MIN_OBSERVATION_PROBABILITY)).
+//!
+//! ## What the policy earns
+//!
+//! Each vector is the value of a conditional plan (its action, then the vectors that were
+//! best at the successor beliefs when it was made), so `V_L(b₀)` is what that plan earns.
+//! The returned policy instead acts greedily (the best vector's action at the current
+//! belief); it earns at least `V_L(b₀)` where every vector it uses keeps its promise one
+//! step later, `α·b ≤ R(b,a) + γ Σ_o P(o|b,a) V_L(b_ao)`. Pruning keeps the best vector
+//! of *every* belief of the tree, expanded or not, so this holds exactly at every belief
+//! where a vector was made; pruning only the vectors of expanded beliefs broke it and let
+//! the policy earn 1.3 less than the bound on RockSample(7,8) (issue 21). Beyond the tree
+//! it is not guaranteed; `tests/policy_earns_bound.rs` checks the simulated return
+//! against both bounds on every model.
+//!
+//! ## Time limit
+//!
+//! The limit is checked after every backup of a trial (descending and on the way back),
+//! between the sweeps of the initial bounds and every 64 points of the upper-bound
+//! pruning, so a run overshoots it by at most one backup and one such step, plus the
+//! final pruning of the vectors (one refresh of every belief against the vectors added
+//! since its last look).
 
 use crate::budget::{Budget, Clock};
 use crate::error::Result;
-use crate::pomdp::bounds::{BoundParams, blind_vectors, fib_vectors};
+use crate::pomdp::bounds::{BoundParams, blind_vectors_until, fib_vectors_until};
 use crate::pomdp::solution::require_discount;
 use crate::pomdp::{
     AlphaPolicy, AlphaVector, Belief, BeliefUpdater, Pomdp, PomdpSolution, Successor, TracePoint,
@@ -235,12 +256,13 @@ struct Solver<'p> {
     alphas_after_prune: usize,
     points_after_prune: usize,
     params: SarsopParams,
+    clock: Clock,
 }
 
 impl<'p> Solver<'p> {
-    fn new(pomdp: &'p Pomdp, params: &SarsopParams) -> Self {
-        let blind = blind_vectors(pomdp, &params.init);
-        let fib = fib_vectors(pomdp, &params.init).vectors;
+    fn new(pomdp: &'p Pomdp, params: &SarsopParams, clock: Clock) -> Self {
+        let blind = blind_vectors_until(pomdp, &params.init, &clock);
+        let fib = fib_vectors_until(pomdp, &params.init, &clock).vectors;
         let ns = pomdp.num_states();
         let corner: Vec<f64> = (0..ns)
             .map(|s| fib.iter().map(|v| v[s]).fold(f64::NEG_INFINITY, f64::max))
@@ -280,6 +302,7 @@ impl<'p> Solver<'p> {
             alphas_after_prune: pomdp.num_actions(),
             points_after_prune: 0,
             params: *params,
+            clock,
         };
         s.node(pomdp.initial_belief().clone());
         s
@@ -581,6 +604,9 @@ impl<'p> Solver<'p> {
         loop {
             self.backup(id);
             self.bin_update(id);
+            if self.clock.time_up() {
+                break;
+            }
             let gap = self.gap(id);
             let scale = self.gamma.powi(-(depth as i32));
             if gap <= 0.5 * eps * scale || depth >= self.params.max_depth {
@@ -649,7 +675,11 @@ impl<'p> Solver<'p> {
             target_ub = next_target_ub;
             target_lb = next_target_lb;
         }
+        // On the way back too: a skipped backup loses tightness, never validity.
         while let Some(id) = path.pop() {
+            if self.clock.time_up() {
+                break;
+            }
             self.backup(id);
         }
     }
@@ -663,14 +693,19 @@ impl<'p> Solver<'p> {
         }
     }
 
-    /// Keeps the α-vectors that are the best at some belief the solver has backed up
-    /// (the other nodes look again when next refreshed if their vector goes).
+    /// Keeps the α-vectors that are the best at some belief of the tree — every node,
+    /// also the successors not expanded yet (the other nodes look again when next
+    /// refreshed if their vector goes).
+    ///
+    /// The leaves count because the vectors of their parents were built from the leaves'
+    /// best vectors: dropping those made the greedy policy, on reaching such a belief,
+    /// act on a worse vector than its parent's value assumed, and earn less than the
+    /// reported lower bound (issue 21: RockSample(7,8) 1.3 below it). Keeping every
+    /// node's best makes each node's lower bound non-decreasing, so at every belief
+    /// where a vector was made, `α·b ≤ R(b,a) + γ Σ_o P(o|b,a) V_Γ(b_ao)` holds exactly.
     fn prune_alphas(&mut self) {
         let mut used = vec![false; self.alphas.slots.len()];
         for id in 0..self.nodes.len() as u32 {
-            if id != 0 && self.nodes[id as usize].actions.is_none() {
-                continue;
-            }
             self.refresh(id);
             let a = self.nodes[id as usize].lb_alpha;
             if a != NONE {
@@ -692,7 +727,12 @@ impl<'p> Solver<'p> {
     /// Drops points that the other points dominate at their own belief.
     fn prune_points(&mut self) {
         let live = self.points.live.clone();
-        for &p in &live {
+        for (k, &p) in live.iter().enumerate() {
+            // The check is quadratic in the points: it stops with the time limit (the
+            // kills made so far are each valid on their own).
+            if k % 64 == 0 && self.clock.time_up() {
+                break;
+            }
             let (a, b) = (
                 self.points.start[p as usize],
                 self.points.start[p as usize + 1],
@@ -722,8 +762,9 @@ impl<'p> Solver<'p> {
         self.points_after_prune = self.points.live.len();
     }
 
+    /// The live vectors, without those another one dominates everywhere.
     fn policy(&self) -> AlphaPolicy {
-        AlphaPolicy::new(
+        let mut p = AlphaPolicy::new(
             self.alphas
                 .live
                 .iter()
@@ -735,7 +776,9 @@ impl<'p> Solver<'p> {
                     }
                 })
                 .collect(),
-        )
+        );
+        p.prune_dominated();
+        p
     }
 }
 
@@ -755,8 +798,10 @@ pub struct SarsopStats {
 /// seconds) runs out.
 ///
 /// # Guarantees
-/// `lower_bound ≤ V*(b₀) ≤ upper_bound` whenever it stops; the policy's vectors guarantee
-/// the lower bound. Deterministic (no randomness is used).
+/// `lower_bound ≤ V*(b₀) ≤ upper_bound` whenever it stops; `lower_bound` is the policy's
+/// value `max_α α·b₀`, and every vector keeps its one-step promise at the beliefs of the
+/// tree (see the module documentation for what the greedy policy earns). Deterministic
+/// under an iteration budget (no randomness is used).
 ///
 /// # Complexity
 /// A backup at belief b costs the successor computation once, then per action and
@@ -772,7 +817,7 @@ pub struct SarsopStats {
 pub fn sarsop(pomdp: &Pomdp, params: &SarsopParams) -> Result<(PomdpSolution, SarsopStats)> {
     require_discount(pomdp)?;
     let clock = Clock::start(params.budget);
-    let mut s = Solver::new(pomdp, params);
+    let mut s = Solver::new(pomdp, params, clock.clone());
     let mut trace = vec![TracePoint {
         time_s: clock.elapsed_s(),
         lower_bound: Some(s.nodes[0].lb),
@@ -794,7 +839,9 @@ pub fn sarsop(pomdp: &Pomdp, params: &SarsopParams) -> Result<(PomdpSolution, Sa
         }
         s.trial();
         trials += 1;
-        s.maybe_prune();
+        if !clock.time_up() {
+            s.maybe_prune();
+        }
         let t = clock.elapsed_s();
         if t - last_trace >= params.trace_interval_s {
             last_trace = t;

@@ -41,13 +41,24 @@ pub struct PomdpSolution {
     pub time_s: f64,
 }
 
-/// Refuses models the offline solvers cannot bound: undiscounted ones.
+/// Refuses models the offline solvers cannot bound: undiscounted ones, and ones whose
+/// trivial bounds `R/(1−γ)` overflow to infinity (rewards near `f64::MAX`), which would
+/// otherwise come back as `inf` bounds.
 pub(crate) fn require_discount(pomdp: &Pomdp) -> Result<()> {
-    if pomdp.discount() < 1.0 {
-        Ok(())
-    } else {
-        Err(UncertaintyError::InvalidModel(
+    if pomdp.discount() >= 1.0 {
+        return Err(UncertaintyError::InvalidModel(
             "the offline POMDP solvers need a discount below 1 (their bounds are R/(1−γ)); use POMCP for undiscounted models".into(),
-        ))
+        ));
     }
+    let (lo, hi) = pomdp.reward_range();
+    let scale = lo.abs().max(hi.abs()) / (1.0 - pomdp.discount());
+    // Headroom of 1e6 below f64::MAX: the solvers add and multiply values of that size.
+    if !(scale.is_finite() && scale <= f64::MAX / 1e6) {
+        return Err(UncertaintyError::InvalidModel(format!(
+            "rewards in [{lo:e}, {hi:e}] with discount {} give values up to {scale:e}, too large to bound in floating point (at most {:e})",
+            pomdp.discount(),
+            f64::MAX / 1e6
+        )));
+    }
+    Ok(())
 }
