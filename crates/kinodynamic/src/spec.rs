@@ -21,6 +21,12 @@
 //! `goal_velocity` the extra state (default zero). The scene's `goal_tolerance` must be
 //! positive: a system with differential constraints cannot be steered onto a state
 //! exactly.
+//!
+//! # Limits
+//! Checked here, at load time, so that `piano check` refuses what `piano plan` would:
+//! `1 ≤ duration[0] ≤ duration[1] ≤` [`Propagation::MAX_STEPS`] (10⁶ steps), at most 10⁷
+//! integrator substeps per step and 10⁹ per control; every error names the field
+//! (`system.propagation.duration`, …).
 
 use crate::problem::KinoProblem;
 use crate::propagate::{Integrator, Propagation};
