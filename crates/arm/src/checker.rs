@@ -56,6 +56,7 @@ pub struct RakeCounts {
 /// ```
 pub struct ArmChecker<const N: usize> {
     model: Arc<ArmModel>,
+    space: RealVectorSpace<N>,
     env: Environment,
     lanes: LaneRobot,
     lane_env: LaneEnvironment,
@@ -71,7 +72,8 @@ impl<const N: usize> ArmChecker<N> {
     ///
     /// # Errors
     /// [`ArmError::DofMismatch`] when the robot does not have `N` coordinates;
-    /// [`ArmError::BadField`] when the resolution is not positive and finite.
+    /// [`ArmError::BadField`] when the resolution is not positive and finite;
+    /// [`ArmError::BadLimits`] when a joint's limits cannot bound a joint space.
     pub fn new(
         model: impl Into<Arc<ArmModel>>,
         env: Environment,
@@ -94,10 +96,24 @@ impl<const N: usize> ArmChecker<N> {
                 ),
             });
         }
+        let lo: [f64; N] = std::array::from_fn(|i| model.lower()[i]);
+        let hi: [f64; N] = std::array::from_fn(|i| model.upper()[i]);
+        let space = RealVectorSpace::new(lo, hi).map_err(|_| {
+            let i = (0..N)
+                .find(|&i| RealVectorSpace::new([lo[i]], [hi[i]]).is_err())
+                .unwrap_or(0);
+            ArmError::BadLimits {
+                robot: model.name().to_string(),
+                joint: model.joint_names()[i].clone(),
+                lower: lo[i],
+                upper: hi[i],
+            }
+        })?;
         let lanes = LaneRobot::new(&model);
         let lane_env = LaneEnvironment::new(&env);
         Ok(Self {
             model,
+            space,
             env,
             lanes,
             lane_env,
@@ -134,9 +150,7 @@ impl<const N: usize> ArmChecker<N> {
 
     /// The joint space: the box of joint limits.
     pub fn space(&self) -> RealVectorSpace<N> {
-        let lo: [f64; N] = std::array::from_fn(|i| self.model.lower()[i]);
-        let hi: [f64; N] = std::array::from_fn(|i| self.model.upper()[i]);
-        RealVectorSpace::new(lo, hi).expect("URDF limits are finite and ordered")
+        self.space.clone()
     }
 
     /// The scalar f64 validity of `q` (limits, scene, self-collision).
@@ -168,10 +182,16 @@ impl<const N: usize> ArmChecker<N> {
     /// valid, VAMP's way: the configurations at `t = m / (8n)`, `m = 1 … 8n`, are checked
     /// 8 at a time; the lanes start evenly spread along the motion (lane `l` at
     /// `(l + 1) / 8`, so `b` is in the first block) and step back together by `1/(8n)`
-    /// per round, so a collision anywhere is found early.
+    /// per round, so a collision anywhere is found early. Joint limits are not checked
+    /// (a segment between states within the limits stays within them); a non-finite
+    /// state makes the motion invalid.
     pub fn check_motion_rake(&self, a: &[f64; N], b: &[f64; N]) -> bool {
         self.motions.fetch_add(1, Ordering::Relaxed);
         let d = dist(a, b);
+        if !d.is_finite() {
+            // NaN compares false in every lane test: it must not pass as free.
+            return false;
+        }
         let n = Self::rake_rounds(d, self.resolution);
         let step = 1.0 / (LANES * n) as f64;
         let start: [f32x8; N] = std::array::from_fn(|j| f32x8::splat(a[j] as f32));

@@ -133,6 +133,20 @@ pub enum ArmError {
         /// Joints of the robot.
         found: usize,
     },
+    /// A joint's limits cannot bound a joint space (too large for piano-cspace).
+    #[error(
+        "robot \"{robot}\": joint \"{joint}\" has limits [{lower}, {upper}], which piano-cspace cannot use as bounds"
+    )]
+    BadLimits {
+        /// The robot.
+        robot: String,
+        /// The joint.
+        joint: String,
+        /// Its lower limit.
+        lower: f64,
+        /// Its upper limit.
+        upper: f64,
+    },
     /// A problem file is not valid JSON or does not follow the schema.
     #[error("{file}: field `{path}`: {message}")]
     Json {

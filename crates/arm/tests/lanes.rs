@@ -201,3 +201,14 @@ fn rake_checks_n_blocks_on_a_valid_motion_and_stops_early_on_a_collision() {
     assert!(!blocked.check_motion_rake(&a, &b));
     assert_eq!(blocked.rake_counts().blocks, 1);
 }
+
+#[test]
+fn non_finite_motions_are_invalid() {
+    let c = ArmChecker::<7>::new(fixture_panda(), Environment::default(), 32.0).unwrap();
+    let a = [0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785];
+    let mut b = a;
+    b[3] = f64::NAN;
+    assert!(!c.check_motion_rake(&a, &b));
+    assert!(!c.is_valid_f64(&b));
+    assert!(!c.check_motion_f64(&a, &b, 32.0));
+}
