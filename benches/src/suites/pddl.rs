@@ -23,8 +23,8 @@
 use crate::BenchArgs;
 use crate::report::{csv_field, machine_description, markdown_table, median, progress, write_file};
 use piano_tamp::{
-    HeuristicKind, Limits, SatEncoding, SatParams, SatStatus, SearchAlgorithm, SearchParams,
-    SearchStatus, ground, pddl, satplan, search, validate,
+    HeuristicKind, Limit, Limits, SatEncoding, SatParams, SatStatus, SearchAlgorithm, SearchParams,
+    SearchStatus, TampError, ground_with, pddl, satplan, search, validate,
 };
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
@@ -134,10 +134,22 @@ enum Planner {
     Sat(SatEncoding),
 }
 
+/// The memory budget of one run (grounding, then search or SATPlan), as `piano pddl`'s default.
+const MEMORY_BYTES: usize = 4 << 30;
+
+/// `timeout`, or `memory` when the memory budget ran out.
+fn limit_status(limit: Option<Limit>) -> &'static str {
+    if limit == Some(Limit::Memory) {
+        "memory"
+    } else {
+        "timeout"
+    }
+}
+
 fn planner(config: &str, limit: Duration) -> Result<Planner, String> {
     let limits = Limits {
         time: Some(limit),
-        max_memory_bytes: Some(4 << 30),
+        max_memory_bytes: Some(MEMORY_BYTES),
         clock: Some(cpu_clock),
         ..Default::default()
     };
@@ -186,20 +198,43 @@ fn run_piano(
         problem: prob.into(),
         ..Default::default()
     };
-    let task = pddl::parse_domain(dtext, "domain.pddl")
-        .and_then(|d| pddl::parse_problem(ptext, prob, &d).and_then(|p| ground(&d, &p)))
-        .map_err(|e| format!("{dom}/{prob}: {e}"))?;
+    // Grounding runs within the run's budgets too: a problem too large for them is a row
+    // with status timeout or memory, not a runaway benchmark.
+    let ground_limits = Limits {
+        time: Some(limit),
+        max_memory_bytes: Some(MEMORY_BYTES),
+        clock: Some(cpu_clock),
+        ..Default::default()
+    };
+    let grounded = pddl::parse_domain(dtext, "domain.pddl").and_then(|d| {
+        pddl::parse_problem(ptext, prob, &d).and_then(|p| ground_with(&d, &p, &ground_limits))
+    });
+    let task = match grounded {
+        Ok(t) => t,
+        Err(e) => {
+            row.status = match e {
+                TampError::GroundingTimeLimit { .. } => "timeout".into(),
+                TampError::GroundingMemoryLimit { .. } => "memory".into(),
+                e => return Err(format!("{dom}/{prob}: {e}")),
+            };
+            row.time_s = t0.elapsed().as_secs_f64();
+            row.cpu_s = thread_cpu().map_or(row.time_s, |c| c - c0);
+            return Ok((row, Vec::new()));
+        }
+    };
     let remaining = limit.saturating_sub(Duration::from_secs_f64(
         thread_cpu().map_or(t0.elapsed().as_secs_f64(), |c| c - c0),
     ));
     let (plan, status, expansions) = match planner {
         Planner::Search(mut params) => {
             params.limits.time = Some(remaining);
+            params.limits.max_memory_bytes =
+                Some(MEMORY_BYTES.saturating_sub(task.estimated_bytes()));
             let r = search(&task, &params);
             let status = match r.status {
                 SearchStatus::Solved => "solved",
                 SearchStatus::Unsolvable => "unsolvable",
-                SearchStatus::LimitReached => "timeout",
+                SearchStatus::LimitReached => limit_status(r.limit),
             };
             (r.plan, status, Some(r.stats.expanded))
         }
@@ -212,6 +247,7 @@ fn run_piano(
                     limits: Limits {
                         time: Some(remaining),
                         clock: Some(cpu_clock),
+                        max_memory_bytes: Some(MEMORY_BYTES.saturating_sub(task.estimated_bytes())),
                         ..Default::default()
                     },
                 },
@@ -219,7 +255,7 @@ fn run_piano(
             let status = match r.status {
                 SatStatus::Solved => "solved",
                 SatStatus::NoPlanWithin(_) => "unsolvable",
-                SatStatus::LimitReached => "timeout",
+                SatStatus::LimitReached => limit_status(r.limit),
             };
             (r.plan, status, None)
         }
@@ -328,7 +364,15 @@ pub fn run(args: &BenchArgs) -> Result<(), String> {
     } else {
         args.configs.clone()
     };
-    let limit = Duration::from_secs_f64(args.time_limit);
+    let limit = Duration::try_from_secs_f64(args.time_limit)
+        .ok()
+        .filter(|d| !d.is_zero())
+        .ok_or_else(|| {
+            format!(
+                "--time-limit {}: expected a positive number of seconds",
+                args.time_limit
+            )
+        })?;
     let probs = problems(&data, &args.problems)?;
     if probs.is_empty() {
         return Err(format!("no problems found under {}", data.display()));

@@ -2,15 +2,22 @@
 //!
 //! ```text
 //! piano pddl DOMAIN PROBLEM [--search astar|gbfs|bfs|wastar|sat] [--heuristic hff|hadd|hmax|lmcut|blind]
-//!            [--json] [--dot FILE] [--svg FILE] [--dimacs FILE] [--plan-out FILE] [--validate PLAN]
+//!            [--time-limit S] [--memory-limit MB] [--json] [--dot FILE] [--svg FILE]
+//!            [--dimacs FILE [--horizon K] [--dimacs-max-mb MB]] [--plan-out FILE] [--validate PLAN]
 //! ```
+//!
+//! Budgets: `--time-limit` (seconds, 0 < S ≤ 1 000 000, default none) and `--memory-limit`
+//! (MB, 1 to 1 048 576, default 4096) hold for grounding and for the search or SATPlan
+//! together: the time from the start of the command, the memory as piano-tamp's estimate
+//! of the bytes the ground task and the search (state table, nodes, open list) or the SAT
+//! solver hold. When one runs out, the command says which and where and exits with 1.
 
 use crate::error::{read_text, write_text};
 use crate::{CliError, Outcome};
 use piano_tamp::{
-    HeuristicKind, Limits, SatEncoding, SatParams, SatStatus, SearchAlgorithm, SearchParams,
-    SearchStatus, dimacs, draw, ground, pddl, plan_indices, satplan, search, validate,
-    validate_pddl,
+    HeuristicKind, Limit, Limits, SatEncoding, SatParams, SatStatus, SearchAlgorithm, SearchParams,
+    SearchStatus, TampError, dimacs_limited, draw, ground_with, pddl, plan_indices, satplan,
+    search, validate, validate_pddl,
 };
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
@@ -28,18 +35,21 @@ pub struct Args {
     /// Heuristic: hff, hadd, hmax, lmcut or blind (default: hff for gbfs/wastar, lmcut for astar).
     #[arg(long)]
     pub heuristic: Option<String>,
-    /// Weight of weighted A*.
-    #[arg(long, default_value_t = 5)]
+    /// Weight of weighted A* (1 to 1 000 000).
+    #[arg(long, default_value_t = 5, value_parser = clap::value_parser!(u64).range(1..=1_000_000))]
     pub weight: u64,
     /// SATPlan exclusion axioms: sequential (complete exclusion) or forall (parallel ∀-step).
     #[arg(long, default_value = "sequential")]
     pub sat_encoding: String,
-    /// SATPlan: the largest horizon tried.
-    #[arg(long, default_value_t = 200)]
+    /// SATPlan: the largest horizon tried (0 to 100 000).
+    #[arg(long, default_value_t = 200, value_parser = usize_in(0, MAX_HORIZON))]
     pub max_steps: usize,
-    /// Time limit in seconds.
-    #[arg(long)]
-    pub time_limit: Option<f64>,
+    /// Time limit in seconds for grounding and planning together (0 < S ≤ 1 000 000).
+    #[arg(long, value_parser = seconds)]
+    pub time_limit: Option<Duration>,
+    /// Memory limit in MB (1 MB = 2^20 bytes) for grounding and planning (1 to 1 048 576).
+    #[arg(long, default_value_t = 4096, value_parser = usize_in(1, 1 << 20))]
+    pub memory_limit: usize,
     /// Print one JSON object on stdout.
     #[arg(long)]
     pub json: bool,
@@ -52,15 +62,18 @@ pub struct Args {
     /// Always draw the search space in --svg, also for blocks world.
     #[arg(long)]
     pub svg_search_space: bool,
-    /// How many states the search-space drawings show at most.
-    #[arg(long, default_value_t = 400)]
+    /// How many states the search-space drawings show at most (1 to 100 000).
+    #[arg(long, default_value_t = 400, value_parser = usize_in(1, 100_000))]
     pub max_drawn: usize,
     /// Write the SATPlan CNF as DIMACS (horizon: --horizon, else the plan's length).
     #[arg(long)]
     pub dimacs: Option<PathBuf>,
-    /// Horizon of the CNF written by --dimacs.
-    #[arg(long)]
+    /// Horizon of the CNF written by --dimacs (0 to 100 000).
+    #[arg(long, value_parser = usize_in(0, MAX_HORIZON))]
     pub horizon: Option<usize>,
+    /// The largest DIMACS file --dimacs writes, in MB (1 to 65 536); a larger one is refused.
+    #[arg(long, default_value_t = 256, value_parser = usize_in(1, 1 << 16))]
+    pub dimacs_max_mb: usize,
     /// Write the plan, one action per line, to this file.
     #[arg(long)]
     pub plan_out: Option<PathBuf>,
@@ -69,8 +82,68 @@ pub struct Args {
     pub validate: Option<PathBuf>,
 }
 
-fn input(e: piano_tamp::TampError) -> CliError {
+fn input(e: TampError) -> CliError {
     CliError::Input(e.to_string())
+}
+
+/// The largest horizon `--horizon` and `--max-steps` accept.
+const MAX_HORIZON: usize = 100_000;
+
+/// The largest `--time-limit`, in seconds (about 11.6 days).
+const MAX_SECONDS: f64 = 1e6;
+
+/// Parses `--time-limit`: a number of seconds in (0, 1 000 000].
+fn seconds(text: &str) -> Result<Duration, String> {
+    let range = format!("a number of seconds greater than 0 and at most {MAX_SECONDS:.0}");
+    let s: f64 = text
+        .trim()
+        .parse()
+        .map_err(|_| format!("expected {range}"))?;
+    if !(s > 0.0 && s <= MAX_SECONDS) {
+        return Err(format!("{s} is out of range: expected {range}"));
+    }
+    Duration::try_from_secs_f64(s).map_err(|e| format!("{e}: expected {range}"))
+}
+
+/// A parser for an integer flag in `lo..=hi`, naming the range when the value is outside.
+fn usize_in(lo: usize, hi: usize) -> impl Fn(&str) -> Result<usize, String> + Clone {
+    move |text| {
+        let range = format!("an integer from {lo} to {hi}");
+        let v: usize = text
+            .trim()
+            .parse()
+            .map_err(|_| format!("expected {range}"))?;
+        if v < lo || v > hi {
+            return Err(format!("{v} is out of range: expected {range}"));
+        }
+        Ok(v)
+    }
+}
+
+/// Prints why no plan was looked for (a budget ran out during grounding) and exits with 1.
+fn grounding_stopped(args: &Args, e: &TampError, time_s: f64) -> Outcome {
+    if args.json {
+        println!(
+            "{}",
+            serde_json::json!({
+                "solved": false, "plan": [], "length": 0, "cost": 0, "expansions": 0,
+                "time_s": time_s, "status": e.to_string(), "search": args.search,
+                "phase": "grounding",
+            })
+        );
+    } else {
+        println!("{e}");
+    }
+    Outcome::NotFound
+}
+
+/// `time limit reached`, `memory limit of N MB reached` or `expansion limit reached`.
+fn limit_text(limit: Option<Limit>, memory_mb: usize) -> String {
+    match limit {
+        Some(Limit::Memory) => format!("memory limit of {memory_mb} MB reached"),
+        Some(l) => format!("{} reached", l.describe()),
+        None => "limit reached".to_string(),
+    }
 }
 
 /// Runs `piano pddl`.
@@ -81,7 +154,19 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
     let domain = pddl::parse_domain(&read_text(&args.domain)?, &dfile).map_err(input)?;
     let problem =
         pddl::parse_problem(&read_text(&args.problem)?, &pfile, &domain).map_err(input)?;
-    let task = ground(&domain, &problem).map_err(input)?;
+    let memory_bytes = args.memory_limit << 20;
+    let ground_limits = Limits {
+        time: args.time_limit,
+        max_memory_bytes: Some(memory_bytes),
+        ..Default::default()
+    };
+    let task = match ground_with(&domain, &problem, &ground_limits) {
+        Ok(t) => t,
+        Err(
+            e @ (TampError::GroundingTimeLimit { .. } | TampError::GroundingMemoryLimit { .. }),
+        ) => return Ok(grounding_stopped(&args, &e, t0.elapsed().as_secs_f64())),
+        Err(e) => return Err(input(e)),
+    };
 
     if let Some(plan_file) = &args.validate {
         let steps = pddl::parse_plan(&read_text(plan_file)?, &plan_file.display().to_string())
@@ -114,8 +199,10 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
         };
     }
 
+    // What grounding left of the budgets goes to the search or SATPlan.
     let limits = Limits {
-        time: args.time_limit.map(Duration::from_secs_f64),
+        time: args.time_limit.map(|t| t.saturating_sub(t0.elapsed())),
+        max_memory_bytes: Some(memory_bytes.saturating_sub(task.estimated_bytes())),
         ..Default::default()
     };
     let (plan, status_text, solved, expansions, extra) = if args.search == "sat" {
@@ -139,7 +226,7 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
         let status = match r.status {
             SatStatus::Solved => format!("solved at horizon {}", r.steps),
             SatStatus::NoPlanWithin(k) => format!("no plan within {k} steps"),
-            SatStatus::LimitReached => "time limit reached".to_string(),
+            SatStatus::LimitReached => limit_text(r.limit, args.memory_limit),
         };
         let extra = serde_json::json!({"horizon": r.steps, "variables": r.variables, "clauses": r.clauses, "solve_calls": r.solve_calls});
         (r.plan, status, r.status == SatStatus::Solved, 0u64, extra)
@@ -188,7 +275,7 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
             SearchStatus::Unsolvable => {
                 "no plan: the reachable state space was exhausted".to_string()
             }
-            SearchStatus::LimitReached => "time limit reached".to_string(),
+            SearchStatus::LimitReached => limit_text(r.limit, args.memory_limit),
         };
         let extra = serde_json::json!({"heuristic": if algorithm == SearchAlgorithm::Bfs { "blind" } else { heuristic.name() },
             "generated": r.stats.generated, "evaluated": r.stats.evaluated, "states": r.stats.states});
@@ -221,7 +308,24 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
         } else {
             SatEncoding::Sequential
         };
-        write_text(path, &dimacs(&task, k, encoding))?;
+        let cnf = dimacs_limited(&task, k, encoding, args.dimacs_max_mb << 20).map_err(|e| {
+            CliError::Input(format!(
+                "--dimacs {}: {e} (--dimacs-max-mb)",
+                path.display()
+            ))
+        })?;
+        write_text(path, &cnf)?;
+        // On stderr, so that --json keeps stdout one JSON object.
+        let header = cnf.lines().find(|l| l.starts_with("p cnf ")).unwrap_or("");
+        eprintln!(
+            "wrote {}: DIMACS CNF of the {encoding:?} SATPlan encoding at horizon {k} ({}), {:.1} MB",
+            path.display(),
+            header
+                .trim_start_matches("p cnf ")
+                .replacen(' ', " variables, ", 1)
+                + " clauses",
+            cnf.len() as f64 / (1u64 << 20) as f64
+        );
     }
     let names: Vec<&str> = plan
         .iter()
@@ -319,7 +423,12 @@ pub fn check_pddl_file(path: &std::path::Path) -> Result<String, CliError> {
     })?;
     let d = pddl::parse_domain(&read_text(dpath)?, &dpath.display().to_string()).map_err(input)?;
     let p = pddl::parse_problem(&text, &file, &d).map_err(input)?;
-    let task = ground(&d, &p).map_err(input)?;
+    // `piano check` has no flags for budgets: the default memory limit of `piano pddl`.
+    let limits = Limits {
+        max_memory_bytes: Some(4096 << 20),
+        ..Default::default()
+    };
+    let task = ground_with(&d, &p, &limits).map_err(input)?;
     if !task.goal_reachable {
         return Err(CliError::Input(format!(
             "{file}: the goal is unreachable even in the delete relaxation"
