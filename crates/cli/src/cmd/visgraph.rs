@@ -185,7 +185,18 @@ pub fn load_planar(path: &Path, segments: usize) -> Result<PlanarInput, CliError
             start: point(field("start")?, "start")?,
             goal: point(field("goal")?, "goal")?,
             disc: None,
-            expected: value.get("length").and_then(|l| l.as_f64()),
+            expected: match value.get("length") {
+                None | Some(serde_json::Value::Null) => None,
+                Some(l) => match l.as_f64() {
+                    Some(x) if x.is_finite() && x >= 0.0 => Some(x),
+                    _ => {
+                        return Err(CliError::Input(format!(
+                            "{}: length: expected a non-negative number (the reference length)",
+                            path.display()
+                        )));
+                    }
+                },
+            },
             bounds: None,
             notes: Vec::new(),
         })
@@ -253,7 +264,7 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
                     "shortest path length {len:.9}{}",
                     input
                         .expected
-                        .map_or(String::new(), |e| format!(" (expected {e})"))
+                        .map_or(String::new(), |e| format!(" (expected {e:?})"))
                 );
                 let pts: Vec<String> = path
                     .iter()
