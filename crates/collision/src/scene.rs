@@ -300,7 +300,25 @@ fn positive(file: &str, field: &str, v: Real) -> Result<(), SceneError> {
     }
 }
 
+/// The most vertices one polygon (obstacle or robot) may have. Triangulating and
+/// decomposing a simple polygon takes superlinear time (about 3 s for 10 000 vertices),
+/// so a scene's load time stays bounded; detailed outlines belong in meshes.
+pub const MAX_POLYGON_VERTICES: usize = 10_000;
+
+/// The most polygon vertices a whole scene may have (obstacles and robot together).
+pub const MAX_SCENE_POLYGON_VERTICES: usize = 100_000;
+
 fn polygon_from(file: &str, field: &str, vertices: &[[Real; 2]]) -> Result<Polygon, SceneError> {
+    if vertices.len() > MAX_POLYGON_VERTICES {
+        return Err(SceneError::at(
+            file,
+            field,
+            format!(
+                "{} vertices; a polygon has at most {MAX_POLYGON_VERTICES}",
+                vertices.len()
+            ),
+        ));
+    }
     for (i, v) in vertices.iter().enumerate() {
         finite(file, &format!("{field}[{i}]"), v)?;
     }
@@ -401,6 +419,27 @@ impl Scene {
         };
 
         // Obstacles.
+        let polygon_vertices: usize = doc
+            .obstacles
+            .iter()
+            .map(|o| match o {
+                ObstacleDoc::Polygon { vertices } => vertices.len(),
+                _ => 0,
+            })
+            .chain(match &doc.robot {
+                RobotDoc::Polygon { vertices } => Some(vertices.len()),
+                _ => None,
+            })
+            .sum();
+        if polygon_vertices > MAX_SCENE_POLYGON_VERTICES {
+            return Err(SceneError::at(
+                file,
+                "obstacles",
+                format!(
+                    "{polygon_vertices} polygon vertices in all; a scene has at most {MAX_SCENE_POLYGON_VERTICES}"
+                ),
+            ));
+        }
         let mut shapes2 = Vec::new();
         let mut shapes3 = Vec::new();
         for (i, o) in doc.obstacles.iter().enumerate() {

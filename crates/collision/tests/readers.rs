@@ -418,6 +418,37 @@ fn scene_bounds_beyond_the_limit_are_refused() {
 }
 
 #[test]
+fn scene_polygons_are_capped_so_loading_stays_fast() {
+    // A 100 000-vertex polygon (4 MB of JSON) took minutes to triangulate.
+    let circle = |n: usize| -> String {
+        let v: Vec<String> = (0..n)
+            .map(|i| {
+                let a = i as f64 * std::f64::consts::TAU / n as f64;
+                format!("[{}, {}]", 5.0 + 4.0 * a.cos(), 5.0 + 4.0 * a.sin())
+            })
+            .collect();
+        format!(r#"{{"type": "polygon", "vertices": [{}]}}"#, v.join(", "))
+    };
+    let with = |obstacles: &[String]| {
+        R2.replace(
+            r#""start""#,
+            &format!(r#""obstacles": [{}], "start""#, obstacles.join(", ")),
+        )
+        .replace("[1, 1]", "[0.5, 0.5]")
+    };
+    let e = scene_error(&with(&[circle(10_001)]));
+    assert_eq!(
+        e,
+        "t.scene.json: obstacles[0].vertices: 10001 vertices; a polygon has at most 10000"
+    );
+    let many: Vec<String> = (0..11).map(|_| circle(10_000)).collect();
+    let e = scene_error(&with(&many));
+    assert!(e.contains("110000 polygon vertices in all"), "{e}");
+    // Below the caps a detailed outline still loads.
+    Scene::parse(&with(&[circle(2_000)]), "t.scene.json", None).unwrap();
+}
+
+#[test]
 fn scene_start_outside_the_bounds_is_refused() {
     // It used to be planned and reported as "no solution" (exit 1).
     let e = scene_error(&R2.replace(r#""start": [1, 1]"#, r#""start": [1, 11]"#));
