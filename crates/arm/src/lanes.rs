@@ -336,46 +336,27 @@ impl LaneRobot {
                 .into_iter()
                 .fold(0.0f32, f32::max)
                 + link.bound[3];
-            hit |= self.link_env::<_, ANY>(
-                env.spheres.as_slice(),
-                li,
-                [bx, by, bz],
-                br,
-                reach,
-                s,
-                !hit,
-            );
-            done!();
-            hit |= self.link_env::<_, ANY>(
-                env.cuboids.as_slice(),
-                li,
-                [bx, by, bz],
-                br,
-                reach,
-                s,
-                !hit,
-            );
-            done!();
-            hit |= self.link_env::<_, ANY>(
-                env.capsules.as_slice(),
-                li,
-                [bx, by, bz],
-                br,
-                reach,
-                s,
-                !hit,
-            );
-            done!();
-            hit |= self.link_env::<_, ANY>(
-                env.cylinders.as_slice(),
-                li,
-                [bx, by, bz],
-                br,
-                reach,
-                s,
-                !hit,
-            );
-            done!();
+            macro_rules! kind {
+                ($items:expr) => {
+                    hit |= self.link_env::<_, ANY>(
+                        $items.as_slice(),
+                        li,
+                        [bx, by, bz],
+                        br,
+                        reach,
+                        s,
+                        !hit,
+                    );
+                    done!();
+                };
+            }
+            // Boxes first: the tables, shelves and walls the arm meets most.
+            kind!(env.z_cuboids);
+            kind!(env.cuboids);
+            kind!(env.z_capsules);
+            kind!(env.capsules);
+            kind!(env.spheres);
+            kind!(env.cylinders);
         }
         for &(a, b) in &self.self_pairs {
             let (la, lb) = (&self.links[a], &self.links[b]);
@@ -513,6 +494,56 @@ impl LaneShape for LaneCuboid {
     }
 }
 
+/// A box rotated about z only (almost every MBM box): its local z is the world's, so
+/// two of the nine rotation terms are needed.
+#[derive(Clone, Copy, Debug)]
+struct LaneZCuboid {
+    c: [f32x8; 3],
+    /// The box's local x axis (cos, sin) in the world xy plane.
+    cos: f32x8,
+    sin: f32x8,
+    h: [f32x8; 3],
+}
+
+impl LaneShape for LaneZCuboid {
+    #[inline]
+    fn hits(&self, c: &[f32x8; 3], r: f32x8) -> f32x8 {
+        let (dx, dy, dz) = (c[0] - self.c[0], c[1] - self.c[1], c[2] - self.c[2]);
+        let u = [
+            self.cos.mul_add(dx, self.sin * dy),
+            self.cos.mul_add(dy, -(self.sin * dx)),
+            dz,
+        ];
+        let mut acc = f32x8::ZERO;
+        for (ui, hi) in u.iter().zip(&self.h) {
+            let e = (ui.abs() - *hi).max(f32x8::ZERO);
+            acc = e.mul_add(e, acc);
+        }
+        acc.simd_lt(r * r)
+    }
+}
+
+/// A capsule with a vertical axis (MBM's cans and posts).
+#[derive(Clone, Copy, Debug)]
+struct LaneZCapsule {
+    x: f32x8,
+    y: f32x8,
+    z_low: f32x8,
+    z_high: f32x8,
+    r: f32x8,
+}
+
+impl LaneShape for LaneZCapsule {
+    #[inline]
+    fn hits(&self, c: &[f32x8; 3], r: f32x8) -> f32x8 {
+        let dx = c[0] - self.x;
+        let dy = c[1] - self.y;
+        let dz = c[2] - c[2].max(self.z_low).min(self.z_high);
+        let s = r + self.r;
+        dx.mul_add(dx, dy.mul_add(dy, dz * dz)).simd_lt(s * s)
+    }
+}
+
 #[derive(Clone, Copy, Debug)]
 struct LaneCapsule {
     a: [f32x8; 3],
@@ -568,7 +599,9 @@ impl LaneShape for LaneCylinder {
 pub struct LaneEnvironment {
     spheres: Vec<Near<LaneSphere>>,
     cuboids: Vec<Near<LaneCuboid>>,
+    z_cuboids: Vec<Near<LaneZCuboid>>,
     capsules: Vec<Near<LaneCapsule>>,
+    z_capsules: Vec<Near<LaneZCapsule>>,
     cylinders: Vec<Near<LaneCylinder>>,
 }
 
@@ -615,6 +648,25 @@ impl LaneEnvironment {
                     center,
                     rotation,
                     half_extents,
+                } if rotation.z_axis == glam::DVec3::Z => out.z_cuboids.push(near!(LaneZCuboid {
+                    c: splat3(center),
+                    cos: f32x8::splat(rotation.x_axis.x as f32),
+                    sin: f32x8::splat(rotation.x_axis.y as f32),
+                    h: splat3(half_extents),
+                })),
+                Obstacle::Capsule { a, b, radius } if a.x == b.x && a.y == b.y => {
+                    out.z_capsules.push(near!(LaneZCapsule {
+                        x: f32x8::splat(a.x as f32),
+                        y: f32x8::splat(a.y as f32),
+                        z_low: f32x8::splat(a.z.min(b.z) as f32),
+                        z_high: f32x8::splat(a.z.max(b.z) as f32),
+                        r: f32x8::splat(radius as f32),
+                    }))
+                }
+                Obstacle::Cuboid {
+                    center,
+                    rotation,
+                    half_extents,
                 } => out.cuboids.push(near!(LaneCuboid {
                     c: splat3(center),
                     axes: axes(&rotation),
@@ -646,6 +698,8 @@ impl LaneEnvironment {
         out.spheres.sort_by(|a, b| a.near.total_cmp(&b.near));
         out.cuboids.sort_by(|a, b| a.near.total_cmp(&b.near));
         out.capsules.sort_by(|a, b| a.near.total_cmp(&b.near));
+        out.z_cuboids.sort_by(|a, b| a.near.total_cmp(&b.near));
+        out.z_capsules.sort_by(|a, b| a.near.total_cmp(&b.near));
         out.cylinders.sort_by(|a, b| a.near.total_cmp(&b.near));
         out
     }
