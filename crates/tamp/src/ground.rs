@@ -424,10 +424,12 @@ pub fn ground(domain: &Domain, problem: &Problem) -> Result<Task, TampError> {
 ///
 /// The memory budget bounds an estimate of the bytes the grounder and the finished task
 /// hold: facts, ground actions, their hash indices, the operators' index lists and the
-/// names of facts and operators. The estimate counts element sizes, not the allocator's
-/// spare capacity, so the process's peak may exceed it (see `docs/benchmarks.md` for a
-/// measurement); it is checked each time a fact or an operator is added, and the clock
-/// every 1024 steps of the join, so both limits hold while the task grows.
+/// names of facts and operators. It counts element sizes, not the allocator's spare
+/// capacity, but also the task's names before they are built, so it runs ahead of the
+/// process: grounding a 3 000-block tower (`piano pddl`, dev build) stopped at a 1024 MB
+/// budget with a peak RSS of 584 MB, and at 4096 MB with 2.3 GB. The budget is checked
+/// each time a fact or an operator is added, and the clock every 1024 steps of the join,
+/// so both limits hold while the task grows.
 ///
 /// # Errors
 /// As [`ground()`], and [`TampError::GroundingTimeLimit`] or

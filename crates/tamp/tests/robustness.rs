@@ -172,6 +172,30 @@ fn a_100_kb_token_is_echoed_as_60_characters_and_an_ellipsis() {
 }
 
 #[test]
+fn a_typed_list_cannot_multiply_into_billions_of_type_names() {
+    let n = 20_000;
+    let types: Vec<String> = (0..n).map(|i| format!("t{i}")).collect();
+    let objects: Vec<String> = (0..n).map(|i| format!("o{i}")).collect();
+    let text = format!(
+        "(define (domain x) (:types {} - object)\n (:constants {} - (either {})) (:predicates (p)))",
+        types.join(" "),
+        objects.join(" "),
+        types.join(" ")
+    );
+    let e = parse_domain(&text, "d.pddl").unwrap_err().to_string();
+    assert!(e.starts_with("d.pddl:2:"), "{e}");
+    assert!(e.contains("more than 1048576 `either` alternatives"), "{e}");
+    // A few alternatives for many names are fine.
+    let text = format!(
+        "(define (domain x) (:types a b - object)\n (:constants {} - (either a b)) (:predicates (p)))",
+        objects.join(" ")
+    );
+    let d = parse_domain(&text, "d.pddl").unwrap();
+    assert_eq!(d.constants.len(), n);
+    assert_eq!(d.constants[0].types, ["a", "b"]);
+}
+
+#[test]
 fn grounding_3000_blocks_stops_at_the_memory_limit_and_says_how_far_it_got() {
     let d = domain();
     let p = parse_problem(&blocks_problem(3000), "big.pddl", &d).unwrap();

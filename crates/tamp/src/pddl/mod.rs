@@ -13,7 +13,9 @@
 //! `:durative-actions`, ...) is rejected with its place, in the domain and in the problem,
 //! because the file says it needs what this planner lacks. Lists nest at most
 //! [`sexpr::MAX_DEPTH`] (256) levels deep, which bounds every recursion over the tree.
-//! Messages repeat at most [`crate::ECHO_LIMIT`] characters of any token.
+//! Messages repeat at most [`crate::ECHO_LIMIT`] characters of any token, and the typed
+//! lists of a file give out at most [`MAX_EITHER_ENTRIES`] `either` alternatives, so the
+//! parsed structures stay linear in the size of the text.
 //!
 //! The readers take the text itself, so they serve files, tests and fuzz targets alike:
 //! [`parse_domain`], [`parse_problem`], [`parse_plan`] and the tree reader [`sexpr::read`].
@@ -21,7 +23,9 @@
 mod parser;
 pub mod sexpr;
 
-pub use parser::{SUPPORTED_REQUIREMENTS, parse_domain, parse_plan, parse_problem};
+pub use parser::{
+    MAX_EITHER_ENTRIES, SUPPORTED_REQUIREMENTS, parse_domain, parse_plan, parse_problem,
+};
 pub use sexpr::Pos;
 
 /// A name with its declared type(s): `a b - t` or `x - (either t u)`. Untyped names

@@ -5,8 +5,15 @@ use super::*;
 use crate::TampError;
 use crate::error::clip;
 
+/// The most `(either ...)` alternatives beyond the first that the typed lists of one file
+/// may give out in all: `a1 ... an - (either t1 ... tm)` stores n·m type names, so
+/// without a cap a 1 MB file could ask for 10^10 of them.
+pub const MAX_EITHER_ENTRIES: usize = 1 << 20;
+
 struct Ctx<'a> {
     file: &'a str,
+    /// `(either ...)` alternatives handed out so far (see [`MAX_EITHER_ENTRIES`]).
+    either_entries: std::cell::Cell<usize>,
 }
 
 impl Ctx<'_> {
@@ -75,6 +82,17 @@ impl Ctx<'_> {
                     return Err(self.err(it.pos(), "expected a name before `-`"));
                 }
                 let types = self.type_spec(t)?;
+                let extra = (types.len() - 1).saturating_mul(pending.len());
+                let total = self.either_entries.get().saturating_add(extra);
+                if total > MAX_EITHER_ENTRIES {
+                    return Err(self.err(
+                        t.pos(),
+                        format!(
+                            "typed lists giving more than {MAX_EITHER_ENTRIES} `either` alternatives in all (the reader's limit)"
+                        ),
+                    ));
+                }
+                self.either_entries.set(total);
                 for (name, pos) in pending.drain(..) {
                     out.push(TypedName {
                         name,
@@ -204,7 +222,10 @@ fn requirement(cx: &Ctx, r: &SExpr) -> Result<String, TampError> {
 /// [`TampError::Parse`] for malformed PDDL, [`TampError::Unsupported`] for constructs
 /// beyond STRIPS with typing, negative preconditions, equality and action costs.
 pub fn parse_domain(text: &str, file: &str) -> Result<Domain, TampError> {
-    let cx = Ctx { file };
+    let cx = Ctx {
+        file,
+        either_entries: std::cell::Cell::new(0),
+    };
     let root = sexpr::read(text, file)?;
     let items = cx.list(&root, "`(define (domain NAME) ...)`")?;
     if items.first().and_then(|h| h.atom()) != Some("define") {
@@ -666,7 +687,10 @@ fn cost_expr(cx: &Ctx, e: &SExpr, params: &[TypedName], d: &Domain) -> Result<Co
 /// As [`parse_domain`]; also when the problem names another domain, uses an undeclared
 /// object or predicate, or gives a metric other than `minimize (total-cost)`.
 pub fn parse_problem(text: &str, file: &str, domain: &Domain) -> Result<Problem, TampError> {
-    let cx = Ctx { file };
+    let cx = Ctx {
+        file,
+        either_entries: std::cell::Cell::new(0),
+    };
     let root = sexpr::read(text, file)?;
     let items = cx.list(&root, "`(define (problem NAME) ...)`")?;
     if items.first().and_then(|h| h.atom()) != Some("define") {
@@ -872,7 +896,10 @@ fn object_name(cx: &Ctx, e: &SExpr, d: &Domain, p: &Problem) -> Result<String, T
 /// # Errors
 /// [`TampError::Parse`] naming the line of anything that is not `(name object ...)`.
 pub fn parse_plan(text: &str, file: &str) -> Result<Vec<PlanStep>, TampError> {
-    let cx = Ctx { file };
+    let cx = Ctx {
+        file,
+        either_entries: std::cell::Cell::new(0),
+    };
     let mut steps = Vec::new();
     for (i, raw) in text.lines().enumerate() {
         let code = raw.split(';').next().unwrap_or("");
