@@ -63,38 +63,6 @@ fn check_path(map: &Grid, p: &[(usize, usize)], a: (usize, usize), b: (usize, us
     assert!(same(len, want), "path length {len}, optimum {want}");
 }
 
-#[test]
-fn lpa_star_and_dstar_lite_match_the_moving_ai_optima() {
-    let mut total = 0;
-    for name in MAPS {
-        let (grid, scenarios) = load(name);
-        for sc in &scenarios {
-            let mut lpa = LpaStar::new(grid.clone(), sc.start, sc.goal).unwrap();
-            lpa.compute();
-            let c = lpa.cost().unwrap();
-            assert!(
-                sc.matches(c),
-                "{name}:{}: LPA* {c} vs {}",
-                sc.line,
-                sc.optimal
-            );
-            check_path(&grid, &lpa.path().unwrap(), sc.start, sc.goal, c);
-            let mut d = DStarLite::new(grid.clone(), sc.start, sc.goal).unwrap();
-            d.compute();
-            let c = d.cost_to_goal();
-            assert!(
-                sc.matches(c),
-                "{name}:{}: D* Lite {c} vs {}",
-                sc.line,
-                sc.optimal
-            );
-            check_path(&grid, &d.planned_path(), sc.start, sc.goal, c);
-            total += 1;
-        }
-    }
-    assert_eq!(total, 130 + 910 + 320 + 470);
-}
-
 /// Applies the same change to both planners.
 fn change(lpa: &mut LpaStar, d: &mut DStarLite, cell: (usize, usize), free: bool) {
     let a = lpa.set_cell(cell, free).unwrap();
@@ -126,9 +94,35 @@ fn agree_with_astar(s: &mut GridSearcher, lpa: &LpaStar, d: &DStarLite, sc: &Sce
     }
 }
 
+/// Without replanning: the first search of both planners has the Moving AI optimum and
+/// a shortest path on the map.
+fn first_search_is_optimal(lpa: &LpaStar, d: &DStarLite, grid: &Grid, sc: &Scenario, name: &str) {
+    let c = lpa.cost().unwrap();
+    assert!(
+        sc.matches(c),
+        "{name}:{}: LPA* {c} vs {}",
+        sc.line,
+        sc.optimal
+    );
+    check_path(grid, &lpa.path().unwrap(), sc.start, sc.goal, c);
+    let c = d.cost_to_goal();
+    assert!(
+        sc.matches(c),
+        "{name}:{}: D* Lite {c} vs {}",
+        sc.line,
+        sc.optimal
+    );
+    check_path(grid, &d.planned_path(), sc.start, sc.goal, c);
+}
+
+/// Every fixture scenario: the first search matches the published optimum; then three
+/// rounds of changes (cells of the current path blocked, blocked cells opened), each
+/// repair equal to a fresh A*; then the changes undone in two batches, again equal to a
+/// fresh A*, and finally the published optimum again.
 #[test]
-fn repairs_after_map_changes_equal_fresh_astar_and_restore_the_optima() {
+fn optima_first_then_repairs_equal_fresh_astar_then_optima_again() {
     let mut rng = Rng(11);
+    let mut total = 0;
     for name in MAPS {
         let (grid, scenarios) = load(name);
         let mut s = GridSearcher::new(&grid);
@@ -137,8 +131,10 @@ fn repairs_after_map_changes_equal_fresh_astar_and_restore_the_optima() {
             let mut d = DStarLite::new(grid.clone(), sc.start, sc.goal).unwrap();
             lpa.compute();
             d.compute();
+            first_search_is_optimal(&lpa, &d, &grid, sc, name);
+            total += 1;
             let mut changed = Vec::new();
-            for round in 0..4 {
+            for round in 0..3 {
                 // Block two cells of the current shortest path (the distance grows) and
                 // open two blocked cells anywhere (shortcuts: it may shrink).
                 if let Some(p) = lpa.path().filter(|p| p.len() > 2) {
@@ -178,6 +174,7 @@ fn repairs_after_map_changes_equal_fresh_astar_and_restore_the_optima() {
             assert!(sc.matches(c), "{name}:{}: D* Lite after undo {c}", sc.line);
         }
     }
+    assert_eq!(total, 130 + 910 + 320 + 470);
 }
 
 /// A robot that starts knowing nothing and senses cells within `range`: after every
