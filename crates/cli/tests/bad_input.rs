@@ -290,6 +290,20 @@ fn bounds_too_large_to_sample_are_refused_not_a_panic() {
 }
 
 #[test]
+fn a_resolution_too_fine_to_check_is_refused_not_an_overflow() {
+    let text =
+        std::fs::read_to_string(root().join("fixtures/scenes/piano_movers.scene.json")).unwrap();
+    let mut doc: serde_json::Value = serde_json::from_str(&text).unwrap();
+    doc["resolution"] = serde_json::json!(1e-300);
+    let f = scene_file("resolution", &doc);
+    let f = f.to_str().unwrap();
+    refused(
+        &["plan", f, "--iterations", "100"],
+        &[f, "resolution", "[1e-6, 1]"],
+    );
+}
+
+#[test]
 fn a_start_outside_the_bounds_is_bad_input_not_no_path() {
     let mut doc = maze();
     doc["start"][0] = serde_json::json!(-100.0);

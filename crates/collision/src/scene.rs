@@ -778,7 +778,18 @@ impl Scene {
         let resolution = doc
             .resolution
             .unwrap_or(SpaceInformation::<SE2Space>::DEFAULT_RESOLUTION);
-        positive(file, "resolution", resolution)?;
+        let min_resolution = SpaceInformation::<SE2Space>::MIN_RESOLUTION;
+        if !(min_resolution..=1.0).contains(&resolution) {
+            return Err(SceneError::at(
+                file,
+                "resolution",
+                format!(
+                    "must be a fraction of the space's extent in [{}, 1], got {}",
+                    Num(min_resolution),
+                    Num(resolution)
+                ),
+            ));
+        }
         let goal_tolerance = doc.goal_tolerance.unwrap_or(0.0);
         if !(goal_tolerance >= 0.0 && goal_tolerance.is_finite()) {
             return Err(SceneError::at(
@@ -793,7 +804,16 @@ impl Scene {
             0.5
         };
         let rotation_weight = doc.rotation_weight.unwrap_or(default_weight);
-        positive(file, "rotation_weight", rotation_weight)?;
+        if !(rotation_weight > 0.0 && rotation_weight <= 1e6) {
+            return Err(SceneError::at(
+                file,
+                "rotation_weight",
+                format!(
+                    "must be a number > 0 and <= 1e6, got {}",
+                    Num(rotation_weight)
+                ),
+            ));
+        }
         let name = doc.name.unwrap_or_else(|| {
             Path::new(file)
                 .file_name()

@@ -449,6 +449,22 @@ fn scene_polygons_are_capped_so_loading_stays_fast() {
 }
 
 #[test]
+fn scene_resolution_and_rotation_weight_have_ranges() {
+    // resolution 1e-300 overflowed the segment count of a motion check (a panic in
+    // debug builds, a check that never ends in release).
+    let e = scene_error(&R2.replace(r#""start""#, r#""resolution": 1e-300, "start""#));
+    assert_eq!(
+        e,
+        "t.scene.json: resolution: must be a fraction of the space's extent in [1e-6, 1], got 1e-300"
+    );
+    let e = scene_error(&R2.replace(r#""start""#, r#""rotation_weight": 1e300, "start""#));
+    assert_eq!(
+        e,
+        "t.scene.json: rotation_weight: must be a number > 0 and <= 1e6, got 1e300"
+    );
+}
+
+#[test]
 fn scene_start_outside_the_bounds_is_refused() {
     // It used to be planned and reported as "no solution" (exit 1).
     let e = scene_error(&R2.replace(r#""start": [1, 1]"#, r#""start": [1, 11]"#));

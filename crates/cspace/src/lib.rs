@@ -228,7 +228,8 @@ pub(crate) fn segment_count(distance: Real, step: Real) -> usize {
     if step.is_nan() || step <= 0.0 || !distance.is_finite() {
         return 1;
     }
-    (distance / step).ceil() as usize
+    // Capped so that a state far outside the space cannot overflow the bisection order.
+    (distance / step).ceil().min(1e12) as usize
 }
 
 /// Checks a coordinate slice: right length, all finite.

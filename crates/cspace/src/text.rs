@@ -111,3 +111,26 @@ pub fn cap_tokens(message: &str) -> String {
     }
     out
 }
+
+/// A number with `digits` decimals for reports (`{:.4}`), in scientific notation from
+/// 10⁹ up (a length of 3·10³⁰⁰ is not written out in 301 digits); `-0` is `0`.
+///
+/// ```
+/// use piano_cspace::text::Fixed;
+/// assert_eq!(Fixed(2.5, 4).to_string(), "2.5000");
+/// assert_eq!(Fixed(3e300, 4).to_string(), "3.0000e300");
+/// assert_eq!(Fixed(-0.0, 4).to_string(), "0.0000");
+/// ```
+#[derive(Clone, Copy, Debug)]
+pub struct Fixed(pub Real, pub usize);
+
+impl fmt::Display for Fixed {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let (x, p) = (self.0 + 0.0, self.1);
+        if !x.is_finite() || x.abs() < 1e9 {
+            write!(f, "{x:.p$}")
+        } else {
+            write!(f, "{x:.p$e}")
+        }
+    }
+}

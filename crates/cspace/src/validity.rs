@@ -113,14 +113,21 @@ impl<S: StateSpace> SpaceInformation<S> {
         Self::with_resolution(space, checker, Self::DEFAULT_RESOLUTION)
     }
 
+    /// The finest motion resolution: a motion across the whole space is cut into at most
+    /// a million segments. A finer one (1e-300 was accepted) made one motion check run
+    /// practically forever and overflowed the segment count.
+    pub const MIN_RESOLUTION: Real = 1e-6;
+
     /// The space with this checker, checking motions every `resolution × maximum extent`.
+    /// A resolution below [`Self::MIN_RESOLUTION`] is raised to it; one that is not a
+    /// positive number means the default (loaders reject both with an error first).
     pub fn with_resolution(
         space: S,
         checker: Arc<dyn StateValidityChecker<S::State>>,
         resolution: Real,
     ) -> Self {
         let resolution = if resolution.is_finite() && resolution > 0.0 {
-            resolution
+            resolution.max(Self::MIN_RESOLUTION)
         } else {
             Self::DEFAULT_RESOLUTION
         };

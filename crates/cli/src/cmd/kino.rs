@@ -14,7 +14,7 @@ use crate::{CliError, Outcome};
 use piano_cli::draw::{DiscView, GOAL, PATH, PolygonView, START, SceneView, TREES, TopView};
 use piano_collision::omplapp::OmplAppProblem;
 use piano_collision::scene::{Robot, Scene};
-use piano_cspace::text::{Num, nums};
+use piano_cspace::text::{Fixed, Num, nums};
 use piano_cspace::{Real, RealVectorSpace, SE2Space, Se2, StateSpace, seeded_rng};
 use piano_geom::svg::{Style, Svg};
 use piano_geom::{Aabb2, Vec2};
@@ -348,7 +348,7 @@ fn run<Sys: ControlSystem>(
     } else {
         match traj {
             Some(t) => println!(
-                "{name}: {} by {} in {:.3} s: {} controls, duration {:.3}, ends {:.4} from the goal (tolerance {}); replay {} ({} collision checks, {} tree states, seed {})",
+                "{name}: {} by {} in {:.3} s: {} controls, duration {}, ends {} from the goal (tolerance {}); replay {} ({} collision checks, {} tree states, seed {})",
                 if solved {
                     "solved"
                 } else {
@@ -357,9 +357,9 @@ fn run<Sys: ControlSystem>(
                 planner.name(),
                 time_s,
                 t.segments.len(),
-                t.duration(step),
-                outcome.goal_distance,
-                problem.goal_tolerance,
+                Fixed(t.duration(step), 3),
+                Fixed(outcome.goal_distance, 4),
+                Num(problem.goal_tolerance),
                 if replayed.as_ref().is_some_and(|r| r.is_valid()) {
                     "valid"
                 } else {

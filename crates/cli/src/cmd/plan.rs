@@ -7,7 +7,7 @@ use piano_cli::planners::{PlannerSetup, make_planner_with, ompl_name};
 use piano_collision::omplapp::{OmplAppProblem, OmplSpace};
 use piano_collision::scene::{MAX_JOINTS, Robot, Scene, SpaceKind, Workspace};
 use piano_cspace::problem::PlanningProblem;
-use piano_cspace::text::{Num, nums, quoted};
+use piano_cspace::text::{Fixed, Num, nums, quoted};
 use piano_cspace::{Real, StateSpace, seeded_rng};
 use piano_geom::Aabb2;
 use piano_sampling::{PlannerStatus, Termination};
@@ -437,12 +437,12 @@ fn run_planner<S: StateSpace + 'static>(
     } else {
         match (&outcome.path, outcome.status) {
             (Some(p), PlannerStatus::ExactSolution) => println!(
-                "{}: solved by {} in {:.3} s: {} states, length {:.4} ({} collision checks, {} graph states, seed {})",
+                "{}: solved by {} in {:.3} s: {} states, length {} ({} collision checks, {} graph states, seed {})",
                 scene.name,
                 planner.name(),
                 time_s,
                 p.len(),
-                length.unwrap_or(0.0),
+                Fixed(length.unwrap_or(0.0), 4),
                 counts.state_checks,
                 outcome.stats.graph_states,
                 args.seed
@@ -460,18 +460,19 @@ fn run_planner<S: StateSpace + 'static>(
         }
     }
     if let (Some(l), false) = (simplified_length, args.json) {
-        println!("simplified: length {l:.4}");
+        println!("simplified: length {}", Fixed(l, 4));
     }
     if !args.json && !progress.is_empty() {
         print!(
-            "best cost {:.4} after {} improvements",
-            best_cost.unwrap_or(Real::INFINITY),
+            "best cost {} after {} improvements",
+            Fixed(best_cost.unwrap_or(Real::INFINITY), 4),
             progress.len()
         );
         match (optimum, gap) {
             (Some((lower, _)), Some(g)) => println!(
-                " (certified optimum {lower:.4}, gap at most {:.2}%)",
-                100.0 * g
+                " (certified optimum {}, gap at most {}%)",
+                Fixed(lower, 4),
+                Fixed(100.0 * g, 2)
             ),
             _ => println!(),
         }
@@ -483,7 +484,7 @@ fn run_planner<S: StateSpace + 'static>(
             scene.name,
             planner.name(),
             if solved {
-                format!("path length {:.3}", length.unwrap_or(0.0))
+                format!("path length {}", Fixed(length.unwrap_or(0.0), 3))
             } else {
                 format!("no solution: {}", status_text(outcome.status))
             },
