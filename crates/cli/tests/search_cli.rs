@@ -373,3 +373,20 @@ fn segments_and_tangent_bug_steps_are_bounded() {
     let (code, err) = piano_err(&["bug", "fixtures/bug/bug_field.scene.json", "--range=-1"]);
     assert!(code == 2 && err.contains("--range -1.0"), "{err}");
 }
+
+#[test]
+fn a_start_outside_the_scene_bounds_is_bad_input() {
+    let text = std::fs::read_to_string(root().join("fixtures/bug/bug_field.scene.json")).unwrap();
+    let v: Value = serde_json::from_str(&text).unwrap();
+    let mut v = v;
+    v["start"] = serde_json::json!([500.0, 1.0]);
+    let file = scratch("outside.scene.json", &v.to_string());
+    for cmd in ["visgraph", "bug"] {
+        let (code, err) = piano_err(&[cmd, &file]);
+        assert_eq!(code, 2, "{cmd}: {err}");
+        assert!(
+            err.contains("outside.scene.json") && err.contains("start"),
+            "{err}"
+        );
+    }
+}
