@@ -196,6 +196,30 @@ fn a_typed_list_cannot_multiply_into_billions_of_type_names() {
 }
 
 #[test]
+fn repeated_sections_add_up_and_a_predicate_declared_twice_is_an_error() {
+    // Two `:objects` sections (as a mutation may make): both sets of names stay usable.
+    let d = domain();
+    let p = SUSSMAN.replacen("(:objects a b c)", "(:objects a b) (:objects c)", 1);
+    assert_ne!(p, SUSSMAN);
+    let p = parse_problem(&p, "p.pddl", &d).unwrap();
+    let t = ground(&d, &p).unwrap();
+    let r = search(
+        &t,
+        &SearchParams {
+            algorithm: SearchAlgorithm::Bfs,
+            ..Default::default()
+        },
+    );
+    assert_eq!(r.plan.len(), 6, "the Sussman anomaly as before");
+    let text = "(define (domain x) (:predicates (p ?x))\n (:predicates (p)))";
+    let e = parse_domain(text, "d.pddl").unwrap_err().to_string();
+    assert!(
+        e.starts_with("d.pddl:2:16: predicate `p` declared twice"),
+        "{e}"
+    );
+}
+
+#[test]
 fn grounding_3000_blocks_stops_at_the_memory_limit_and_says_how_far_it_got() {
     let d = domain();
     let p = parse_problem(&blocks_problem(3000), "big.pddl", &d).unwrap();

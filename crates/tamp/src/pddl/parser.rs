@@ -5,6 +5,10 @@ use super::*;
 use crate::TampError;
 use crate::error::clip;
 
+/// The object and constant names a problem may use, hashed: problems with 10^5 objects
+/// must not cost a scan of the list per argument.
+type Names = std::collections::HashSet<String>;
+
 /// The most `(either ...)` alternatives beyond the first that the typed lists of one file
 /// may give out in all: `a1 ... an - (either t1 ... tm)` stores n·m type names, so
 /// without a cap a 1 MB file could ask for 10^10 of them.
@@ -258,9 +262,11 @@ pub fn parse_domain(text: &str, file: &str) -> Result<Domain, TampError> {
                 }
             }
             ":types" => {
-                d.types = cx.typed_list(rest, false)?;
+                // A repeated section adds to the first: nothing parsed so far may lose
+                // the names it refers to.
+                d.types.extend(cx.typed_list(rest, false)?);
             }
-            ":constants" => d.constants = cx.typed_list(rest, false)?,
+            ":constants" => d.constants.extend(cx.typed_list(rest, false)?),
             ":predicates" => {
                 for p in rest {
                     let pl = cx.list(p, "a predicate declaration `(name ?x ...)`")?;
@@ -269,6 +275,12 @@ pub fn parse_domain(text: &str, file: &str) -> Result<Domain, TampError> {
                     };
                     let name = cx.name(n, "a predicate name")?.to_string();
                     let params = cx.typed_list(&pl[1..], true)?;
+                    if d.predicates.iter().any(|q| q.name == name) {
+                        return Err(cx.err(
+                            n.pos(),
+                            format!("predicate `{}` declared twice", clip(&name)),
+                        ));
+                    }
                     d.predicates.push(Predicate { name, params });
                 }
             }
@@ -416,7 +428,7 @@ fn term(
     e: &SExpr,
     params: &[TypedName],
     d: &Domain,
-    objects: Option<&[TypedName]>,
+    objects: Option<&Names>,
 ) -> Result<Term, TampError> {
     let s = e
         .atom()
@@ -433,8 +445,7 @@ fn term(
             )),
         };
     }
-    let known = d.constants.iter().any(|c| c.name == s)
-        || objects.is_some_and(|os| os.iter().any(|o| o.name == s));
+    let known = d.constants.iter().any(|c| c.name == s) || objects.is_some_and(|os| os.contains(s));
     if !known {
         let what = if objects.is_some() {
             "object or constant"
@@ -451,7 +462,7 @@ fn atom(
     e: &SExpr,
     params: &[TypedName],
     d: &Domain,
-    objects: Option<&[TypedName]>,
+    objects: Option<&Names>,
 ) -> Result<Atom, TampError> {
     let items = cx.list(e, "an atom `(predicate ...)`")?;
     let Some(h) = items.first() else {
@@ -498,7 +509,7 @@ fn condition_in(
     e: &SExpr,
     params: &[TypedName],
     d: &Domain,
-    objects: Option<&[TypedName]>,
+    objects: Option<&Names>,
     out: &mut Vec<Literal>,
 ) -> Result<(), TampError> {
     let items = cx.list(e, "a condition")?;
@@ -554,7 +565,7 @@ fn equality(
     e: &SExpr,
     params: &[TypedName],
     d: &Domain,
-    objects: Option<&[TypedName]>,
+    objects: Option<&Names>,
     positive: bool,
 ) -> Result<Literal, TampError> {
     let items = e.list().unwrap_or(&[]);
@@ -713,6 +724,7 @@ pub fn parse_problem(text: &str, file: &str, domain: &Domain) -> Result<Problem,
         minimize_total_cost: false,
     };
     let mut goal_seen = false;
+    let mut names: Names = domain.constants.iter().map(|c| c.name.clone()).collect();
     for section in &items[2..] {
         let parts = cx.list(section, "a problem section such as `(:init ...)`")?;
         let key = parts.first().and_then(|k| k.atom()).unwrap_or("");
@@ -740,7 +752,9 @@ pub fn parse_problem(text: &str, file: &str, domain: &Domain) -> Result<Problem,
                 }
             }
             ":objects" => {
-                p.objects = cx.typed_list(rest, false)?;
+                let objects = cx.typed_list(rest, false)?;
+                names.extend(objects.iter().map(|o| o.name.clone()));
+                p.objects.extend(objects);
                 for o in &p.objects {
                     for t in &o.types {
                         if t != "object" && !domain.types.iter().any(|x| &x.name == t) {
@@ -758,15 +772,14 @@ pub fn parse_problem(text: &str, file: &str, domain: &Domain) -> Result<Problem,
             }
             ":init" => {
                 for f in rest {
-                    init_entry(&cx, f, domain, &mut p)?;
+                    init_entry(&cx, f, domain, &names, &mut p)?;
                 }
             }
             ":goal" => {
                 let [g] = rest else {
                     return Err(cx.err(section.pos(), "expected one condition in `(:goal ...)`"));
                 };
-                let objects = p.objects.clone();
-                condition_in(&cx, g, &[], domain, Some(&objects), &mut p.goal)?;
+                condition_in(&cx, g, &[], domain, Some(&names), &mut p.goal)?;
                 goal_seen = true;
             }
             ":metric" => {
@@ -802,7 +815,13 @@ pub fn parse_problem(text: &str, file: &str, domain: &Domain) -> Result<Problem,
     Ok(p)
 }
 
-fn init_entry(cx: &Ctx, f: &SExpr, d: &Domain, p: &mut Problem) -> Result<(), TampError> {
+fn init_entry(
+    cx: &Ctx,
+    f: &SExpr,
+    d: &Domain,
+    names: &Names,
+    p: &mut Problem,
+) -> Result<(), TampError> {
     let items = cx.list(f, "an initial atom `(predicate object ...)`")?;
     let Some(h) = items.first() else {
         return Err(cx.expected("an initial atom", f));
@@ -849,7 +868,7 @@ fn init_entry(cx: &Ctx, f: &SExpr, d: &Domain, p: &mut Problem) -> Result<(), Ta
         }
         let args = fl[1..]
             .iter()
-            .map(|x| object_name(cx, x, d, p))
+            .map(|x| object_name(cx, x, names))
             .collect::<Result<_, _>>()?;
         p.function_values.push((name.to_string(), args, v as u64));
         return Ok(());
@@ -873,7 +892,7 @@ fn init_entry(cx: &Ctx, f: &SExpr, d: &Domain, p: &mut Problem) -> Result<(), Ta
     }
     let args = items[1..]
         .iter()
-        .map(|x| object_name(cx, x, d, p))
+        .map(|x| object_name(cx, x, names))
         .collect::<Result<_, _>>()?;
     p.init.push(GroundAtom {
         predicate: head.to_string(),
@@ -882,9 +901,9 @@ fn init_entry(cx: &Ctx, f: &SExpr, d: &Domain, p: &mut Problem) -> Result<(), Ta
     Ok(())
 }
 
-fn object_name(cx: &Ctx, e: &SExpr, d: &Domain, p: &Problem) -> Result<String, TampError> {
+fn object_name(cx: &Ctx, e: &SExpr, names: &Names) -> Result<String, TampError> {
     let s = cx.name(e, "an object name")?;
-    if d.constants.iter().any(|c| c.name == s) || p.objects.iter().any(|o| o.name == s) {
+    if names.contains(s) {
         Ok(s.to_string())
     } else {
         Err(cx.err(e.pos(), format!("unknown object `{}`", clip(s))))
