@@ -381,3 +381,16 @@ fn sarsop_json_has_a_bound_history_and_the_policy_size() {
         std::fs::metadata(&file).unwrap().len()
     );
 }
+
+#[test]
+fn mdp_rewards_that_overflow_the_values_exit_2() {
+    let bad = scratch("huge.mdp.json");
+    std::fs::write(
+        &bad,
+        r#"{"discount": 0.99, "states": ["a"], "actions": ["x"], "transitions": [{"from": "a", "action": "x", "to": "a", "probability": 1.0, "reward": 1e308}]}"#,
+    )
+    .unwrap();
+    let (code, out, err) = piano(&["mdp", &bad.display().to_string(), "--json"]);
+    assert_eq!(code, 2, "{out}{err}");
+    assert!(err.contains("overflow"), "{err}");
+}

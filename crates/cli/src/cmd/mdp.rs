@@ -134,6 +134,17 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
         }
     };
     let time_s = t0.elapsed().as_secs_f64();
+    // Rewards near f64::MAX overflow the values: refuse rather than print `inf`.
+    let overflow = solution.values.iter().any(|v| v.is_infinite())
+        || !solution.residual.is_finite()
+        || solution.value_error_bound.is_some_and(|b| !b.is_finite())
+        || solution.policy_loss_bound.is_some_and(|b| !b.is_finite());
+    if overflow {
+        return Err(CliError::Input(format!(
+            "{}: the values overflow to infinity (rewards too large for floating point); scale the rewards down",
+            args.model.display()
+        )));
+    }
     if let Some(path) = &args.svg {
         let MdpModel::Grid(grid, gm) = &model else {
             return Err(CliError::Input(format!(

@@ -162,6 +162,16 @@ pub fn parse_mdp_json(text: &str, file: &str) -> Result<MdpModel> {
     };
     let si = index(&f.states, "states")?;
     let ai = index(&f.actions, "actions")?;
+    // The model stores a row per (state, action): refuse before allocating them.
+    let rows = f.states.len().checked_mul(f.actions.len());
+    if rows.is_none_or(|r| r > crate::pomdp::MAX_ROWS) {
+        return Err(invalid(format!(
+            "{} states × {} actions are more rows than the reader's limit of {}",
+            f.states.len(),
+            f.actions.len(),
+            crate::pomdp::MAX_ROWS
+        )));
+    }
     let mut transitions = Vec::with_capacity(f.transitions.len());
     for (i, t) in f.transitions.iter().enumerate() {
         let look = |m: &HashMap<String, usize>, name: &str, field: &str, what: &str| {
@@ -199,7 +209,22 @@ pub fn read_mdp_file(path: impl AsRef<std::path::Path>) -> Result<MdpModel> {
     parse_mdp(&text, &name)
 }
 
+/// [`read_mdp_file`] on raw bytes (gzip unpacked as for files): the entry point for
+/// fuzzing.
+///
+/// # Errors
+/// Not UTF-8, a corrupt or oversized gzip stream, or as [`parse_mdp`].
+pub fn parse_mdp_bytes(bytes: &[u8], file: &str) -> Result<MdpModel> {
+    let text = crate::pomdp::cassandra::decode_text(bytes, file)?;
+    parse_mdp(&text, file)
+}
+
 /// [`read_mdp_file`] on text already in memory.
+///
+/// # Limits
+/// JSON: at most [`MAX_ROWS`](crate::pomdp::MAX_ROWS) `(state, action)` pairs; every
+/// other allocation is proportional to the text (states, actions and transitions are
+/// listed). Cassandra's format: the limits of [`parse_pomdp`].
 ///
 /// # Errors
 /// As [`read_mdp_file`].

@@ -8,7 +8,7 @@ mod model;
 mod policy_iteration;
 mod value_iteration;
 
-pub use format::{MdpModel, parse_mdp, parse_mdp_json, read_mdp_file};
+pub use format::{MdpModel, parse_mdp, parse_mdp_bytes, parse_mdp_json, read_mdp_file};
 pub use grid_world::{Cell, GridMdp, GridWorld, MOVES};
 pub use lrtdp::{LrtdpParams, LrtdpSolution, ShortestPathProblem, lrtdp};
 pub use model::{Mdp, ROW_TOLERANCE, Transition};

@@ -30,6 +30,12 @@ use crate::error::{Position, Result, UncertaintyError};
 use crate::pomdp::{Belief, Pomdp};
 use std::fmt::Write as _;
 
+/// Most values (vectors × `vectorLength`) a `.policy` file may hold: 2²⁶, 512 MiB of
+/// `f64`. The reader checks it before allocating each vector, since a `SparseVector`
+/// of a few bytes stands for `vectorLength` values; a dense `<Vector>` must also fit its
+/// values in the bytes left. (RockSample(7,8)'s 60-s policy of issue 21 held 2¹⁵·⁰.)
+pub const MAX_POLICY_VALUES: usize = 1 << 26;
+
 /// One α-vector: the value of following some conditional plan that starts with
 /// `action`, as a linear function of the belief.
 #[derive(Clone, Debug, PartialEq)]
@@ -192,7 +198,8 @@ impl AlphaPolicy {
         out
     }
 
-    /// Reads SARSOP's XML policy format; `file` names the source in errors.
+    /// Reads SARSOP's XML policy format; `file` names the source in errors. The entry
+    /// point for fuzzing: it never panics and stores at most [`MAX_POLICY_VALUES`] values.
     ///
     /// # Errors
     /// Malformed XML, a missing attribute, a vector of the wrong length, a number that
@@ -226,9 +233,20 @@ impl AlphaPolicy {
                             "obsValue other than 0 belongs to a factored (MOMDP) policy",
                         ));
                     }
+                    let stored = vectors.len().checked_mul(n).and_then(|v| v.checked_add(n));
+                    if stored.is_none_or(|v| v > MAX_POLICY_VALUES) {
+                        return Err(r.error(
+                            tag.at,
+                            format!(
+                                "vector {} of length {n} takes the policy beyond the reader's limit of {MAX_POLICY_VALUES} values",
+                                vectors.len()
+                            ),
+                        ));
+                    }
                     let values = if tag.name == "Vector" {
                         let (body, at) = r.body("Vector")?;
-                        let mut values = Vec::with_capacity(n);
+                        // Each value takes at least two bytes ("0 ").
+                        let mut values = Vec::with_capacity(n.min(body.len() / 2 + 1));
                         for (word, wat) in words(body, at) {
                             values.push(
                                 word.parse::<f64>().map_err(|_| {

@@ -23,6 +23,25 @@
 //! followed by specific entries works. When no `start` is given the initial belief is
 //! uniform. Every error names the file, line and column.
 //!
+//! ## Limits
+//!
+//! A short file can declare a huge model (`states: 100000` with `T: * uniform` asks for
+//! 10¹⁰ entries), so the reader checks every size with checked arithmetic *before* it
+//! allocates, and refuses, naming the line, a model beyond these limits:
+//!
+//! | what | limit |
+//! |---|---|
+//! | states, observations | [`MAX_STATES`], [`MAX_OBSERVATIONS`] (2²⁰ each) |
+//! | actions | [`MAX_ACTIONS`] (2¹⁶) |
+//! | table rows `|A|·|S|` | [`MAX_ROWS`] (2²¹; about 100 bytes each) |
+//! | stored T and O entries (a `uniform` row stores every entry) | [`MAX_ENTRIES`] (2²⁴; 12 bytes each) |
+//! | numbers a row or matrix asks for | at most one per byte left in the file |
+//! | decompressed text of a `.gz` file | [`MAX_TEXT_BYTES`] (256 MiB; RockSample(7,8) is 19 MB) |
+//!
+//! RockSample(7,8), the largest model of the benchmark set, has 163,085 rows and about
+//! 0.6 million entries. Tables stay sparse: a row keeps only its non-zero entries, and a
+//! `uniform` or `*` row is stored in full only while the entries stay within the limit.
+//!
 //! Rewards `R(a, s, s', o)` are kept as the file's list of entries and reduced to the
 //! expected `R(s, a) = Σ_{s'} T(s, a, s') Σ_o O(a, s', o) R(a, s, s', o)` once the
 //! tables are checked; entries are indexed by `(action, start state)` so that this takes
@@ -33,6 +52,30 @@ use crate::pomdp::Pomdp;
 use crate::pomdp::model::{ModelOptions, RawPomdp, RewardSource, set_entry};
 use crate::sparse::SparseMatrix;
 use std::collections::HashMap;
+
+/// Most states (or observations, [`MAX_OBSERVATIONS`]) a `.pomdp` file may declare.
+pub const MAX_STATES: usize = 1 << 20;
+/// Most observations a `.pomdp` file may declare.
+pub const MAX_OBSERVATIONS: usize = 1 << 20;
+/// Most actions a `.pomdp` file may declare.
+pub const MAX_ACTIONS: usize = 1 << 16;
+/// Most `(action, state)` rows of the T and O tables (`|A|·|S|`).
+pub const MAX_ROWS: usize = 1 << 21;
+/// Most non-zero T and O entries stored at any time while reading.
+pub const MAX_ENTRIES: usize = 1 << 24;
+/// Most bytes a compressed model may unpack to.
+pub const MAX_TEXT_BYTES: usize = 1 << 28;
+
+/// Reads a model in Cassandra's format from raw bytes (gzip-compressed when they start
+/// with the gzip magic bytes, unpacked up to [`MAX_TEXT_BYTES`]); `file` names it in
+/// error messages. The entry point for fuzzing.
+///
+/// # Errors
+/// Not UTF-8, a corrupt or oversized gzip stream, or anything [`parse_pomdp`] refuses.
+pub fn parse_pomdp_bytes(bytes: &[u8], file: &str, options: &ModelOptions) -> Result<Pomdp> {
+    let text = decode_text(bytes, file)?;
+    parse_pomdp(&text, file, options)
+}
 
 /// Reads a model in Cassandra's format from `text`; `file` names it in error messages.
 ///
@@ -61,25 +104,36 @@ pub fn read_pomdp_file(path: impl AsRef<std::path::Path>, options: &ModelOptions
 
 /// Reads a text file, decompressing it when it starts with the gzip magic bytes.
 pub(crate) fn read_text(path: &std::path::Path) -> Result<String> {
-    use std::io::Read;
-    let io = |e| UncertaintyError::Io {
+    let bytes = std::fs::read(path).map_err(|e| UncertaintyError::Io {
         path: path.display().to_string(),
         source: e,
+    })?;
+    decode_text(&bytes, &path.display().to_string())
+}
+
+/// UTF-8 text from bytes, unpacking gzip (at most [`MAX_TEXT_BYTES`]).
+pub(crate) fn decode_text(bytes: &[u8], file: &str) -> Result<String> {
+    use std::io::Read;
+    let io = |e| UncertaintyError::Io {
+        path: file.to_string(),
+        source: e,
     };
-    let bytes = std::fs::read(path).map_err(io)?;
+    let invalid = |m: String| io(std::io::Error::new(std::io::ErrorKind::InvalidData, m));
     if bytes.starts_with(&[0x1f, 0x8b]) {
-        let mut text = String::new();
-        flate2::read::MultiGzDecoder::new(&bytes[..])
-            .read_to_string(&mut text)
+        let mut out = Vec::new();
+        // One byte more than the limit tells an oversized stream from one that fits.
+        flate2::read::MultiGzDecoder::new(bytes)
+            .take(MAX_TEXT_BYTES as u64 + 1)
+            .read_to_end(&mut out)
             .map_err(io)?;
-        Ok(text)
+        if out.len() > MAX_TEXT_BYTES {
+            return Err(invalid(format!(
+                "unpacks to more than {MAX_TEXT_BYTES} bytes, the reader's limit"
+            )));
+        }
+        String::from_utf8(out).map_err(|e| invalid(e.to_string()))
     } else {
-        String::from_utf8(bytes).map_err(|e| {
-            io(std::io::Error::new(
-                std::io::ErrorKind::InvalidData,
-                e.to_string(),
-            ))
-        })
+        String::from_utf8(bytes.to_vec()).map_err(|e| invalid(e.to_string()))
     }
 }
 
@@ -311,6 +365,13 @@ impl Kind {
             Kind::Observation => "observation",
         }
     }
+    fn max(self) -> usize {
+        match self {
+            Kind::State => MAX_STATES,
+            Kind::Action => MAX_ACTIONS,
+            Kind::Observation => MAX_OBSERVATIONS,
+        }
+    }
 }
 
 /// A state, action or observation in an entry: one index or all.
@@ -345,6 +406,8 @@ struct Parser<'a> {
     declared: [bool; 3],
     discount_seen: bool,
     allocated: bool,
+    /// Non-zero T and O entries stored now (checked against [`MAX_ENTRIES`]).
+    entries: usize,
 }
 
 impl<'a> Parser<'a> {
@@ -369,6 +432,7 @@ impl<'a> Parser<'a> {
             declared: [false; 3],
             discount_seen: false,
             allocated: false,
+            entries: 0,
         }
     }
 
@@ -527,10 +591,14 @@ impl<'a> Parser<'a> {
         match t.tok {
             Tok::Num(v, true) => {
                 self.next()?;
-                if v < 1.0 || v > u32::MAX as f64 / 2.0 {
+                let max = kind.max();
+                if v < 1.0 || v > max as f64 {
                     return Err(self.error(
                         &t,
-                        format!("the number of {}s must be positive", kind.name()),
+                        format!(
+                            "the number of {}s must be between 1 and {max} (the reader's limit)",
+                            kind.name()
+                        ),
                     ));
                 }
                 names = (0..v as u64).map(|i| i.to_string()).collect();
@@ -570,6 +638,17 @@ impl<'a> Parser<'a> {
             return Err(self.error(
                 &w,
                 format!("expected a count or a list of {} names", kind.name()),
+            ));
+        }
+        if names.len() > kind.max() {
+            return Err(self.error(
+                at,
+                format!(
+                    "{} {}s are more than the reader's limit of {}",
+                    names.len(),
+                    kind.name(),
+                    kind.max()
+                ),
             ));
         }
         match kind {
@@ -656,14 +735,102 @@ impl<'a> Parser<'a> {
             self.require(at, Kind::Observation)?;
         }
         if !self.allocated {
+            let rows = self.raw.states.len().checked_mul(self.raw.actions.len());
+            if rows.is_none_or(|r| r > MAX_ROWS) {
+                return Err(self.error(
+                    at,
+                    format!(
+                        "{} actions × {} states are more table rows than the reader's limit of {MAX_ROWS}",
+                        self.raw.actions.len(),
+                        self.raw.states.len()
+                    ),
+                ));
+            }
             self.raw.allocate();
             self.allocated = true;
         }
         Ok(())
     }
 
+    /// Refuses before the work a table entry that would write `rows` rows of `len`
+    /// entries each beyond [`MAX_ENTRIES`].
+    fn room(&self, at: &Token<'a>, rows: usize, len: usize) -> Result<()> {
+        match rows.checked_mul(len) {
+            Some(n) if n <= MAX_ENTRIES => Ok(()),
+            _ => Err(self.error(
+                at,
+                format!(
+                    "this entry would store {rows} rows of {len} entries, more than the reader's limit of {MAX_ENTRIES} entries"
+                ),
+            )),
+        }
+    }
+
+    /// Stores `row` as row `k` of T (`obs` false) or O, keeping the count of entries.
+    fn store(
+        &mut self,
+        at: &Token<'a>,
+        obs: bool,
+        k: usize,
+        row: Vec<(u32, f64)>,
+        pos: Option<Position>,
+    ) -> Result<()> {
+        let (table, positions) = if obs {
+            (&mut self.raw.o, &mut self.raw.o_pos)
+        } else {
+            (&mut self.raw.t, &mut self.raw.t_pos)
+        };
+        self.entries = self.entries - table[k].len() + row.len();
+        table[k] = row;
+        positions[k] = pos;
+        if self.entries > MAX_ENTRIES {
+            return Err(self.error(
+                at,
+                format!("the T and O tables now hold more than the reader's limit of {MAX_ENTRIES} entries"),
+            ));
+        }
+        Ok(())
+    }
+
+    /// Sets entry `j` of row `k` of T or O (0 removes it), keeping the count.
+    fn store_entry(
+        &mut self,
+        at: &Token<'a>,
+        obs: bool,
+        k: usize,
+        j: u32,
+        v: f64,
+        pos: Option<Position>,
+    ) -> Result<()> {
+        let (table, positions) = if obs {
+            (&mut self.raw.o, &mut self.raw.o_pos)
+        } else {
+            (&mut self.raw.t, &mut self.raw.t_pos)
+        };
+        let before = table[k].len();
+        set_entry(&mut table[k], j, v);
+        self.entries = self.entries - before + table[k].len();
+        positions[k] = pos;
+        if self.entries > MAX_ENTRIES {
+            return Err(self.error(
+                at,
+                format!("the T and O tables now hold more than the reader's limit of {MAX_ENTRIES} entries"),
+            ));
+        }
+        Ok(())
+    }
+
     /// Exactly `count` numbers (a row or a matrix); `what` names them in errors.
     fn numbers(&mut self, count: usize, what: &str, probabilities: bool) -> Result<Vec<f64>> {
+        // Every number takes at least one byte: more than the bytes left cannot follow.
+        let left = self.lex.bytes.len() - self.lex.pos + 1;
+        if count > left {
+            let t = self.peek()?;
+            return Err(self.error(
+                &t,
+                format!("{what} needs {count} numbers, but the file has only {left} bytes left"),
+            ));
+        }
         let mut out = Vec::with_capacity(count);
         while out.len() < count {
             let t = self.next()?;
@@ -829,126 +996,108 @@ impl<'a> Parser<'a> {
 
     fn transition(&mut self, at: &Token<'a>) -> Result<()> {
         self.ensure_tables(at, false)?;
-        let pos = Some(self.position(at));
-        let ns = self.raw.states.len();
         self.expect_colon("T")?;
-        let a = self.spec(Kind::Action)?;
-        if self.peek()?.tok != Tok::Colon {
-            // T: a  then a matrix, `uniform` or `identity`.
-            let rows: Vec<Vec<(u32, f64)>> = if self.peek_word("uniform")? {
-                let p = 1.0 / ns as f64;
-                vec![(0..ns as u32).map(|j| (j, p)).collect(); ns]
-            } else if self.peek_word("identity")? {
-                (0..ns as u32).map(|j| vec![(j, 1.0)]).collect()
-            } else {
-                let m = self.numbers(ns * ns, "this transition matrix", true)?;
-                m.chunks(ns).map(dense_row).collect()
-            };
-            for ai in a.range(self.raw.actions.len()) {
-                for (s, r) in rows.iter().enumerate() {
-                    self.raw.t[ai * ns + s] = r.clone();
-                    self.raw.t_pos[ai * ns + s] = pos;
-                }
-            }
-            return Ok(());
-        }
-        self.next()?;
-        let s = self.spec(Kind::State)?;
-        if self.peek()?.tok != Tok::Colon {
-            // T: a : s  then a row or `uniform`.
-            let row = if self.peek_word("uniform")? {
-                let p = 1.0 / ns as f64;
-                (0..ns as u32).map(|j| (j, p)).collect()
-            } else {
-                dense_row(&self.numbers(ns, "this transition row", true)?)
-            };
-            for ai in a.range(self.raw.actions.len()) {
-                for si in s.range(ns) {
-                    self.raw.t[ai * ns + si] = row.clone();
-                    self.raw.t_pos[ai * ns + si] = pos;
-                }
-            }
-            return Ok(());
-        }
-        self.next()?;
-        let s2 = self.spec(Kind::State)?;
-        let p = self.probability()?;
-        for ai in a.range(self.raw.actions.len()) {
-            for si in s.range(ns) {
-                let row = &mut self.raw.t[ai * ns + si];
-                match s2 {
-                    Spec::One(j) => set_entry(row, j, p),
-                    Spec::All => {
-                        *row = if p == 0.0 {
-                            Vec::new()
-                        } else {
-                            (0..ns as u32).map(|j| (j, p)).collect()
-                        };
-                    }
-                }
-                self.raw.t_pos[ai * ns + si] = pos;
-            }
-        }
-        Ok(())
+        self.table(at, false)
     }
 
     fn observation(&mut self, at: &Token<'a>) -> Result<()> {
         self.ensure_tables(at, true)?;
+        self.expect_colon("O")?;
+        self.table(at, true)
+    }
+
+    /// The body of a `T:` entry (`obs` false: rows over next states) or an `O:` entry
+    /// (rows over observations), in its matrix, row or single-entry form.
+    fn table(&mut self, at: &Token<'a>, obs: bool) -> Result<()> {
         let pos = Some(self.position(at));
         let ns = self.raw.states.len();
-        let no = self.raw.observations.len();
-        self.expect_colon("O")?;
+        let na = self.raw.actions.len();
+        let width = if obs { self.raw.observations.len() } else { ns };
+        let (matrix, row_name) = if obs {
+            ("this observation matrix", "this observation row")
+        } else {
+            ("this transition matrix", "this transition row")
+        };
         let a = self.spec(Kind::Action)?;
+        let actions = a.range(na);
         if self.peek()?.tok != Tok::Colon {
-            let rows: Vec<Vec<(u32, f64)>> = if self.peek_word("uniform")? {
-                let p = 1.0 / no as f64;
-                vec![(0..no as u32).map(|j| (j, p)).collect(); ns]
-            } else {
-                let m = self.numbers(ns * no, "this observation matrix", true)?;
-                m.chunks(no).map(dense_row).collect()
-            };
-            for ai in a.range(self.raw.actions.len()) {
-                for (s, r) in rows.iter().enumerate() {
-                    self.raw.o[ai * ns + s] = r.clone();
-                    self.raw.o_pos[ai * ns + s] = pos;
-                }
-            }
-            return Ok(());
-        }
-        self.next()?;
-        let s2 = self.spec(Kind::State)?;
-        if self.peek()?.tok != Tok::Colon {
-            let row = if self.peek_word("uniform")? {
-                let p = 1.0 / no as f64;
-                (0..no as u32).map(|j| (j, p)).collect()
-            } else {
-                dense_row(&self.numbers(no, "this observation row", true)?)
-            };
-            for ai in a.range(self.raw.actions.len()) {
-                for si in s2.range(ns) {
-                    self.raw.o[ai * ns + si] = row.clone();
-                    self.raw.o_pos[ai * ns + si] = pos;
-                }
-            }
-            return Ok(());
-        }
-        self.next()?;
-        let ob = self.spec(Kind::Observation)?;
-        let p = self.probability()?;
-        for ai in a.range(self.raw.actions.len()) {
-            for si in s2.range(ns) {
-                let row = &mut self.raw.o[ai * ns + si];
-                match ob {
-                    Spec::One(j) => set_entry(row, j, p),
-                    Spec::All => {
-                        *row = if p == 0.0 {
-                            Vec::new()
-                        } else {
-                            (0..no as u32).map(|j| (j, p)).collect()
-                        };
+            // A whole matrix: numbers, `uniform`, or (T only) `identity`.
+            let t = self.peek()?;
+            if self.peek_word("uniform")? {
+                self.room(&t, actions.len() * ns, width)?;
+                let p = 1.0 / width as f64;
+                let row: Vec<(u32, f64)> = (0..width as u32).map(|j| (j, p)).collect();
+                for ai in actions {
+                    for s in 0..ns {
+                        self.store(&t, obs, ai * ns + s, row.clone(), pos)?;
                     }
                 }
-                self.raw.o_pos[ai * ns + si] = pos;
+            } else if !obs && self.peek_word("identity")? {
+                for ai in actions {
+                    for s in 0..ns {
+                        self.store(&t, obs, ai * ns + s, vec![(s as u32, 1.0)], pos)?;
+                    }
+                }
+            } else {
+                let count = ns.saturating_mul(width);
+                let m = self.numbers(count, matrix, true)?;
+                let rows: Vec<Vec<(u32, f64)>> = m.chunks(width).map(dense_row).collect();
+                for ai in actions {
+                    for (s, r) in rows.iter().enumerate() {
+                        self.store(&t, obs, ai * ns + s, r.clone(), pos)?;
+                    }
+                }
+            }
+            return Ok(());
+        }
+        self.next()?;
+        // T: a : s (the start state) or O: a : s' (the state reached).
+        let s = self.spec(Kind::State)?;
+        let states = s.range(ns);
+        if self.peek()?.tok != Tok::Colon {
+            let t = self.peek()?;
+            let row = if self.peek_word("uniform")? {
+                self.room(&t, actions.len() * states.len(), width)?;
+                let p = 1.0 / width as f64;
+                (0..width as u32).map(|j| (j, p)).collect()
+            } else {
+                dense_row(&self.numbers(width, row_name, true)?)
+            };
+            for ai in actions {
+                for si in states.clone() {
+                    self.store(&t, obs, ai * ns + si, row.clone(), pos)?;
+                }
+            }
+            return Ok(());
+        }
+        self.next()?;
+        let target = if obs {
+            self.spec(Kind::Observation)?
+        } else {
+            self.spec(Kind::State)?
+        };
+        let t = self.peek()?;
+        let p = self.probability()?;
+        match target {
+            Spec::One(j) => {
+                for ai in actions {
+                    for si in states.clone() {
+                        self.store_entry(&t, obs, ai * ns + si, j, p, pos)?;
+                    }
+                }
+            }
+            Spec::All => {
+                let row: Vec<(u32, f64)> = if p == 0.0 {
+                    Vec::new()
+                } else {
+                    self.room(&t, actions.len() * states.len(), width)?;
+                    (0..width as u32).map(|j| (j, p)).collect()
+                };
+                for ai in actions {
+                    for si in states.clone() {
+                        self.store(&t, obs, ai * ns + si, row.clone(), pos)?;
+                    }
+                }
             }
         }
         Ok(())

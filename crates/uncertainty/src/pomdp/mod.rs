@@ -26,12 +26,15 @@ mod sarsop;
 mod simulate;
 mod solution;
 
-pub use alpha::{AlphaPolicy, AlphaVector};
+pub use alpha::{AlphaPolicy, AlphaVector, MAX_POLICY_VALUES};
 pub use belief::{Belief, BeliefUpdater, MIN_OBSERVATION_PROBABILITY, Successor};
 pub use bounds::{
     BoundParams, BoundVectors, blind, blind_vectors, fib, fib_vectors, qmdp, qmdp_vectors,
 };
-pub use cassandra::{parse_pomdp, read_pomdp_file};
+pub use cassandra::{
+    MAX_ACTIONS, MAX_ENTRIES, MAX_OBSERVATIONS, MAX_ROWS, MAX_STATES, MAX_TEXT_BYTES, parse_pomdp,
+    parse_pomdp_bytes, read_pomdp_file,
+};
 pub use model::{ModelOptions, Pomdp, PomdpBuilder};
 pub use pbvi::{PbviParams, PerseusParams, pbvi, perseus};
 pub use pomcp::{Pomcp, PomcpParams, Rollout};
