@@ -486,12 +486,33 @@ pub(crate) fn echo(s: &str) -> String {
     }
 }
 
-/// Reads a file's bytes, naming it in the error.
+/// The largest `.map` or `.map.scen` file the loaders read: 256 MiB (a map of
+/// [`MAX_CELLS`] cells takes 64 MiB). Larger inputs (or endless ones such as `/dev/zero`)
+/// are refused after reading one byte more than this.
+pub const MAX_INPUT_BYTES: u64 = 256 << 20;
+
+/// Reads a file's bytes (at most [`MAX_INPUT_BYTES`]), naming it in the error.
 fn read(path: &Path) -> Result<Vec<u8>, SearchError> {
-    std::fs::read(path).map_err(|e| SearchError::Io {
+    use std::io::Read as _;
+    let io = |e: std::io::Error| SearchError::Io {
         file: path.to_path_buf(),
         message: e.to_string(),
-    })
+    };
+    let mut bytes = Vec::new();
+    std::fs::File::open(path)
+        .map_err(io)?
+        .take(MAX_INPUT_BYTES + 1)
+        .read_to_end(&mut bytes)
+        .map_err(io)?;
+    if bytes.len() as u64 > MAX_INPUT_BYTES {
+        return Err(SearchError::Io {
+            file: path.to_path_buf(),
+            message: format!(
+                "larger than {MAX_INPUT_BYTES} bytes (256 MiB), the most the Moving AI readers accept"
+            ),
+        });
+    }
+    Ok(bytes)
 }
 
 /// The text of `bytes`, or an error naming the line of the first byte that is not UTF-8.

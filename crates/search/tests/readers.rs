@@ -261,3 +261,17 @@ fn truncated_map_names_a_real_line() {
         .to_string();
     assert!(e.contains("fuzz.map:5: the text is not UTF-8"), "{e}");
 }
+
+#[cfg(unix)]
+#[test]
+fn endless_input_is_refused_at_the_byte_cap() {
+    let e = Grid::load_movingai(Path::new("/dev/zero"))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.starts_with("/dev/zero: larger than 268435456 bytes"),
+        "{e}"
+    );
+    let e = piano_search::grid::load_scenarios(Path::new("/dev/zero")).unwrap_err();
+    assert!(e.to_string().contains("256 MiB"), "{e}");
+}
