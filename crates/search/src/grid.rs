@@ -469,8 +469,10 @@ impl Grid {
 }
 
 /// The most cells a `.map` (and a `.map.scen`'s declared map) may have: 2^26, an
-/// 8192 × 8192 map (the largest Moving AI maps have about 1.5 million cells). The
-/// searchers' tables then stay below 1.5 GB and cell indices fit in 32 bits.
+/// 8192 × 8192 map (the largest Moving AI maps have about 1.5 million cells), so cell
+/// indices fit in 32 bits. Memory per cell: 2 bytes for the grid, 14 for
+/// [`GridSearcher`]'s table, 16 more for a JPS+ jump table, 72 for LPA* / D* Lite (at
+/// the cap: about 1 GiB for A*, 4.5 GiB for D* Lite).
 pub const MAX_CELLS: usize = 1 << 26;
 
 /// How many characters of an input token an error message repeats.
