@@ -281,8 +281,89 @@ fn exercise_cfg(text: &str) {
     }
 }
 
+/// Values that provoke a scene reader when put anywhere in the document.
+fn wild() -> impl Strategy<Value = serde_json::Value> {
+    use serde_json::json;
+    prop_oneof![
+        Just(json!(0)),
+        Just(json!(-1)),
+        Just(json!(1e300)),
+        Just(json!(-1e300)),
+        Just(json!(1e-300)),
+        Just(json!(4_000_000_000u64)),
+        Just(json!("x".repeat(300))),
+        Just(json!(null)),
+        Just(json!([])),
+        Just(json!([0, 0])),
+        Just(json!([1e300, -1e300, 0])),
+        Just(json!([[0, 0], [0, 0], [0, 0]])),
+        Just(json!({})),
+        Just(json!("polygon")),
+        Just(json!("R3")),
+        Just(json!("SE3")),
+        (-20f64..20.0).prop_map(|x| json!(x)),
+    ]
+}
+
+/// Every place in a JSON document (object keys and array elements), as paths.
+fn json_paths(
+    v: &serde_json::Value,
+    prefix: &mut Vec<serde_json::Value>,
+    out: &mut Vec<Vec<serde_json::Value>>,
+) {
+    let children: Vec<(serde_json::Value, &serde_json::Value)> = match v {
+        serde_json::Value::Object(o) => o.iter().map(|(k, c)| (serde_json::json!(k), c)).collect(),
+        serde_json::Value::Array(a) => a
+            .iter()
+            .enumerate()
+            .map(|(i, c)| (serde_json::json!(i), c))
+            .collect(),
+        _ => return,
+    };
+    for (key, child) in children {
+        prefix.push(key);
+        out.push(prefix.clone());
+        json_paths(child, prefix, out);
+        prefix.pop();
+    }
+}
+
+fn json_set(v: &mut serde_json::Value, path: &[serde_json::Value], value: serde_json::Value) {
+    match path {
+        [] => *v = value,
+        [k, rest @ ..] => {
+            let child = match k {
+                serde_json::Value::String(k) => v.get_mut(k.as_str()),
+                serde_json::Value::Number(i) => v.get_mut(i.as_u64().unwrap_or(0) as usize),
+                _ => None,
+            };
+            if let Some(c) = child {
+                json_set(c, rest, value);
+            }
+        }
+    }
+}
+
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(300))]
+    #![proptest_config(ProptestConfig::with_cases(1000))]
+
+    #[test]
+    fn scene_reader_survives_wild_values_anywhere(
+        which in 0..SCENES.len(),
+        picks in prop::collection::vec((any::<prop::sample::Index>(), wild()), 1..4),
+    ) {
+        let mut doc: serde_json::Value = serde_json::from_str(&read(SCENES[which])).unwrap();
+        for (i, value) in picks {
+            let mut all = Vec::new();
+            json_paths(&doc, &mut Vec::new(), &mut all);
+            if all.is_empty() {
+                break;
+            }
+            let path = i.get(&all).clone();
+            json_set(&mut doc, &path, value);
+        }
+        exercise_scene(&doc.to_string());
+    }
 
     #[test]
     fn scene_reader_survives_mutated_fixtures(
