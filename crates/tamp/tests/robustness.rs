@@ -609,6 +609,84 @@ fn mutate(text: &str, edits: &[Edit]) -> String {
     chars.into_iter().collect()
 }
 
+/// The tokens of a PDDL text: parentheses and atoms, comments dropped.
+fn tokens(text: &str) -> Vec<String> {
+    let mut out = Vec::new();
+    let mut cur = String::new();
+    let mut comment = false;
+    for c in text.chars() {
+        if comment {
+            comment = c != '\n';
+            continue;
+        }
+        if c == ';' || c == '(' || c == ')' || c.is_whitespace() {
+            if !cur.is_empty() {
+                out.push(std::mem::take(&mut cur));
+            }
+            comment = c == ';';
+            if c == '(' || c == ')' {
+                out.push(c.to_string());
+            }
+        } else {
+            cur.push(c);
+        }
+    }
+    if !cur.is_empty() {
+        out.push(cur);
+    }
+    out
+}
+
+/// Atoms a token-level edit may put in place of another.
+const ATOMS: &[&str] = &[
+    "and",
+    "not",
+    "=",
+    "either",
+    "-",
+    "object",
+    "?x",
+    "?y",
+    "?undeclared",
+    ":fluents",
+    ":adl",
+    ":typing",
+    ":parameters",
+    ":precondition",
+    ":effect",
+    "increase",
+    "total-cost",
+    "0",
+    "7",
+    "-1",
+    "1e30",
+    "nan",
+    "define",
+    "domain",
+    "problem",
+];
+
+/// Replaces atoms (never parentheses, so the text stays balanced) by atoms of the same
+/// text or of [`ATOMS`]: the mutation reaches the parser's checks and the grounder.
+fn replace_atoms(text: &str, picks: &[(usize, usize)]) -> String {
+    let mut toks = tokens(text);
+    let atoms: Vec<usize> = (0..toks.len())
+        .filter(|&i| toks[i] != "(" && toks[i] != ")")
+        .collect();
+    if atoms.is_empty() {
+        return toks.join(" ");
+    }
+    for &(at, with) in picks {
+        let i = atoms[at % atoms.len()];
+        let pool = atoms.len() + ATOMS.len();
+        toks[i] = match with % pool {
+            k if k < atoms.len() => toks[atoms[k]].clone(),
+            k => ATOMS[k - atoms.len()].to_string(),
+        };
+    }
+    toks.join(" ")
+}
+
 proptest! {
     #![proptest_config(ProptestConfig {
         cases: 192,
@@ -645,6 +723,23 @@ proptest! {
         let (d, p) = fixture(i);
         let d = mutate(&d, &domain_edits);
         let p = mutate(&p, &problem_edits);
+        if let Err(e) = parse_domain(&d, "d.pddl") {
+            check_message(&e);
+        }
+        exercise(&d, &p);
+    }
+
+    /// Fixture domains and problems with atoms replaced: parentheses stay balanced, so
+    /// most cases reach the semantic checks, and many the grounder and the search.
+    #[test]
+    fn fixtures_with_replaced_atoms_never_panic(
+        i in 0usize..FIXTURES.len(),
+        domain_picks in proptest::collection::vec((any::<usize>(), any::<usize>()), 0..2),
+        problem_picks in proptest::collection::vec((any::<usize>(), any::<usize>()), 0..4),
+    ) {
+        let (d, p) = fixture(i);
+        let d = replace_atoms(&d, &domain_picks);
+        let p = replace_atoms(&p, &problem_picks);
         if let Err(e) = parse_domain(&d, "d.pddl") {
             check_message(&e);
         }
