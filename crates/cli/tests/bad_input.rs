@@ -449,3 +449,30 @@ fn an_endless_input_is_refused_not_read_forever() {
     );
     let _ = std::fs::remove_dir_all(&d);
 }
+
+#[test]
+fn a_huge_neighbour_count_reserves_no_memory_for_it() {
+    // PRM with max_nearest_neighbors=4294967295 asked for 64 GB up front and aborted.
+    let (code, out, err) = piano(&[
+        "plan",
+        MAZE,
+        "--planner",
+        "prm",
+        "--param",
+        "max_nearest_neighbors=4294967295",
+        "--iterations",
+        "300",
+    ]);
+    assert!(code == 0 || code == 1, "{out}{err}");
+    refused(
+        &[
+            "plan",
+            "fixtures/kinodynamic/parking_lot.scene.json",
+            "--planner",
+            "kino-rrt-best",
+            "--param",
+            "controls_tried=4294967295",
+        ],
+        &["controls_tried", "from 1 to 10000"],
+    );
+}

@@ -111,8 +111,8 @@ fn unknown(planner: &str, key: &str, known: &[&str]) -> String {
 /// `pruning_radius`, `cost` = `duration` | `distance`, …).
 ///
 /// Ranges: `goal_bias` in `[0, 1]`; `border_fraction`, `good_score_factor`,
-/// `bad_score_factor` in `(0, 1]`; `controls_tried`, `max_close_samples` whole numbers
-/// ≥ 1; `cells_per_axis` a whole number from 1 to 65 536; `selection_radius`,
+/// `bad_score_factor` in `(0, 1]`; `controls_tried` a whole number from 1 to 10 000;
+/// `max_close_samples` a whole number ≥ 1; `cells_per_axis` a whole number from 1 to 65 536; `selection_radius`,
 /// `pruning_radius` ≥ 0. A value outside its range is an error naming it.
 pub fn make_planner<Sys: ControlSystem>(
     name: &str,
@@ -132,7 +132,17 @@ pub fn make_planner<Sys: ControlSystem>(
             for (k, v) in params {
                 match k.as_str() {
                     "goal_bias" => p.goal_bias = ranged(canonical, k, v, 0.0, false, 1.0)?,
-                    "controls_tried" | "m" => m = count(canonical, k, v)?,
+                    // Every control is propagated within one iteration, which no
+                    // termination condition interrupts: at most 10 000.
+                    "controls_tried" | "m" => {
+                        m = count(canonical, k, v)?;
+                        if m > 10_000 {
+                            return Err(format!(
+                                "planner {canonical}: parameter {k} must be a whole number from 1 to 10000, got {}",
+                                quoted(v.trim())
+                            ));
+                        }
+                    }
                     _ => return Err(unknown(canonical, k, &["goal_bias", "controls_tried"])),
                 }
             }

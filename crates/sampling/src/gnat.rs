@@ -372,7 +372,8 @@ impl<S: StateSpace> NearestNeighbors<S> for Gnat<S> {
         if k == 0 {
             return;
         }
-        let mut heap = BinaryHeap::with_capacity(k + 1);
+        // k comes from the caller (a planner parameter): reserve for what can be found.
+        let mut heap = BinaryHeap::with_capacity(k.min(self.items.len()) + 1);
         let pivot = self.nodes[root].pivot;
         let d = space.distance(query, &self.items[pivot].0);
         offer(d, self.items[pivot].1, k, None, &mut heap, out);
