@@ -120,7 +120,10 @@ struct Encoder<'t> {
 const UNREACHED: usize = usize::MAX;
 
 impl<'t> Encoder<'t> {
-    fn new(task: &'t Task, encoding: SatEncoding) -> Self {
+    /// Prepares the encoding: planning-graph levels, interfering pairs (∀-step) and
+    /// invariant mutexes, within `term`'s time and memory budgets (the pairs can be
+    /// quadratic in the operators).
+    fn new(task: &'t Task, encoding: SatEncoding, term: &Termination) -> Result<Self, Limit> {
         let nf = task.facts.len();
         // Planning-graph levels (unit-cost h_max from the initial state).
         let mut fact_level = vec![UNREACHED; nf];
@@ -178,8 +181,16 @@ impl<'t> Encoder<'t> {
                 }
             }
             let mut set = HashSet::new();
+            // A pair takes 8 bytes, its hash slot about as much again.
+            let full = |set: &HashSet<(u32, u32)>| term.exceeded(0, set.len() * 16);
             for f in 0..nf {
+                if let Some(limit) = full(&set) {
+                    return Err(limit);
+                }
                 for &a in &deleters[f] {
+                    if let Some(limit) = full(&set) {
+                        return Err(limit);
+                    }
                     for &b in &needs[f] {
                         if a != b {
                             set.insert((a.min(b), a.max(b)));
@@ -197,7 +208,7 @@ impl<'t> Encoder<'t> {
             interfere = set.into_iter().collect();
             interfere.sort_unstable();
         }
-        let mutex = mutex_pairs(task);
+        let mutex = mutex_pairs(task, term)?;
         // Operators whose preconditions are mutually exclusive can never be applied.
         let mut mutex_set: HashSet<(u32, u32)> = HashSet::new();
         mutex_set.extend(mutex.iter().copied());
@@ -211,7 +222,7 @@ impl<'t> Encoder<'t> {
                 op_level[o] = UNREACHED;
             }
         }
-        Encoder {
+        Ok(Encoder {
             task,
             mutex,
             encoding,
@@ -226,7 +237,7 @@ impl<'t> Encoder<'t> {
             clauses: 0,
             vars: 0,
             lits: 0,
-        }
+        })
     }
 
     /// The first horizon at which every goal fact can hold.
@@ -430,10 +441,10 @@ impl<'t> Encoder<'t> {
 /// fixpoint of 2-literal invariants: start from every pair not true together initially and
 /// drop each pair some applicable operator can make true together (Rintanen 1998; the
 /// same pairs as h² mutexes restricted to invariants). Skipped for very large tasks.
-fn mutex_pairs(task: &Task) -> Vec<(u32, u32)> {
+fn mutex_pairs(task: &Task, term: &Termination) -> Result<Vec<(u32, u32)>, Limit> {
     let nf = task.facts.len();
     if nf == 0 || nf > 3000 {
-        return Vec::new();
+        return Ok(Vec::new());
     }
     let words = nf.div_ceil(64);
     // m[p] = bitset of q mutex with p (symmetric)
@@ -455,6 +466,9 @@ fn mutex_pairs(task: &Task) -> Vec<(u32, u32)> {
     loop {
         let mut changed = false;
         for op in ops {
+            if term.out_of_time() {
+                return Err(Limit::Time);
+            }
             if op.pre.iter().enumerate().any(|(i, &p)| {
                 op.pre[i + 1..]
                     .iter()
@@ -498,7 +512,7 @@ fn mutex_pairs(task: &Task) -> Vec<(u32, u32)> {
             }
         }
     }
-    out
+    Ok(out)
 }
 
 struct BatSink<'s, C: Callbacks> {
@@ -553,7 +567,6 @@ impl Callbacks for Deadline {
 pub fn satplan(task: &Task, params: &SatParams) -> SatResult {
     let term = Termination::start(params.limits);
     let mut solver = batsat::Solver::new(SolverOpts::default(), Deadline { term: term.clone() });
-    let mut enc = Encoder::new(task, params.encoding);
     let mut result = SatResult {
         status: SatStatus::NoPlanWithin(params.max_steps),
         plan: Vec::new(),
@@ -562,6 +575,14 @@ pub fn satplan(task: &Task, params: &SatParams) -> SatResult {
         clauses: 0,
         solve_calls: 0,
         limit: None,
+    };
+    let mut enc = match Encoder::new(task, params.encoding, &term) {
+        Ok(enc) => enc,
+        Err(limit) => {
+            result.status = SatStatus::LimitReached;
+            result.limit = Some(limit);
+            return result;
+        }
     };
     let bound = if task.goal_reachable {
         enc.lower_bound()
@@ -667,7 +688,18 @@ pub fn dimacs_limited(
     encoding: SatEncoding,
     max_bytes: usize,
 ) -> Result<String, TampError> {
-    let mut enc = Encoder::new(task, encoding);
+    // The interfering pairs and mutexes count against the size limit too: each becomes
+    // at least one clause per step.
+    let budget = Termination::start(Limits {
+        max_memory_bytes: Some(max_bytes),
+        ..Default::default()
+    });
+    let mut enc = Encoder::new(task, encoding, &budget).map_err(|_| TampError::DimacsTooLarge {
+        horizon: k,
+        limit_bytes: max_bytes,
+        written_bytes: max_bytes,
+        layers: 0,
+    })?;
     let mut sink = DimacsSink {
         vars: 0,
         body: String::new(),

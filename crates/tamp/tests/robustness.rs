@@ -348,6 +348,36 @@ fn search_and_satplan_stop_at_the_memory_limit_and_say_it_was_memory() {
     );
     assert_eq!(s.status, SatStatus::LimitReached);
     assert_eq!(s.limit, Some(Limit::Memory));
+    // The ∀-step encoder's interfering pairs count too, before any clause is made.
+    let s = satplan(
+        &t,
+        &SatParams {
+            encoding: piano_tamp::SatEncoding::ForallStep,
+            limits: Limits {
+                max_memory_bytes: Some(1 << 10),
+                ..Default::default()
+            },
+            ..Default::default()
+        },
+    );
+    assert_eq!(
+        (s.status, s.limit, s.solve_calls),
+        (SatStatus::LimitReached, Some(Limit::Memory), 0)
+    );
+    let s = satplan(
+        &t,
+        &SatParams {
+            limits: Limits {
+                time: Some(Duration::ZERO),
+                ..Default::default()
+            },
+            ..Default::default()
+        },
+    );
+    assert_eq!(
+        (s.status, s.limit, s.solve_calls),
+        (SatStatus::LimitReached, Some(Limit::Time), 0)
+    );
     // Unlimited, both solve it: the limits were what stopped them.
     let r = search(
         &t,
