@@ -217,6 +217,19 @@ fn repeated_sections_add_up_and_a_predicate_declared_twice_is_an_error() {
         e.starts_with("d.pddl:2:16: predicate `p` declared twice"),
         "{e}"
     );
+    // Two actions of one name would make a plan ambiguous (found by the property below).
+    let text = "(define (domain x) (:predicates (p))\n (:action a :effect (p))\n (:action a :parameters (?x) :effect (p)))";
+    let e = parse_domain(text, "d.pddl").unwrap_err().to_string();
+    assert!(
+        e.starts_with("d.pddl:3:11: action `a` defined twice"),
+        "{e}"
+    );
+    let text = "(define (domain x) (:predicates (p ?x))\n (:action a :parameters (?x ?y ?x) :effect (p ?x)))";
+    let e = parse_domain(text, "d.pddl").unwrap_err().to_string();
+    assert!(
+        e.starts_with("d.pddl:2:32: parameter `?x` declared twice"),
+        "{e}"
+    );
 }
 
 #[test]

@@ -314,6 +314,13 @@ pub fn parse_domain(text: &str, file: &str) -> Result<Domain, TampError> {
             }
             ":action" => {
                 let a = parse_action(&cx, section.pos(), rest, &d)?;
+                // Plans name actions: two schemas of one name would make them ambiguous.
+                if d.actions.iter().any(|b| b.name == a.name) {
+                    return Err(cx.err(
+                        rest[0].pos(),
+                        format!("action `{}` defined twice", clip(&a.name)),
+                    ));
+                }
                 d.actions.push(a);
             }
             ":derived" => {
@@ -408,7 +415,15 @@ fn parse_action(cx: &Ctx, pos: Pos, rest: &[SExpr], d: &Domain) -> Result<Action
         match key.atom() {
             Some(":parameters") => {
                 a.params =
-                    cx.typed_list(cx.list(value, "a parameter list `(?x - type ...)`")?, true)?
+                    cx.typed_list(cx.list(value, "a parameter list `(?x - type ...)`")?, true)?;
+                for (i, x) in a.params.iter().enumerate() {
+                    if a.params[..i].iter().any(|y| y.name == x.name) {
+                        return Err(cx.err(
+                            x.pos,
+                            format!("parameter `?{}` declared twice", clip(&x.name)),
+                        ));
+                    }
+                }
             }
             Some(":precondition") => {
                 let mut out = Vec::new();
