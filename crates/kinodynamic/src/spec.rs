@@ -421,7 +421,17 @@ pub fn cfg_goal_tolerance(cfg_path: &Path, tolerance: Option<Real>) -> Result<Re
     if let Some(t) = tolerance {
         return Ok(t);
     }
-    let cfg = read_cfg(cfg_path)?;
+    goal_tolerance_of(&read_cfg(cfg_path)?, &cfg_path.display().to_string(), None)
+}
+
+fn goal_tolerance_of(
+    cfg: &CfgFile,
+    file: &str,
+    tolerance: Option<Real>,
+) -> Result<Real, KinoError> {
+    if let Some(t) = tolerance {
+        return Ok(t);
+    }
     match cfg.get("problem.threshold").filter(|s| !s.is_empty()) {
         None => Ok(1.0),
         Some(v) => v
@@ -430,8 +440,7 @@ pub fn cfg_goal_tolerance(cfg_path: &Path, tolerance: Option<Real>) -> Result<Re
             .filter(|x| *x > 0.0 && x.is_finite())
             .ok_or_else(|| {
                 KinoError::Unsupported(format!(
-                    "{}: problem.threshold: expected a positive number, got {}",
-                    cfg_path.display(),
+                    "{file}: problem.threshold: expected a positive number, got {}",
                     quoted(v)
                 ))
             }),
@@ -454,6 +463,16 @@ pub fn problem_from_cfg(
     cfg_path: &Path,
     tolerance: Option<Real>,
 ) -> Result<AnyProblem, KinoError> {
+    problem_from_parsed_cfg(problem, &read_cfg(cfg_path)?, tolerance)
+}
+
+/// [`problem_from_cfg`] on the parsed cfg (no IO): `problem` loaded from it (for example
+/// by [`OmplAppProblem::from_cfg`]), `cfg` for the propagation keys.
+pub fn problem_from_parsed_cfg(
+    problem: &OmplAppProblem,
+    cfg: &CfgFile,
+    tolerance: Option<Real>,
+) -> Result<AnyProblem, KinoError> {
     let file = problem.source.clone();
     let Some(control) = problem.control.as_deref() else {
         return Err(KinoError::Unsupported(format!(
@@ -465,8 +484,7 @@ pub fn problem_from_cfg(
             "{file}: control problems are planar (SE(2))"
         )));
     }
-    let tolerance = cfg_goal_tolerance(cfg_path, tolerance)?;
-    let cfg = read_cfg(cfg_path)?;
+    let tolerance = goal_tolerance_of(cfg, &file, tolerance)?;
     let number = |key: &str| -> Result<Option<Real>, KinoError> {
         match cfg.get(key).filter(|s| !s.is_empty()) {
             None => Ok(None),

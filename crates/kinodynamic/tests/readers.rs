@@ -165,3 +165,88 @@ fn a_duration_of_four_billion_steps_is_refused_naming_the_field() {
         "k.scene.json: system.propagation.step: must be a positive number, got -1"
     );
 }
+
+// ---------- OMPL.app control cfgs, without IO ----------
+
+use piano_collision::TriangleMesh;
+use piano_collision::omplapp::{CfgFile, OmplAppProblem};
+use piano_kinodynamic::spec::problem_from_parsed_cfg;
+
+/// A control problem in OMPL.app's format (the cart among the fixture pillars).
+const CONTROL_CFG: &str = "[problem]
+name = car
+robot = cart.dae
+world = pillars.dae
+control = kinematic_car
+start.x = -4
+start.y = -4
+goal.x = 4
+goal.y = 4
+volume.min.x = -5
+volume.max.x = 5
+volume.min.y = -5
+volume.max.y = 5
+threshold = 0.5
+propagation_step_size = 0.1
+min_control_duration = 1
+max_control_duration = 20
+";
+
+fn load_cfg(text: &str) -> Result<AnyProblem, String> {
+    let mesh = |m: &str| TriangleMesh::load_obj(&root().join("fixtures/meshes").join(m)).unwrap();
+    let cfg = CfgFile::parse(text, "c.cfg").map_err(|e| e.to_string())?;
+    let problem = OmplAppProblem::from_cfg(
+        &cfg,
+        "c.cfg",
+        mesh("cart.obj"),
+        mesh("pillars.obj"),
+        piano_geom::Vec3::ZERO,
+    )
+    .map_err(|e| e.to_string())?;
+    problem_from_parsed_cfg(&problem, &cfg, None).map_err(|e| e.to_string())
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(300))]
+
+    #[test]
+    fn control_cfg_reader_survives_wild_values(
+        key in prop::sample::select(vec![
+            "propagation_step_size", "min_control_duration", "max_control_duration",
+            "threshold", "control", "volume.min.x", "start.x",
+        ]),
+        value in prop::sample::select(vec![
+            "0", "-1", "1e300", "1e-300", "4000000000", "2.5", "nan", "inf", "", "dynamic_car",
+            "18446744073709551616", "x",
+        ]),
+    ) {
+        let text: String = CONTROL_CFG
+            .lines()
+            .map(|l| if l.starts_with(&format!("{key} =")) { format!("{key} = {value}") } else { l.to_string() })
+            .collect::<Vec<_>>()
+            .join("\n");
+        match load_cfg(&text) {
+            Ok(p) => prop_assert!(p.propagation().validate().is_ok()),
+            Err(e) => {
+                prop_assert!(e.starts_with("c.cfg"), "{}", e);
+                prop_assert!(e.len() < 400, "{}", e);
+            }
+        }
+    }
+}
+
+#[test]
+fn control_cfg_durations_must_be_whole_numbers_in_range() {
+    load_cfg(CONTROL_CFG).unwrap();
+    for bad in ["4000000000", "2.5", "0", "-3"] {
+        let text = CONTROL_CFG.replace(
+            "max_control_duration = 20",
+            &format!("max_control_duration = {bad}"),
+        );
+        let e = load_cfg(&text).err().unwrap();
+        assert!(
+            e.starts_with("c.cfg: problem.max_control_duration: expected a whole number of steps from 1 to 1000000"),
+            "{e}"
+        );
+    }
+}
