@@ -381,10 +381,33 @@ impl Scene {
             let path = mesh_path(field, name)?;
             let mesh = TriangleMesh::load_obj(&path)
                 .map_err(|e| SceneError::at(file, field, e.to_string()))?;
-            Ok(Arc::new(match offset {
+            // Meshes share the bounds' limit, so that placed vertices stay finite.
+            let within = |v: &Vec3| v.abs().max_element() <= MAX_BOUND;
+            let offset_field = field.replace(".file", ".offset");
+            if let Some(o) = offset {
+                finite(file, &offset_field, &o)?;
+                if !within(&Vec3::from(o)) {
+                    return Err(SceneError::at(
+                        file,
+                        &offset_field,
+                        "beyond ±10^12, the largest coordinate piano plans in",
+                    ));
+                }
+            }
+            let mesh = match offset {
                 Some(o) => mesh.translated(Vec3::from(o)),
                 None => mesh,
-            }))
+            };
+            if let Some(i) = mesh.vertices.iter().position(|v| !within(v)) {
+                return Err(SceneError::at(
+                    file,
+                    field,
+                    format!(
+                        "vertex {i} (offset included) is beyond ±10^12, the largest coordinate piano plans in"
+                    ),
+                ));
+            }
+            Ok(Arc::new(mesh))
         };
 
         // Which workspace the robot lives in.

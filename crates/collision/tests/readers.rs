@@ -546,6 +546,23 @@ fn scene_resolution_and_rotation_weight_have_ranges() {
 }
 
 #[test]
+fn mesh_offsets_beyond_the_limit_are_refused() {
+    // An offset of 1e308 was accepted: the mesh silently left every finite scene.
+    let text = read("fixtures/scenes/cart_pillars.scene.json").replace(
+        r#""file": "../meshes/cart.obj""#,
+        r#""file": "../meshes/cart.obj", "offset": [1e308, 0, 0]"#,
+    );
+    let e = Scene::parse(&text, "m.scene.json", Some(&root().join("fixtures/scenes")))
+        .err()
+        .expect("refused")
+        .to_string();
+    assert_eq!(
+        e,
+        "m.scene.json: robot.offset: beyond ±10^12, the largest coordinate piano plans in"
+    );
+}
+
+#[test]
 fn scene_start_outside_the_bounds_is_refused() {
     // It used to be planned and reported as "no solution" (exit 1).
     let e = scene_error(&R2.replace(r#""start": [1, 1]"#, r#""start": [1, 11]"#));
