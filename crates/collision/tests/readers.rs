@@ -553,8 +553,7 @@ fn mesh_offsets_beyond_the_limit_are_refused() {
         r#""file": "../meshes/cart.obj", "offset": [1e308, 0, 0]"#,
     );
     let e = Scene::parse(&text, "m.scene.json", Some(&root().join("fixtures/scenes")))
-        .err()
-        .expect("refused")
+        .expect_err("refused")
         .to_string();
     assert_eq!(
         e,
