@@ -66,15 +66,34 @@ pub fn pddl(data: &[u8]) {
     let _ = piano_tamp::ground(&domain, &problem);
 }
 
-/// A plain Cassandra `.pomdp` model with the default options.
+/// A Cassandra `.pomdp` model as file bytes: plain text, or gzip when the bytes say so
+/// (the reader limits the decompressed size).
 pub fn pomdp(data: &[u8]) {
-    use piano_uncertainty::pomdp::{ModelOptions, parse_pomdp};
-    let Some(text) = text(data) else { return };
-    let _ = parse_pomdp(text, "fuzz.pomdp", &ModelOptions::default());
+    use piano_uncertainty::pomdp::{ModelOptions, parse_pomdp_bytes};
+    let _ = parse_pomdp_bytes(data, "fuzz.pomdp", &ModelOptions::default());
 }
 
-/// An MDP in piano's JSON format.
-pub fn mdp_json(data: &[u8]) {
+/// A Wavefront OBJ mesh (scene and OMPL.app meshes).
+pub fn obj_mesh(data: &[u8]) {
+    let _ = piano_collision::TriangleMesh::parse_obj(data, "fuzz.obj");
+}
+
+/// A robot arm: the same bytes read as its URDF (kinematics and spheres) and, after a NUL
+/// byte, its SRDF (disabled collision pairs); then the arm model built from them.
+pub fn arm_urdf(data: &[u8]) {
     let Some(text) = text(data) else { return };
-    let _ = piano_uncertainty::mdp::parse_mdp_json(text, "fuzz.mdp.json");
+    let (urdf, srdf) = text.split_once('\0').unwrap_or((text, ""));
+    let srdf = (!srdf.is_empty()).then_some((srdf, "fuzz.srdf"));
+    let _ = piano_arm::ArmModel::from_texts((urdf, "fuzz.urdf"), (urdf, "fuzz.urdf"), srdf);
+}
+
+/// A MotionBenchMaker-style problem set (JSON).
+pub fn mbm_problems(data: &[u8]) {
+    let Some(text) = text(data) else { return };
+    let _ = piano_arm::ProblemSet::parse(text, "fuzz.json");
+}
+
+/// An MDP file as bytes (piano's JSON format).
+pub fn mdp_json(data: &[u8]) {
+    let _ = piano_uncertainty::mdp::parse_mdp_bytes(data, "fuzz.mdp.json");
 }

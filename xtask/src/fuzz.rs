@@ -26,8 +26,11 @@ const TARGETS: &[(&str, &str, &[&str])] = &[
     ("movingai_map", "movingai", &[".map"]),
     ("movingai_scen", "movingai", &[".scen"]),
     ("pddl", "pddl", &[".pddl"]),
-    ("pomdp", "pomdp", &[".pomdp", ".POMDP"]),
+    ("pomdp", "pomdp", &[".pomdp", ".POMDP", ".pomdp.gz"]),
     ("mdp_json", "mdp", &[".mdp.json"]),
+    ("obj_mesh", "meshes", &[".obj"]),
+    ("arm_urdf", "arm", &[".urdf"]),
+    ("mbm_problems", "arm", &[".json"]),
 ];
 
 pub(crate) const USAGE: &str = "usage: cargo xtask fuzz [--time SECONDS] [--target NAME]
@@ -66,6 +69,16 @@ pub(crate) fn fuzz(args: &[String]) -> Result<(), String> {
     }
     ensure_cargo_fuzz()?;
     let fuzz_dir = root().join("fuzz");
+    // Build every target once, then run the binaries: a source edit during the campaign
+    // must not rebuild (or break) the targets between runs.
+    let mut build = Command::new("cargo");
+    build
+        .current_dir(&fuzz_dir)
+        .args(["+nightly", "fuzz", "build"]);
+    crate::run(build, "cargo +nightly fuzz build")?;
+    // cargo-fuzz builds for the host (Linux here): target/<arch>-unknown-linux-gnu/release.
+    let host = format!("{}-unknown-linux-gnu", std::env::consts::ARCH);
+    let binaries = fuzz_dir.join("target").join(host).join("release");
     let mut rows = Vec::new();
     for (target, folder, suffixes) in TARGETS {
         if only.as_deref().is_some_and(|o| o != *target) {
@@ -83,11 +96,11 @@ pub(crate) fn fuzz(args: &[String]) -> Result<(), String> {
         let artifacts = fuzz_dir.join("artifacts").join(target);
         std::fs::create_dir_all(&artifacts).map_err(|e| e.to_string())?;
         eprintln!("xtask: fuzzing {target} for {seconds} s");
-        let output = Command::new("cargo")
+        let output = Command::new(binaries.join(target))
             .current_dir(&fuzz_dir)
-            .args(["+nightly", "fuzz", "run", target])
+            // As cargo fuzz run sets it: the sanitizer's ODR check trips on Rust's symbols.
+            .env("ASAN_OPTIONS", "detect_odr_violation=0")
             .arg(&corpus)
-            .arg("--")
             .arg(format!("-max_total_time={seconds}"))
             .arg(format!("-rss_limit_mb={RSS_LIMIT_MB}"))
             .arg(format!("-malloc_limit_mb={RSS_LIMIT_MB}"))
@@ -95,7 +108,7 @@ pub(crate) fn fuzz(args: &[String]) -> Result<(), String> {
             .arg(format!("-max_len={MAX_LEN}"))
             .arg(format!("-artifact_prefix={}/", artifacts.display()))
             .output()
-            .map_err(|e| format!("could not start cargo +nightly fuzz: {e}"))?;
+            .map_err(|e| format!("could not start {target}: {e}"))?;
         let log = String::from_utf8_lossy(&output.stderr);
         let runs = executions(&log);
         let verdict = if output.status.success() {
