@@ -476,3 +476,18 @@ fn a_huge_neighbour_count_reserves_no_memory_for_it() {
         &["controls_tried", "from 1 to 10000"],
     );
 }
+
+#[test]
+fn an_unknown_cfg_sampler_names_the_file_and_key() {
+    let d = scratch("cfg-sampler");
+    let cfg = cfg_problem(
+        &d,
+        false,
+        "volume.min.x = -5\nvolume.max.x = 5\nvolume.min.y = -5\nvolume.max.y = 5\nsampler = magic\n",
+    );
+    let f = cfg.to_str().unwrap();
+    refused(
+        &["plan", f, "--planner", "prm", "--iterations", "100"],
+        &[f, "problem.sampler = \"magic\"", "obstacle_based"],
+    );
+}

@@ -223,6 +223,16 @@ fn plan_cfg(args: &Args) -> Result<Outcome, CliError> {
         .flat_map(|(_, ps)| ps.iter().filter(|(k, _)| k != "name").cloned())
         .collect();
     params.extend(args.params.iter().cloned());
+    if piano_sampling::sampler::valid_sampler_by_name::<piano_cspace::SE2Space>(&problem.sampler)
+        .is_none()
+    {
+        return Err(CliError::Input(format!(
+            "{}: problem.sampler = {}: not a sampler piano knows ({})",
+            problem.source,
+            quoted(&problem.sampler),
+            piano_sampling::sampler::SAMPLER_NAMES.join(", ")
+        )));
+    }
     let sampler = args
         .sampler
         .clone()
