@@ -223,16 +223,7 @@ fn plan_cfg(args: &Args) -> Result<Outcome, CliError> {
         .flat_map(|(_, ps)| ps.iter().filter(|(k, _)| k != "name").cloned())
         .collect();
     params.extend(args.params.iter().cloned());
-    if piano_sampling::sampler::valid_sampler_by_name::<piano_cspace::SE2Space>(&problem.sampler)
-        .is_none()
-    {
-        return Err(CliError::Input(format!(
-            "{}: problem.sampler = {}: not a sampler piano knows ({})",
-            problem.source,
-            quoted(&problem.sampler),
-            piano_sampling::sampler::SAMPLER_NAMES.join(", ")
-        )));
-    }
+    known_sampler(&problem)?;
     let sampler = args
         .sampler
         .clone()
@@ -627,6 +618,7 @@ pub fn check_scene_file(path: &Path) -> Result<String, CliError> {
 /// problems the propagation settings too).
 pub fn check_cfg_file(path: &Path) -> Result<String, CliError> {
     let problem = OmplAppProblem::load(path).map_err(|e| CliError::Input(e.to_string()))?;
+    known_sampler(&problem)?;
     let extra = match &problem.control {
         Some(_) => super::kino::check_cfg_system(&problem, path)?,
         None => {
@@ -649,6 +641,19 @@ pub fn check_cfg_file(path: &Path) -> Result<String, CliError> {
         problem.space,
         problem.robot.mesh.triangles.len()
     ))
+}
+
+/// A cfg's `problem.sampler` must be one piano has.
+fn known_sampler(problem: &OmplAppProblem) -> Result<(), CliError> {
+    if piano_sampling::sampler::SAMPLER_NAMES.contains(&problem.sampler.as_str()) {
+        return Ok(());
+    }
+    Err(CliError::Input(format!(
+        "{}: problem.sampler = {}: not a sampler piano knows ({})",
+        problem.source,
+        quoted(&problem.sampler),
+        piano_sampling::sampler::SAMPLER_NAMES.join(", ")
+    )))
 }
 
 fn no_space(problem: &OmplAppProblem) -> CliError {
