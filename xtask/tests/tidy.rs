@@ -205,7 +205,6 @@ fn code_lines(text: &str) -> impl Iterator<Item = (usize, &str)> {
 /// Files that still read a clock themselves, pending their move onto piano-termination
 /// (issue 12). The list may only shrink.
 const CLOCK_READERS_PENDING: &[&str] = &[
-    "crates/tamp/src/search.rs",
     "crates/uncertainty/src/budget.rs",
     "crates/uncertainty/src/pomdp/pomcp.rs",
 ];

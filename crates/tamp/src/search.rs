@@ -10,7 +10,7 @@ use crate::state::{StateRegistry, SuccessorGenerator};
 use crate::task::Task;
 use std::cmp::Reverse;
 use std::collections::{BinaryHeap, VecDeque};
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 /// The search algorithms.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -85,40 +85,43 @@ impl Limit {
     }
 }
 
-/// Tracks a [`Limits`] during one run.
+/// Tracks a [`Limits`] during one run, on piano's one termination condition
+/// ([`piano_termination::Termination`]): the time limit and the clock live there, so this
+/// crate never reads a clock itself; the expansion and memory budgets are compared with
+/// the counts the search reports.
 #[derive(Clone, Debug)]
 pub struct Termination {
     limits: Limits,
-    start: Instant,
-    start_clock: Duration,
+    inner: piano_termination::Termination,
 }
 
 impl Termination {
     /// Starts the clock now.
     pub fn start(limits: Limits) -> Self {
-        Termination {
-            limits,
-            start: Instant::now(),
-            start_clock: limits.clock.map_or(Duration::ZERO, |c| c()),
+        let clock = match limits.clock {
+            Some(c) => piano_termination::Clock::Custom(c),
+            None => piano_termination::Clock::Wall,
+        };
+        let mut inner = piano_termination::Termination::unlimited().with_clock(clock);
+        if let Some(t) = limits.time {
+            inner = inner.with_time_limit(t);
         }
+        Termination { limits, inner }
     }
 
     /// Time used so far, on the chosen clock.
     pub fn elapsed(&self) -> Duration {
-        match self.limits.clock {
-            Some(c) => c().saturating_sub(self.start_clock),
-            None => self.start.elapsed(),
-        }
+        self.inner.elapsed_duration()
     }
 
     /// Has the time budget run out?
     pub fn out_of_time(&self) -> bool {
-        self.limits.time.is_some_and(|t| self.elapsed() >= t)
+        self.inner.is_exhausted()
     }
 
     /// The time budget left (`None` when unlimited).
     pub fn remaining(&self) -> Option<Duration> {
-        self.limits.time.map(|t| t.saturating_sub(self.elapsed()))
+        self.inner.remaining()
     }
 
     /// The first budget that has run out, if any, given the work done so far.
