@@ -306,3 +306,30 @@ fn every_library_crate_opens_with_a_runnable_example() {
     }
     assert!(problems.is_empty(), "{}", problems.join("\n"));
 }
+
+#[test]
+fn every_library_crate_has_the_metadata_crates_io_needs() {
+    let mut problems = Vec::new();
+    for manifest in manifests() {
+        let (name, _) = package(&manifest);
+        if matches!(name.as_str(), "piano-benches" | "piano-exercises" | "xtask") {
+            continue;
+        }
+        let text = read(&manifest);
+        for field in [
+            "description",
+            "readme",
+            "documentation",
+            "keywords",
+            "categories",
+        ] {
+            if !text.lines().any(|l| l.starts_with(&format!("{field} ="))) {
+                problems.push(format!("{name}: no `{field}` in its Cargo.toml"));
+            }
+        }
+        if !manifest.parent().unwrap().join("README.md").exists() {
+            problems.push(format!("{name}: no README.md beside its Cargo.toml"));
+        }
+    }
+    assert!(problems.is_empty(), "{}", problems.join("\n"));
+}
