@@ -217,7 +217,10 @@ fn reeds_shepp_lengths_equal_ompls() {
         }
         let v: Vec<f64> = line
             .split(',')
-            .map(|x| x.parse().unwrap_or_else(|e| panic!("line {}: {e}", line_no + 1)))
+            .map(|x| {
+                x.parse()
+                    .unwrap_or_else(|e| panic!("line {}: {e}", line_no + 1))
+            })
             .collect();
         let (rho, a, b, expected) = (
             v[0],
