@@ -255,11 +255,16 @@ fn shared_policies_earn_their_lower_bound() {
         dir.display()
     );
     let cases: &[(&str, usize, usize)] = &[
+        ("pomdp-org/4x4.95.POMDP", 300, 1000),
+        // Discount 0.999: the truncation tail γ^100 ≈ 0.9 makes the check loose here.
+        ("pomdp-org/aloha.10.POMDP", 200, 300),
+        ("pomdp-org/milos-aaai97.POMDP", 300, 500),
         ("pomdp-org/tiger-grid.POMDP", 300, 500),
         ("pomdp-org/4x5x2.95.POMDP", 300, 500),
         ("pomdp-org/hallway2.POMDP", 300, 500),
         ("sarsop/TagAvoid.pomdp", 1500, 1000),
         ("zmdp-rocksample/RockSample_5_5.pomdp", 500, 1000),
+        ("zmdp-rocksample/RockSample_5_7.pomdp", 200, 500),
         // Before the fix: LB 21.13, simulated 20.19 ± 0.25 (SE) at 300 trials.
         ("zmdp-rocksample/RockSample_7_8.pomdp.gz", 300, 1000),
     ];
