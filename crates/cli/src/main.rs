@@ -29,9 +29,16 @@ pub use error::CliError;
 #[derive(Parser)]
 #[command(name = "piano", version, about, long_about = None, propagate_version = true)]
 struct Cli {
+    /// Worker threads for the parallel parts of planners and solvers (1..=1024; default:
+    /// the machine's cores). Results are the same on any number of threads.
+    #[arg(long, global = true, value_name = "N")]
+    threads: Option<usize>,
     #[command(subcommand)]
     command: Command,
 }
+
+/// The most threads `--threads` accepts.
+const MAX_THREADS: usize = 1024;
 
 #[derive(Subcommand)]
 enum Command {
@@ -58,7 +65,34 @@ enum Command {
 }
 
 fn main() -> ExitCode {
-    let cli = Cli::parse();
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            use clap::error::ErrorKind;
+            if matches!(e.kind(), ErrorKind::DisplayHelp | ErrorKind::DisplayVersion) {
+                e.exit();
+            }
+            // clap echoes a rejected value whole: cap it as every other message is.
+            eprint!(
+                "{}",
+                piano_cspace::text::cap_tokens(&e.render().to_string())
+            );
+            return ExitCode::from(2);
+        }
+    };
+    if let Some(n) = cli.threads {
+        if !(1..=MAX_THREADS).contains(&n) {
+            eprintln!("piano: --threads must be between 1 and {MAX_THREADS}, got {n}");
+            return ExitCode::from(2);
+        }
+        if let Err(e) = rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build_global()
+        {
+            eprintln!("piano: --threads: {e}");
+            return ExitCode::from(2);
+        }
+    }
     let result = match cli.command {
         Command::Demo(args) => cmd::demo::run(args),
         Command::Plan(args) => cmd::plan::run(args),

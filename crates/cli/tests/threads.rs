@@ -1,0 +1,95 @@
+//! `--threads N`: the same answer on any number of threads (the JSON, timings aside), and
+//! a clear error outside 1..=1024.
+
+use std::process::Command;
+
+fn piano(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_piano"))
+        .args(args)
+        .current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."))
+        .output()
+        .expect("piano runs");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+/// The JSON with the fields that measure time removed.
+fn without_times(json: &str) -> serde_json::Value {
+    let mut v: serde_json::Value = serde_json::from_str(json).expect("JSON output");
+    fn strip(v: &mut serde_json::Value) {
+        match v {
+            serde_json::Value::Object(map) => {
+                map.retain(|k, _| !k.contains("time"));
+                map.values_mut().for_each(strip);
+            }
+            serde_json::Value::Array(items) => items.iter_mut().for_each(strip),
+            _ => {}
+        }
+    }
+    strip(&mut v);
+    v
+}
+
+#[test]
+fn plan_gives_the_same_json_on_1_2_3_and_8_threads() {
+    for (scene, planner) in [
+        ("fixtures/scenes/point_maze.scene.json", "prm"),
+        ("fixtures/scenes/piano_movers.scene.json", "prm"),
+        ("fixtures/scenes/narrow_passage.scene.json", "rrt-connect"),
+    ] {
+        let run = |threads: &str| {
+            let (code, out, err) = piano(&[
+                "plan",
+                scene,
+                "--planner",
+                planner,
+                "--seed",
+                "4",
+                "--iterations",
+                "20000",
+                "--json",
+                "--threads",
+                threads,
+            ]);
+            assert_eq!(code, 0, "{scene} {planner} on {threads} threads: {err}");
+            without_times(&out)
+        };
+        let one = run("1");
+        for threads in ["2", "3", "8"] {
+            assert_eq!(
+                one,
+                run(threads),
+                "{scene} {planner}: {threads} threads differ"
+            );
+        }
+    }
+}
+
+#[test]
+fn threads_outside_the_range_are_refused() {
+    for bad in ["0", "1025"] {
+        let (code, _, err) = piano(&["--threads", bad, "demo"]);
+        assert_eq!(code, 2);
+        assert!(
+            err.contains("--threads must be between 1 and 1024"),
+            "{err}"
+        );
+    }
+}
+
+#[test]
+fn clap_errors_do_not_echo_a_whole_huge_value() {
+    let huge = "9".repeat(5000);
+    let (code, _, err) = piano(&[
+        "plan",
+        "fixtures/scenes/point_maze.scene.json",
+        "--seed",
+        &huge,
+    ]);
+    assert_eq!(code, 2);
+    assert!(err.contains("--seed"), "{err}");
+    assert!(err.len() < 600, "the error echoes {} bytes", err.len());
+}
