@@ -47,6 +47,9 @@
 use crate::{Graph, SearchError};
 use piano_geom::{PointLocation, Polygon, Segment2, Turn, Vec2, turn};
 use std::cmp::Ordering;
+use treap::Treap;
+
+mod treap;
 
 /// The largest coordinate magnitude [`VisibilityGraph::build`] and [`grow_obstacles`]
 /// accept: 10⁶. Within it, every length is finite and every product in the orientation
@@ -461,123 +464,6 @@ fn side(a: Vec2, b: Vec2, x: Vec2) -> i8 {
     }
 }
 
-/// A treap of edge indices ordered by a comparator, with split/merge by predicate.
-struct Treap {
-    key: Vec<usize>,
-    prio: Vec<u64>,
-    left: Vec<u32>,
-    right: Vec<u32>,
-    root: u32,
-    counter: u64,
-}
-
-const NIL: u32 = u32::MAX;
-
-impl Treap {
-    fn new() -> Self {
-        Self {
-            key: Vec::new(),
-            prio: Vec::new(),
-            left: Vec::new(),
-            right: Vec::new(),
-            root: NIL,
-            counter: 0x9E37_79B9_7F4A_7C15,
-        }
-    }
-
-    fn node(&mut self, key: usize) -> u32 {
-        // SplitMix64 on a counter: deterministic, well-spread priorities.
-        self.counter = self.counter.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.counter;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        self.key.push(key);
-        self.prio.push(z ^ (z >> 31));
-        self.left.push(NIL);
-        self.right.push(NIL);
-        (self.key.len() - 1) as u32
-    }
-
-    /// Splits `t` into (nodes with `goes_left(key)`, the rest); `goes_left` must be
-    /// monotone in tree order (true then false).
-    fn split(&mut self, t: u32, goes_left: &mut dyn FnMut(usize) -> bool) -> (u32, u32) {
-        if t == NIL {
-            return (NIL, NIL);
-        }
-        let ti = t as usize;
-        if goes_left(self.key[ti]) {
-            let (a, b) = self.split(self.right[ti], goes_left);
-            self.right[ti] = a;
-            (t, b)
-        } else {
-            let (a, b) = self.split(self.left[ti], goes_left);
-            self.left[ti] = b;
-            (a, t)
-        }
-    }
-
-    fn merge(&mut self, a: u32, b: u32) -> u32 {
-        if a == NIL {
-            return b;
-        }
-        if b == NIL {
-            return a;
-        }
-        if self.prio[a as usize] > self.prio[b as usize] {
-            let r = self.merge(self.right[a as usize], b);
-            self.right[a as usize] = r;
-            a
-        } else {
-            let l = self.merge(a, self.left[b as usize]);
-            self.left[b as usize] = l;
-            b
-        }
-    }
-
-    fn first(&self, mut t: u32) -> Option<usize> {
-        if t == NIL {
-            return None;
-        }
-        while self.left[t as usize] != NIL {
-            t = self.left[t as usize];
-        }
-        Some(self.key[t as usize])
-    }
-
-    fn insert(&mut self, key: usize, less: &mut dyn FnMut(usize, usize) -> Ordering) {
-        let n = self.node(key);
-        let root = self.root;
-        let (a, b) = self.split(root, &mut |k| less(k, key) == Ordering::Less);
-        let m = self.merge(a, n);
-        self.root = self.merge(m, b);
-    }
-
-    fn remove(&mut self, key: usize, cmp: &mut dyn FnMut(usize, usize) -> Ordering) {
-        let root = self.root;
-        let (a, rest) = self.split(root, &mut |k| cmp(k, key) == Ordering::Less);
-        let (mid, c) = self.split(rest, &mut |k| cmp(k, key) != Ordering::Greater);
-        // `mid` holds the keys equal to `key` under the comparator: only `key` itself,
-        // since ties are broken by edge index.
-        let mid = if mid != NIL && self.key[mid as usize] == key {
-            let (l, r) = (self.left[mid as usize], self.right[mid as usize]);
-            self.merge(l, r)
-        } else {
-            mid
-        };
-        let m = self.merge(a, mid);
-        self.root = self.merge(m, c);
-    }
-
-    /// The first key for which `beyond` holds (monotone: false then true).
-    fn first_where(&mut self, beyond: &mut dyn FnMut(usize) -> bool) -> Option<usize> {
-        let root = self.root;
-        let (a, b) = self.split(root, &mut |k| !beyond(k));
-        let r = self.first(b);
-        self.root = self.merge(a, b);
-        r
-    }
-}
-
 /// The nodes visible from node `i`, by Lee's rotational sweep around it.
 fn sweep_from(sc: &Scene, i: usize) -> Vec<usize> {
     let p = sc.points[i];
@@ -726,7 +612,7 @@ fn blocked_before(
     q: Vec2,
     p: Vec2,
 ) -> bool {
-    match tree.first(tree.root) {
+    match tree.min() {
         Some(k) => {
             let (a, b) = (edges[k].2, edges[k].3);
             let sq = side(a, b, q);
