@@ -90,6 +90,7 @@ impl<const N: usize> ArmChecker<N> {
         if !(resolution.is_finite() && resolution > 0.0) {
             return Err(ArmError::BadField {
                 file: "<checker>".to_string(),
+                line: None,
                 field: "resolution".to_string(),
                 expected: format!(
                     "a positive finite number of checks per radian, got {resolution}"

@@ -148,23 +148,72 @@ pub enum ArmError {
         upper: f64,
     },
     /// A problem file is not valid JSON or does not follow the schema.
-    #[error("{file}: field `{path}`: {message}")]
+    #[error("{file}:{line}: field `{path}`: {message}")]
     Json {
         /// The file.
         file: String,
+        /// The line (1-based) where the JSON parser stopped.
+        line: usize,
         /// The JSON path of the field at fault (`problems[3].obstacles[0].radius`).
         path: String,
         /// The JSON parser's message.
         message: String,
     },
+    /// A path given to be drawn is empty or has a configuration that does not fit the
+    /// robot.
+    #[error("path to draw: {problem}")]
+    BadPath {
+        /// What is wrong (`configuration 3 has 6 values, robot "panda" has 7 …`).
+        problem: String,
+    },
+    /// A drawing option is outside its allowed range.
+    #[error("draw option `{option}`: {expected}")]
+    BadOption {
+        /// The option (a field of `DrawOptions`).
+        option: String,
+        /// What is allowed.
+        expected: String,
+    },
     /// A problem file's field has a value outside its allowed range.
-    #[error("{file}: field `{field}`: {expected}")]
+    #[error("{file}{}: field `{field}`: {expected}", at_line(*.line))]
     BadField {
         /// The file.
         file: String,
+        /// The line (1-based) where the field's value starts, when known (the checker's
+        /// own parameters have none).
+        line: Option<usize>,
         /// The JSON path of the field.
         field: String,
         /// What is allowed.
         expected: String,
     },
+}
+
+/// `:line` for a known line, nothing otherwise.
+fn at_line(line: Option<usize>) -> String {
+    line.map(|l| format!(":{l}")).unwrap_or_default()
+}
+
+impl ArmError {
+    /// The error with the line of its JSON field filled in from the file's text, for a
+    /// [`ArmError::BadField`] that has none (other errors are returned unchanged).
+    pub fn located_in(self, text: &str) -> ArmError {
+        match self {
+            ArmError::BadField {
+                file,
+                line: None,
+                field,
+                expected,
+            } => {
+                let line = crate::jsonpos::line_of(text, &field);
+                ArmError::BadField {
+                    file,
+                    line,
+                    field,
+                    expected,
+                }
+            }
+            other => other,
+        }
+    }
 }

@@ -84,15 +84,19 @@
 //! assert!(checker.check_path_f64(&path, 128.0));
 //! ```
 
+pub mod check;
 pub mod checker;
 pub mod collision;
+pub mod draw;
 mod error;
+mod jsonpos;
 pub mod lanes;
 pub mod mbm;
 pub mod model;
 pub mod rrtc;
 pub mod urdf;
 
+pub use check::{ProblemFilesReport, check_problem_files};
 pub use checker::{ArmChecker, PANDA_RESOLUTION, RakeCounts};
 pub use collision::{Environment, Obstacle, Verdict};
 pub use error::ArmError;

@@ -186,11 +186,12 @@ impl ProblemSet {
         let mut set: ProblemSet =
             serde_path_to_error::deserialize(de).map_err(|e| ArmError::Json {
                 file: file.to_string(),
+                line: e.inner().line(),
                 path: e.path().to_string(),
                 message: e.inner().to_string(),
             })?;
         set.file = file.to_string();
-        set.validate()?;
+        set.validate().map_err(|e| e.located_in(text))?;
         Ok(set)
     }
 
@@ -202,6 +203,7 @@ impl ProblemSet {
     fn bad(&self, field: String, expected: impl Into<String>) -> ArmError {
         ArmError::BadField {
             file: self.file.clone(),
+            line: None,
             field,
             expected: expected.into(),
         }
