@@ -38,6 +38,9 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
         params: vec![],
         sampler: None,
         simplify: false,
+        problem: None,
+        robot_urdf: None,
+        robot_srdf: None,
     };
     super::plan::plan_scene(&scene, &plan)
 }

@@ -1,5 +1,6 @@
 //! One module per subcommand. Each has an `Args` (clap) and a `run(Args)`.
 
+pub mod arm;
 pub mod bug;
 pub mod check;
 pub mod cspace;

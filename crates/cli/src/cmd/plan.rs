@@ -53,6 +53,18 @@ pub struct Args {
     /// bridge_test, obstacle_based, max_clearance (a .cfg's `sampler` applies by default).
     #[arg(long)]
     pub sampler: Option<String>,
+    /// For an MBM problem file (a set of arm problems): the `index` of the problem to
+    /// plan (see docs/arm-format.md).
+    #[arg(long)]
+    pub problem: Option<u64>,
+    /// For an MBM problem file: the robot's spherised URDF (kinematics and collision
+    /// spheres); default: the Panda in fixtures/arm/panda.
+    #[arg(long = "robot-urdf")]
+    pub robot_urdf: Option<PathBuf>,
+    /// For an MBM problem file: the robot's SRDF (link pairs not checked); only with
+    /// --robot-urdf.
+    #[arg(long = "robot-srdf")]
+    pub robot_srdf: Option<PathBuf>,
 }
 
 fn parse_param(s: &str) -> Result<(String, String), String> {
@@ -100,6 +112,10 @@ struct PlanReport {
 /// Runs `piano plan`.
 pub fn run(args: Args) -> Result<Outcome, CliError> {
     check_flags(&args)?;
+    // MotionBenchMaker problem files: robot arms.
+    if let Some(outcome) = super::arm::dispatch(&args)? {
+        return Ok(outcome);
+    }
     // Kinodynamic planners and problems (a scene's `system`, a cfg's `control`).
     if let Some(outcome) = super::kino::dispatch(&args)? {
         return Ok(outcome);
