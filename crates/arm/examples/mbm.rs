@@ -6,7 +6,15 @@
 //! ```text
 //! cargo run --release -p piano-arm --example mbm [-- --set cage --set box --seed 1
 //!     --time 10 --range 2 --planner generic|arm|both --data ../shared/benchmarks/mbm]
+//! cargo run --release -p piano-arm --example mbm -- --checks 100000 [--set …]
 //! ```
+//!
+//! With `--checks N` it plans nothing and measures the checks instead, on the first valid
+//! problem of each set: N uniformly random configurations checked one at a time in f64
+//! and 8 at a time in f32 lanes (every lane checked completely), then N/100 random
+//! motions checked in f64 at the planner's resolution (stopping at the first invalid
+//! configuration) and with the rake; it prints nanoseconds per configuration and per
+//! motion and how often the two verdicts differ.
 //!
 //! Timed: `solve` only (the scene is compiled into lanes before the clock starts, as
 //! VAMP builds its environment before planning). Every returned path is re-checked in
@@ -33,6 +41,7 @@ struct Args {
     time: f64,
     range: f64,
     planner: Which,
+    checks: Option<usize>,
 }
 
 #[derive(Clone, Copy, PartialEq)]
@@ -61,6 +70,7 @@ fn parse_args() -> Result<Args, String> {
         // 0.2 × the joint box's diagonal, 2.7 rad for the Panda.
         range: 2.0,
         planner: Which::Both,
+        checks: None,
     };
     let mut it = std::env::args().skip(1);
     while let Some(flag) = it.next() {
@@ -87,6 +97,15 @@ fn parse_args() -> Result<Args, String> {
                     .filter(|r: &f64| r.is_finite() && *r > 0.0)
                     .ok_or("--range takes a positive joint-space distance")?
             }
+            "--checks" => {
+                args.checks = Some(
+                    value()?
+                        .parse()
+                        .ok()
+                        .filter(|n: &usize| (800..=100_000_000).contains(n))
+                        .ok_or("--checks takes an integer from 800 to 100000000")?,
+                )
+            }
             "--planner" => {
                 args.planner = match value()?.as_str() {
                     "generic" => Which::Generic,
@@ -97,7 +116,7 @@ fn parse_args() -> Result<Args, String> {
             }
             other => {
                 return Err(format!(
-                    "unknown flag {other} (--set, --data, --seed, --time, --range, --planner)"
+                    "unknown flag {other} (--set, --data, --seed, --time, --range, --planner, --checks)"
                 ));
             }
         }
@@ -150,6 +169,9 @@ fn main() -> ExitCode {
         cfg!(target_feature = "avx"),
         cfg!(target_feature = "fma")
     );
+    if let Some(n) = args.checks {
+        return measure_checks(&args, &model, n);
+    }
     for generic in [true, false]
         .into_iter()
         .filter(|&g| args.planner.accepts(g))
@@ -251,6 +273,87 @@ fn main() -> ExitCode {
             mean,
             total.2,
             total.3
+        );
+    }
+    ExitCode::SUCCESS
+}
+
+/// `--checks`: the cost of one configuration check and of one motion check, f64 against
+/// lanes, on the first valid problem of each set.
+fn measure_checks(args: &Args, model: &Arc<ArmModel>, n: usize) -> ExitCode {
+    use piano_cspace::StateSpace;
+    println!(
+        "\n{:<18} {:>11} {:>11} {:>7} {:>8} {:>12} {:>12} {:>7}",
+        "set", "f64 ns/q", "lanes ns/q", "ratio", "differ", "f64 ns/mot", "rake ns/mot", "differ"
+    );
+    for (si_set, set) in args.sets.iter().enumerate() {
+        let file = args.data.join(format!("panda/problems/{set}.json"));
+        let ps = match ProblemSet::load(&file).and_then(|ps| ps.check_robot(model).map(|_| ps)) {
+            Ok(ps) => ps,
+            Err(e) => {
+                eprintln!("mbm: {e}");
+                return ExitCode::from(2);
+            }
+        };
+        let Some(p) = ps.problems.iter().find(|p| p.valid) else {
+            continue;
+        };
+        let checker = ArmChecker::<7>::new(model.clone(), ps.environment(p), PANDA_RESOLUTION)
+            .expect("the Panda has 7 joints");
+        let space = checker.space();
+        let mut rng = seeded_rng(args.seed ^ ((si_set as u64) << 32));
+        let qs: Vec<[f64; 7]> = (0..n).map(|_| space.sample_uniform(&mut rng)).collect();
+        let t0 = Instant::now();
+        let scalar: Vec<bool> = qs.iter().map(|q| checker.is_valid_f64(q)).collect();
+        let t_scalar = t0.elapsed().as_secs_f64();
+        let t0 = Instant::now();
+        let lanes = checker.is_valid_lanes(&qs);
+        let t_lanes = t0.elapsed().as_secs_f64();
+        let differ = scalar.iter().zip(&lanes).filter(|(a, b)| a != b).count();
+        // Motions between valid configurations, as a planner asks for them: short ones
+        // (at most the planner's range of 2 rad apart).
+        let valid: Vec<[f64; 7]> = qs
+            .iter()
+            .zip(&scalar)
+            .filter(|(_, v)| **v)
+            .map(|(q, _)| *q)
+            .collect();
+        let m = (n / 100).min(valid.len().saturating_sub(1));
+        let pairs: Vec<([f64; 7], [f64; 7])> = (0..m)
+            .map(|i| {
+                let a = valid[i];
+                let b = valid[i + 1];
+                let d = space.distance(&a, &b);
+                (a, space.interpolate(&a, &b, (args.range / d).min(1.0)))
+            })
+            .collect();
+        let t0 = Instant::now();
+        let f64_ok: Vec<bool> = pairs
+            .iter()
+            .map(|(a, b)| checker.check_motion_f64(a, b, PANDA_RESOLUTION))
+            .collect();
+        let t_mf = t0.elapsed().as_secs_f64();
+        let t0 = Instant::now();
+        let rake_ok: Vec<bool> = pairs
+            .iter()
+            .map(|(a, b)| checker.check_motion_rake(a, b))
+            .collect();
+        let t_mr = t0.elapsed().as_secs_f64();
+        let mdiffer = f64_ok.iter().zip(&rake_ok).filter(|(a, b)| a != b).count();
+        println!(
+            "{:<18} {:>11.0} {:>11.0} {:>7.2} {:>8} {:>12.0} {:>12.0} {:>7}   ({} of {} q valid, {} of {} motions valid)",
+            set,
+            t_scalar * 1e9 / n as f64,
+            t_lanes * 1e9 / n as f64,
+            t_scalar / t_lanes,
+            differ,
+            t_mf * 1e9 / m.max(1) as f64,
+            t_mr * 1e9 / m.max(1) as f64,
+            mdiffer,
+            valid.len(),
+            n,
+            f64_ok.iter().filter(|v| **v).count(),
+            m
         );
     }
     ExitCode::SUCCESS
