@@ -144,6 +144,31 @@ fn table_pick_problem_one_is_solved() {
 }
 
 #[test]
+fn svg_of_an_arm_plan() {
+    let file = fixture("box.json");
+    let svg = std::env::temp_dir().join(format!("piano-arm-cli-{}.svg", std::process::id()));
+    let svg_arg = svg.display().to_string();
+    let (code, out, err) = piano(&[
+        "plan",
+        &file,
+        "--problem",
+        "1",
+        "--iterations",
+        "20000",
+        "--svg",
+        &svg_arg,
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("picture written"), "{out}");
+    let text = std::fs::read_to_string(&svg).unwrap();
+    std::fs::remove_file(&svg).unwrap();
+    assert!(
+        text.starts_with("<svg") && text.contains("box #1"),
+        "{text:.200}"
+    );
+}
+
+#[test]
 fn a_problem_set_needs_a_valid_problem_index() {
     let file = fixture("table_pick.json");
     let (code, _, err) = piano(&["plan", &file, "--json"]);

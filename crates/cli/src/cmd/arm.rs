@@ -4,6 +4,7 @@
 //! (`--planner arm-rrt-connect`). See docs/arm-format.md.
 
 use super::plan::{Args, status_text, termination_of};
+use crate::error::write_text;
 use crate::{CliError, Outcome};
 use piano_arm::{
     ArmChecker, ArmModel, ArmRrtConnect, ArmRrtConnectParams, LANES, MbmProblem, PANDA_RESOLUTION,
@@ -79,16 +80,10 @@ pub fn dispatch(args: &Args) -> Result<Option<Outcome>, CliError> {
         ("--goal-tolerance", args.goal_tolerance.is_some()),
         ("--sampler", args.sampler.is_some()),
         ("--simplify", args.simplify),
-        ("--svg", args.svg.is_some()),
     ] {
         if given {
             return Err(CliError::Input(format!(
-                "{flag}: not available for MBM arm problems ({file}); goals are exact configurations{}",
-                if flag == "--svg" {
-                    ", and piano has no picture of arm plans yet"
-                } else {
-                    ""
-                }
+                "{flag}: not available for MBM arm problems ({file}); goals are exact configurations"
             )));
         }
     }
@@ -329,8 +324,8 @@ fn plan_arm<const N: usize>(
         let report = ArmReport {
             solved,
             status: outcome.status,
-            planner: planner_name,
-            problem: label,
+            planner: planner_name.clone(),
+            problem: label.clone(),
             space: space.name(),
             time_s,
             path: path.map(|p| p.iter().map(|q| q.to_vec()).collect()),
@@ -375,6 +370,36 @@ fn plan_arm<const N: usize>(
             counts.0,
             args.seed
         );
+    }
+    if let Some(svg_path) = &args.svg {
+        // The path when there is one; else the start and the first valid goal.
+        let shown: Vec<[f64; N]> = match path {
+            Some(p) => p.to_vec(),
+            None => vec![start, goals[valid_goals[0]]],
+        };
+        let title = format!(
+            "{label}: {}",
+            if solved {
+                format!("{planner_name}, length {}", Fixed(length.unwrap_or(0.0), 3))
+            } else {
+                "no solution (start and goal)".to_string()
+            }
+        );
+        let options = piano_arm::draw::DrawOptions {
+            title,
+            ..Default::default()
+        };
+        let svg = piano_arm::draw::orthographic_svg(
+            checker.model(),
+            checker.environment(),
+            &shown,
+            &options,
+        )
+        .map_err(input)?;
+        write_text(svg_path, &svg)?;
+        if !args.json {
+            println!("picture written to {}", svg_path.display());
+        }
     }
     Ok(Outcome::from_found(solved))
 }
