@@ -7,6 +7,7 @@
 //! ```text
 //! piano demo                          solve the bundled default problem, write piano-demo.svg
 //! piano plan SCENE [--planner NAME] [--time S] [--iterations N] [--seed N] [--json] [--svg FILE]
+//! piano plan SET.json --problem N [--planner NAME|arm-rrt-connect] [--robot-urdf F --robot-srdf F]   arm (MBM) problems, docs/arm-format.md
 //! piano cspace SCENE [--svg FILE]      draw the configuration space next to the workspace
 //! piano check FILE... | --all DIR     parse files and check their start and goal
 //! piano grid MAP [--scen FILE | --start X,Y --goal X,Y] [--algo astar|dijkstra|bfs|jps|wastar|dstar-lite] [--svg FILE] [--json]
