@@ -21,6 +21,10 @@
 //! * [`mbm`]: the MotionBenchMaker problem format, also for a user's own problems.
 //! * [`rrtc`]: [`ArmRrtConnect`], a specialised RRT-Connect for speed (VAMP's shape);
 //!   the generic planners need no such thing to plan for arms.
+//! * [`check`]: [`check_problem_files`], one call that validates a robot's URDF,
+//!   spherised URDF and SRDF with a problem file (for `piano check`).
+//! * [`draw`]: pictures of a path — three orthographic views as SVG and a
+//!   self-contained HTML page that plays it in 3D; both returned as text.
 //!
 //! ## The key decision: one checker, two precisions
 //!
