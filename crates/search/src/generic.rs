@@ -13,7 +13,7 @@
 //! same closures always give the same path and the same expansion order.
 
 use crate::SearchError;
-use std::cmp::Ordering;
+use crate::heap::{FgKey, MinFirst};
 use std::collections::hash_map::Entry;
 use std::collections::{BinaryHeap, HashMap, HashSet, VecDeque};
 use std::hash::Hash;
@@ -292,36 +292,9 @@ where
     best_first(start, successors, heuristic, success, weight)
 }
 
-/// An open-list entry: ordered so that `BinaryHeap` (a max-heap) pops the smallest `f`,
-/// then the largest `g`, then the earliest insertion.
-#[derive(Clone, Copy, Debug)]
-pub(crate) struct OpenEntry {
-    pub(crate) f: f64,
-    pub(crate) g: f64,
-    pub(crate) seq: u64,
-    pub(crate) index: usize,
-}
-
-impl PartialEq for OpenEntry {
-    fn eq(&self, other: &Self) -> bool {
-        self.cmp(other) == Ordering::Equal
-    }
-}
-impl Eq for OpenEntry {}
-impl PartialOrd for OpenEntry {
-    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
-        Some(self.cmp(other))
-    }
-}
-impl Ord for OpenEntry {
-    fn cmp(&self, other: &Self) -> Ordering {
-        other
-            .f
-            .total_cmp(&self.f)
-            .then(self.g.total_cmp(&other.g))
-            .then(other.seq.cmp(&self.seq))
-    }
-}
+/// An open-list entry: smallest `f`, then largest `g`, then the earliest insertion (the
+/// sequence number); the value is the node's record index.
+type OpenEntry = MinFirst<FgKey<u64>, usize>;
 
 struct Record<N> {
     node: N,
@@ -363,16 +336,11 @@ where
         closed: false,
     });
     index.insert(start.clone(), 0);
-    open.push(OpenEntry {
-        f: weight * h(start)?,
-        g: 0.0,
-        seq,
-        index: 0,
-    });
+    open.push(OpenEntry::fg(weight * h(start)?, 0.0, seq, 0));
     let mut order = Vec::new();
     while let Some(entry) = open.pop() {
-        let i = entry.index;
-        if records[i].closed || entry.g > records[i].g {
+        let i = entry.value;
+        if records[i].closed || entry.g() > records[i].g {
             continue; // stale duplicate
         }
         records[i].closed = true;
@@ -426,12 +394,7 @@ where
             };
             seq += 1;
             let hv = h(&records[j].node)?;
-            open.push(OpenEntry {
-                f: ng + weight * hv,
-                g: ng,
-                seq,
-                index: j,
-            });
+            open.push(OpenEntry::fg(ng + weight * hv, ng, seq, j));
         }
     }
     Ok(SearchResult {

@@ -20,6 +20,7 @@
 
 use crate::SearchError;
 use crate::grid::{Grid, SQRT2, offset};
+use crate::heap::MinFirst;
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 
@@ -123,24 +124,8 @@ impl PartialOrd for Oct {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
 pub(crate) struct Key(Oct, Oct);
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-struct Entry {
-    key: Key,
-    cell: u32,
-}
-
-impl Ord for Entry {
-    fn cmp(&self, o: &Self) -> Ordering {
-        // BinaryHeap is a max-heap: reverse for the smallest key, ties by cell index.
-        o.key.cmp(&self.key).then(o.cell.cmp(&self.cell))
-    }
-}
-
-impl PartialOrd for Entry {
-    fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
-        Some(self.cmp(o))
-    }
-}
+/// A queue entry: the smallest key first, ties by the smaller cell index.
+type Entry = MinFirst<(Key, u32)>;
 
 /// The shared state of an LPA*-style search on a grid the caller may change.
 #[derive(Clone, Debug)]
@@ -218,17 +203,20 @@ impl Core {
     fn push(&mut self, s: usize, k: Key) {
         self.queued[s] = Some(k);
         self.heap.push(Entry {
-            key: k,
-            cell: s as u32,
+            key: (k, s as u32),
+            value: (),
         });
     }
 
     /// The smallest valid key in the queue.
     fn top(&mut self) -> Option<(Key, usize)> {
-        while let Some(e) = self.heap.peek() {
-            let c = e.cell as usize;
-            if self.queued[c] == Some(e.key) {
-                return Some((e.key, c));
+        while let Some(&Entry {
+            key: (key, cell), ..
+        }) = self.heap.peek()
+        {
+            let c = cell as usize;
+            if self.queued[c] == Some(key) {
+                return Some((key, c));
             }
             self.heap.pop();
         }

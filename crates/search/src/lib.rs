@@ -52,6 +52,7 @@
 
 mod error;
 mod generic;
+mod heap;
 
 pub mod dstar_lite;
 pub mod grid;

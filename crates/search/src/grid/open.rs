@@ -7,40 +7,12 @@
 //! * [`RadixHeap`]: monotone keys without a bound on their spread (jump point search,
 //!   whose jumps can be long).
 
+use crate::heap::{FgKey, MinFirst};
 use std::collections::BinaryHeap;
 
 /// An open-list entry of the grid searches; `BinaryHeap` pops the smallest `f`, then the
-/// largest `g`.
-#[derive(Clone, Copy, Debug)]
-pub(crate) struct Open {
-    pub(crate) f: f64,
-    pub(crate) g: f64,
-    pub(crate) cell: u32,
-}
-
-impl PartialEq for Open {
-    fn eq(&self, other: &Self) -> bool {
-        self.cmp(other) == std::cmp::Ordering::Equal
-    }
-}
-impl Eq for Open {}
-impl PartialOrd for Open {
-    fn partial_cmp(&self, other: &Self) -> Option<std::cmp::Ordering> {
-        Some(self.cmp(other))
-    }
-}
-impl Ord for Open {
-    #[inline]
-    fn cmp(&self, other: &Self) -> std::cmp::Ordering {
-        // Costs are finite and non-negative, so partial_cmp never fails; total_cmp is
-        // used for a lawful Ord.
-        other
-            .f
-            .total_cmp(&self.f)
-            .then(self.g.total_cmp(&other.g))
-            .then(other.cell.cmp(&self.cell))
-    }
-}
+/// largest `g`, then the smaller cell.
+pub(crate) type Open = MinFirst<FgKey<u32>>;
 
 /// An open list of the grid searches: `pop` returns the entry's `g` (for the stale
 /// check; the radix heap returns −∞ and relies on the closed stamps) and the cell.
@@ -52,11 +24,11 @@ pub(crate) trait OpenList {
 impl OpenList for BinaryHeap<Open> {
     #[inline(always)]
     fn push(&mut self, f: f64, g: f64, cell: u32) {
-        BinaryHeap::push(self, Open { f, g, cell });
+        BinaryHeap::push(self, Open::fg(f, g, cell, ()));
     }
     #[inline(always)]
     fn pop(&mut self) -> Option<(f64, u32)> {
-        BinaryHeap::pop(self).map(|o| (o.g, o.cell))
+        BinaryHeap::pop(self).map(|o| (o.g(), o.key.2))
     }
 }
 
