@@ -112,3 +112,29 @@ fn bad_robot_files_name_file_and_line() {
     let e = check_problem_files(&problems, &urdf, &urdf, Some(&bad_srdf)).unwrap_err();
     assert!(e.to_string().contains("bad.srdf:2:"), "{e}");
 }
+
+#[test]
+#[ignore = "needs ../shared/benchmarks/mbm"]
+fn every_mbm_panda_set_passes_with_the_raw_robot_files() {
+    let raw = common::mbm_dir().join("panda/raw");
+    let (urdf, spheres, srdf) = (
+        raw.join("panda.urdf"),
+        raw.join("panda_spherized.urdf"),
+        raw.join("panda.srdf"),
+    );
+    for set in piano_arm::mbm::MBM_PANDA_SETS {
+        let file = common::mbm_dir().join(format!("panda/problems/{set}.json"));
+        let r = check_problem_files(&file, &urdf, &spheres, Some(&srdf))
+            .unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!((r.dof, r.spheres, r.self_pairs), (7, 59, 21), "{set}");
+        assert_eq!(r.problems, 100, "{set}");
+        // VAMP marks a problem valid when its start and a goal are valid; piano's f64
+        // check agrees on every one.
+        assert!(
+            r.colliding_starts.is_empty() && r.colliding_goals.is_empty(),
+            "{set}: {:?} {:?}",
+            r.colliding_starts,
+            r.colliding_goals
+        );
+    }
+}
