@@ -25,14 +25,34 @@
 //! the algorithm of the textbook. The grid searcher is the same algorithm specialised
 //! to flat arrays: cells are indices, the node table is reused across queries with
 //! generation stamps (no clearing, no hashing, no allocation per query), and the
-//! octile heuristic is inlined; with a consistent heuristic its open list is a radix heap
-//! (O(1) pushes) instead of a binary heap. Ties are broken reproducibly and documented
-//! (generic searches and the grid binary heap: smaller `f`, then larger `g`, then first
-//! inserted; the radix heap: among equal `f` the last generated node), and the tests check
-//! both layers against each other and against the optimal lengths published with the
-//! Moving AI benchmarks.
+//! octile heuristic is inlined; with a consistent heuristic its open list is a ring of
+//! buckets (O(1) pushes; jump point search: a radix heap) instead of a binary heap. Ties
+//! are broken reproducibly and documented (generic searches and the grid binary heap:
+//! smaller `f`, then larger `g`, then first inserted; the bucket ring and the radix heap:
+//! among equal `f` the last generated node), and the tests check both layers against each
+//! other and against the optimal lengths published with the Moving AI benchmarks.
 //!
-//! ## Example
+//! ## Examples
+//!
+//! Your own state space, with no graph type: the two-jug puzzle (a 3-litre and a 5-litre
+//! jug, measure 4 litres). A state is the litres in each jug, and the successor closure
+//! lists the six actions (fill, empty, pour either way), each costing 1.
+//!
+//! ```
+//! use piano_search::dijkstra;
+//!
+//! let actions = |&(a, b): &(u8, u8)| {
+//!     let (to_b, to_a) = (a.min(5 - b), b.min(3 - a));
+//!     [(3, b), (a, 5), (0, b), (a, 0), (a - to_b, b + to_b), (a + to_a, b - to_a)]
+//!         .map(|state| (state, 1.0))
+//! };
+//! let r = dijkstra(&(0, 0), actions, |&(_, b)| b == 4).unwrap();
+//! // Fill the 5, pour into the 3, empty the 3, pour, fill the 5, pour: 4 litres remain.
+//! assert_eq!(r.cost(), Some(6.0));
+//! assert_eq!(r.solution.unwrap().path.last(), Some(&(3, 4)));
+//! ```
+//!
+//! A grid from a Moving AI map, searched by A* and by jump point search:
 //!
 //! ```
 //! use piano_search::grid::{Connectivity, Grid, GridSearcher, Heuristic};
