@@ -521,13 +521,8 @@ mod tests {
     /// expands exactly what JPS expands.
     #[test]
     fn jps_equals_astar_on_random_grids() {
-        let mut state = 12345u64;
-        let mut next = move || {
-            state = state
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (state >> 33) as usize
-        };
+        let mut lcg = crate::testutil::lcg(12345);
+        let mut next = move || lcg() as usize;
         for density in [10, 25, 35] {
             let g = Grid::from_fn(40, 30, |_, _| next() % 100 >= density);
             let mut s = GridSearcher::new(&g);

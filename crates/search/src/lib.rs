@@ -79,6 +79,8 @@ pub mod grid;
 mod incremental;
 pub mod jps;
 pub mod lpa_star;
+#[cfg(test)]
+mod testutil;
 pub mod visgraph;
 
 pub use error::SearchError;

@@ -329,13 +329,8 @@ mod tests {
 
     #[test]
     fn bucket_ring_pops_in_exact_order_with_lifo_ties() {
-        let mut state = 7u64;
-        let mut next = move || {
-            state = state
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (state >> 33) as u32
-        };
+        let mut lcg = crate::testutil::lcg(7);
+        let mut next = move || lcg() as u32;
         let mut q = BucketRing::new();
         for round in 0..20 {
             q.clear();

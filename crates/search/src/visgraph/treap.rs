@@ -173,22 +173,12 @@ mod tests {
         }
     }
 
-    /// A fixed linear congruential stream.
-    fn stream(mut state: u64) -> impl FnMut() -> u64 {
-        move || {
-            state = state
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            state >> 33
-        }
-    }
-
     /// Random inserts and removes under an order that is not the key order (a value per
     /// key, ties by key, as the sweep breaks them by edge index): the treap stays sorted
     /// and heap-ordered, and `min` and `first_where` agree with a sorted vector.
     #[test]
     fn agrees_with_a_sorted_vector() {
-        let mut next = stream(11);
+        let mut next = crate::testutil::lcg(11);
         let values: Vec<u64> = (0..300).map(|_| next() % 50).collect();
         let mut cmp = |a: usize, b: usize| values[a].cmp(&values[b]).then(a.cmp(&b));
         let mut tree = Treap::new();
