@@ -97,3 +97,9 @@ pub fn mbm_problems(data: &[u8]) {
 pub fn mdp_json(data: &[u8]) {
     let _ = piano_uncertainty::mdp::parse_mdp_bytes(data, "fuzz.mdp.json");
 }
+
+/// A policy in SARSOP's `.policy` XML form.
+pub fn sarsop_policy(data: &[u8]) {
+    let Some(text) = text(data) else { return };
+    let _ = piano_uncertainty::pomdp::AlphaPolicy::from_xml(text, "fuzz.policy");
+}

@@ -31,6 +31,7 @@ const TARGETS: &[(&str, &str, &[&str])] = &[
     ("obj_mesh", "meshes", &[".obj"]),
     ("arm_urdf", "arm", &[".urdf"]),
     ("mbm_problems", "arm", &[".json"]),
+    ("sarsop_policy", "pomdp", &[".policy"]),
 ];
 
 pub(crate) const USAGE: &str = "usage: cargo xtask fuzz [--time SECONDS] [--target NAME]
