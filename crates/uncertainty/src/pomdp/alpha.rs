@@ -105,8 +105,25 @@ impl AlphaPolicy {
     pub fn prune_dominated(&mut self) -> usize {
         let n = self.vectors.len();
         let mut keep = vec![true; n];
-        // Compare each pair once; `le(a, b)`: a ≤ b everywhere.
-        let le = |a: &[f64], b: &[f64]| a.iter().zip(b).all(|(x, y)| x <= y);
+        // Each vector's best state: a ≤ b must hold there first. Vectors that agree on
+        // most states (RockSample's share their values away from the robot's cell) differ
+        // at their best states, so this probe settles most pairs in O(1).
+        let peak: Vec<usize> = self
+            .vectors
+            .iter()
+            .map(|v| {
+                (0..v.values.len())
+                    .max_by(|&x, &y| v.values[x].total_cmp(&v.values[y]))
+                    .unwrap_or(0)
+            })
+            .collect();
+        let (vectors, peak_ref) = (&self.vectors, &peak);
+        // `le(i, j)`: vector i ≤ vector j everywhere.
+        let le = |i: usize, j: usize| {
+            let (a, b) = (&vectors[i].values, &vectors[j].values);
+            let probe = |k: usize| a.get(k).zip(b.get(k)).is_none_or(|(x, y)| x <= y);
+            probe(peak_ref[i]) && probe(peak_ref[j]) && a.iter().zip(b.iter()).all(|(x, y)| x <= y)
+        };
         for i in 0..n {
             if !keep[i] {
                 continue;
@@ -115,10 +132,9 @@ impl AlphaPolicy {
                 if !keep[j] {
                     continue;
                 }
-                let (a, b) = (&self.vectors[i].values, &self.vectors[j].values);
-                if le(b, a) {
+                if le(j, i) {
                     keep[j] = false;
-                } else if le(a, b) {
+                } else if le(i, j) {
                     keep[i] = false;
                     break;
                 }
