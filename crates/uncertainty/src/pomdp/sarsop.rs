@@ -49,10 +49,10 @@
 //! The limit is checked after every backup of a trial (descending and on the way back),
 //! between the sweeps of the initial bounds and every 64 points of the upper-bound
 //! pruning and every 256 beliefs of the vector pruning, so a run overshoots it by at
-//! most one backup and one such step, plus the final pruning of the vectors (one refresh
-//! of every belief against the vectors added since its last look) and the removal of
-//! pointwise-dominated vectors. That tail is not bounded by the limit: on RockSample(7,8)
-//! (before the 256-belief check and the O(1) dominance probe) a 60-CPU-s run took 81 s.
+//! most one backup and one such step, plus the final pruning of the vectors, which gives
+//! up (returning the unpruned vectors) at 2% of the limit past it (at least 0.1 s), plus
+//! the removal of pointwise-dominated vectors (`O(n²)` pairs, most settled by one probe).
+//! Before these checks a 60-s RockSample(7,8) run took 74–81 s.
 
 use crate::budget::{Budget, Clock};
 use crate::error::Result;
@@ -688,7 +688,7 @@ impl<'p> Solver<'p> {
 
     fn maybe_prune(&mut self) {
         if self.alphas.live.len() >= 2 * self.alphas_after_prune.max(25) {
-            self.prune_alphas(true);
+            self.prune_alphas(0.0);
         }
         if self.points.live.len() >= 2 * self.points_after_prune.max(25) {
             self.prune_points();
@@ -705,12 +705,14 @@ impl<'p> Solver<'p> {
     /// reported lower bound (issue 21: RockSample(7,8) 1.3 below it). Keeping every
     /// node's best makes each node's lower bound non-decreasing, so at every belief
     /// where a vector was made, `α·b ≤ R(b,a) + γ Σ_o P(o|b,a) V_Γ(b_ao)` holds exactly.
-    fn prune_alphas(&mut self, interruptible: bool) {
+    /// `grace_s`: seconds past the time limit after which it gives up, pruning nothing
+    /// (refreshing every belief can take seconds on large models; an unpruned set is
+    /// only larger, never wrong).
+    fn prune_alphas(&mut self, grace_s: f64) {
         let mut used = vec![false; self.alphas.slots.len()];
+        let deadline = self.params.budget.time_limit_s.map(|t| t + grace_s);
         for id in 0..self.nodes.len() as u32 {
-            // Refreshing every belief can take seconds on large models: a periodic prune
-            // gives up (pruning nothing) when the time is up.
-            if interruptible && id % 256 == 0 && self.clock.time_up() {
+            if id % 256 == 0 && deadline.is_some_and(|d| self.clock.elapsed_s() >= d) {
                 return;
             }
             self.refresh(id);
@@ -862,7 +864,12 @@ pub fn sarsop(pomdp: &Pomdp, params: &SarsopParams) -> Result<(PomdpSolution, Sa
         }
     }
     // The returned policy keeps only vectors that are the best somewhere in the tree.
-    s.prune_alphas(false);
+    // The final pruning may run a little past the limit: 2% of it, at least 0.1 s.
+    let grace = params
+        .budget
+        .time_limit_s
+        .map_or(0.0, |t| (0.02 * t).max(0.1));
+    s.prune_alphas(grace);
     let time_s = clock.elapsed_s();
     let (lb, ub) = (s.nodes[0].lb, s.nodes[0].ub);
     trace.push(TracePoint {
