@@ -245,42 +245,54 @@ fn shared() -> PathBuf {
     }
 }
 
-#[test]
-#[ignore = "needs ../shared/benchmarks/pomdp"]
-fn shared_policies_earn_their_lower_bound() {
+/// Checks one shared model (`file` under the shared set) with `trials` solver trials and
+/// `runs` simulated episodes.
+fn check_shared(file: &str, trials: usize, runs: usize) {
     let dir = shared();
     assert!(
         dir.is_dir(),
         "{}: the shared POMDP benchmark set is missing",
         dir.display()
     );
-    let cases: &[(&str, usize, usize)] = &[
-        ("pomdp-org/4x4.95.POMDP", 300, 1000),
-        // Discount 0.999: the truncation tail γ^100 ≈ 0.9 makes the check loose here.
-        ("pomdp-org/aloha.10.POMDP", 200, 300),
-        ("pomdp-org/milos-aaai97.POMDP", 300, 500),
-        ("pomdp-org/tiger-grid.POMDP", 300, 500),
-        ("pomdp-org/4x5x2.95.POMDP", 300, 500),
-        ("pomdp-org/hallway2.POMDP", 300, 500),
-        ("sarsop/TagAvoid.pomdp", 1500, 1000),
-        ("zmdp-rocksample/RockSample_5_5.pomdp", 500, 1000),
-        ("zmdp-rocksample/RockSample_5_7.pomdp", 200, 500),
-        // Before the fix: LB 21.13, simulated 20.19 ± 0.25 (SE) at 300 trials.
-        ("zmdp-rocksample/RockSample_7_8.pomdp.gz", 300, 1000),
-    ];
-    const STRICT: bool = false;
-    for &(file, trials, runs) in cases {
-        let path = dir.join(file);
-        assert!(path.is_file(), "{}: missing", path.display());
-        let p = read(&path);
-        check(
-            &p,
-            &Case {
-                name: file.into(),
-                trials,
-                runs,
-                strict: STRICT,
-            },
-        );
-    }
+    let path = dir.join(file);
+    assert!(path.is_file(), "{}: missing", path.display());
+    let p = read(&path);
+    check(
+        &p,
+        &Case {
+            name: file.into(),
+            trials,
+            runs,
+            strict: false,
+        },
+    );
+}
+
+/// One ignored test per shared model, so that the test runner spreads them over the
+/// cores and a failure names its model. Tests named `extended_…` hold the part of the set
+/// that takes longest; `.ci/run` skips them (`--skip extended_`) to stay within CI's time, and
+/// `cargo test -p piano-uncertainty --test policy_earns_bound -- --ignored` runs them all.
+macro_rules! shared_models {
+    ($($name:ident: $file:literal, $trials:literal, $runs:literal;)*) => {$(
+        #[test]
+        #[ignore = "needs ../shared/benchmarks/pomdp"]
+        fn $name() {
+            check_shared($file, $trials, $runs);
+        }
+    )*};
+}
+
+shared_models! {
+    shared_4x4: "pomdp-org/4x4.95.POMDP", 300, 1000;
+    // Discount 0.999: the truncation tail γ^100 ≈ 0.9 makes the check loose here.
+    shared_aloha_10: "pomdp-org/aloha.10.POMDP", 200, 300;
+    shared_milos_aaai97: "pomdp-org/milos-aaai97.POMDP", 300, 500;
+    shared_tiger_grid: "pomdp-org/tiger-grid.POMDP", 300, 500;
+    extended_shared_4x5x2: "pomdp-org/4x5x2.95.POMDP", 300, 500;
+    extended_shared_hallway2: "pomdp-org/hallway2.POMDP", 300, 500;
+    extended_shared_tag_avoid: "sarsop/TagAvoid.pomdp", 1500, 1000;
+    extended_shared_rocksample_5_5: "zmdp-rocksample/RockSample_5_5.pomdp", 500, 1000;
+    extended_shared_rocksample_5_7: "zmdp-rocksample/RockSample_5_7.pomdp", 200, 500;
+    // The case. Before the fix: LB 21.13, simulated 20.19 ± 0.25 (SE) at 300 trials.
+    shared_rocksample_7_8: "zmdp-rocksample/RockSample_7_8.pomdp.gz", 300, 1000;
 }
