@@ -202,13 +202,6 @@ fn code_lines(text: &str) -> impl Iterator<Item = (usize, &str)> {
     })
 }
 
-/// Files that still read a clock themselves, pending their move onto piano-termination
-/// (issue 12). The list may only shrink.
-const CLOCK_READERS_PENDING: &[&str] = &[
-    "crates/uncertainty/src/budget.rs",
-    "crates/uncertainty/src/pomdp/pomcp.rs",
-];
-
 #[test]
 fn only_the_termination_crate_reads_a_clock() {
     let allowed = "crates/termination/src/clock.rs";
@@ -221,7 +214,7 @@ fn only_the_termination_crate_reads_a_clock() {
     let mut problems = Vec::new();
     for file in library_sources() {
         let name = relative(&file);
-        if name == allowed || CLOCK_READERS_PENDING.contains(&name.as_str()) {
+        if name == allowed {
             continue;
         }
         let text = read(&file);
@@ -237,12 +230,6 @@ fn only_the_termination_crate_reads_a_clock() {
                 }
             }
         }
-    }
-    for pending in CLOCK_READERS_PENDING {
-        assert!(
-            root().join(pending).exists(),
-            "{pending} is gone: remove it from CLOCK_READERS_PENDING"
-        );
     }
     assert!(problems.is_empty(), "{}", problems.join("\n"));
 }

@@ -1,6 +1,7 @@
-//! When an anytime solver must stop, and the only clock the solvers read.
+//! When an anytime solver must stop, and the only clock the solvers read: the wall clock
+//! through piano-termination's [`Stopwatch`], or the caller's own clock function.
 
-use std::time::Instant;
+use piano_termination::Stopwatch;
 
 /// A solver's budget: a wall-clock limit, an iteration cap, or both (whichever comes
 /// first). Tests use iteration caps only, so that their results do not depend on the
@@ -37,7 +38,7 @@ impl Budget {
 /// Measures a solver's elapsed time against its [`Budget`].
 #[derive(Clone, Debug)]
 pub struct Clock {
-    start: Instant,
+    watch: Stopwatch,
     origin: f64,
     budget: Budget,
 }
@@ -46,7 +47,7 @@ impl Clock {
     /// Starts the clock.
     pub fn start(budget: Budget) -> Self {
         Clock {
-            start: Instant::now(),
+            watch: Stopwatch::start(),
             origin: budget.clock.map_or(0.0, |c| c()),
             budget,
         }
@@ -55,7 +56,7 @@ impl Clock {
     pub fn elapsed_s(&self) -> f64 {
         match self.budget.clock {
             Some(c) => c() - self.origin,
-            None => self.start.elapsed().as_secs_f64(),
+            None => self.watch.elapsed_s(),
         }
     }
     /// Whether the time limit (if any) has passed; solvers also ask this inside an

@@ -4,7 +4,7 @@ use crate::pomdp::bounds::{BoundParams, blind_vectors, qmdp_vectors};
 use crate::pomdp::simulate::{Controller, sample_row};
 use crate::pomdp::{Belief, BeliefUpdater, Pomdp};
 use rand::{Rng, RngExt};
-use std::time::Instant;
+use piano_termination::Stopwatch;
 
 /// Parameters of [`Pomcp`].
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -348,12 +348,12 @@ impl Controller for Pomcp<'_> {
                 .max_by(|&x, &y| b.dot(&self.blind[x]).total_cmp(&b.dot(&self.blind[y])))
                 .unwrap_or(0);
         }
-        let start = Instant::now();
+        let watch = Stopwatch::start();
         let root = self.root;
         let mut n = 0;
         while n < self.params.simulations {
             if let Some(t) = self.params.time_per_move_s
-                && start.elapsed().as_secs_f64() >= t
+                && watch.elapsed_s() >= t
             {
                 break;
             }
