@@ -3,8 +3,8 @@
 use crate::pomdp::bounds::{BoundParams, blind_vectors, qmdp_vectors};
 use crate::pomdp::simulate::{Controller, sample_row};
 use crate::pomdp::{Belief, BeliefUpdater, Pomdp};
-use rand::{Rng, RngExt};
 use piano_termination::Stopwatch;
+use rand::{Rng, RngExt};
 
 /// Parameters of [`Pomcp`].
 #[derive(Clone, Copy, Debug, PartialEq)]
