@@ -5,45 +5,21 @@ use piano_cspace::text::quoted;
 use piano_sampling::Planner;
 use piano_sampling::registry::sampler_by_name;
 
-/// The geometric planners `piano plan --planner NAME` knows, with a line each.
-pub const GEOMETRIC_PLANNERS: &[(&str, &str)] = &[
-    (
-        "rrt-connect",
-        "RRT-Connect (Kuffner & LaValle 2000): two trees, EXTEND/CONNECT",
-    ),
-    ("rrt", "RRT (LaValle 1998) with goal bias"),
-    (
-        "est",
-        "EST (Hsu, Latombe & Motwani 1997): weighted expansion of a tree",
-    ),
-    ("biest", "bidirectional EST"),
-    (
-        "prm",
-        "PRM (Kavraki et al. 1996): multi-query roadmap, k-nearest connection",
-    ),
-    (
-        "lazy-prm",
-        "Lazy PRM (Bohlin & Kavraki 2000): collision checks only on candidate paths",
-    ),
-    // The asymptotically optimal planners of piano-optimal.
-    ("rrt-star", piano_optimal::registry::PLANNERS[0].1),
-    ("informed-rrt-star", piano_optimal::registry::PLANNERS[1].1),
-    ("prm-star", piano_optimal::registry::PLANNERS[2].1),
-    ("bit-star", piano_optimal::registry::PLANNERS[3].1),
-    ("fmt-star", piano_optimal::registry::PLANNERS[4].1),
-];
+/// The geometric planners `piano plan --planner NAME` knows, with a line each: those of
+/// piano-sampling's registry, then those of piano-optimal's.
+pub fn geometric_planners() -> impl Iterator<Item = (&'static str, &'static str)> {
+    piano_sampling::registry::PLANNERS
+        .iter()
+        .chain(piano_optimal::registry::PLANNERS)
+        .copied()
+}
 
 /// The canonical name of a planner given in piano's or OMPL.app's spelling
-/// (`rrtconnect` → `rrt-connect`).
+/// (`rrtconnect` → `rrt-connect`); unknown names come back as given.
 pub fn canonical_name(name: &str) -> String {
-    if let Some(optimal) = piano_optimal::registry::canonical_name(name) {
-        return optimal.into();
-    }
-    match name.to_ascii_lowercase().as_str() {
-        "rrtconnect" | "rrt-connect" | "rrt_connect" => "rrt-connect".into(),
-        "lazyprm" | "lazy-prm" | "lazy_prm" => "lazy-prm".into(),
-        other => other.to_string(),
-    }
+    piano_optimal::registry::canonical_name(name)
+        .or_else(|| piano_sampling::registry::canonical_name(name))
+        .map_or_else(|| name.to_string(), str::to_string)
 }
 
 /// The OMPL.app spelling of a planner name (`rrt-connect` → `rrtconnect`), used to look
@@ -108,9 +84,8 @@ pub fn make_planner_with<S: StateSpace + 'static>(
         return Err(format!(
             "unknown planner {}; known planners: {}",
             quoted(name),
-            GEOMETRIC_PLANNERS
-                .iter()
-                .map(|(n, _)| *n)
+            geometric_planners()
+                .map(|(n, _)| n)
                 .collect::<Vec<_>>()
                 .join(", ")
         ));

@@ -12,7 +12,7 @@
 //! run is the same up to the budget, so the successes are nested) and reaches at least
 //! 95%.
 
-use piano_cli::planners::{GEOMETRIC_PLANNERS, make_planner};
+use piano_cli::planners::{geometric_planners, make_planner};
 use piano_collision::scene::Scene;
 use piano_cspace::problem::PlanningProblem;
 use piano_cspace::{RealVectorSpace, seeded_rng};
@@ -31,7 +31,7 @@ fn scene(name: &str) -> Scene {
 }
 
 fn planners() -> Vec<&'static str> {
-    GEOMETRIC_PLANNERS.iter().map(|(n, _)| *n).collect()
+    geometric_planners().map(|(n, _)| n).collect()
 }
 
 /// The planners that stop at their first solution (the anytime planners of piano-optimal
