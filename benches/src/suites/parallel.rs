@@ -14,34 +14,8 @@ use piano_collision::scene::Scene;
 use piano_cspace::problem::PlanningProblem;
 use piano_cspace::{StateSpace, seeded_rng};
 use piano_sampling::{Planner, Prm, PrmParams, Stopwatch, Termination};
-use piano_uncertainty::mdp::{Mdp, Transition, ValueIterationParams, value_iteration};
-use rand::RngExt;
+use piano_uncertainty::mdp::{ValueIterationParams, random_mdp, value_iteration};
 use std::path::PathBuf;
-
-/// A random MDP: `n` states, 4 actions, 1–5 successors per action.
-fn random_mdp(n: usize, seed: u64) -> Mdp {
-    let mut rng = seeded_rng(seed);
-    let mut transitions = Vec::new();
-    for from in 0..n {
-        for action in 0..4 {
-            let k = rng.random_range(1..=5);
-            let weights: Vec<f64> = (0..k).map(|_| rng.random_range(0.1..1.0)).collect();
-            let total: f64 = weights.iter().sum();
-            for w in weights {
-                transitions.push(Transition {
-                    from,
-                    action,
-                    to: rng.random_range(0..n),
-                    probability: w / total,
-                    reward: rng.random_range(-1.0..1.0),
-                });
-            }
-        }
-    }
-    let states = (0..n).map(|s| format!("s{s}")).collect();
-    let actions = (0..4).map(|a| format!("a{a}")).collect();
-    Mdp::new(states, actions, &transitions, 0.95).expect("a valid random MDP")
-}
 
 fn pool(threads: usize) -> rayon::ThreadPool {
     rayon::ThreadPoolBuilder::new()
@@ -120,7 +94,7 @@ pub fn run(args: &BenchArgs) -> Result<(), String> {
         rows.push(cells);
     };
 
-    let mdp = random_mdp(200_000, args.seed);
+    let mdp = random_mdp(200_000, 4, None, &mut seeded_rng(args.seed));
     let params = ValueIterationParams {
         epsilon: 1e-3,
         ..ValueIterationParams::default()

@@ -2,41 +2,12 @@
 //! threads (more threads than this machine has cores included).
 
 use piano_cspace::seeded_rng;
-use piano_uncertainty::mdp::{Mdp, Transition, ValueIterationParams, value_iteration};
-use rand::RngExt;
-
-/// A random MDP large enough to be split across threads: `n` states, 4 actions, up to 5
-/// successors per action with random probabilities and rewards, some terminal states.
-fn random_mdp(n: usize, seed: u64) -> Mdp {
-    let mut rng = seeded_rng(seed);
-    let mut transitions = Vec::new();
-    for from in 0..n {
-        if from % 97 == 0 {
-            continue; // terminal
-        }
-        for action in 0..4 {
-            let k = rng.random_range(1..=5);
-            let weights: Vec<f64> = (0..k).map(|_| rng.random_range(0.1..1.0)).collect();
-            let total: f64 = weights.iter().sum();
-            for w in weights {
-                transitions.push(Transition {
-                    from,
-                    action,
-                    to: rng.random_range(0..n),
-                    probability: w / total,
-                    reward: rng.random_range(-1.0..1.0),
-                });
-            }
-        }
-    }
-    let states = (0..n).map(|s| format!("s{s}")).collect();
-    let actions = (0..4).map(|a| format!("a{a}")).collect();
-    Mdp::new(states, actions, &transitions, 0.95).unwrap()
-}
+use piano_uncertainty::mdp::{ValueIterationParams, random_mdp, value_iteration};
 
 #[test]
 fn value_iteration_is_bit_identical_on_any_number_of_threads() {
-    let mdp = random_mdp(20_000, 7);
+    // 20 000 states, 4 actions, every 97th state terminal: large enough to split.
+    let mdp = random_mdp(20_000, 4, Some(97), &mut seeded_rng(7));
     let params = ValueIterationParams {
         epsilon: 1e-4,
         ..ValueIterationParams::default()

@@ -6,6 +6,7 @@ pub(crate) mod grid_world;
 mod lrtdp;
 mod model;
 mod policy_iteration;
+mod random;
 mod value_iteration;
 
 pub use format::{MdpModel, parse_mdp, parse_mdp_bytes, parse_mdp_json, read_mdp_file};
@@ -16,4 +17,5 @@ pub use policy_iteration::{
     ModifiedPolicyIterationParams, PolicyIterationParams, evaluate_policy,
     modified_policy_iteration, policy_iteration, proper_policy,
 };
+pub use random::random_mdp;
 pub use value_iteration::{MdpSolution, ValueIterationParams, residual_bounds, value_iteration};
