@@ -56,14 +56,14 @@ pub fn movingai_scen(data: &[u8]) {
 pub fn pddl(data: &[u8]) {
     let Some(text) = text(data) else { return };
     let (domain_text, problem_text) = text.split_once('\0').unwrap_or((text, ""));
-    let Ok(domain) = piano_tamp::pddl::parse_domain(domain_text, "fuzz-domain.pddl") else {
+    let Ok(domain) = piano_task::pddl::parse_domain(domain_text, "fuzz-domain.pddl") else {
         return;
     };
-    let Ok(problem) = piano_tamp::pddl::parse_problem(problem_text, "fuzz-problem.pddl", &domain)
+    let Ok(problem) = piano_task::pddl::parse_problem(problem_text, "fuzz-problem.pddl", &domain)
     else {
         return;
     };
-    let _ = piano_tamp::ground(&domain, &problem);
+    let _ = piano_task::ground(&domain, &problem);
 }
 
 /// A Cassandra `.pomdp` model as file bytes: plain text, or gzip when the bytes say so

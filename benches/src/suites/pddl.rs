@@ -22,9 +22,9 @@
 
 use crate::BenchArgs;
 use crate::report::{csv_field, machine_description, markdown_table, median, progress, write_file};
-use piano_tamp::{
+use piano_task::{
     HeuristicKind, Limit, Limits, SatEncoding, SatParams, SatStatus, SearchAlgorithm, SearchParams,
-    SearchStatus, TampError, ground_with, pddl, satplan, search, validate,
+    SearchStatus, TaskError, ground_with, pddl, satplan, search, validate,
 };
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
@@ -213,8 +213,8 @@ fn run_piano(
         Ok(t) => t,
         Err(e) => {
             row.status = match e {
-                TampError::GroundingTimeLimit { .. } => "timeout".into(),
-                TampError::GroundingMemoryLimit { .. } => "memory".into(),
+                TaskError::GroundingTimeLimit { .. } => "timeout".into(),
+                TaskError::GroundingMemoryLimit { .. } => "memory".into(),
                 e => return Err(format!("{dom}/{prob}: {e}")),
             };
             row.time_s = t0.elapsed().as_secs_f64();

@@ -54,11 +54,11 @@ fn json_output_has_the_documented_keys_and_a_valid_optimal_plan() {
         }
         // Independent check of the printed plan against the PDDL.
         let dom =
-            piano_tamp::pddl::parse_domain(&std::fs::read_to_string(&d).unwrap(), &d).unwrap();
-        let prob = piano_tamp::pddl::parse_problem(&std::fs::read_to_string(&p).unwrap(), &p, &dom)
+            piano_task::pddl::parse_domain(&std::fs::read_to_string(&d).unwrap(), &d).unwrap();
+        let prob = piano_task::pddl::parse_problem(&std::fs::read_to_string(&p).unwrap(), &p, &dom)
             .unwrap();
-        let steps = piano_tamp::pddl::parse_plan(&plan.join("\n"), "stdout").unwrap();
-        let r = piano_tamp::validate_pddl(&dom, &prob, &steps).unwrap();
+        let steps = piano_task::pddl::parse_plan(&plan.join("\n"), "stdout").unwrap();
+        let r = piano_task::validate_pddl(&dom, &prob, &steps).unwrap();
         assert_eq!(serde_json::json!(r.length), v["length"]);
     }
 }

@@ -8,15 +8,15 @@
 //!
 //! Budgets: `--time-limit` (seconds, 0 < S ≤ 1 000 000, default none) and `--memory-limit`
 //! (MB, 1 to 1 048 576, default 4096) hold for grounding and for the search or SATPlan
-//! together: the time from the start of the command, the memory as piano-tamp's estimate
+//! together: the time from the start of the command, the memory as piano-task's estimate
 //! of the bytes the ground task and the search (state table, nodes, open list) or the SAT
 //! solver hold. When one runs out, the command says which and where and exits with 1.
 
 use crate::error::{read_text, write_text};
 use crate::{CliError, Outcome};
-use piano_tamp::{
+use piano_task::{
     HeuristicKind, Limit, Limits, SatEncoding, SatParams, SatStatus, SearchAlgorithm, SearchParams,
-    SearchStatus, TampError, dimacs_limited, draw, ground_with, pddl, plan_indices, satplan,
+    SearchStatus, TaskError, dimacs_limited, draw, ground_with, pddl, plan_indices, satplan,
     search, validate, validate_pddl,
 };
 use std::path::PathBuf;
@@ -82,7 +82,7 @@ pub struct Args {
     pub validate: Option<PathBuf>,
 }
 
-fn input(e: TampError) -> CliError {
+fn input(e: TaskError) -> CliError {
     CliError::Input(e.to_string())
 }
 
@@ -121,7 +121,7 @@ fn usize_in(lo: usize, hi: usize) -> impl Fn(&str) -> Result<usize, String> + Cl
 }
 
 /// Prints why no plan was looked for (a budget ran out during grounding) and exits with 1.
-fn grounding_stopped(args: &Args, e: &TampError, time_s: f64) -> Outcome {
+fn grounding_stopped(args: &Args, e: &TaskError, time_s: f64) -> Outcome {
     if args.json {
         println!(
             "{}",
@@ -163,7 +163,7 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
     let task = match ground_with(&domain, &problem, &ground_limits) {
         Ok(t) => t,
         Err(
-            e @ (TampError::GroundingTimeLimit { .. } | TampError::GroundingMemoryLimit { .. }),
+            e @ (TaskError::GroundingTimeLimit { .. } | TaskError::GroundingMemoryLimit { .. }),
         ) => return Ok(grounding_stopped(&args, &e, t0.elapsed().as_secs_f64())),
         Err(e) => return Err(input(e)),
     };

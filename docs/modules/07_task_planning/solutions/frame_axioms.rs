@@ -32,7 +32,7 @@ pub fn frame_axioms(p_now: i32, p_next: i32, adders: &[i32], deleters: &[i32]) -
 mod tests {
     use super::frame_axioms;
     use batsat::{BasicSolver, Lit, SolverInterface, Var, lbool};
-    use piano_tamp::Task;
+    use piano_task::Task;
 
     fn normal(mut clauses: Vec<Vec<i32>>) -> Vec<Vec<i32>> {
         for c in &mut clauses {
@@ -62,7 +62,7 @@ mod tests {
             .join(dir);
         let d = std::fs::read_to_string(root.join("domain.pddl")).unwrap();
         let p = std::fs::read_to_string(root.join(problem)).unwrap();
-        piano_tamp::load(&d, "domain.pddl", &p, problem).unwrap()
+        piano_task::load(&d, "domain.pddl", &p, problem).unwrap()
     }
 
     /// The sequential SATPlan encoding of the course with the frame axioms from the
@@ -140,7 +140,7 @@ mod tests {
         );
         let plan = plan_with_horizon(&task, 6).expect("horizon 6 is satisfiable");
         assert_eq!(plan.len(), 6);
-        piano_tamp::validate(&task, &plan).expect("the plan read off the model is valid");
+        piano_task::validate(&task, &plan).expect("the plan read off the model is valid");
     }
 
     #[test]
@@ -148,6 +148,6 @@ mod tests {
         let task = load("gripper", "prob01.pddl");
         assert!(plan_with_horizon(&task, 10).is_none());
         let plan = plan_with_horizon(&task, 11).expect("the optimal length is 11");
-        piano_tamp::validate(&task, &plan).expect("valid plan");
+        piano_task::validate(&task, &plan).expect("valid plan");
     }
 }

@@ -13,7 +13,7 @@
 //! Fill in `relaxed_cost`. The simplest correct method repeats "for every operator whose
 //! preconditions all have a finite cost, lower the costs of its add effects" until nothing
 //! changes (Bellman–Ford style); piano's own version is a Dijkstra-like sweep
-//! (`crates/tamp/src/heuristic/relaxed.rs`). Run the tests with
+//! (`crates/task/src/heuristic/relaxed.rs`). Run the tests with
 //! `cargo test -p piano-exercises --features unsolved -- m07_h_add`.
 
 /// An operator of a relaxed task: preconditions, add effects (fact indices) and cost.
@@ -75,8 +75,8 @@ pub fn relaxed_cost(
 #[cfg(test)]
 mod tests {
     use super::{RelaxedOp, relaxed_cost};
-    use piano_tamp::heuristic::{Heuristic, Relaxed, RelaxedKind};
-    use piano_tamp::{SearchAlgorithm, SearchParams, Task, search};
+    use piano_task::heuristic::{Heuristic, Relaxed, RelaxedKind};
+    use piano_task::{SearchAlgorithm, SearchParams, Task, search};
 
     fn op(pre: &[usize], add: &[usize], cost: u64) -> RelaxedOp {
         RelaxedOp {
@@ -135,7 +135,7 @@ mod tests {
             .join(dir);
         let d = std::fs::read_to_string(root.join("domain.pddl")).unwrap();
         let p = std::fs::read_to_string(root.join(problem)).unwrap();
-        piano_tamp::load(&d, "domain.pddl", &p, problem).unwrap()
+        piano_task::load(&d, "domain.pddl", &p, problem).unwrap()
     }
 
     #[test]
@@ -168,8 +168,8 @@ mod tests {
             .plan;
             let mut hadd = Relaxed::new(&task, RelaxedKind::Add);
             let mut hmax = Relaxed::new(&task, RelaxedKind::Max);
-            for s in piano_tamp::draw::plan_states(&task, &plan) {
-                let facts: Vec<usize> = piano_tamp::task::true_facts(&s)
+            for s in piano_task::draw::plan_states(&task, &plan) {
+                let facts: Vec<usize> = piano_task::task::true_facts(&s)
                     .map(|f| f as usize)
                     .collect();
                 assert_eq!(

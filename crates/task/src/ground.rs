@@ -15,7 +15,7 @@
 //! in the task. Negative preconditions are ignored for reachability (the relaxation) and
 //! kept in the operators, except those on facts that are never reachable (always true).
 
-use crate::TampError;
+use crate::TaskError;
 use crate::error::{ECHO_LIMIT, clip, clip_to};
 use crate::pddl::{CostExpr, Domain, Literal, Problem, Term};
 use crate::search::{Limits, Termination};
@@ -62,10 +62,10 @@ struct Budget {
 
 impl Budget {
     /// Counts `bytes` more and fails when the memory budget is exceeded.
-    fn grow(&mut self, bytes: usize, operators: usize) -> Result<(), TampError> {
+    fn grow(&mut self, bytes: usize, operators: usize) -> Result<(), TaskError> {
         self.bytes = self.bytes.saturating_add(bytes);
         match self.limits.max_memory_bytes {
-            Some(m) if self.bytes > m => Err(TampError::GroundingMemoryLimit {
+            Some(m) if self.bytes > m => Err(TaskError::GroundingMemoryLimit {
                 limit_bytes: m,
                 operators,
             }),
@@ -74,10 +74,10 @@ impl Budget {
     }
 
     /// Counts one unit of work; looks at the clock every [`CLOCK_EVERY`] units.
-    fn tick(&mut self, operators: usize) -> Result<(), TampError> {
+    fn tick(&mut self, operators: usize) -> Result<(), TaskError> {
         self.work += 1;
         if self.work.is_multiple_of(CLOCK_EVERY) && self.term.out_of_time() {
-            return Err(TampError::GroundingTimeLimit {
+            return Err(TaskError::GroundingTimeLimit {
                 limit: self.limits.time.unwrap_or_default(),
                 operators,
             });
@@ -116,7 +116,7 @@ struct Grounder<'a> {
 }
 
 impl Grounder<'_> {
-    fn intern(&mut self, pred: u32, args: Vec<u32>) -> Result<(), TampError> {
+    fn intern(&mut self, pred: u32, args: Vec<u32>) -> Result<(), TaskError> {
         if !self.fact_id.contains_key(&(pred, args.clone())) {
             let k = args.len();
             let names: usize = args.iter().map(|&o| self.obj_len[o as usize]).sum();
@@ -143,7 +143,7 @@ impl Grounder<'_> {
             .any(|&t| self.obj_is[t][o as usize])
     }
 
-    fn process(&mut self, f: u32, triggers: &[Vec<(usize, usize)>]) -> Result<(), TampError> {
+    fn process(&mut self, f: u32, triggers: &[Vec<(usize, usize)>]) -> Result<(), TaskError> {
         let (pred, args) = self.facts[f as usize].clone();
         self.by_pred[pred as usize].push(f);
         for (pos, &o) in args.iter().enumerate() {
@@ -244,7 +244,7 @@ impl Grounder<'_> {
         s: usize,
         binding: &mut [u32],
         matched: &mut [bool],
-    ) -> Result<(), TampError> {
+    ) -> Result<(), TaskError> {
         let schemas = self.schemas;
         let mut stack: Vec<Frame> = Vec::new();
         let mut descend = true;
@@ -293,7 +293,7 @@ impl Grounder<'_> {
 
     /// Enumerates the parameters no positive precondition binds (an odometer over their
     /// objects, the first parameter slowest), emitting each full binding.
-    fn complete(&mut self, s: usize, binding: &mut [u32]) -> Result<(), TampError> {
+    fn complete(&mut self, s: usize, binding: &mut [u32]) -> Result<(), TaskError> {
         let free: Vec<usize> = (0..binding.len()).filter(|&p| binding[p] == NONE).collect();
         if free.is_empty() {
             return self.emit(s, binding);
@@ -350,7 +350,7 @@ impl Grounder<'_> {
 
     /// Records the ground action of a full binding (if its equalities and static negative
     /// preconditions hold and it is new) and queues its add effects.
-    fn emit(&mut self, s: usize, binding: &[u32]) -> Result<(), TampError> {
+    fn emit(&mut self, s: usize, binding: &[u32]) -> Result<(), TaskError> {
         let schema = &self.schemas[s];
         let val = |t: T| match t {
             T::O(c) => c,
@@ -413,9 +413,9 @@ impl Grounder<'_> {
 /// action (bounded by the candidate list lengths), plus the facts.
 ///
 /// # Errors
-/// [`TampError::Parse`] (in the domain's file) when a cost function has no value in the
+/// [`TaskError::Parse`] (in the domain's file) when a cost function has no value in the
 /// problem's `:init`.
-pub fn ground(domain: &Domain, problem: &Problem) -> Result<Task, TampError> {
+pub fn ground(domain: &Domain, problem: &Problem) -> Result<Task, TaskError> {
     ground_with(domain, problem, &Limits::default())
 }
 
@@ -432,10 +432,10 @@ pub fn ground(domain: &Domain, problem: &Problem) -> Result<Task, TampError> {
 /// so both limits hold while the task grows.
 ///
 /// # Errors
-/// As [`ground()`], and [`TampError::GroundingTimeLimit`] or
-/// [`TampError::GroundingMemoryLimit`] (with the operators found so far) when a budget
+/// As [`ground()`], and [`TaskError::GroundingTimeLimit`] or
+/// [`TaskError::GroundingMemoryLimit`] (with the operators found so far) when a budget
 /// runs out.
-pub fn ground_with(domain: &Domain, problem: &Problem, limits: &Limits) -> Result<Task, TampError> {
+pub fn ground_with(domain: &Domain, problem: &Problem, limits: &Limits) -> Result<Task, TaskError> {
     let mut budget = Budget {
         term: Termination::start(*limits),
         limits: *limits,
@@ -738,7 +738,7 @@ pub fn ground_with(domain: &Domain, problem: &Problem, limits: &Limits) -> Resul
                                 .collect();
                             // The place is the action whose cost needs the value: the
                             // problem has no position for a value it lacks.
-                            return Err(TampError::Parse {
+                            return Err(TaskError::Parse {
                                 file: domain.file.clone(),
                                 line: a.pos.line,
                                 column: a.pos.column,

@@ -2,7 +2,7 @@
 //! PDDL domain and problem themselves (instantiating each step's schema, checking its
 //! argument types and its precondition against the set of true ground atoms).
 
-use crate::TampError;
+use crate::TaskError;
 use crate::error::{ECHO_LIMIT, clip, clip_to};
 use crate::pddl::{CostExpr, Domain, Literal, PlanStep, Problem, Term};
 use crate::task::Task;
@@ -21,17 +21,17 @@ pub struct PlanReport {
 /// step is applied, and the goal must hold at the end.
 ///
 /// # Errors
-/// [`TampError::Plan`] naming the first failing step and fact, or
-/// [`TampError::GoalNotReached`] with the unmet goal facts.
-pub fn validate(task: &Task, plan: &[usize]) -> Result<PlanReport, TampError> {
+/// [`TaskError::Plan`] naming the first failing step and fact, or
+/// [`TaskError::GoalNotReached`] with the unmet goal facts.
+pub fn validate(task: &Task, plan: &[usize]) -> Result<PlanReport, TaskError> {
     let mut s = task.initial_state();
     for (i, &o) in plan.iter().enumerate() {
-        let op = task.operators.get(o).ok_or_else(|| TampError::Plan {
+        let op = task.operators.get(o).ok_or_else(|| TaskError::Plan {
             step: i + 1,
             message: format!("no operator {o}"),
         })?;
         if let Some(&f) = op.pre.iter().find(|&&f| !crate::task::has(&s, f)) {
-            return Err(TampError::Plan {
+            return Err(TaskError::Plan {
                 step: i + 1,
                 message: format!(
                     "{}: precondition {} does not hold",
@@ -41,7 +41,7 @@ pub fn validate(task: &Task, plan: &[usize]) -> Result<PlanReport, TampError> {
             });
         }
         if let Some(&f) = op.pre_neg.iter().find(|&&f| crate::task::has(&s, f)) {
-            return Err(TampError::Plan {
+            return Err(TaskError::Plan {
                 step: i + 1,
                 message: format!(
                     "{}: negative precondition (not {}) does not hold",
@@ -65,7 +65,7 @@ pub fn validate(task: &Task, plan: &[usize]) -> Result<PlanReport, TampError> {
                 .filter(|&&g| crate::task::has(&s, g))
                 .map(|&g| format!("(not {})", task.facts[g as usize])),
         );
-        return Err(TampError::GoalNotReached {
+        return Err(TaskError::GoalNotReached {
             steps: plan.len(),
             missing: format!("; missing: {}", clip_to(&missing.join(" "), 4 * ECHO_LIMIT)),
         });
@@ -79,8 +79,8 @@ pub fn validate(task: &Task, plan: &[usize]) -> Result<PlanReport, TampError> {
 /// The operator indices of a plan read from a file, by name.
 ///
 /// # Errors
-/// [`TampError::Plan`] when a step names no ground operator of the task.
-pub fn plan_indices(task: &Task, steps: &[PlanStep]) -> Result<Vec<usize>, TampError> {
+/// [`TaskError::Plan`] when a step names no ground operator of the task.
+pub fn plan_indices(task: &Task, steps: &[PlanStep]) -> Result<Vec<usize>, TaskError> {
     let by_name: HashMap<&str, usize> = task
         .operators
         .iter()
@@ -99,7 +99,7 @@ pub fn plan_indices(task: &Task, steps: &[PlanStep]) -> Result<Vec<usize>, TampE
             by_name
                 .get(name.as_str())
                 .copied()
-                .ok_or_else(|| TampError::Plan {
+                .ok_or_else(|| TaskError::Plan {
                     step: i + 1,
                     message: format!(
                         "{} (line {}) is not an action reachable in this task",
@@ -115,14 +115,14 @@ pub fn plan_indices(task: &Task, steps: &[PlanStep]) -> Result<Vec<usize>, TampE
 /// without the grounder: a check independent of [`crate::ground`].
 ///
 /// # Errors
-/// [`TampError::Plan`] naming the step and the reason: unknown action, wrong arity, an
-/// argument of the wrong type, a false precondition; [`TampError::GoalNotReached`] when
+/// [`TaskError::Plan`] naming the step and the reason: unknown action, wrong arity, an
+/// argument of the wrong type, a false precondition; [`TaskError::GoalNotReached`] when
 /// the goal does not hold at the end.
 pub fn validate_pddl(
     domain: &Domain,
     problem: &Problem,
     steps: &[PlanStep],
-) -> Result<PlanReport, TampError> {
+) -> Result<PlanReport, TaskError> {
     // object -> all its types, with ancestors
     let mut parents: HashMap<&str, Vec<&str>> = HashMap::new();
     for t in &domain.types {
@@ -163,7 +163,7 @@ pub fn validate_pddl(
         }
     };
     for (i, st) in steps.iter().enumerate() {
-        let err = |message: String| TampError::Plan {
+        let err = |message: String| TaskError::Plan {
             step: i + 1,
             message,
         };
@@ -292,7 +292,7 @@ pub fn validate_pddl(
                     if *positive { f } else { format!("(not {f})") }
                 }
             };
-            return Err(TampError::GoalNotReached {
+            return Err(TaskError::GoalNotReached {
                 steps: steps.len(),
                 missing: format!("; missing: {}", clip_to(&what, 2 * ECHO_LIMIT)),
             });

@@ -2,10 +2,10 @@
 
 use std::time::Duration;
 
-/// Everything that can go wrong in `piano-tamp`: malformed or unsupported PDDL, a plan
+/// Everything that can go wrong in `piano-task`: malformed or unsupported PDDL, a plan
 /// that does not parse or does not fit the task, a grounding that outgrows its budget.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-pub enum TampError {
+pub enum TaskError {
     /// The text is not well-formed PDDL (or refers to something undeclared).
     #[error("{file}:{line}:{column}: {message}")]
     Parse {

@@ -1,7 +1,7 @@
 //! Plans one PDDL problem from the command line without the full CLI:
-//! `cargo run --release -p piano-tamp --example plan -- DOMAIN PROBLEM [astar|gbfs|bfs|wastar|sat|sat-forall] [hff|hadd|hmax|lmcut|blind]`.
+//! `cargo run --release -p piano-task --example plan -- DOMAIN PROBLEM [astar|gbfs|bfs|wastar|sat|sat-forall] [hff|hadd|hmax|lmcut|blind]`.
 
-use piano_tamp::{
+use piano_task::{
     HeuristicKind, SatEncoding, SatParams, SearchAlgorithm, SearchParams, ground, pddl, satplan,
     search, validate,
 };

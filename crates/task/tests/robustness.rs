@@ -4,10 +4,10 @@
 
 mod common;
 
-use piano_tamp::pddl::{self, parse_domain, parse_plan, parse_problem, sexpr};
-use piano_tamp::{
+use piano_task::pddl::{self, parse_domain, parse_plan, parse_problem, sexpr};
+use piano_task::{
     ECHO_LIMIT, HeuristicKind, Limit, Limits, SatParams, SatStatus, SearchAlgorithm, SearchParams,
-    SearchStatus, TampError, dimacs, dimacs_limited, ground, ground_with, satplan, search,
+    SearchStatus, TaskError, dimacs, dimacs_limited, ground, ground_with, satplan, search,
     validate, validate_pddl,
 };
 use proptest::prelude::*;
@@ -116,7 +116,7 @@ fn a_fluents_requirement_is_rejected_with_its_place() {
     );
     assert_ne!(text, BLOCKS_DOMAIN);
     let e = parse_domain(&text, "d.pddl").unwrap_err();
-    assert!(matches!(e, TampError::Unsupported { .. }), "{e:?}");
+    assert!(matches!(e, TaskError::Unsupported { .. }), "{e:?}");
     let e = e.to_string();
     let (line, col) = text
         .lines()
@@ -241,7 +241,7 @@ fn grounding_3000_blocks_stops_at_the_memory_limit_and_says_how_far_it_got() {
         ..Default::default()
     };
     match ground_with(&d, &p, &limits) {
-        Err(e @ TampError::GroundingMemoryLimit { operators, .. }) => {
+        Err(e @ TaskError::GroundingMemoryLimit { operators, .. }) => {
             assert!(operators > 1000, "{e}");
             assert!(
                 e.to_string()
@@ -265,7 +265,7 @@ fn grounding_3000_blocks_stops_at_the_time_limit() {
         ..Default::default()
     };
     match ground_with(&d, &p, &limits) {
-        Err(e @ TampError::GroundingTimeLimit { .. }) => {
+        Err(e @ TaskError::GroundingTimeLimit { .. }) => {
             assert!(
                 e.to_string()
                     .starts_with("time limit of 0.001 s reached during grounding ("),
@@ -365,7 +365,7 @@ fn search_and_satplan_stop_at_the_memory_limit_and_say_it_was_memory() {
     let s = satplan(
         &t,
         &SatParams {
-            encoding: piano_tamp::SatEncoding::ForallStep,
+            encoding: piano_task::SatEncoding::ForallStep,
             limits: Limits {
                 max_memory_bytes: Some(1 << 10),
                 ..Default::default()
@@ -405,9 +405,9 @@ fn search_and_satplan_stop_at_the_memory_limit_and_say_it_was_memory() {
 #[test]
 fn a_dimacs_file_for_horizon_100000_is_refused_before_it_is_built() {
     let (_, _, t) = common::load("blocksworld", "p00-sussman.pddl");
-    let e = dimacs_limited(&t, 100_000, piano_tamp::SatEncoding::Sequential, 1 << 20).unwrap_err();
+    let e = dimacs_limited(&t, 100_000, piano_task::SatEncoding::Sequential, 1 << 20).unwrap_err();
     match &e {
-        TampError::DimacsTooLarge {
+        TaskError::DimacsTooLarge {
             horizon,
             written_bytes,
             layers,
@@ -425,10 +425,10 @@ fn a_dimacs_file_for_horizon_100000_is_refused_before_it_is_built() {
         "{e}"
     );
     // Under the limit the text is exactly the unlimited one, and its size was predicted.
-    let text = dimacs(&t, 6, piano_tamp::SatEncoding::Sequential);
-    let limited = dimacs_limited(&t, 6, piano_tamp::SatEncoding::Sequential, text.len()).unwrap();
+    let text = dimacs(&t, 6, piano_task::SatEncoding::Sequential);
+    let limited = dimacs_limited(&t, 6, piano_task::SatEncoding::Sequential, text.len()).unwrap();
     assert_eq!(text, limited);
-    assert!(dimacs_limited(&t, 6, piano_tamp::SatEncoding::Sequential, text.len() - 1).is_err());
+    assert!(dimacs_limited(&t, 6, piano_task::SatEncoding::Sequential, text.len() - 1).is_err());
 }
 
 #[test]
@@ -524,19 +524,19 @@ fn exercise(domain_text: &str, problem_text: &str) {
     );
     if r.status == SearchStatus::Solved {
         validate(&t, &r.plan).unwrap();
-        let steps = piano_tamp::plan_steps(&t, &r.plan);
+        let steps = piano_task::plan_steps(&t, &r.plan);
         validate_pddl(&d, &p, &steps).unwrap();
     }
 }
 
 /// Every error message names a place and stays short.
-fn check_message(e: &TampError) {
+fn check_message(e: &TaskError) {
     let m = e.to_string();
     assert!(m.len() < 1000, "{} bytes: {}", m.len(), &m[..200]);
-    if let TampError::Parse {
+    if let TaskError::Parse {
         file, line, column, ..
     }
-    | TampError::Unsupported {
+    | TaskError::Unsupported {
         file, line, column, ..
     } = e
     {

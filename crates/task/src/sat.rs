@@ -25,7 +25,7 @@
 //! incrementally: clauses of step k are added to the same solver, and the goal of horizon
 //! k enters as assumptions.
 
-use crate::TampError;
+use crate::TaskError;
 use crate::search::{Limit, Limits, Termination};
 use crate::task::Task;
 use batsat::{Callbacks, Lit, SolverInterface, SolverOpts, lbool};
@@ -681,20 +681,20 @@ pub fn dimacs(task: &Task, k: usize, encoding: SatEncoding) -> String {
 /// after each step is encoded, so memory stays within about `max_bytes` too.
 ///
 /// # Errors
-/// [`TampError::DimacsTooLarge`] with the size reached and the steps encoded by then.
+/// [`TaskError::DimacsTooLarge`] with the size reached and the steps encoded by then.
 pub fn dimacs_limited(
     task: &Task,
     k: usize,
     encoding: SatEncoding,
     max_bytes: usize,
-) -> Result<String, TampError> {
+) -> Result<String, TaskError> {
     // The interfering pairs and mutexes count against the size limit too: each becomes
     // at least one clause per step.
     let budget = Termination::start(Limits {
         max_memory_bytes: Some(max_bytes),
         ..Default::default()
     });
-    let mut enc = Encoder::new(task, encoding, &budget).map_err(|_| TampError::DimacsTooLarge {
+    let mut enc = Encoder::new(task, encoding, &budget).map_err(|_| TaskError::DimacsTooLarge {
         horizon: k,
         limit_bytes: max_bytes,
         written_bytes: max_bytes,
@@ -720,7 +720,7 @@ pub fn dimacs_limited(
     while enc.layers <= k {
         let size = sink.body.len().saturating_add(comments);
         if size > max_bytes {
-            return Err(TampError::DimacsTooLarge {
+            return Err(TaskError::DimacsTooLarge {
                 horizon: k,
                 limit_bytes: max_bytes,
                 written_bytes: size,
@@ -770,7 +770,7 @@ pub fn dimacs_limited(
     let _ = writeln!(out, "p cnf {} {}", sink.vars, enc.clauses + units);
     out.push_str(&sink.body);
     if out.len() > max_bytes {
-        return Err(TampError::DimacsTooLarge {
+        return Err(TaskError::DimacsTooLarge {
             horizon: k,
             limit_bytes: max_bytes,
             written_bytes: out.len(),

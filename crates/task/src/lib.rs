@@ -1,4 +1,4 @@
-//! # piano-tamp — task planning
+//! # piano-task — task planning
 //!
 //! Classical planning from PDDL files to validated plans: a hand-written PDDL front end
 //! ([`pddl`]), grounding with relaxed reachability ([`ground()`]), a compact STRIPS
@@ -21,7 +21,7 @@
 //! ## Example
 //!
 //! ```
-//! use piano_tamp::{ground, pddl, search, validate, SearchAlgorithm, SearchParams, HeuristicKind};
+//! use piano_task::{ground, pddl, search, validate, SearchAlgorithm, SearchParams, HeuristicKind};
 //!
 //! let domain = pddl::parse_domain(
 //!     "(define (domain switch) (:predicates (on) (off))
@@ -39,7 +39,7 @@
 //! assert_eq!(result.plan.len(), 1);
 //! assert_eq!(task.operators[result.plan[0]].name, "(flip)");
 //! validate(&task, &result.plan)?;
-//! # Ok::<(), piano_tamp::TampError>(())
+//! # Ok::<(), piano_task::TaskError>(())
 //! ```
 
 pub mod draw;
@@ -53,7 +53,7 @@ pub mod state;
 pub mod task;
 mod validate;
 
-pub use error::{ECHO_LIMIT, TampError, clip};
+pub use error::{ECHO_LIMIT, TaskError, clip};
 pub use ground::{ground, ground_with};
 pub use heuristic::{Heuristic, HeuristicKind};
 pub use sat::{SatEncoding, SatParams, SatResult, SatStatus, dimacs, dimacs_limited, satplan};
@@ -72,7 +72,7 @@ pub fn load(
     domain_file: &str,
     problem_text: &str,
     problem_file: &str,
-) -> Result<Task, TampError> {
+) -> Result<Task, TaskError> {
     let d = pddl::parse_domain(domain_text, domain_file)?;
     let p = pddl::parse_problem(problem_text, problem_file, &d)?;
     ground(&d, &p)

@@ -3,9 +3,9 @@
 
 mod common;
 
-use piano_tamp::pddl::{parse_domain, parse_plan, parse_problem};
-use piano_tamp::{
-    HeuristicKind, SearchAlgorithm, SearchParams, SearchStatus, TampError, ground, search,
+use piano_task::pddl::{parse_domain, parse_plan, parse_problem};
+use piano_task::{
+    HeuristicKind, SearchAlgorithm, SearchParams, SearchStatus, TaskError, ground, search,
 };
 
 const SWITCH: &str = "(define (domain switch)
@@ -82,7 +82,7 @@ fn unsupported_features_are_rejected_with_their_place() {
     ];
     for (text, at, what) in cases {
         let e = parse_domain(text, "d.pddl").unwrap_err();
-        assert!(matches!(e, TampError::Unsupported { .. }), "{e}");
+        assert!(matches!(e, TaskError::Unsupported { .. }), "{e}");
         let e = e.to_string();
         assert!(
             e.starts_with(&format!("d.pddl:{at}: unsupported PDDL feature")),
@@ -230,8 +230,8 @@ fn unreachable_goals_are_reported_unsolvable_by_every_planner() {
         );
         assert_eq!(r.status, SearchStatus::Unsolvable, "{alg:?}");
     }
-    let r = piano_tamp::satplan(&t, &Default::default());
-    assert!(matches!(r.status, piano_tamp::SatStatus::NoPlanWithin(_)));
+    let r = piano_task::satplan(&t, &Default::default());
+    assert!(matches!(r.status, piano_task::SatStatus::NoPlanWithin(_)));
 }
 
 #[test]
@@ -290,18 +290,18 @@ fn plans_from_files_are_validated_against_the_pddl() {
     let (d, p, t) = common::load("blocksworld", "p00-sussman.pddl");
     let good = "(unstack c a)\n(put-down c)\n(pick-up b)\n(stack b c)\n(pick-up a)\n(stack a b)\n";
     let steps = parse_plan(good, "plan").unwrap();
-    assert_eq!(piano_tamp::validate_pddl(&d, &p, &steps).unwrap().length, 6);
-    let plan = piano_tamp::plan_indices(&t, &steps).unwrap();
-    assert_eq!(piano_tamp::validate(&t, &plan).unwrap().cost, 6);
+    assert_eq!(piano_task::validate_pddl(&d, &p, &steps).unwrap().length, 6);
+    let plan = piano_task::plan_indices(&t, &steps).unwrap();
+    assert_eq!(piano_task::validate(&t, &plan).unwrap().cost, 6);
     let bad = "(unstack c a)\n(pick-up b)\n";
     let steps = parse_plan(bad, "plan").unwrap();
-    let e = piano_tamp::validate_pddl(&d, &p, &steps)
+    let e = piano_task::validate_pddl(&d, &p, &steps)
         .unwrap_err()
         .to_string();
     assert!(
         e.starts_with("plan step 2: (pick-up b): precondition (handempty) does not hold"),
         "{e}"
     );
-    let plan = piano_tamp::plan_indices(&t, &steps).unwrap();
-    assert!(piano_tamp::validate(&t, &plan).is_err());
+    let plan = piano_task::plan_indices(&t, &steps).unwrap();
+    assert!(piano_task::validate(&t, &plan).is_err());
 }

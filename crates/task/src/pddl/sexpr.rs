@@ -6,7 +6,7 @@
 //! parser over the tree, its `Drop`, `Clone` and `Debug` recurse, so the limit is what
 //! keeps every walk over a tree (and the stack it needs) bounded.
 
-use crate::TampError;
+use crate::TaskError;
 use crate::error::clip;
 
 /// The deepest nesting of lists accepted: 256 levels. Real domains need fewer than 10
@@ -71,9 +71,9 @@ impl SExpr {
 /// Reads exactly one S-expression from `text` (anything but comments after it is an error).
 ///
 /// # Errors
-/// [`TampError::Parse`] naming `file`, line and column: unbalanced parentheses, text after
+/// [`TaskError::Parse`] naming `file`, line and column: unbalanced parentheses, text after
 /// the expression, or lists nested deeper than [`MAX_DEPTH`].
-pub fn read(text: &str, file: &str) -> Result<SExpr, TampError> {
+pub fn read(text: &str, file: &str) -> Result<SExpr, TaskError> {
     let mut reader = Reader {
         chars: text.chars().collect(),
         at: 0,
@@ -137,8 +137,8 @@ impl Reader<'_> {
         }
     }
 
-    fn error(&self, pos: Pos, message: String) -> TampError {
-        TampError::Parse {
+    fn error(&self, pos: Pos, message: String) -> TaskError {
+        TaskError::Parse {
             file: self.file.to_string(),
             line: pos.line,
             column: pos.column,
@@ -146,7 +146,7 @@ impl Reader<'_> {
         }
     }
 
-    fn expr(&mut self) -> Result<SExpr, TampError> {
+    fn expr(&mut self) -> Result<SExpr, TaskError> {
         // Iterative, so deeply nested input cannot overflow the stack.
         let mut stack: Vec<(Vec<SExpr>, Pos)> = Vec::new();
         loop {

@@ -2,8 +2,8 @@
 
 #![allow(dead_code)]
 
-use piano_tamp::pddl::{self, Domain, Problem};
-use piano_tamp::{Task, ground, plan_steps, validate, validate_pddl};
+use piano_task::pddl::{self, Domain, Problem};
+use piano_task::{Task, ground, plan_steps, validate, validate_pddl};
 use std::path::{Path, PathBuf};
 
 pub fn fixtures() -> PathBuf {

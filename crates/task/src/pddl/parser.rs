@@ -2,7 +2,7 @@
 
 use super::sexpr::{self, Pos, SExpr};
 use super::*;
-use crate::TampError;
+use crate::TaskError;
 use crate::error::clip;
 
 /// The object and constant names a problem may use, hashed: problems with 10^5 objects
@@ -21,8 +21,8 @@ struct Ctx<'a> {
 }
 
 impl Ctx<'_> {
-    fn err(&self, pos: Pos, message: impl Into<String>) -> TampError {
-        TampError::Parse {
+    fn err(&self, pos: Pos, message: impl Into<String>) -> TaskError {
+        TaskError::Parse {
             file: self.file.to_string(),
             line: pos.line,
             column: pos.column,
@@ -30,8 +30,8 @@ impl Ctx<'_> {
         }
     }
 
-    fn unsupported(&self, pos: Pos, feature: impl Into<String>) -> TampError {
-        TampError::Unsupported {
+    fn unsupported(&self, pos: Pos, feature: impl Into<String>) -> TaskError {
+        TaskError::Unsupported {
             file: self.file.to_string(),
             line: pos.line,
             column: pos.column,
@@ -39,18 +39,18 @@ impl Ctx<'_> {
         }
     }
 
-    fn expected(&self, what: &str, found: &SExpr) -> TampError {
+    fn expected(&self, what: &str, found: &SExpr) -> TaskError {
         self.err(
             found.pos(),
             format!("expected {what}, found {}", found.describe()),
         )
     }
 
-    fn list<'e>(&self, e: &'e SExpr, what: &str) -> Result<&'e [SExpr], TampError> {
+    fn list<'e>(&self, e: &'e SExpr, what: &str) -> Result<&'e [SExpr], TaskError> {
         e.list().ok_or_else(|| self.expected(what, e))
     }
 
-    fn name<'e>(&self, e: &'e SExpr, what: &str) -> Result<&'e str, TampError> {
+    fn name<'e>(&self, e: &'e SExpr, what: &str) -> Result<&'e str, TaskError> {
         match e.atom() {
             Some(s) if !s.starts_with('?') && !s.starts_with(':') => Ok(s),
             _ => Err(self.expected(what, e)),
@@ -58,7 +58,7 @@ impl Ctx<'_> {
     }
 
     /// `(keyword name)` such as `(domain blocks)`.
-    fn header(&self, e: &SExpr, keyword: &str) -> Result<String, TampError> {
+    fn header(&self, e: &SExpr, keyword: &str) -> Result<String, TaskError> {
         let items = self.list(e, &format!("`({keyword} NAME)`"))?;
         match items {
             [k, n] if k.atom() == Some(keyword) => {
@@ -69,7 +69,7 @@ impl Ctx<'_> {
     }
 
     /// A typed list `a b - t c - (either u v) d`; `vars` asks for `?x` names.
-    fn typed_list(&self, items: &[SExpr], vars: bool) -> Result<Vec<TypedName>, TampError> {
+    fn typed_list(&self, items: &[SExpr], vars: bool) -> Result<Vec<TypedName>, TaskError> {
         let mut out = Vec::new();
         let mut pending: Vec<(String, Pos)> = Vec::new();
         let mut i = 0;
@@ -129,7 +129,7 @@ impl Ctx<'_> {
         Ok(out)
     }
 
-    fn type_spec(&self, t: &SExpr) -> Result<Vec<String>, TampError> {
+    fn type_spec(&self, t: &SExpr) -> Result<Vec<String>, TaskError> {
         match t {
             SExpr::Atom(..) => Ok(vec![self.name(t, "a type name")?.to_string()]),
             SExpr::List(items, _) => {
@@ -174,9 +174,9 @@ pub const SUPPORTED_REQUIREMENTS: &[&str] = &[
 ];
 
 /// Checks one flag of `(:requirements ...)`: a supported flag is returned; any other
-/// PDDL flag is [`TampError::Unsupported`] (the domain says it needs what this planner
-/// lacks), and a word that is no PDDL flag is a [`TampError::Parse`] error.
-fn requirement(cx: &Ctx, r: &SExpr) -> Result<String, TampError> {
+/// PDDL flag is [`TaskError::Unsupported`] (the domain says it needs what this planner
+/// lacks), and a word that is no PDDL flag is a [`TaskError::Parse`] error.
+fn requirement(cx: &Ctx, r: &SExpr) -> Result<String, TaskError> {
     let s = match r.atom() {
         Some(s) if s.starts_with(':') => s,
         _ => return Err(cx.expected("a requirement flag such as `:strips`", r)),
@@ -223,9 +223,9 @@ fn requirement(cx: &Ctx, r: &SExpr) -> Result<String, TampError> {
 /// Parses a domain file's text; `file` is used in messages.
 ///
 /// # Errors
-/// [`TampError::Parse`] for malformed PDDL, [`TampError::Unsupported`] for constructs
+/// [`TaskError::Parse`] for malformed PDDL, [`TaskError::Unsupported`] for constructs
 /// beyond STRIPS with typing, negative preconditions, equality and action costs.
-pub fn parse_domain(text: &str, file: &str) -> Result<Domain, TampError> {
+pub fn parse_domain(text: &str, file: &str) -> Result<Domain, TaskError> {
     let cx = Ctx {
         file,
         either_entries: std::cell::Cell::new(0),
@@ -362,7 +362,7 @@ pub fn parse_domain(text: &str, file: &str) -> Result<Domain, TampError> {
     }
     d.types.extend(extra);
     let declared = |t: &str| t == "object" || d.types.iter().any(|x| x.name == t);
-    let check_types = |tn: &TypedName| -> Result<(), TampError> {
+    let check_types = |tn: &TypedName| -> Result<(), TaskError> {
         for t in &tn.types {
             if !declared(t) {
                 return Err(cx.err(
@@ -389,7 +389,7 @@ pub fn parse_domain(text: &str, file: &str) -> Result<Domain, TampError> {
     Ok(d)
 }
 
-fn parse_action(cx: &Ctx, pos: Pos, rest: &[SExpr], d: &Domain) -> Result<ActionSchema, TampError> {
+fn parse_action(cx: &Ctx, pos: Pos, rest: &[SExpr], d: &Domain) -> Result<ActionSchema, TaskError> {
     let Some(n) = rest.first() else {
         return Err(cx.err(pos, "expected an action name after `:action`"));
     };
@@ -444,7 +444,7 @@ fn term(
     params: &[TypedName],
     d: &Domain,
     objects: Option<&Names>,
-) -> Result<Term, TampError> {
+) -> Result<Term, TaskError> {
     let s = e
         .atom()
         .ok_or_else(|| cx.expected("a variable or object name", e))?;
@@ -478,7 +478,7 @@ fn atom(
     params: &[TypedName],
     d: &Domain,
     objects: Option<&Names>,
-) -> Result<Atom, TampError> {
+) -> Result<Atom, TaskError> {
     let items = cx.list(e, "an atom `(predicate ...)`")?;
     let Some(h) = items.first() else {
         return Err(cx.expected("an atom `(predicate ...)`", e));
@@ -526,7 +526,7 @@ fn condition_in(
     d: &Domain,
     objects: Option<&Names>,
     out: &mut Vec<Literal>,
-) -> Result<(), TampError> {
+) -> Result<(), TaskError> {
     let items = cx.list(e, "a condition")?;
     let Some(h) = items.first() else {
         return Ok(());
@@ -582,7 +582,7 @@ fn equality(
     d: &Domain,
     objects: Option<&Names>,
     positive: bool,
-) -> Result<Literal, TampError> {
+) -> Result<Literal, TaskError> {
     let items = e.list().unwrap_or(&[]);
     let [_, a, b] = items else {
         return Err(cx.err(e.pos(), "expected two terms in `(= A B)`"));
@@ -600,7 +600,7 @@ fn equality(
     })
 }
 
-fn effect(cx: &Ctx, e: &SExpr, a: &mut ActionSchema, d: &Domain) -> Result<(), TampError> {
+fn effect(cx: &Ctx, e: &SExpr, a: &mut ActionSchema, d: &Domain) -> Result<(), TaskError> {
     let items = cx.list(e, "an effect")?;
     let Some(h) = items.first() else {
         return Ok(());
@@ -653,7 +653,7 @@ fn effect(cx: &Ctx, e: &SExpr, a: &mut ActionSchema, d: &Domain) -> Result<(), T
     Ok(())
 }
 
-fn cost_expr(cx: &Ctx, e: &SExpr, params: &[TypedName], d: &Domain) -> Result<CostExpr, TampError> {
+fn cost_expr(cx: &Ctx, e: &SExpr, params: &[TypedName], d: &Domain) -> Result<CostExpr, TaskError> {
     match e {
         SExpr::Atom(s, p) => match s.parse::<f64>() {
             Ok(v) if v >= 0.0 && v.fract() == 0.0 && v <= u32::MAX as f64 => {
@@ -712,7 +712,7 @@ fn cost_expr(cx: &Ctx, e: &SExpr, params: &[TypedName], d: &Domain) -> Result<Co
 /// # Errors
 /// As [`parse_domain`]; also when the problem names another domain, uses an undeclared
 /// object or predicate, or gives a metric other than `minimize (total-cost)`.
-pub fn parse_problem(text: &str, file: &str, domain: &Domain) -> Result<Problem, TampError> {
+pub fn parse_problem(text: &str, file: &str, domain: &Domain) -> Result<Problem, TaskError> {
     let cx = Ctx {
         file,
         either_entries: std::cell::Cell::new(0),
@@ -836,7 +836,7 @@ fn init_entry(
     d: &Domain,
     names: &Names,
     p: &mut Problem,
-) -> Result<(), TampError> {
+) -> Result<(), TaskError> {
     let items = cx.list(f, "an initial atom `(predicate object ...)`")?;
     let Some(h) = items.first() else {
         return Err(cx.expected("an initial atom", f));
@@ -916,7 +916,7 @@ fn init_entry(
     Ok(())
 }
 
-fn object_name(cx: &Ctx, e: &SExpr, names: &Names) -> Result<String, TampError> {
+fn object_name(cx: &Ctx, e: &SExpr, names: &Names) -> Result<String, TaskError> {
     let s = cx.name(e, "an object name")?;
     if names.contains(s) {
         Ok(s.to_string())
@@ -928,8 +928,8 @@ fn object_name(cx: &Ctx, e: &SExpr, names: &Names) -> Result<String, TampError> 
 /// Parses a plan file: one ground action per line, `(unstack c a)`; `;` starts a comment.
 ///
 /// # Errors
-/// [`TampError::Parse`] naming the line of anything that is not `(name object ...)`.
-pub fn parse_plan(text: &str, file: &str) -> Result<Vec<PlanStep>, TampError> {
+/// [`TaskError::Parse`] naming the line of anything that is not `(name object ...)`.
+pub fn parse_plan(text: &str, file: &str) -> Result<Vec<PlanStep>, TaskError> {
     let cx = Ctx {
         file,
         either_entries: std::cell::Cell::new(0),
@@ -946,12 +946,12 @@ pub fn parse_plan(text: &str, file: &str) -> Result<Vec<PlanStep>, TampError> {
         let lead = u32::try_from(code[..code.len() - code.trim_start().len()].chars().count())
             .unwrap_or(u32::MAX);
         let e = sexpr::read(line, file).map_err(|err| match err {
-            TampError::Parse {
+            TaskError::Parse {
                 file,
                 column,
                 message,
                 ..
-            } => TampError::Parse {
+            } => TaskError::Parse {
                 file,
                 line: lineno,
                 column: column.saturating_add(lead),

@@ -4,17 +4,17 @@
 mod common;
 
 use common::{check_plan, load, load_from, optimal_rows};
-use piano_tamp::{
+use piano_task::{
     HeuristicKind, Limits, SatEncoding, SatParams, SatStatus, SearchAlgorithm, SearchParams,
     SearchStatus, dimacs, satplan, search,
 };
 use std::path::PathBuf;
 
 fn run(
-    t: &piano_tamp::Task,
+    t: &piano_task::Task,
     algorithm: SearchAlgorithm,
     heuristic: HeuristicKind,
-) -> piano_tamp::SearchResult {
+) -> piano_task::SearchResult {
     search(
         t,
         &SearchParams {
