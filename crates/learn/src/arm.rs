@@ -2,12 +2,13 @@
 
 use crate::task::Task;
 use crate::workspace::arm_workspace;
-use piano_arm::ArmChecker;
+use piano_arm::{ArmChecker, LANES};
 use std::sync::Arc;
 
 /// The task of planning with `checker` (its scene is the problem's) from `start` to any
 /// of `goals`. The robot's distance to an obstacle is the smallest separation of any of
-/// its collision spheres (f64).
+/// its collision spheres (f64). [`Task::checks`] counts f64 state checks plus 8 per
+/// block of the rake.
 pub fn arm_task<const N: usize>(
     name: String,
     checker: Arc<ArmChecker<N>>,
@@ -16,8 +17,16 @@ pub fn arm_task<const N: usize>(
 ) -> Task<N> {
     let si = Arc::new(checker.clone().space_information());
     let workspace = arm_workspace(checker.environment());
+    let (counted, counted_si) = (checker.clone(), si.clone());
     let c = checker;
     Task {
+        // Each rake motion is one state check in the space information's counts; count
+        // the configurations its blocks tested instead.
+        checks: Arc::new(move || {
+            let rake = counted.rake_counts();
+            counted_si.counts().state_checks - rake.motions.min(counted_si.counts().state_checks)
+                + rake.blocks * LANES as u64
+        }),
         name,
         si,
         start,

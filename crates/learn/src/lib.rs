@@ -17,6 +17,7 @@
 //!   obstacles) or as the most similar whole path ([`sampler::experience_centres`],
 //!   Lightning's experience retrieval in mixture form).
 //!
+//! [`eval`] runs uniform and learned sampling side by side on the same tasks and seeds.
 //! [`plane`] is a small family of planar narrow-passage problems for the tests and the
 //! course page; [`arm`] turns piano-arm's MotionBenchMaker problems into [`Task`]s.
 //!
@@ -73,6 +74,7 @@ pub mod arm;
 pub mod collect;
 pub mod db;
 mod error;
+pub mod eval;
 pub mod plane;
 pub mod sampler;
 pub mod task;

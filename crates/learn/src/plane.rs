@@ -230,9 +230,12 @@ pub fn task(problem: &PlaneProblem, family_name: &str) -> Task<2> {
         .map(|r| WorkspaceBox::from_corners([r.min[0], r.min[1], 0.0], [r.max[0], r.max[1], 0.0]))
         .collect();
     let r = rects;
+    let si = Arc::new(si);
+    let counted = si.clone();
     Task {
         name: format!("{family_name}#{}", problem.index),
-        si: Arc::new(si),
+        checks: Arc::new(move || counted.counts().state_checks),
+        si,
         start: problem.start,
         goals: vec![problem.goal],
         workspace,

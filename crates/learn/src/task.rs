@@ -12,6 +12,10 @@ use std::sync::Arc;
 /// configuration: negative in collision.
 pub type Separations<const N: usize> = Arc<dyn Fn(&[f64; N]) -> Vec<f64> + Send + Sync>;
 
+/// The configurations checked so far on a task's checker (cumulative; differences
+/// measure one run).
+pub type CheckCounter = Arc<dyn Fn() -> u64 + Send + Sync>;
+
 /// One problem, with what the learning code needs besides the planner's view.
 #[derive(Clone)]
 pub struct Task<const N: usize> {
@@ -27,6 +31,10 @@ pub struct Task<const N: usize> {
     pub workspace: Vec<WorkspaceBox>,
     /// Distances from the robot to each obstacle.
     pub separations: Separations<N>,
+    /// Configurations checked so far: the space information's state checks, or, for
+    /// checkers that test a motion as one call (piano-arm's rake), every configuration
+    /// the motion checks tested.
+    pub checks: CheckCounter,
 }
 
 impl<const N: usize> Task<N> {
