@@ -33,10 +33,33 @@ pub fn scene_json(data: &[u8]) {
     let _ = piano_kinodynamic::spec::problem_from_scene(&scene);
 }
 
-/// An OMPL.app `.cfg` problem file (the INI layer; its meshes are files of their own).
+/// A unit cube as a Wavefront OBJ: the robot and the world of the fuzzed `.cfg` files,
+/// which name mesh files of their own that the target does not read.
+const CUBE_OBJ: &[u8] = b"v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\n\
+f 1 3 2\nf 1 4 3\nf 5 6 7\nf 5 7 8\nf 1 2 6\nf 1 6 5\nf 2 3 7\nf 2 7 6\nf 3 4 8\nf 3 8 7\nf 4 1 5\nf 4 5 8\n";
+
+/// An OMPL.app `.cfg` problem file: the INI layer, then the problem it describes (with a
+/// unit cube for each of its meshes), its SE(2) or SE(3) planning problem, and, for a
+/// control problem, the kinodynamic problem with its propagation keys.
 pub fn omplapp_cfg(data: &[u8]) {
+    use piano_collision::omplapp::{CfgFile, OmplAppProblem, OmplSpace};
     let Some(text) = text(data) else { return };
-    let _ = piano_collision::omplapp::CfgFile::parse(text, "fuzz.cfg");
+    let Ok(cfg) = CfgFile::parse(text, "fuzz.cfg") else {
+        return;
+    };
+    let cube = || piano_collision::TriangleMesh::parse_obj(CUBE_OBJ, "cube.obj");
+    let (Ok(robot), Ok(world)) = (cube(), cube()) else {
+        unreachable!("the built-in cube is a valid mesh");
+    };
+    let centre = piano_geom::Vec3::new(0.5, 0.5, 0.5);
+    let Ok(problem) = OmplAppProblem::from_cfg(&cfg, "fuzz.cfg", robot, world, centre) else {
+        return;
+    };
+    match problem.space {
+        OmplSpace::SE2 => drop(problem.se2_problem()),
+        OmplSpace::SE3 => drop(problem.se3_problem()),
+    }
+    let _ = piano_kinodynamic::spec::problem_from_parsed_cfg(&problem, &cfg, None);
 }
 
 /// A Moving AI `.map` file.
@@ -102,4 +125,32 @@ pub fn mdp_json(data: &[u8]) {
 pub fn sarsop_policy(data: &[u8]) {
     let Some(text) = text(data) else { return };
     let _ = piano_uncertainty::pomdp::AlphaPolicy::from_xml(text, "fuzz.policy");
+}
+
+/// An SRDF on its own (disabled collision pairs), then with the tree-shaped test robot
+/// of `fixtures/arm/robots/tree.urdf`, whose link names the pairs must use.
+pub fn arm_srdf(data: &[u8]) {
+    const TREE: &str = include_str!("../../fixtures/arm/robots/tree.urdf");
+    let Some(text) = text(data) else { return };
+    if piano_arm::DisabledPairs::from_srdf(text, "fuzz.srdf").is_err() {
+        return;
+    }
+    let _ = piano_arm::ArmModel::from_texts(
+        (TREE, "tree.urdf"),
+        (TREE, "tree.urdf"),
+        Some((text, "fuzz.srdf")),
+    );
+}
+
+/// A `.pomdp` model as a gzip file: the bytes are compressed first, so every input
+/// reaches the reader through the gzip path with well-formed compressed data (the
+/// `pomdp` target sees corrupt gzip streams).
+pub fn pomdp_gz(data: &[u8]) {
+    use piano_uncertainty::pomdp::{ModelOptions, parse_pomdp_bytes};
+    use std::io::Write;
+    let mut gz = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::fast());
+    let Ok(bytes) = gz.write_all(data).and_then(|()| gz.finish()) else {
+        return;
+    };
+    let _ = parse_pomdp_bytes(&bytes, "fuzz.pomdp.gz", &ModelOptions::default());
 }

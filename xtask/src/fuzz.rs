@@ -30,16 +30,21 @@ const TARGETS: &[(&str, &str, &[&str])] = &[
     ("mdp_json", "mdp", &[".mdp.json"]),
     ("obj_mesh", "meshes", &[".obj"]),
     ("arm_urdf", "arm", &[".urdf"]),
+    ("arm_srdf", "arm", &[".srdf"]),
     ("mbm_problems", "arm", &[".json"]),
     ("sarsop_policy", "pomdp", &[".policy"]),
+    // Plain models: the target compresses its input before reading it.
+    ("pomdp_gz", "pomdp", &[".pomdp", ".POMDP"]),
 ];
 
-pub(crate) const USAGE: &str = "usage: cargo xtask fuzz [--time SECONDS] [--target NAME]
+pub(crate) const USAGE: &str = "usage: cargo xtask fuzz [--time SECONDS] [--runs N] [--target NAME]
   runs each fuzz target (nightly + cargo-fuzz; installs cargo-fuzz if missing) for SECONDS
-  (default 60) and prints the executions per target; findings go to fuzz/artifacts/";
+  (default 60) or N executions, whichever comes first, and prints the executions, rate,
+  peak memory and corpus size per target; findings go to fuzz/artifacts/";
 
 pub(crate) fn fuzz(args: &[String]) -> Result<(), String> {
     let mut seconds: u64 = 60;
+    let mut runs_limit: Option<u64> = None;
     let mut only: Option<String> = None;
     let mut iter = args.iter();
     while let Some(arg) = iter.next() {
@@ -50,6 +55,14 @@ pub(crate) fn fuzz(args: &[String]) -> Result<(), String> {
                     .and_then(|v| v.parse().ok())
                     .filter(|&s| s > 0)
                     .ok_or("--time takes a whole number of seconds > 0")?;
+            }
+            "--runs" => {
+                runs_limit = Some(
+                    iter.next()
+                        .and_then(|v| v.parse().ok())
+                        .filter(|&n| n > 0)
+                        .ok_or("--runs takes a whole number of executions > 0")?,
+                );
             }
             "--target" => only = Some(iter.next().ok_or("--target takes a name")?.clone()),
             "-h" | "--help" => {
@@ -96,8 +109,14 @@ pub(crate) fn fuzz(args: &[String]) -> Result<(), String> {
             .map_err(|e| format!("seeding {}: {e}", corpus.display()))?;
         let artifacts = fuzz_dir.join("artifacts").join(target);
         std::fs::create_dir_all(&artifacts).map_err(|e| e.to_string())?;
-        eprintln!("xtask: fuzzing {target} for {seconds} s");
-        let output = Command::new(binaries.join(target))
+        let upto = runs_limit.map_or(String::new(), |n| format!(" or {n} executions"));
+        eprintln!("xtask: fuzzing {target} for {seconds} s{upto}");
+        let mut command = Command::new(binaries.join(target));
+        if let Some(n) = runs_limit {
+            command.arg(format!("-runs={n}"));
+        }
+        let started = std::time::Instant::now();
+        let output = command
             .current_dir(&fuzz_dir)
             // As cargo fuzz run sets it: the sanitizer's ODR check trips on Rust's symbols.
             .env("ASAN_OPTIONS", "detect_odr_violation=0")
@@ -110,8 +129,11 @@ pub(crate) fn fuzz(args: &[String]) -> Result<(), String> {
             .arg(format!("-artifact_prefix={}/", artifacts.display()))
             .output()
             .map_err(|e| format!("could not start {target}: {e}"))?;
+        let elapsed = started.elapsed().as_secs_f64();
         let log = String::from_utf8_lossy(&output.stderr);
         let runs = executions(&log);
+        let rss = peak_rss_mb(&log);
+        let corpus_files = std::fs::read_dir(&corpus).map_or(0, |d| d.count());
         let verdict = if output.status.success() {
             "no finding".to_string()
         } else {
@@ -119,21 +141,53 @@ pub(crate) fn fuzz(args: &[String]) -> Result<(), String> {
             eprintln!("{}", lines[lines.len().saturating_sub(30)..].join("\n"));
             format!("FINDING (see {})", artifacts.display())
         };
-        rows.push((target.to_string(), runs, verdict));
+        rows.push(Row {
+            target,
+            runs,
+            elapsed,
+            rss,
+            corpus_files,
+            verdict,
+        });
     }
-    println!("| target | executions | seconds | result |");
-    println!("|---|---:|---:|---|");
+    println!("| target | executions | seconds | exec/s | peak rss MB | corpus files | result |");
+    println!("|---|---:|---:|---:|---:|---:|---|");
     let mut failed = false;
-    for (target, runs, verdict) in &rows {
-        failed |= verdict.starts_with("FINDING");
-        let runs = runs.map_or("?".to_string(), |r| r.to_string());
-        println!("| {target} | {runs} | {seconds} | {verdict} |");
+    for r in &rows {
+        failed |= r.verdict.starts_with("FINDING");
+        let runs = r.runs.map_or("?".to_string(), |n| n.to_string());
+        let rate = r
+            .runs
+            .map_or("?".to_string(), |n| format!("{:.0}", n as f64 / r.elapsed));
+        let rss = r.rss.map_or("?".to_string(), |m| m.to_string());
+        println!(
+            "| {} | {runs} | {:.0} | {rate} | {rss} | {} | {} |",
+            r.target, r.elapsed, r.corpus_files, r.verdict
+        );
     }
     if failed {
         Err("fuzzing found inputs that crash, leak or hang".into())
     } else {
         Ok(())
     }
+}
+
+/// One target's run, as the summary table shows it.
+struct Row {
+    target: &'static str,
+    runs: Option<u64>,
+    elapsed: f64,
+    rss: Option<u64>,
+    corpus_files: usize,
+    verdict: String,
+}
+
+/// The largest resident set size libFuzzer's status lines report ("rss: 57Mb").
+fn peak_rss_mb(log: &str) -> Option<u64> {
+    log.split("rss: ")
+        .skip(1)
+        .filter_map(|rest| rest.split("Mb").next()?.trim().parse().ok())
+        .max()
 }
 
 /// The executions libFuzzer reports at the end ("Done N runs in S second(s)"), or the

@@ -55,7 +55,7 @@ const USAGE: &str = "usage: cargo xtask <test|ci|lint|exercises|fixtures|bench|f
   exercises  check every exercise the rustlings way
   fixtures   parse every fixture and check start and goal
   bench      run the benchmark runner in release mode (args go to piano-bench; try --help)
-  fuzz       run every fuzz target briefly (nightly, cargo-fuzz): --time SECONDS, --target NAME";
+  fuzz       run every fuzz target briefly (nightly, cargo-fuzz): --time SECONDS, --runs N, --target NAME";
 
 /// The workspace root (the parent of this crate's folder).
 pub(crate) fn root() -> PathBuf {
