@@ -56,9 +56,13 @@ mod validate;
 pub use error::{ECHO_LIMIT, TaskError, clip};
 pub use ground::{ground, ground_with};
 pub use heuristic::{Heuristic, HeuristicKind};
-pub use sat::{SatEncoding, SatParams, SatResult, SatStatus, dimacs, dimacs_limited, satplan};
+pub use sat::{
+    PlanConstraint, SatEncoding, SatParams, SatResult, SatSession, SatStatus, dimacs,
+    dimacs_limited, satplan,
+};
 pub use search::{
     Limit, Limits, SearchAlgorithm, SearchParams, SearchResult, SearchStats, SearchStatus, search,
+    search_pruned,
 };
 pub use task::{Operator, Task};
 pub use validate::{PlanReport, plan_indices, plan_steps, validate, validate_pddl};

@@ -779,3 +779,287 @@ pub fn dimacs_limited(
     }
     Ok(out)
 }
+
+/// A constraint learned outside the task model, for a [`SatSession`]: task-and-motion
+/// planning turns each motion-planning failure into one of these.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum PlanConstraint {
+    /// This exact operator sequence is not a plan (it may still be a prefix of one).
+    Plan(Vec<usize>),
+    /// Operator `op` is never applied in a state where every fact of `holds` is true and
+    /// every fact of `absent` is false. With `holds` the whole state and `absent` every
+    /// other fact this forbids the action in one state; with fewer facts, in every state
+    /// that agrees on them.
+    ActionWhen {
+        /// The operator (index into [`Task::operators`]).
+        op: usize,
+        /// Facts that, all true, forbid the operator.
+        holds: Vec<u32>,
+        /// Facts that, all false (together with `holds` true), forbid the operator.
+        absent: Vec<u32>,
+    },
+}
+
+/// SATPlan as a conversation: [`SatSession::next_plan`] returns a plan, the caller adds
+/// [`PlanConstraint`]s that plan violated somewhere outside the task model, and the next
+/// call returns a plan respecting all of them, from the same incremental solver.
+///
+/// The encoding is sequential (one operator per step) with empty steps only at the end
+/// (step t used ⇒ step t−1 used), so that a plan is one assignment and
+/// [`PlanConstraint::Plan`] forbids exactly it: at its own horizon through an activation
+/// literal assumed only there, at longer horizons by requiring the step after it to be
+/// used. Horizons only grow: a horizon that was unsatisfiable stays so as constraints are
+/// added, so each call starts at the horizon of the last plan.
+pub struct SatSession<'t> {
+    enc: Encoder<'t>,
+    solver: batsat::Solver<Deadline>,
+    term: Termination,
+    max_steps: usize,
+    bound: Option<usize>,
+    horizon: usize,
+    /// `used[t]`: "step t has an operator" (0 until step t exists).
+    used: Vec<u32>,
+    /// `active[k]`: assumed true exactly when solving at horizon k.
+    active: Vec<u32>,
+    constraints: Vec<PlanConstraint>,
+    solve_calls: usize,
+}
+
+impl<'t> SatSession<'t> {
+    /// Prepares the encoding (planning-graph levels and mutexes) within `params.limits`;
+    /// `params.encoding` is ignored (a session is always sequential).
+    ///
+    /// # Errors
+    /// The budget that ran out while preparing.
+    pub fn new(task: &'t Task, params: &SatParams) -> Result<Self, Limit> {
+        let term = Termination::start(params.limits);
+        let solver = batsat::Solver::new(SolverOpts::default(), Deadline { term: term.clone() });
+        let enc = Encoder::new(task, SatEncoding::Sequential, &term)?;
+        let bound = if task.goal_reachable {
+            enc.lower_bound()
+        } else {
+            None
+        };
+        let mut s = SatSession {
+            enc,
+            solver,
+            term,
+            max_steps: params.max_steps,
+            bound,
+            horizon: bound.unwrap_or(0),
+            used: Vec::new(),
+            active: Vec::new(),
+            constraints: Vec::new(),
+            solve_calls: 0,
+        };
+        s.enc.layer0(&mut BatSink {
+            solver: &mut s.solver,
+        });
+        Ok(s)
+    }
+
+    /// The constraints added so far, in order.
+    pub fn constraints(&self) -> &[PlanConstraint] {
+        &self.constraints
+    }
+
+    /// The horizon the next call starts at.
+    pub fn horizon(&self) -> usize {
+        self.horizon
+    }
+
+    /// Adds a constraint to every horizon, present and future.
+    pub fn add_constraint(&mut self, c: PlanConstraint) {
+        let steps = self.enc.op_var.len();
+        match &c {
+            PlanConstraint::ActionWhen { op, holds, absent } => {
+                for t in 0..steps {
+                    self.forbid_action_at(t, *op, holds, absent);
+                }
+            }
+            PlanConstraint::Plan(p) => {
+                let p = p.clone();
+                if steps >= p.len() {
+                    self.forbid_plan(&p, false);
+                }
+                if steps > p.len() {
+                    self.forbid_plan(&p, true);
+                }
+            }
+        }
+        self.constraints.push(c);
+    }
+
+    /// `¬op@t ∨ ∨{¬f@t : f ∈ holds} ∨ ∨{f@t : f ∈ absent}`, skipped when it is already
+    /// true (the operator or a `holds` fact cannot occur at step t).
+    fn forbid_action_at(&mut self, t: usize, op: usize, holds: &[u32], absent: &[u32]) {
+        let a = self.enc.op_var[t][op];
+        if a == 0 {
+            return;
+        }
+        let mut lits = vec![-(a as i32)];
+        for &f in holds {
+            match self.enc.fact_var[t][f as usize] {
+                0 => return,
+                v => lits.push(-(v as i32)),
+            }
+        }
+        for &f in absent {
+            let v = self.enc.fact_var[t][f as usize];
+            if v != 0 {
+                lits.push(v as i32);
+            }
+        }
+        self.enc.add(
+            &mut BatSink {
+                solver: &mut self.solver,
+            },
+            &lits,
+        );
+    }
+
+    /// Forbids `plan` (n operators) as a whole plan: at horizon n (`longer` false) by
+    /// `¬p₀@0 ∨ … ∨ ¬pₙ₋₁@n−1 ∨ ¬active_n`, at every longer horizon (`longer` true) by
+    /// the same operator literals `∨ used_n`. Needs steps 0..n (and n) to exist.
+    fn forbid_plan(&mut self, plan: &[usize], longer: bool) {
+        let mut lits = Vec::with_capacity(plan.len() + 1);
+        for (t, &o) in plan.iter().enumerate() {
+            match self.enc.op_var[t][o] {
+                0 => return, // the operator cannot occur at step t: nothing to forbid
+                v => lits.push(-(v as i32)),
+            }
+        }
+        let n = plan.len();
+        if longer {
+            lits.push(self.used[n] as i32);
+        } else {
+            lits.push(-(self.active_var(n) as i32));
+        }
+        self.enc.add(
+            &mut BatSink {
+                solver: &mut self.solver,
+            },
+            &lits,
+        );
+    }
+
+    /// The activation literal of horizon k, created on first use.
+    fn active_var(&mut self, k: usize) -> u32 {
+        while self.active.len() <= k {
+            self.active.push(0);
+        }
+        if self.active[k] == 0 {
+            self.active[k] = self.enc.var(&mut BatSink {
+                solver: &mut self.solver,
+            });
+        }
+        self.active[k]
+    }
+
+    /// Adds operator step `t = layers - 1` with its "used" variable, the padding clause,
+    /// and every stored constraint's clauses that step makes possible.
+    fn grow(&mut self) {
+        let t = self.enc.layers - 1;
+        self.enc.next_layer(&mut BatSink {
+            solver: &mut self.solver,
+        });
+        let mut sink = BatSink {
+            solver: &mut self.solver,
+        };
+        let u = self.enc.var(&mut sink) as i32;
+        let row: Vec<i32> = self.enc.op_var[t]
+            .iter()
+            .filter(|&&v| v != 0)
+            .map(|&v| v as i32)
+            .collect();
+        let mut c = vec![-u];
+        c.extend(&row);
+        self.enc.add(&mut sink, &c);
+        for &a in &row {
+            self.enc.add(&mut sink, &[-a, u]);
+        }
+        if t > 0 {
+            let prev = self.used[t - 1] as i32;
+            self.enc.add(&mut sink, &[-u, prev]);
+        }
+        self.used.push(u as u32);
+        let constraints = std::mem::take(&mut self.constraints);
+        for c in &constraints {
+            match c {
+                PlanConstraint::ActionWhen { op, holds, absent } => {
+                    self.forbid_action_at(t, *op, holds, absent);
+                }
+                PlanConstraint::Plan(p) if p.len() == t + 1 => self.forbid_plan(p, false),
+                PlanConstraint::Plan(p) if p.len() == t => self.forbid_plan(p, true),
+                PlanConstraint::Plan(_) => {}
+            }
+        }
+        self.constraints = constraints;
+    }
+
+    /// The next plan respecting every constraint added so far: the shortest such plan at
+    /// or above the current horizon.
+    pub fn next_plan(&mut self) -> SatResult {
+        let mut result = SatResult {
+            status: SatStatus::NoPlanWithin(self.max_steps),
+            plan: Vec::new(),
+            steps: 0,
+            variables: 0,
+            clauses: 0,
+            solve_calls: 0,
+            limit: None,
+        };
+        let Some(bound) = self.bound else {
+            return result;
+        };
+        let start = self.horizon.max(bound);
+        for k in start..=self.max_steps {
+            while self.enc.layers <= k {
+                self.grow();
+            }
+            result.variables = self.enc.vars;
+            result.clauses = self.enc.clauses;
+            if let Some(limit) = self.term.exceeded(0, self.enc.bytes()) {
+                result.status = SatStatus::LimitReached;
+                result.limit = Some(limit);
+                return result;
+            }
+            self.horizon = k;
+            let Some(goal) = self.enc.goal_lits(k) else {
+                continue;
+            };
+            let h = self.active_var(k);
+            let mut assumptions: Vec<Lit> = goal.iter().map(|&l| lit(l)).collect();
+            assumptions.push(lit(h as i32));
+            self.solve_calls += 1;
+            result.solve_calls = self.solve_calls;
+            let r = self.solver.solve_limited(&assumptions);
+            if r == lbool::TRUE {
+                let mut plan = Vec::new();
+                for t in 0..k {
+                    for (o, &v) in self.enc.op_var[t].iter().enumerate() {
+                        if v != 0
+                            && self.solver.value_var(batsat::Var::unsafe_from_idx(v - 1))
+                                == lbool::TRUE
+                        {
+                            plan.push(o);
+                        }
+                    }
+                }
+                result.status = SatStatus::Solved;
+                result.plan = plan;
+                result.steps = k;
+                return result;
+            }
+            if r == lbool::UNDEF {
+                result.status = SatStatus::LimitReached;
+                result.limit = Some(Limit::Time);
+                return result;
+            }
+            if !self.solver.is_ok() {
+                return result;
+            }
+        }
+        result
+    }
+}

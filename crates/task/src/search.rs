@@ -237,8 +237,12 @@ const UNKNOWN: u64 = u64::MAX;
 const DEAD: u64 = u64::MAX - 1;
 const NO_PARENT: u32 = u32::MAX;
 
+/// A pruning rule: `true` removes the operator from the state's successors.
+type PruneFn = dyn Fn(&[u64], usize) -> bool;
+
 struct Space<'t> {
     task: &'t Task,
+    prune: Option<&'t PruneFn>,
     reg: StateRegistry,
     nodes: Vec<Node>,
     succ: SuccessorGenerator,
@@ -253,6 +257,7 @@ impl<'t> Space<'t> {
     fn new(task: &'t Task, params: &SearchParams) -> Self {
         Space {
             task,
+            prune: None,
             reg: StateRegistry::new(task.words()),
             nodes: Vec::new(),
             succ: SuccessorGenerator::new(task),
@@ -261,6 +266,14 @@ impl<'t> Space<'t> {
             record: params.record_edges,
             term: Termination::start(params.limits),
             limit: None,
+        }
+    }
+
+    /// The operators applicable in `s` that the pruning rule (if any) keeps.
+    fn applicable(&self, s: &[u64], out: &mut Vec<u32>) {
+        self.succ.applicable(self.task, s, out);
+        if let Some(prune) = self.prune {
+            out.retain(|&o| !prune(s, o as usize));
         }
     }
 
@@ -368,7 +381,28 @@ impl<'t> Space<'t> {
 /// operators and deferred evaluation in satisficing planning", ICAPS 2009 (lazy GBFS with
 /// preferred operators, boosted dual queue).
 pub fn search(task: &Task, params: &SearchParams) -> SearchResult {
+    run(Space::new(task, params), params)
+}
+
+/// [`search`] in which `prune(state, op)` true removes operator `op` from the successors
+/// of `state`: knowledge from outside the task model, such as task-and-motion planning's
+/// "this action failed to refine in this state".
+///
+/// # Guarantees
+/// As [`search`], over the task with the pruned transitions removed (the heuristics still
+/// see the whole task, so their admissibility claims hold for it).
+pub fn search_pruned<'t>(
+    task: &'t Task,
+    params: &SearchParams,
+    prune: &'t dyn Fn(&[u64], usize) -> bool,
+) -> SearchResult {
     let mut space = Space::new(task, params);
+    space.prune = Some(prune);
+    run(space, params)
+}
+
+fn run(mut space: Space, params: &SearchParams) -> SearchResult {
+    let task = space.task;
     let init = task.initial_state();
     let (root, _) = space.insert(&init, NO_PARENT, 0, 0);
     if !task.goal_reachable {
@@ -406,7 +440,7 @@ fn bfs(mut sp: Space, root: u32) -> SearchResult {
         sp.expanded(id);
         let g = sp.nodes[id as usize].g;
         child.copy_from_slice(sp.reg.get(id));
-        sp.succ.applicable(sp.task, &child, &mut ops);
+        sp.applicable(&child, &mut ops);
         for &o in &ops {
             child.copy_from_slice(sp.reg.get(id));
             sp.task.apply(o as usize, &mut child);
@@ -456,7 +490,7 @@ fn best_first(mut sp: Space, root: u32, h: &mut dyn Heuristic, weight: u64) -> S
         }
         sp.expanded(id);
         child.copy_from_slice(sp.reg.get(id));
-        sp.succ.applicable(sp.task, &child, &mut ops);
+        sp.applicable(&child, &mut ops);
         for &o in &ops {
             child.copy_from_slice(sp.reg.get(id));
             sp.task.apply(o as usize, &mut child);
@@ -542,7 +576,7 @@ fn gbfs(mut sp: Space, root: u32, h: &mut dyn Heuristic, use_preferred: bool) ->
         sp.expanded(id);
         let g = sp.nodes[id as usize].g;
         child.copy_from_slice(sp.reg.get(id));
-        sp.succ.applicable(sp.task, &child, &mut ops);
+        sp.applicable(&child, &mut ops);
         for &o in &ops {
             child.copy_from_slice(sp.reg.get(id));
             sp.task.apply(o as usize, &mut child);
