@@ -77,6 +77,31 @@ pub enum UncertaintyError {
     /// that never reaches a terminal state).
     #[error("policy evaluation failed: {0}")]
     Singular(String),
+    /// A solver name that [`crate::pomdp::registry::SOLVERS`] does not hold.
+    #[error("unknown POMDP solver `{name}`; known: {known}")]
+    UnknownSolver {
+        /// The name asked for.
+        name: String,
+        /// The known names, comma-separated.
+        known: String,
+    },
+    /// An online solver (POMCP) asked for an offline policy.
+    #[error(
+        "{0} is an online planner: it plans while acting and has no policy to return, load or save"
+    )]
+    OnlineSolver(String),
+    /// A solver setting outside its allowed range.
+    #[error("{solver}: {parameter} = {value} is out of range: give {expected}")]
+    BadParameter {
+        /// The solver.
+        solver: String,
+        /// The setting's name.
+        parameter: &'static str,
+        /// The value given.
+        value: String,
+        /// What is allowed.
+        expected: &'static str,
+    },
 }
 
 /// Shorthand for results of this crate.

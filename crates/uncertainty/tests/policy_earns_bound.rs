@@ -17,15 +17,16 @@
 //!    `Z = 3` (one-sided level 0.13% per check) and the truncation tails
 //!    `γ^T max(0, max α)` and `γ^T max(0, −max_α min_s α(s))`: a T-step return misses
 //!    `γ^T V(b_T)`, which the vectors bound on both sides.
-//! 3. **The saved policy is the policy.** The `.policy` XML read back equals the
-//!    in-process policy and chooses the same action at every reached belief.
+//! 3. **The saved policy is the policy.** The `.policy` XML, and its gzip-compressed
+//!    form, read back equal the in-process policy and choose the same action at every
+//!    reached belief.
 //!
 //! Budgets are iterations (trials), never seconds, so every run is reproducible.
 
 use piano_uncertainty::Budget;
 use piano_uncertainty::pomdp::{
-    AlphaController, AlphaPolicy, Belief, BeliefUpdater, ModelOptions, Pomdp, SarsopParams,
-    SimulationParams, Successor, read_pomdp_file, sarsop, simulate,
+    AlphaController, AlphaPolicy, Belief, BeliefUpdater, ModelOptions, PolicyEncoding, Pomdp,
+    SarsopParams, SimulationParams, Successor, read_pomdp_file, sarsop, simulate,
 };
 use rand::RngExt;
 use std::path::{Path, PathBuf};
@@ -155,8 +156,19 @@ fn check(p: &Pomdp, case: &Case) {
         &loaded, policy,
         "{name}: the XML round trip changed the policy"
     );
+    // The gzip-compressed form (a `.policy.gz` file) is the same policy too.
+    let mut gz = Vec::new();
+    policy
+        .write_encoded(name, PolicyEncoding::XmlGzip, &mut gz)
+        .unwrap();
+    let unpacked = AlphaPolicy::from_bytes(&gz, "saved.policy.gz").unwrap();
+    assert_eq!(
+        &unpacked, policy,
+        "{name}: the gzip round trip changed the policy"
+    );
     for b in &beliefs {
         assert_eq!(loaded.action(b), policy.action(b), "{name}");
+        assert_eq!(unpacked.action(b), policy.action(b), "{name}");
     }
 
     // 2. Simulated return against both bounds, in process and after loading.

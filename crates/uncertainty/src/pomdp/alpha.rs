@@ -25,10 +25,31 @@
 //! always 0 and `numObsValue` 1, and piano rejects anything else. piano writes each value
 //! with the fewest digits that read the same `f64` back, and a vector sparse when at
 //! least half its entries are zero, so a policy read back is the same policy.
+//!
+//! ## Size
+//!
+//! Three things keep a policy file small, none of which changes the policy:
+//!
+//! - **Pruning**: the solvers drop every vector that another one dominates entry by
+//!   entry ([`AlphaPolicy::prune_dominated`]) before they return, so no vector the greedy
+//!   controller could never need is written. (Vectors that are merely never best at the
+//!   beliefs a solver happened to see are *kept*: other vectors' plans may continue with
+//!   them, and dropping them broke the bound of issue 21.)
+//! - **Sparse vectors**, as above.
+//! - **gzip**: [`PolicyEncoding::XmlGzip`] (a file name ending in `.gz`) compresses the
+//!   XML; the readers recognise gzip by its magic bytes.
+//!
+//! SARSOP's `pomdpsim` reads only plain XML, and (in its public source) scans each
+//! `<Entry>` value with a `float` conversion into a `double`, so it misreads sparse
+//! vectors; SARSOP's own solver writes dense `<Vector>`s only.
+//!
+//! The readers hold at most [`MAX_POLICY_TEXT_BYTES`] of (unpacked) text, checked while
+//! reading, and at most [`MAX_POLICY_VALUES`] values.
 
 use crate::error::{Position, Result, UncertaintyError};
 use crate::pomdp::{Belief, Pomdp};
 use std::fmt::Write as _;
+use std::io::{Read, Write};
 
 /// Most values (vectors × `vectorLength`) a `.policy` file may hold: 2²⁶, 512 MiB of
 /// `f64`. The reader checks it before allocating each vector, since a `SparseVector`
@@ -176,42 +197,126 @@ impl AlphaPolicy {
 
     /// The policy in SARSOP's XML format; `model` is written into the `model` attribute.
     pub fn to_xml(&self, model: &str) -> String {
+        let mut out = Vec::new();
+        self.write_xml(model, &mut out)
+            .expect("writing into memory cannot fail");
+        String::from_utf8(out).expect("the writer writes ASCII and the escaped model name")
+    }
+
+    /// Writes the policy in SARSOP's XML format to `out` (see the [module](self) notes on
+    /// sparse vectors and digits), without building the text in memory first.
+    ///
+    /// # Errors
+    /// Whatever `out` returns.
+    pub fn write_xml<W: Write>(&self, model: &str, out: &mut W) -> std::io::Result<()> {
         let n = self.vectors.first().map_or(0, |v| v.values.len());
-        let mut out = String::with_capacity(64 + self.vectors.len() * (n * 10 + 40));
-        out.push_str("<?xml version=\"1.0\" encoding=\"ISO-8859-1\"?>\n");
-        let _ = writeln!(
+        out.write_all(b"<?xml version=\"1.0\" encoding=\"ISO-8859-1\"?>\n")?;
+        writeln!(
             out,
             "<Policy version=\"0.1\" type=\"value\" model=\"{}\" xmlns:xsi=\"http://www.w3.org/2001/XMLSchema-instance\" xsi:noNamespaceSchemaLocation=\"policyx.xsd\">",
             xml_escape(model)
-        );
-        let _ = writeln!(
+        )?;
+        writeln!(
             out,
             "<AlphaVector vectorLength=\"{n}\" numObsValue=\"1\" numVectors=\"{}\">",
             self.vectors.len()
-        );
+        )?;
+        let mut line = String::new();
         for v in &self.vectors {
+            line.clear();
             // Sparse where at least half the entries are zero: an <Entry> costs about
             // twice a dense value.
             let zeros = v.values.iter().filter(|x| **x == 0.0).count();
             if 2 * zeros >= v.values.len() && !v.values.is_empty() {
-                let _ = write!(out, "<SparseVector action=\"{}\" obsValue=\"0\">", v.action);
+                let _ = write!(
+                    line,
+                    "<SparseVector action=\"{}\" obsValue=\"0\">",
+                    v.action
+                );
                 for (i, x) in v.values.iter().enumerate() {
                     // -0.0 == 0.0, but it is written, so that it reads back bit for bit.
                     if *x != 0.0 || x.is_sign_negative() {
-                        let _ = write!(out, "<Entry>{i} {x:?}</Entry>");
+                        let _ = write!(line, "<Entry>{i} {x:?}</Entry>");
                     }
                 }
-                out.push_str("</SparseVector>\n");
+                line.push_str("</SparseVector>\n");
             } else {
-                let _ = write!(out, "<Vector action=\"{}\" obsValue=\"0\">", v.action);
+                let _ = write!(line, "<Vector action=\"{}\" obsValue=\"0\">", v.action);
                 for x in &v.values {
-                    let _ = write!(out, "{x:?} ");
+                    let _ = write!(line, "{x:?} ");
                 }
-                out.push_str("</Vector>\n");
+                line.push_str("</Vector>\n");
+            }
+            out.write_all(line.as_bytes())?;
+        }
+        out.write_all(b"</AlphaVector> </Policy>\n")
+    }
+
+    /// Writes the policy in `encoding` to `out` and returns the number of bytes written
+    /// (after compression).
+    ///
+    /// # Errors
+    /// Whatever `out` returns.
+    pub fn write_encoded<W: Write>(
+        &self,
+        model: &str,
+        encoding: PolicyEncoding,
+        out: W,
+    ) -> std::io::Result<u64> {
+        let mut counted = CountingWriter {
+            inner: std::io::BufWriter::with_capacity(1 << 16, out),
+            bytes: 0,
+        };
+        match encoding {
+            PolicyEncoding::Xml => self.write_xml(model, &mut counted)?,
+            PolicyEncoding::XmlGzip => {
+                let mut gz =
+                    flate2::write::GzEncoder::new(&mut counted, flate2::Compression::default());
+                self.write_xml(model, &mut gz)?;
+                gz.finish()?;
             }
         }
-        out.push_str("</AlphaVector> </Policy>\n");
-        out
+        counted.flush()?;
+        Ok(counted.bytes)
+    }
+
+    /// Reads a policy from the bytes of a `.policy` file: SARSOP's XML, or that XML
+    /// gzip-compressed (recognised by the gzip magic bytes, whatever the file name). The
+    /// text, once unpacked, may be at most [`MAX_POLICY_TEXT_BYTES`] long; the limit is
+    /// checked while unpacking, so a small compressed file cannot expand without bound.
+    ///
+    /// # Errors
+    /// An oversized, corrupt or non-UTF-8 stream (naming `file`), or anything
+    /// [`AlphaPolicy::from_xml`] refuses.
+    pub fn from_bytes(bytes: &[u8], file: &str) -> Result<Self> {
+        let text = policy_text(bytes, file, None, MAX_POLICY_TEXT_BYTES)?;
+        Self::from_xml(&text, file)
+    }
+
+    /// Reads a `.policy` or `.policy.gz` file (see [`AlphaPolicy::from_bytes`]). Memory
+    /// stays bounded: at most [`MAX_POLICY_TEXT_BYTES`] of text (the file's length is
+    /// checked before reading, the unpacked length while unpacking) plus at most
+    /// [`MAX_POLICY_VALUES`] stored values.
+    ///
+    /// # Errors
+    /// The file cannot be read, is too long, or its content is refused (the error names
+    /// the file, and for syntax errors line and column).
+    pub fn read_file(path: impl AsRef<std::path::Path>) -> Result<Self> {
+        let path = path.as_ref();
+        let name = path.display().to_string();
+        let io = |e| UncertaintyError::Io {
+            path: name.clone(),
+            source: e,
+        };
+        let file = std::fs::File::open(path).map_err(io)?;
+        let len = file.metadata().map_err(io)?.len();
+        let text = policy_text(
+            std::io::BufReader::new(file),
+            &name,
+            Some(len),
+            MAX_POLICY_TEXT_BYTES,
+        )?;
+        Self::from_xml(&text, &name)
     }
 
     /// Reads SARSOP's XML policy format; `file` names the source in errors. The entry
@@ -343,6 +448,90 @@ impl AlphaPolicy {
         }
         Ok(AlphaPolicy { vectors })
     }
+}
+
+/// Most bytes of XML a policy file may hold once unpacked: 2³⁰ (1 GiB). RockSample(7,8)'s
+/// 60-s policy of issue 21 was 589 MB of XML before its vectors were pruned and
+/// compressed; [`MAX_POLICY_VALUES`] bounds what the text may expand to.
+pub const MAX_POLICY_TEXT_BYTES: u64 = 1 << 30;
+
+/// How [`AlphaPolicy::write_encoded`] writes a policy.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PolicyEncoding {
+    /// SARSOP's XML, as `pomdpsol` writes it.
+    Xml,
+    /// The same XML, gzip-compressed (a `.policy.gz` file; unpack it with `gunzip` for
+    /// SARSOP's tools, which read plain XML only).
+    XmlGzip,
+}
+
+impl PolicyEncoding {
+    /// The encoding a file name asks for: gzip when it ends in `.gz`, else plain XML.
+    pub fn for_path(path: &std::path::Path) -> Self {
+        match path.extension() {
+            Some(e) if e.eq_ignore_ascii_case("gz") => PolicyEncoding::XmlGzip,
+            _ => PolicyEncoding::Xml,
+        }
+    }
+}
+
+struct CountingWriter<W: Write> {
+    inner: W,
+    bytes: u64,
+}
+
+impl<W: Write> Write for CountingWriter<W> {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        let n = self.inner.write(buf)?;
+        self.bytes += n as u64;
+        Ok(n)
+    }
+    fn flush(&mut self) -> std::io::Result<()> {
+        self.inner.flush()
+    }
+}
+
+/// The XML text of a policy file read from `source` (gzip unpacked), at most
+/// [`MAX_POLICY_TEXT_BYTES`]; `len` is the file's length when known.
+fn policy_text<R: std::io::BufRead>(
+    mut source: R,
+    file: &str,
+    len: Option<u64>,
+    max: u64,
+) -> Result<String> {
+    let io = |e| UncertaintyError::Io {
+        path: file.to_string(),
+        source: e,
+    };
+    let invalid = |m: String| io(std::io::Error::new(std::io::ErrorKind::InvalidData, m));
+    let too_long = |what: &str| {
+        invalid(format!(
+            "the policy {what} more than {max} bytes ({} MiB), the reader's limit",
+            max >> 20
+        ))
+    };
+    let gzip = source.fill_buf().map_err(io)?.starts_with(&[0x1f, 0x8b]);
+    let mut out = Vec::new();
+    // One byte more than the limit tells an oversized stream from one that fits.
+    let limit = max + 1;
+    if gzip {
+        flate2::bufread::MultiGzDecoder::new(source)
+            .take(limit)
+            .read_to_end(&mut out)
+            .map_err(io)?;
+        if out.len() as u64 > max {
+            return Err(too_long("unpacks to"));
+        }
+    } else {
+        if len.is_some_and(|l| l > max) {
+            return Err(too_long("file holds"));
+        }
+        source.take(limit).read_to_end(&mut out).map_err(io)?;
+        if out.len() as u64 > max {
+            return Err(too_long("file holds"));
+        }
+    }
+    String::from_utf8(out).map_err(|e| invalid(format!("not UTF-8 text: {e}")))
 }
 
 fn xml_escape(s: &str) -> String {
@@ -563,5 +752,64 @@ mod tests {
                 .to_string()
                 .contains("not a SARSOP policy")
         );
+    }
+
+    #[test]
+    fn gzip_policies_read_back_exactly_and_the_unpacked_size_is_capped() {
+        let p = AlphaPolicy::new(vec![
+            AlphaVector {
+                action: 1,
+                values: vec![-81.59751, 28.4025, 0.0, 0.0, -0.0],
+            },
+            AlphaVector {
+                action: 0,
+                values: vec![0.1 + 0.2, 1e-300, 3.0, 4.0, 5.0],
+            },
+        ]);
+        let mut xml = Vec::new();
+        let plain = p.write_encoded("m", PolicyEncoding::Xml, &mut xml).unwrap();
+        assert_eq!(plain as usize, xml.len());
+        assert_eq!(String::from_utf8(xml.clone()).unwrap(), p.to_xml("m"));
+        let mut gz = Vec::new();
+        let packed = p
+            .write_encoded("m", PolicyEncoding::XmlGzip, &mut gz)
+            .unwrap();
+        assert_eq!(packed as usize, gz.len());
+        assert!(gz.starts_with(&[0x1f, 0x8b]));
+        // Both forms read back to the very same policy, sparse vector and -0.0 included.
+        for bytes in [&xml, &gz] {
+            let q = AlphaPolicy::from_bytes(bytes, "p.policy.gz").unwrap();
+            assert_eq!(q, p);
+            assert!(q.vectors[0].values[4].is_sign_negative());
+        }
+        assert_eq!(
+            PolicyEncoding::for_path(std::path::Path::new("a/b.policy.GZ")),
+            PolicyEncoding::XmlGzip
+        );
+        assert_eq!(
+            PolicyEncoding::for_path(std::path::Path::new("b.policy")),
+            PolicyEncoding::Xml
+        );
+        // The cap holds while unpacking: a stream one byte longer than the limit is
+        // refused, with the file named; one that fits is read.
+        let n = xml.len() as u64;
+        assert!(policy_text(&gz[..], "p.gz", None, n).is_ok());
+        let e = policy_text(&gz[..], "p.gz", None, n - 1)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.starts_with("p.gz: the policy unpacks to more than"),
+            "{e}"
+        );
+        let e = policy_text(&xml[..], "p", Some(n), n - 1)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("p: the policy file holds more than"), "{e}");
+        // A corrupt gzip stream is an error, not a panic.
+        let mut bad = gz.clone();
+        let mid = bad.len() / 2;
+        bad[mid] ^= 0xff;
+        bad.truncate(mid + 4);
+        assert!(AlphaPolicy::from_bytes(&bad, "bad.gz").is_err());
     }
 }

@@ -22,11 +22,14 @@ pub mod examples;
 mod model;
 mod pbvi;
 mod pomcp;
+pub mod registry;
 mod sarsop;
 mod simulate;
 mod solution;
 
-pub use alpha::{AlphaPolicy, AlphaVector, MAX_POLICY_VALUES};
+pub use alpha::{
+    AlphaPolicy, AlphaVector, MAX_POLICY_TEXT_BYTES, MAX_POLICY_VALUES, PolicyEncoding,
+};
 pub use belief::{Belief, BeliefUpdater, MIN_OBSERVATION_PROBABILITY, Successor};
 pub use bounds::{
     BoundParams, BoundVectors, blind, blind_vectors, fib, fib_vectors, qmdp, qmdp_vectors,
