@@ -20,8 +20,8 @@
 //! VAMP builds its environment before planning). Every returned path is re-checked in
 //! f64 at the planner's resolution (32) and at 4× (128); the invalid ones are counted.
 //! Each problem's generator is seeded from (seed, set, problem index), so a run is
-//! reproducible. The SIMD width used is printed: build with
-//! `RUSTFLAGS="-C target-feature=+avx2,+fma"` for one AVX register per `f32x8`.
+//! reproducible. The SIMD level the lane checks picked at run time is printed (`avx2` on
+//! x86_64 CPUs with AVX2 and FMA, whatever the build flags).
 
 use piano_arm::{
     ArmChecker, ArmModel, ArmRrtConnect, ArmRrtConnectParams, DisabledPairs, PANDA_RESOLUTION,
@@ -162,12 +162,11 @@ fn main() -> ExitCode {
     };
     println!(
         "piano-arm MBM Panda, RRT-Connect (piano-sampling, range {}), resolution {PANDA_RESOLUTION}, \
-         limit {} s/problem, seed {}, avx {}, fma {}",
+         limit {} s/problem, seed {}, lane SIMD {}",
         args.range,
         args.time,
         args.seed,
-        cfg!(target_feature = "avx"),
-        cfg!(target_feature = "fma")
+        piano_arm::SimdLevel::detect().name()
     );
     if let Some(n) = args.checks {
         return measure_checks(&args, &model, n);

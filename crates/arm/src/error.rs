@@ -174,6 +174,12 @@ pub enum ArmError {
         /// What is allowed.
         expected: String,
     },
+    /// Something this machine cannot do (a SIMD level its CPU lacks).
+    #[error("{what} is not supported on this CPU")]
+    Unsupported {
+        /// What was asked for.
+        what: String,
+    },
     /// A problem file's field has a value outside its allowed range.
     #[error("{file}{}: field `{field}`: {expected}", at_line(*.line))]
     BadField {

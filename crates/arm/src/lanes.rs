@@ -11,14 +11,22 @@
 //! moving ancestor. Checks run from the far end of the tree inwards, each link's bounding
 //! sphere first; [`LaneRobot::collides_any`] returns as soon as any lane collides.
 //!
-//! # Performance
-//! `wide` picks its instructions when the crate is compiled: with AVX (`-C
-//! target-feature=+avx2,+fma` or `-C target-cpu=native`) an `f32x8` is one register;
-//! without, two SSE2 halves on x86_64 and two NEON halves on aarch64. The results are
-//! the same either way up to fused multiply-add rounding.
+//! # Performance and run-time dispatch
+//! A [`LaneRobot`] picks its instructions once, when it is compiled
+//! ([`SimdLevel::detect`]): on an x86_64 CPU with AVX2 and FMA every check runs in a
+//! function compiled for them, 8 lanes in one register, whatever flags the build used;
+//! elsewhere `wide`'s `f32x8` as the build compiled it (two SSE2 halves on a default
+//! x86_64 build, two NEON halves on aarch64). Both paths round every operation the same
+//! way (no fused multiply-adds, one sine polynomial), so their results are
+//! bit-identical: a seeded plan is the same on every CPU.
 
 use crate::collision::{Environment, Obstacle};
+use crate::error::ArmError;
 use crate::model::{ArmModel, Motion, Transform};
+#[cfg(target_arch = "x86_64")]
+use crate::simd::Avx;
+use crate::simd::SimdLevel;
+use crate::simd::{Lane, sin_cos};
 use std::cell::RefCell;
 use std::ops::Range;
 use wide::f32x8;
@@ -31,10 +39,10 @@ pub const LANES: usize = 8;
 const ZERO_COEFFICIENT: f64 = 1e-9;
 
 #[derive(Clone, Copy)]
-struct Frame {
+struct Frame<V> {
     /// Row-major rotation: `r[3 * i + j]`.
-    r: [f32x8; 9],
-    t: [f32x8; 3],
+    r: [V; 9],
+    t: [V; 3],
 }
 
 #[derive(Clone, Copy, Debug)]
@@ -76,6 +84,7 @@ pub struct LaneRobot {
     links: Vec<LaneLink>,
     check_order: Vec<usize>,
     self_pairs: Vec<(usize, usize)>,
+    simd: SimdLevel,
 }
 
 fn rows(m: &glam::DMat3) -> [f32; 9] {
@@ -153,7 +162,26 @@ impl LaneRobot {
             links,
             check_order: model.check_order().to_vec(),
             self_pairs: model.self_pairs().to_vec(),
+            simd: SimdLevel::detect(),
         }
+    }
+
+    /// The instructions the checks run on (the fastest the CPU has, unless
+    /// [`set_simd`](Self::set_simd) chose another).
+    pub fn simd(&self) -> SimdLevel {
+        self.simd
+    }
+
+    /// Runs the checks on `level` from now on; [`ArmError::Unsupported`] when this CPU
+    /// lacks it. The results do not change, only the speed.
+    pub fn set_simd(&mut self, level: SimdLevel) -> Result<(), ArmError> {
+        if !level.supported() {
+            return Err(ArmError::Unsupported {
+                what: format!("SIMD level `{}`", level.name()),
+            });
+        }
+        self.simd = level;
+        Ok(())
     }
 
     /// The number of rows a block must have (the robot's coordinates).
@@ -161,10 +189,10 @@ impl LaneRobot {
         self.dof
     }
 
-    fn frames(&self, block: &[f32x8], frames: &mut Vec<Frame>) {
-        assert_eq!(block.len(), self.dof, "a block has one row per joint");
-        let one = f32x8::ONE;
-        let zero = f32x8::ZERO;
+    #[inline(always)]
+    fn frames<V: Lane>(&self, block: &[f32x8], frames: &mut Vec<Frame<V>>) {
+        let one = V::splat(1.0);
+        let zero = V::splat(0.0);
         frames.clear();
         frames.push(Frame {
             r: [one, zero, zero, zero, one, zero, zero, zero, one],
@@ -181,7 +209,7 @@ impl LaneRobot {
                         for k in 0..3 {
                             let coef = o[3 * k + c];
                             if (coef as f64).abs() > ZERO_COEFFICIENT {
-                                acc = p.r[3 * i + k].mul_add(f32x8::splat(coef), acc);
+                                acc = p.r[3 * i + k].mul_add(V::splat(coef), acc);
                             }
                         }
                         r[3 * i + c] = acc;
@@ -193,15 +221,15 @@ impl LaneRobot {
                 for k in 0..3 {
                     let coef = j.origin_t[k];
                     if coef != 0.0 {
-                        *ti = p.r[3 * i + k].mul_add(f32x8::splat(coef), *ti);
+                        *ti = p.r[3 * i + k].mul_add(V::splat(coef), *ti);
                     }
                 }
             }
-            let q = block[j.index].mul_add(f32x8::splat(j.multiplier), f32x8::splat(j.offset));
+            let q = V::load(block[j.index]).mul_add(V::splat(j.multiplier), V::splat(j.offset));
             match j.motion {
                 LaneMotion::AxisRevolute { axis, sign } => {
-                    let (s, c) = q.sin_cos();
-                    let s = s * f32x8::splat(sign);
+                    let (s, c) = sin_cos(q);
+                    let s = s * V::splat(sign);
                     let (b, d) = ((axis + 1) % 3, (axis + 2) % 3);
                     for i in 0..3 {
                         let (rb, rd) = (r[3 * i + b], r[3 * i + d]);
@@ -210,11 +238,15 @@ impl LaneRobot {
                     }
                 }
                 LaneMotion::Revolute { k } => {
-                    let (s, c) = q.sin_cos();
+                    let (s, c) = sin_cos(q);
                     let v = one - c;
-                    let kk = k.map(f32x8::splat);
-                    // Rodrigues: M = c·I + s·[k]ₓ + (1 − c)·k kᵀ.
-                    let m = |a: usize, b: usize| {
+                    let kk = [V::splat(k[0]), V::splat(k[1]), V::splat(k[2])];
+                    // Rodrigues: M = c·I + s·[k]ₓ + (1 − c)·k kᵀ. (Loops, not closures,
+                    // throughout: a closure is compiled apart from its caller and would
+                    // lose the AVX2 entry point's target features.)
+                    let mut mm = [zero; 9];
+                    for (e, me) in mm.iter_mut().enumerate() {
+                        let (a, b) = (e / 3, e % 3);
                         let outer = v * kk[a] * kk[b];
                         let cross = match (a, b) {
                             (0, 1) => -kk[2],
@@ -226,9 +258,8 @@ impl LaneRobot {
                             _ => zero,
                         };
                         let diag = if a == b { c } else { zero };
-                        diag + s * cross + outer
-                    };
-                    let mm: [f32x8; 9] = std::array::from_fn(|e| m(e / 3, e % 3));
+                        *me = diag + s * cross + outer;
+                    }
                     let old = r;
                     for i in 0..3 {
                         for c2 in 0..3 {
@@ -240,9 +271,9 @@ impl LaneRobot {
                 }
                 LaneMotion::Prismatic { k } => {
                     for (i, ti) in t.iter_mut().enumerate() {
-                        let dir = r[3 * i] * f32x8::splat(k[0])
-                            + r[3 * i + 1] * f32x8::splat(k[1])
-                            + r[3 * i + 2] * f32x8::splat(k[2]);
+                        let dir = r[3 * i] * V::splat(k[0])
+                            + r[3 * i + 1] * V::splat(k[1])
+                            + r[3 * i + 2] * V::splat(k[2]);
                         *ti = dir.mul_add(q, *ti);
                     }
                 }
@@ -251,17 +282,17 @@ impl LaneRobot {
         }
     }
 
-    #[inline]
-    fn place(frame: &Frame, local: &[f32; 4]) -> [f32x8; 3] {
-        std::array::from_fn(|i| {
-            frame.r[3 * i].mul_add(
-                f32x8::splat(local[0]),
-                frame.r[3 * i + 1].mul_add(
-                    f32x8::splat(local[1]),
-                    frame.r[3 * i + 2].mul_add(f32x8::splat(local[2]), frame.t[i]),
-                ),
-            )
-        })
+    #[inline(always)]
+    fn place<V: Lane>(frame: &Frame<V>, local: &[f32; 4]) -> [V; 3] {
+        let (x, y, z) = (V::splat(local[0]), V::splat(local[1]), V::splat(local[2]));
+        let mut out = frame.t;
+        for (i, o) in out.iter_mut().enumerate() {
+            *o = frame.r[3 * i].mul_add(
+                x,
+                frame.r[3 * i + 1].mul_add(y, frame.r[3 * i + 2].mul_add(z, *o)),
+            );
+        }
+        out
     }
 
     /// Every sphere's world centre per lane, `[x, y, z]` rows, in the model's sphere
@@ -269,13 +300,33 @@ impl LaneRobot {
     ///
     /// # Panics
     /// When the block does not have one row per joint.
+    #[allow(unsafe_code)]
     pub fn sphere_centers(&self, block: &[f32x8]) -> Vec<[f32x8; 3]> {
+        assert_eq!(block.len(), self.dof, "a block has one row per joint");
+        match self.simd {
+            #[cfg(target_arch = "x86_64")]
+            // SAFETY: `simd` is Avx2 only where the CPU has AVX2 and FMA.
+            SimdLevel::Avx2 => unsafe { self.sphere_centers_avx2(block) },
+            _ => self.sphere_centers_in::<f32x8>(block),
+        }
+    }
+
+    #[allow(unsafe_code)]
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    unsafe fn sphere_centers_avx2(&self, block: &[f32x8]) -> Vec<[f32x8; 3]> {
+        self.sphere_centers_in::<Avx>(block)
+    }
+
+    #[inline(always)]
+    fn sphere_centers_in<V: Lane>(&self, block: &[f32x8]) -> Vec<[f32x8; 3]> {
         let mut frames = Vec::new();
-        self.frames(block, &mut frames);
+        self.frames::<V>(block, &mut frames);
         let mut out = vec![[f32x8::ZERO; 3]; self.spheres.len()];
         for l in &self.links {
             for s in l.spheres.clone() {
-                out[s] = Self::place(&frames[l.frame], &self.spheres[s]);
+                let [x, y, z] = Self::place(&frames[l.frame], &self.spheres[s]);
+                out[s] = [x.store(), y.store(), z.store()];
             }
         }
         out
@@ -287,9 +338,7 @@ impl LaneRobot {
     /// # Panics
     /// When the block does not have one row per joint.
     pub fn collides_any(&self, env: &LaneEnvironment, block: &[f32x8]) -> bool {
-        SCRATCH
-            .with(|s| self.check::<true>(env, block, &mut s.borrow_mut()))
-            .any()
+        self.dispatch::<true>(env, block) != 0
     }
 
     /// Which lanes collide, checked completely per lane. Joint limits are not checked.
@@ -297,27 +346,56 @@ impl LaneRobot {
     /// # Panics
     /// When the block does not have one row per joint.
     pub fn collision_mask(&self, env: &LaneEnvironment, block: &[f32x8]) -> [bool; LANES] {
-        let m = SCRATCH
-            .with(|s| self.check::<false>(env, block, &mut s.borrow_mut()))
-            .to_bitmask();
+        let m = self.dispatch::<false>(env, block);
         std::array::from_fn(|l| m & (1 << l) != 0)
     }
 
-    fn check<const ANY: bool>(
+    /// The one branch on the SIMD level: everything below it is compiled once per level
+    /// (inlined into the level's entry function) and calls no other dispatch.
+    #[allow(unsafe_code)]
+    fn dispatch<const ANY: bool>(&self, env: &LaneEnvironment, block: &[f32x8]) -> u32 {
+        assert_eq!(block.len(), self.dof, "a block has one row per joint");
+        match self.simd {
+            #[cfg(target_arch = "x86_64")]
+            SimdLevel::Avx2 => SCRATCH_AVX.with(|s| {
+                // SAFETY: `simd` is Avx2 only where the CPU has AVX2 and FMA.
+                unsafe { self.check_avx2::<ANY>(env, block, &mut s.borrow_mut()) }
+            }),
+            _ => SCRATCH.with(|s| {
+                self.check::<f32x8, ANY>(env, block, &mut s.borrow_mut())
+                    .to_bitmask()
+            }),
+        }
+    }
+
+    #[allow(unsafe_code)]
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    unsafe fn check_avx2<const ANY: bool>(
         &self,
         env: &LaneEnvironment,
         block: &[f32x8],
-        s: &mut Scratch,
-    ) -> f32x8 {
-        self.frames(block, &mut s.frames);
+        s: &mut Scratch<Avx>,
+    ) -> u32 {
+        self.check::<Avx, ANY>(env, block, s).to_bitmask()
+    }
+
+    #[inline(always)]
+    fn check<V: Lane, const ANY: bool>(
+        &self,
+        env: &LaneEnvironment,
+        block: &[f32x8],
+        s: &mut Scratch<V>,
+    ) -> V {
+        self.frames::<V>(block, &mut s.frames);
         s.placed.clear();
         s.placed.resize(self.links.len(), false);
-        s.world.resize(self.spheres.len(), [f32x8::ZERO; 3]);
+        s.world.resize(self.spheres.len(), [V::splat(0.0); 3]);
         s.bounds.clear();
         for l in &self.links {
             s.bounds.push(Self::place(&s.frames[l.frame], &l.bound));
         }
-        let mut hit = f32x8::ZERO;
+        let mut hit = V::splat(0.0);
         macro_rules! done {
             () => {
                 if (ANY && hit.any()) || (!ANY && hit.all()) {
@@ -328,17 +406,18 @@ impl LaneRobot {
         for &li in &self.check_order {
             let link = &self.links[li];
             let [bx, by, bz] = s.bounds[li];
-            let br = f32x8::splat(link.bound[3]);
+            let br = V::splat(link.bound[3]);
             // How far from the base origin any lane's link can reach.
-            let reach = dist2(&[bx, by, bz], &[f32x8::ZERO; 3])
+            let reach = dist2(&[bx, by, bz], &[V::splat(0.0); 3])
                 .sqrt()
+                .store()
                 .to_array()
                 .into_iter()
                 .fold(0.0f32, f32::max)
                 + link.bound[3];
             macro_rules! kind {
                 ($items:expr) => {
-                    hit |= self.link_env::<_, ANY>(
+                    hit |= self.link_env::<_, V, ANY>(
                         $items.as_slice(),
                         li,
                         [bx, by, bz],
@@ -360,23 +439,23 @@ impl LaneRobot {
         }
         for &(a, b) in &self.self_pairs {
             let (la, lb) = (&self.links[a], &self.links[b]);
-            let rr = f32x8::splat(la.bound[3] + lb.bound[3]);
+            let rr = V::splat(la.bound[3] + lb.bound[3]);
             let near = dist2(&s.bounds[a], &s.bounds[b]).simd_lt(rr * rr) & !hit;
             if !near.any() {
                 continue;
             }
             self.ensure_placed(a, s);
             self.ensure_placed(b, s);
-            let rb = f32x8::splat(lb.bound[3]);
+            let rb = V::splat(lb.bound[3]);
             for i in la.spheres.clone() {
                 // Sphere i against b's bounding sphere before b's spheres.
-                let ri = f32x8::splat(self.spheres[i][3]);
+                let ri = V::splat(self.spheres[i][3]);
                 let reach = ri + rb;
                 if !(dist2(&s.world[i], &s.bounds[b]).simd_lt(reach * reach) & near).any() {
                     continue;
                 }
                 for k in lb.spheres.clone() {
-                    let rr = f32x8::splat(self.spheres[i][3] + self.spheres[k][3]);
+                    let rr = V::splat(self.spheres[i][3] + self.spheres[k][3]);
                     hit |= dist2(&s.world[i], &s.world[k]).simd_lt(rr * rr);
                 }
                 done!();
@@ -385,7 +464,8 @@ impl LaneRobot {
         hit
     }
 
-    fn ensure_placed(&self, li: usize, s: &mut Scratch) {
+    #[inline(always)]
+    fn ensure_placed<V: Lane>(&self, li: usize, s: &mut Scratch<V>) {
         if !s.placed[li] {
             let l = &self.links[li];
             for k in l.spheres.clone() {
@@ -396,19 +476,19 @@ impl LaneRobot {
     }
 
     /// The lanes (among `open`) where a sphere of link `li` hits an obstacle of `items`.
-    #[inline]
+    #[inline(always)]
     #[allow(clippy::too_many_arguments)]
-    fn link_env<T: LaneShape, const ANY: bool>(
+    fn link_env<T: LaneShape, V: Lane, const ANY: bool>(
         &self,
         items: &[Near<T>],
         li: usize,
-        bound: [f32x8; 3],
-        bound_r: f32x8,
+        bound: [V; 3],
+        bound_r: V,
         reach: f32,
-        s: &mut Scratch,
-        open: f32x8,
-    ) -> f32x8 {
-        let mut hit = f32x8::ZERO;
+        s: &mut Scratch<V>,
+        open: V,
+    ) -> V {
+        let mut hit = V::splat(0.0);
         for item in items {
             if item.near >= reach {
                 break;
@@ -419,7 +499,7 @@ impl LaneRobot {
             }
             self.ensure_placed(li, s);
             for k in self.links[li].spheres.clone() {
-                hit |= o.hits(&s.world[k], f32x8::splat(self.spheres[k][3]));
+                hit |= o.hits(&s.world[k], V::splat(self.spheres[k][3]));
             }
             // Any mode stops at the first hit; mask mode goes on while some lane that
             // was open is still free.
@@ -431,28 +511,59 @@ impl LaneRobot {
     }
 }
 
-#[inline]
-fn dist2(a: &[f32x8; 3], b: &[f32x8; 3]) -> f32x8 {
+#[inline(always)]
+fn dist2<V: Lane>(a: &[V; 3], b: &[V; 3]) -> V {
     let (dx, dy, dz) = (a[0] - b[0], a[1] - b[1], a[2] - b[2]);
     dx.mul_add(dx, dy.mul_add(dy, dz * dz))
 }
 
-#[derive(Default)]
-struct Scratch {
-    frames: Vec<Frame>,
-    world: Vec<[f32x8; 3]>,
+struct Scratch<V> {
+    frames: Vec<Frame<V>>,
+    world: Vec<[V; 3]>,
     placed: Vec<bool>,
-    bounds: Vec<[f32x8; 3]>,
+    bounds: Vec<[V; 3]>,
+}
+
+impl<V> Scratch<V> {
+    const fn new() -> Self {
+        Scratch {
+            frames: Vec::new(),
+            world: Vec::new(),
+            placed: Vec::new(),
+            bounds: Vec::new(),
+        }
+    }
 }
 
 thread_local! {
-    // Reused between calls so that a check allocates nothing.
-    static SCRATCH: RefCell<Scratch> = RefCell::new(Scratch::default());
+    // Reused between calls so that a check allocates nothing; one per SIMD level.
+    static SCRATCH: RefCell<Scratch<f32x8>> = const { RefCell::new(Scratch::new()) };
+}
+
+#[cfg(target_arch = "x86_64")]
+thread_local! {
+    static SCRATCH_AVX: RefCell<Scratch<Avx>> = const { RefCell::new(Scratch::new()) };
+}
+
+/// Loads three broadcast rows.
+#[inline(always)]
+fn load3<V: Lane>(v: &[f32x8; 3]) -> [V; 3] {
+    [V::load(v[0]), V::load(v[1]), V::load(v[2])]
+}
+
+/// Loads nine broadcast entries.
+#[inline(always)]
+fn load9<V: Lane>(v: &[f32x8; 9]) -> [V; 9] {
+    let mut out = [V::splat(0.0); 9];
+    for (o, x) in out.iter_mut().zip(v) {
+        *o = V::load(*x);
+    }
+    out
 }
 
 trait LaneShape {
     /// The lanes where the sphere (centre `c`, radius `r`) overlaps the shape.
-    fn hits(&self, c: &[f32x8; 3], r: f32x8) -> f32x8;
+    fn hits<V: Lane>(&self, c: &[V; 3], r: V) -> V;
 }
 
 #[derive(Clone, Copy, Debug)]
@@ -462,10 +573,10 @@ struct LaneSphere {
 }
 
 impl LaneShape for LaneSphere {
-    #[inline]
-    fn hits(&self, c: &[f32x8; 3], r: f32x8) -> f32x8 {
-        let s = r + self.r;
-        dist2(c, &self.c).simd_lt(s * s)
+    #[inline(always)]
+    fn hits<V: Lane>(&self, c: &[V; 3], r: V) -> V {
+        let s = r + V::load(self.r);
+        dist2(c, &load3(&self.c)).simd_lt(s * s)
     }
 }
 
@@ -478,16 +589,15 @@ struct LaneCuboid {
 }
 
 impl LaneShape for LaneCuboid {
-    #[inline]
-    fn hits(&self, c: &[f32x8; 3], r: f32x8) -> f32x8 {
-        let d = [c[0] - self.c[0], c[1] - self.c[1], c[2] - self.c[2]];
-        let mut acc = f32x8::ZERO;
+    #[inline(always)]
+    fn hits<V: Lane>(&self, c: &[V; 3], r: V) -> V {
+        let o = load3::<V>(&self.c);
+        let d = [c[0] - o[0], c[1] - o[1], c[2] - o[2]];
+        let ax = load9::<V>(&self.axes);
+        let mut acc = V::splat(0.0);
         for i in 0..3 {
-            let u = self.axes[3 * i].mul_add(
-                d[0],
-                self.axes[3 * i + 1].mul_add(d[1], self.axes[3 * i + 2] * d[2]),
-            );
-            let e = (u.abs() - self.h[i]).max(f32x8::ZERO);
+            let u = ax[3 * i].mul_add(d[0], ax[3 * i + 1].mul_add(d[1], ax[3 * i + 2] * d[2]));
+            let e = (u.abs() - V::load(self.h[i])).max(V::splat(0.0));
             acc = e.mul_add(e, acc);
         }
         acc.simd_lt(r * r)
@@ -506,17 +616,15 @@ struct LaneZCuboid {
 }
 
 impl LaneShape for LaneZCuboid {
-    #[inline]
-    fn hits(&self, c: &[f32x8; 3], r: f32x8) -> f32x8 {
-        let (dx, dy, dz) = (c[0] - self.c[0], c[1] - self.c[1], c[2] - self.c[2]);
-        let u = [
-            self.cos.mul_add(dx, self.sin * dy),
-            self.cos.mul_add(dy, -(self.sin * dx)),
-            dz,
-        ];
-        let mut acc = f32x8::ZERO;
+    #[inline(always)]
+    fn hits<V: Lane>(&self, c: &[V; 3], r: V) -> V {
+        let o = load3::<V>(&self.c);
+        let (dx, dy, dz) = (c[0] - o[0], c[1] - o[1], c[2] - o[2]);
+        let (cos, sin) = (V::load(self.cos), V::load(self.sin));
+        let u = [cos.mul_add(dx, sin * dy), cos.mul_add(dy, -(sin * dx)), dz];
+        let mut acc = V::splat(0.0);
         for (ui, hi) in u.iter().zip(&self.h) {
-            let e = (ui.abs() - *hi).max(f32x8::ZERO);
+            let e = (ui.abs() - V::load(*hi)).max(V::splat(0.0));
             acc = e.mul_add(e, acc);
         }
         acc.simd_lt(r * r)
@@ -534,12 +642,12 @@ struct LaneZCapsule {
 }
 
 impl LaneShape for LaneZCapsule {
-    #[inline]
-    fn hits(&self, c: &[f32x8; 3], r: f32x8) -> f32x8 {
-        let dx = c[0] - self.x;
-        let dy = c[1] - self.y;
-        let dz = c[2] - c[2].max(self.z_low).min(self.z_high);
-        let s = r + self.r;
+    #[inline(always)]
+    fn hits<V: Lane>(&self, c: &[V; 3], r: V) -> V {
+        let dx = c[0] - V::load(self.x);
+        let dy = c[1] - V::load(self.y);
+        let dz = c[2] - c[2].max(V::load(self.z_low)).min(V::load(self.z_high));
+        let s = r + V::load(self.r);
         dx.mul_add(dx, dy.mul_add(dy, dz * dz)).simd_lt(s * s)
     }
 }
@@ -553,17 +661,21 @@ struct LaneCapsule {
 }
 
 impl LaneShape for LaneCapsule {
-    #[inline]
-    fn hits(&self, c: &[f32x8; 3], r: f32x8) -> f32x8 {
-        let d = [c[0] - self.a[0], c[1] - self.a[1], c[2] - self.a[2]];
-        let proj = d[0].mul_add(self.ab[0], d[1].mul_add(self.ab[1], d[2] * self.ab[2]));
-        let t = (proj * self.inv_len2).max(f32x8::ZERO).min(f32x8::ONE);
+    #[inline(always)]
+    fn hits<V: Lane>(&self, c: &[V; 3], r: V) -> V {
+        let a = load3::<V>(&self.a);
+        let ab = load3::<V>(&self.ab);
+        let d = [c[0] - a[0], c[1] - a[1], c[2] - a[2]];
+        let proj = d[0].mul_add(ab[0], d[1].mul_add(ab[1], d[2] * ab[2]));
+        let t = (proj * V::load(self.inv_len2))
+            .max(V::splat(0.0))
+            .min(V::splat(1.0));
         let e = [
-            self.ab[0].mul_add(-t, d[0]),
-            self.ab[1].mul_add(-t, d[1]),
-            self.ab[2].mul_add(-t, d[2]),
+            ab[0].mul_add(-t, d[0]),
+            ab[1].mul_add(-t, d[1]),
+            ab[2].mul_add(-t, d[2]),
         ];
-        let s = r + self.r;
+        let s = r + V::load(self.r);
         e[0].mul_add(e[0], e[1].mul_add(e[1], e[2] * e[2]))
             .simd_lt(s * s)
     }
@@ -578,18 +690,18 @@ struct LaneCylinder {
 }
 
 impl LaneShape for LaneCylinder {
-    #[inline]
-    fn hits(&self, c: &[f32x8; 3], r: f32x8) -> f32x8 {
-        let d = [c[0] - self.c[0], c[1] - self.c[1], c[2] - self.c[2]];
-        let u: [f32x8; 3] = std::array::from_fn(|i| {
-            self.axes[3 * i].mul_add(
-                d[0],
-                self.axes[3 * i + 1].mul_add(d[1], self.axes[3 * i + 2] * d[2]),
-            )
-        });
+    #[inline(always)]
+    fn hits<V: Lane>(&self, c: &[V; 3], r: V) -> V {
+        let o = load3::<V>(&self.c);
+        let d = [c[0] - o[0], c[1] - o[1], c[2] - o[2]];
+        let ax = load9::<V>(&self.axes);
+        let mut u = [V::splat(0.0); 3];
+        for (i, ui) in u.iter_mut().enumerate() {
+            *ui = ax[3 * i].mul_add(d[0], ax[3 * i + 1].mul_add(d[1], ax[3 * i + 2] * d[2]));
+        }
         let radial = u[0].mul_add(u[0], u[1] * u[1]).sqrt();
-        let dr = (radial - self.r).max(f32x8::ZERO);
-        let dz = (u[2].abs() - self.hl).max(f32x8::ZERO);
+        let dr = (radial - V::load(self.r)).max(V::splat(0.0));
+        let dz = (u[2].abs() - V::load(self.hl)).max(V::splat(0.0));
         dr.mul_add(dr, dz * dz).simd_lt(r * r)
     }
 }

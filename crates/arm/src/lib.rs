@@ -46,12 +46,15 @@
 //! URDF and SRDF are read with `roxmltree`, a small XML tree parser that keeps source
 //! positions (`urdf-rs` pulls in three XML parsers and reports no lines).
 //!
-//! ## SIMD build
+//! ## SIMD dispatch
 //!
-//! `wide` selects instructions at compile time. The default build is correct on every
-//! x86_64 (SSE2: an `f32x8` is two 4-lane halves) and aarch64 (NEON halves); for one
-//! AVX register per `f32x8` and fused multiply-adds build with
-//! `RUSTFLAGS="-C target-feature=+avx2,+fma"` (benchmarks state which they used).
+//! The lane checks pick their instructions at run time, once per [`LaneRobot`]
+//! ([`SimdLevel::detect`]): on an x86_64 CPU with AVX2 and FMA they run in functions
+//! compiled for AVX2 (one register per 8 lanes) even in a default build; elsewhere on
+//! `wide`'s `f32x8` as the build compiled it (SSE2 or NEON halves). Both paths round
+//! every operation alike (no fused multiply-add, one sine polynomial), so they return
+//! bit-identical results and a seeded plan does not depend on the CPU. That dispatch is
+//! the crate's only `unsafe` code (the workspace denies it elsewhere).
 //!
 //! ## Example
 //!
@@ -98,6 +101,7 @@ pub mod lanes;
 pub mod mbm;
 pub mod model;
 pub mod rrtc;
+mod simd;
 pub mod urdf;
 
 pub use check::{ProblemFilesReport, check_problem_files};
@@ -108,6 +112,7 @@ pub use lanes::{LANES, LaneEnvironment, LaneRobot};
 pub use mbm::{CylinderRule, GoalSet, MbmProblem, ObstacleSpec, ProblemSet};
 pub use model::{ArmModel, Transform};
 pub use rrtc::{ArmRrtConnect, ArmRrtConnectParams};
+pub use simd::SimdLevel;
 pub use urdf::{DisabledPairs, Joint, JointKind, Robot, Sphere, SphereModel};
 /// The lane type: 8 f32 values.
 pub use wide::f32x8;
