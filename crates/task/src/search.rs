@@ -238,11 +238,11 @@ const DEAD: u64 = u64::MAX - 1;
 const NO_PARENT: u32 = u32::MAX;
 
 /// A pruning rule: `true` removes the operator from the state's successors.
-type PruneFn = dyn Fn(&[u64], usize) -> bool;
+type PruneFn<'a> = dyn Fn(&[u64], usize) -> bool + 'a;
 
 struct Space<'t> {
     task: &'t Task,
-    prune: Option<&'t PruneFn>,
+    prune: Option<&'t PruneFn<'t>>,
     reg: StateRegistry,
     nodes: Vec<Node>,
     succ: SuccessorGenerator,
