@@ -269,6 +269,19 @@ fn robot_centre(cfg_path: &Path, name: &str, robot: &str) -> Result<Vec3, CfgErr
     Ok(Vec3::new(v[0], v[1], v[2]))
 }
 
+/// The parameters of `planners` (a cfg's `[planner]` instances) for the planner named
+/// `ompl_name`, in order, without the `name` key ([`OmplAppProblem::planner_params`]).
+pub fn planner_params(
+    planners: &[(String, Vec<(String, String)>)],
+    ompl_name: &str,
+) -> Vec<(String, String)> {
+    planners
+        .iter()
+        .filter(|(n, _)| n == ompl_name)
+        .flat_map(|(_, ps)| ps.iter().filter(|(k, _)| k != "name").cloned())
+        .collect()
+}
+
 impl OmplAppProblem {
     /// Loads a cfg and its meshes (the `.obj` next to each mesh the cfg names) and the
     /// robot's reference point (`problems.json`); see [`OmplAppProblem::from_cfg`] for
@@ -515,6 +528,14 @@ impl OmplAppProblem {
             .and_then(|(_, ps)| ps.iter().find(|(k, _)| k == key).map(|(_, v)| v.as_str()))
     }
 
+    /// The parameters the cfg's `[planner]` section sets for the planner OMPL.app calls
+    /// `ompl_name` (`rrtconnect`), in file order, without the `name` key; the values
+    /// stay text for the planner registry to check. Settings given later (on the command
+    /// line) append to this list and so override it.
+    pub fn planner_params(&self, ompl_name: &str) -> Vec<(String, String)> {
+        planner_params(&self.planners, ompl_name)
+    }
+
     /// The SE(2) planning problem (OMPL's weights: rotation 0.5; resolution 1%).
     pub fn se2_problem(&self) -> Option<PlanningProblem<SE2Space>> {
         if self.space != OmplSpace::SE2 {
@@ -565,6 +586,22 @@ impl OmplAppProblem {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn planner_params_are_one_planners_settings_in_file_order_without_its_name() {
+        let text = "[planner]\nrrtconnect=\nrrtconnect.name=fast\nrrtconnect.range=10\nrrt=\nrrt.range=3\nrrtconnect.intermediate_states=1\n";
+        let cfg = CfgFile::parse(text, "p.cfg").unwrap();
+        let pair = |k: &str, v: &str| (k.to_string(), v.to_string());
+        assert_eq!(
+            planner_params(&cfg.planners, "rrtconnect"),
+            vec![pair("range", "10"), pair("intermediate_states", "1")]
+        );
+        assert_eq!(
+            planner_params(&cfg.planners, "rrt"),
+            vec![pair("range", "3")]
+        );
+        assert!(planner_params(&cfg.planners, "prm").is_empty());
+    }
 
     #[test]
     fn ini_sections_planners_and_errors() {

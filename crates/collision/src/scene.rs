@@ -38,6 +38,9 @@ use serde::Deserialize;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
+mod problem;
+pub use problem::{ChainProblem, ChainVisitor, SceneProblem};
+
 /// A mistake in a scene file: which file, where, and what is wrong.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("{file}: {location}{message}")]
@@ -894,7 +897,7 @@ impl Scene {
         }
     }
 
-    fn problem<S: StateSpace>(
+    fn build_problem<S: StateSpace>(
         &self,
         space: S,
         checker: Arc<dyn StateValidityChecker<S::State>>,
@@ -940,7 +943,7 @@ impl Scene {
             Robot::Disc(r) => Arc::new(r.clone()),
             _ => return Err(self.wrong_kind("R2")),
         };
-        self.problem(space, checker)
+        self.build_problem(space, checker)
     }
 
     /// The planning problem of an SE2 scene (polygon robot, or planar mesh robot).
@@ -959,7 +962,7 @@ impl Scene {
             Robot::Mesh(r) => Arc::new(r.clone()),
             _ => return Err(self.wrong_kind("SE2")),
         };
-        self.problem(space, checker)
+        self.build_problem(space, checker)
     }
 
     /// The planning problem of an R3 scene (point or sphere robot).
@@ -971,7 +974,7 @@ impl Scene {
             Robot::Sphere(r) => Arc::new(r.clone()),
             _ => return Err(self.wrong_kind("R3")),
         };
-        self.problem(space, checker)
+        self.build_problem(space, checker)
     }
 
     /// The planning problem of an SE3 scene (mesh robot).
@@ -990,7 +993,7 @@ impl Scene {
             Robot::Mesh(r) => Arc::new(r.clone()),
             _ => return Err(self.wrong_kind("SE3")),
         };
-        self.problem(space, checker)
+        self.build_problem(space, checker)
     }
 
     /// The planning problem of an Rn chain scene with `N` joints.
@@ -1008,7 +1011,7 @@ impl Scene {
             std::array::from_fn(|i| self.bounds_max[i]),
         )
         .map_err(|e| self.err("bounds", e.to_string()))?;
-        self.problem(space, Arc::new(chain.clone()))
+        self.build_problem(space, Arc::new(chain.clone()))
     }
 
     /// The planning problem of a Tn chain scene with `N` joints.
@@ -1019,7 +1022,7 @@ impl Scene {
         if self.kind != SpaceKind::Tn || chain.joint_count() != N {
             return Err(self.wrong_kind(&format!("T^{N}")));
         }
-        self.problem(TorusSpace::<N>, Arc::new(chain.clone()))
+        self.build_problem(TorusSpace::<N>, Arc::new(chain.clone()))
     }
 }
 

@@ -108,3 +108,35 @@ impl<S: StateSpace> PlanningProblem<S> {
         self.si.space()
     }
 }
+
+/// Something done with a planning problem whatever its space: plan it, check its end
+/// states, wrap it in a benchmark. Sources that build problems of several space types —
+/// a scene file, whose space is known only once it is read — hand their typed problem to
+/// a visitor (Rust has no generic closures, so this is a trait with one generic method).
+///
+/// ```
+/// use piano_cspace::problem::{PlanningProblem, ProblemVisitor};
+/// use piano_cspace::validity::SpaceInformation;
+/// use piano_cspace::{RealVectorSpace, StateSpace};
+/// use std::sync::Arc;
+///
+/// /// The start's coordinates, in any space.
+/// struct StartCoordinates;
+/// impl ProblemVisitor for StartCoordinates {
+///     type Output = Vec<f64>;
+///     fn visit<S: StateSpace + Clone + 'static>(self, p: PlanningProblem<S>) -> Vec<f64> {
+///         p.space().coordinates(&p.start)
+///     }
+/// }
+///
+/// let space = RealVectorSpace::new([0.0; 2], [1.0; 2]).unwrap();
+/// let si = Arc::new(SpaceInformation::new(space, Arc::new(|_: &[f64; 2]| true)));
+/// let problem = PlanningProblem::new(si, [0.25, 0.5], [1.0, 1.0]);
+/// assert_eq!(StartCoordinates.visit(problem), vec![0.25, 0.5]);
+/// ```
+pub trait ProblemVisitor {
+    /// What a visit gives back (the same type for every space).
+    type Output;
+    /// Does the work on a problem in the space `S`.
+    fn visit<S: StateSpace + Clone + 'static>(self, problem: PlanningProblem<S>) -> Self::Output;
+}
