@@ -2,7 +2,9 @@
 
 use super::geometric::{BenchProblem, run_suite};
 use crate::BenchArgs;
-use piano_collision::scene::{Scene, SpaceKind};
+use piano_collision::scene::Scene;
+use piano_cspace::StateSpace;
+use piano_cspace::problem::{PlanningProblem, ProblemVisitor};
 use std::path::PathBuf;
 
 /// Loads every scene file of a folder as a benchmark problem.
@@ -23,28 +25,23 @@ pub fn load(dir: &std::path::Path, filter: &[String]) -> Result<Vec<BenchProblem
             continue;
         }
         let s = Scene::load(&f).map_err(|e| e.to_string())?;
-        let e = |e: piano_collision::scene::SceneError| e.to_string();
-        macro_rules! joints {
-            ($($n:literal),*) => {
-                match (s.kind, s.joint_count().unwrap_or(0)) {
-                    $(
-                        (SpaceKind::Rn, $n) => BenchProblem::new(&s.name, s.rn_problem::<$n>().map_err(e)?),
-                        (SpaceKind::Tn, $n) => BenchProblem::new(&s.name, s.tn_problem::<$n>().map_err(e)?),
-                    )*
-                    _ => return Err(format!("{}: unsupported joint count", s.source)),
-                }
-            };
-        }
-        let b = match s.kind {
-            SpaceKind::R2 => BenchProblem::new(&s.name, s.r2_problem().map_err(e)?),
-            SpaceKind::SE2 => BenchProblem::new(&s.name, s.se2_problem().map_err(e)?),
-            SpaceKind::R3 => BenchProblem::new(&s.name, s.r3_problem().map_err(e)?),
-            SpaceKind::SE3 => BenchProblem::new(&s.name, s.se3_problem().map_err(e)?),
-            SpaceKind::Rn | SpaceKind::Tn => joints!(1, 2, 3, 4, 5, 6, 7, 8),
-        };
+        let b = s
+            .problem()
+            .map_err(|e| e.to_string())?
+            .visit(ToBench(&s.name));
         out.push(b);
     }
     Ok(out)
+}
+
+/// Wraps a scene's problem, whatever its space, as a named benchmark problem.
+struct ToBench<'a>(&'a str);
+
+impl ProblemVisitor for ToBench<'_> {
+    type Output = BenchProblem;
+    fn visit<S: StateSpace + Clone + 'static>(self, problem: PlanningProblem<S>) -> BenchProblem {
+        BenchProblem::new(self.0, problem)
+    }
 }
 
 /// Runs the suite.

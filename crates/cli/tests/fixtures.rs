@@ -6,7 +6,7 @@
 use piano_cli::planners::make_planner;
 use piano_collision::scene::{Robot, Scene, SpaceKind, Workspace};
 use piano_collision::{Shape2, Shape3};
-use piano_cspace::problem::PlanningProblem;
+use piano_cspace::problem::{PlanningProblem, ProblemVisitor};
 use piano_cspace::validity::SpaceInformation;
 use piano_cspace::{Real, StateSpace, seeded_rng};
 use piano_geom::{
@@ -250,18 +250,18 @@ fn plan_and_recheck<S: StateSpace + Clone + 'static>(scene: &Scene, problem: Pla
 fn every_fixture_is_solved_reproducibly_and_rechecked_independently() {
     for file in fixtures() {
         let scene = Scene::load(&file).unwrap_or_else(|e| panic!("{e}"));
-        match (scene.kind, scene.joint_count()) {
-            (SpaceKind::R2, _) => plan_and_recheck(&scene, scene.r2_problem().unwrap()),
-            (SpaceKind::SE2, _) => plan_and_recheck(&scene, scene.se2_problem().unwrap()),
-            (SpaceKind::R3, _) => plan_and_recheck(&scene, scene.r3_problem().unwrap()),
-            (SpaceKind::SE3, _) => plan_and_recheck(&scene, scene.se3_problem().unwrap()),
-            (SpaceKind::Tn, Some(2)) => plan_and_recheck(&scene, scene.tn_problem::<2>().unwrap()),
-            (SpaceKind::Rn, Some(4)) => plan_and_recheck(&scene, scene.rn_problem::<4>().unwrap()),
-            (kind, n) => panic!(
-                "{}: add a case for {kind:?} with {n:?} joints",
-                file.display()
-            ),
-        }
+        let problem = scene.problem().unwrap_or_else(|e| panic!("{e}"));
+        problem.visit(Recheck(&scene));
+    }
+}
+
+/// [`plan_and_recheck`] on a scene's problem, whatever its space.
+struct Recheck<'a>(&'a Scene);
+
+impl ProblemVisitor for Recheck<'_> {
+    type Output = ();
+    fn visit<S: StateSpace + Clone + 'static>(self, problem: PlanningProblem<S>) {
+        plan_and_recheck(self.0, problem);
     }
 }
 

@@ -5,10 +5,10 @@ use crate::{CliError, Outcome};
 use piano_cli::draw::{self, ChainView, DiscView, PlanPicture, PolygonView, SceneView, TopView};
 use piano_cli::planners::{PlannerSetup, make_planner_with, ompl_name};
 use piano_collision::omplapp::{OmplAppProblem, OmplSpace};
-use piano_collision::scene::{MAX_JOINTS, Robot, Scene, SpaceKind, Workspace};
+use piano_collision::scene::{ChainVisitor, Robot, Scene, SceneProblem, SpaceKind, Workspace};
 use piano_cspace::problem::PlanningProblem;
 use piano_cspace::text::{Fixed, Num, nums, quoted};
-use piano_cspace::{Real, StateSpace, seeded_rng};
+use piano_cspace::{Real, RealVectorSpace, StateSpace, TorusSpace, seeded_rng};
 use piano_geom::Aabb2;
 use piano_sampling::{PlannerStatus, Termination};
 use serde::Serialize;
@@ -159,67 +159,82 @@ fn check_flags(args: &Args) -> Result<(), CliError> {
     Ok(())
 }
 
-/// Plans on a loaded scene (also used by `piano demo`).
+/// Plans on a loaded scene (also used by `piano demo`): the scene's typed problem, and a
+/// picture view that fits its robot.
 pub fn plan_scene(scene: &Scene, args: &Args) -> Result<Outcome, CliError> {
-    let input = |e: piano_collision::scene::SceneError| CliError::Input(e.to_string());
-    match (&scene.robot, &scene.workspace) {
-        (Robot::Point(r), _) => {
+    let problem = scene
+        .problem()
+        .map_err(|e| CliError::Input(e.to_string()))?;
+    let label = SceneLabel {
+        name: scene.name.clone(),
+        source: scene.source.clone(),
+        optimum: certified_optimum(scene),
+    };
+    let (lo, hi) = (&scene.bounds_min, &scene.bounds_max);
+    match (problem, &scene.robot, &scene.workspace) {
+        (SceneProblem::R2(p), Robot::Point(r), _) => {
             let view = DiscView {
                 world: r.world.clone(),
                 bounds: bounds2(scene),
                 radius: 0.0,
             };
-            plan_problem(scene.r2_problem().map_err(input)?, &view, scene, args)
+            run_planner(p, &view, &label, args)
         }
-        (Robot::Disc(r), _) => {
-            let view = DiscView::disc(r, &scene.bounds_min, &scene.bounds_max);
-            plan_problem(scene.r2_problem().map_err(input)?, &view, scene, args)
+        (SceneProblem::R2(p), Robot::Disc(r), _) => {
+            run_planner(p, &DiscView::disc(r, lo, hi), &label, args)
         }
-        (Robot::Polygon(r), _) => {
+        (SceneProblem::SE2(p), Robot::Polygon(r), _) => {
             let view = PolygonView {
                 robot: r.clone(),
                 bounds: bounds2(scene),
             };
-            plan_problem(scene.se2_problem().map_err(input)?, &view, scene, args)
+            run_planner(p, &view, &label, args)
         }
-        (Robot::Sphere(r), Workspace::Spatial(w)) => {
+        (SceneProblem::SE2(p), Robot::Mesh(r), _) => {
+            run_planner(p, &TopView::mesh(r, lo, hi), &label, args)
+        }
+        (SceneProblem::R3(p), Robot::Sphere(r), Workspace::Spatial(w)) => {
             let view = TopView {
                 world: w.clone(),
                 bounds: bounds2(scene),
                 robot_vertices: vec![],
                 radius: r.radius,
             };
-            plan_problem(scene.r3_problem().map_err(input)?, &view, scene, args)
+            run_planner(p, &view, &label, args)
         }
-        (Robot::Mesh(r), _) => {
-            let view = TopView::mesh(r, &scene.bounds_min, &scene.bounds_max);
-            match scene.kind {
-                SpaceKind::SE2 => {
-                    plan_problem(scene.se2_problem().map_err(input)?, &view, scene, args)
-                }
-                _ => plan_problem(scene.se3_problem().map_err(input)?, &view, scene, args),
-            }
+        (SceneProblem::SE3(p), Robot::Mesh(r), _) => {
+            run_planner(p, &TopView::mesh(r, lo, hi), &label, args)
         }
-        (Robot::Chain(c), _) => {
-            let limits = (scene.kind == SpaceKind::Rn)
-                .then(|| (scene.bounds_min.clone(), scene.bounds_max.clone()));
-            let view = ChainView::new(c, limits);
-            macro_rules! chain {
-                ($($n:literal),*) => {
-                    match (scene.kind, c.joint_count()) {
-                        $(
-                            (SpaceKind::Rn, $n) => plan_problem(scene.rn_problem::<$n>().map_err(input)?, &view, scene, args),
-                            (SpaceKind::Tn, $n) => plan_problem(scene.tn_problem::<$n>().map_err(input)?, &view, scene, args),
-                        )*
-                        (_, n) => Err(CliError::Input(format!("{}: chains have 1 to {MAX_JOINTS} joints, this one has {n}", scene.source))),
-                    }
-                };
-            }
-            chain!(1, 2, 3, 4, 5, 6, 7, 8)
+        (SceneProblem::Chain(p), Robot::Chain(c), _) => {
+            let limits = (scene.kind == SpaceKind::Rn).then(|| (lo.clone(), hi.clone()));
+            p.visit_chain(PlanChain {
+                view: ChainView::new(c, limits),
+                label: &label,
+                args,
+            })
         }
-        (Robot::Sphere(_), Workspace::Planar(_)) => {
-            unreachable!("sphere robots live in spatial scenes")
-        }
+        // The scene loader pairs every space with its robots.
+        (_, _, _) => Err(CliError::Input(format!(
+            "{}: the scene's robot does not fit its space {:?}",
+            scene.source, scene.kind
+        ))),
+    }
+}
+
+/// Plans a chain's problem, for whichever joint count it has.
+struct PlanChain<'a> {
+    view: ChainView,
+    label: &'a SceneLabel,
+    args: &'a Args,
+}
+
+impl ChainVisitor for PlanChain<'_> {
+    type Output = Result<Outcome, CliError>;
+    fn rn<const N: usize>(self, problem: PlanningProblem<RealVectorSpace<N>>) -> Self::Output {
+        run_planner(problem, &self.view, self.label, self.args)
+    }
+    fn tn<const N: usize>(self, problem: PlanningProblem<TorusSpace<N>>) -> Self::Output {
+        run_planner(problem, &self.view, self.label, self.args)
     }
 }
 
@@ -232,12 +247,7 @@ fn plan_cfg(args: &Args) -> Result<Outcome, CliError> {
             problem.source
         )));
     }
-    let mut params: Vec<(String, String)> = problem
-        .planners
-        .iter()
-        .filter(|(n, _)| *n == ompl_name(&args.planner))
-        .flat_map(|(_, ps)| ps.iter().filter(|(k, _)| k != "name").cloned())
-        .collect();
+    let mut params = problem.planner_params(&ompl_name(&args.planner));
     params.extend(args.params.iter().cloned());
     known_sampler(&problem)?;
     let sampler = args
@@ -349,20 +359,6 @@ pub fn termination_of(
         (None, Some(n)) => Termination::iterations(n),
         (Some(t), Some(n)) => Termination::time(t).with_iterations(n),
     })
-}
-
-fn plan_problem<S: StateSpace + 'static>(
-    problem: PlanningProblem<S>,
-    view: &dyn SceneView<S>,
-    scene: &Scene,
-    args: &Args,
-) -> Result<Outcome, CliError> {
-    let label = SceneLabel {
-        name: scene.name.clone(),
-        source: scene.source.clone(),
-        optimum: certified_optimum(scene),
-    };
-    run_planner(problem, view, &label, args)
 }
 
 fn run_planner<S: StateSpace + 'static>(
@@ -573,49 +569,9 @@ pub fn status_text(status: PlannerStatus) -> &'static str {
 
 /// `piano check` for scene files: parse, build the problem, check start and goal.
 pub fn check_scene_file(path: &Path) -> Result<String, CliError> {
-    let scene = Scene::load(path).map_err(|e| CliError::Input(e.to_string()))?;
-    let valid = |start_ok: bool, goal_ok: bool| -> Result<(), CliError> {
-        match (start_ok, goal_ok) {
-            (true, true) => Ok(()),
-            (false, _) => Err(CliError::Input(format!(
-                "{}: start: the start state is invalid (out of bounds or in collision)",
-                scene.source
-            ))),
-            (_, false) => Err(CliError::Input(format!(
-                "{}: goal: the goal state is invalid (out of bounds or in collision)",
-                scene.source
-            ))),
-        }
-    };
     let input = |e: piano_collision::scene::SceneError| CliError::Input(e.to_string());
-    macro_rules! endpoints {
-        ($problem:expr) => {{
-            let p = $problem.map_err(input)?;
-            let goal_ok = p.goal.state().map(|g| p.si.is_valid(g)).unwrap_or(true);
-            valid(p.si.is_valid(&p.start), goal_ok)?;
-        }};
-    }
-    match scene.kind {
-        SpaceKind::R2 => endpoints!(scene.r2_problem()),
-        SpaceKind::SE2 => endpoints!(scene.se2_problem()),
-        SpaceKind::R3 => endpoints!(scene.r3_problem()),
-        SpaceKind::SE3 => endpoints!(scene.se3_problem()),
-        SpaceKind::Rn | SpaceKind::Tn => {
-            let Robot::Chain(chain) = &scene.robot else {
-                unreachable!("joint spaces have chains")
-            };
-            let inside = |q: &[Real]| {
-                scene.kind == SpaceKind::Tn
-                    || q.iter()
-                        .enumerate()
-                        .all(|(i, &v)| v >= scene.bounds_min[i] && v <= scene.bounds_max[i])
-            };
-            valid(
-                inside(&scene.start) && chain.is_valid_joints(&scene.start),
-                inside(&scene.goal) && chain.is_valid_joints(&scene.goal),
-            )?;
-        }
-    }
+    let scene = Scene::load(path).map_err(input)?;
+    scene.check_endpoints().map_err(input)?;
     let obstacles = match &scene.workspace {
         Workspace::Planar(w) => w.obstacles().len(),
         Workspace::Spatial(w) => w.obstacles().len(),
