@@ -16,6 +16,7 @@
 //! piano pddl DOMAIN PROBLEM [--search astar|gbfs|bfs|wastar|sat] [--heuristic hff|hadd|hmax|lmcut|blind] [--json]
 //! piano pomdp MODEL [--solver qmdp|fib|blind|pbvi|perseus|sarsop|pomcp] [--time S] [--simulate RUNS] [--json]
 //! piano mdp MODEL [--solver vi|pi|mpi|lrtdp] [--json] [--svg FILE]
+//! piano learn collect SET.json --out DB.json [--problems 1-80] | eval SET.json --db DB.json [--problems 81-100]   learned sampling, docs/learn-format.md
 //! ```
 
 mod cmd;
@@ -63,6 +64,8 @@ enum Command {
     Pomdp(cmd::pomdp::Args),
     /// Solve an MDP (JSON or Cassandra format): values and policy.
     Mdp(cmd::mdp::Args),
+    /// Learning to plan: collect experience, evaluate learned sampling (piano-learn).
+    Learn(cmd::learn::Args),
 }
 
 fn main() -> ExitCode {
@@ -105,6 +108,7 @@ fn main() -> ExitCode {
         Command::Pddl(args) => cmd::pddl::run(args),
         Command::Pomdp(args) => cmd::pomdp::run(args),
         Command::Mdp(args) => cmd::mdp::run(args),
+        Command::Learn(args) => cmd::learn::run(args),
     };
     match result {
         Ok(outcome) => outcome.exit_code(),

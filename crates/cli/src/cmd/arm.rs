@@ -56,6 +56,13 @@ pub fn dispatch(args: &Args) -> Result<Option<Outcome>, CliError> {
             ("--problem", args.problem.is_some()),
             ("--robot-urdf", args.robot_urdf.is_some()),
             ("--robot-srdf", args.robot_srdf.is_some()),
+            ("--bias", args.bias.is_some()),
+            (
+                "--sampler local:/experience:",
+                args.sampler
+                    .as_deref()
+                    .is_some_and(super::learn::is_learned),
+            ),
         ] {
             if given {
                 return Err(CliError::Input(format!(
@@ -78,7 +85,12 @@ pub fn dispatch(args: &Args) -> Result<Option<Outcome>, CliError> {
     let set = ProblemSet::parse(&text, &file).map_err(input)?;
     for (flag, given) in [
         ("--goal-tolerance", args.goal_tolerance.is_some()),
-        ("--sampler", args.sampler.is_some()),
+        (
+            "--sampler",
+            args.sampler
+                .as_deref()
+                .is_some_and(|s| !super::learn::is_learned(s)),
+        ),
         ("--simplify", args.simplify),
     ] {
         if given {
@@ -237,12 +249,17 @@ fn plan_arm<const N: usize>(
     }
     let mut termination = termination_of(args.time, args.iterations)?;
     let mut rng = seeded_rng(args.seed);
-    let (outcome, planner_name, time_s, counts) =
-        if args.planner == ARM_RRT_CONNECT {
-            let mut params = ArmRrtConnectParams::default();
-            for (k, v) in &args.params {
-                match k.as_str() {
-                    "range" => params.range = v
+    let (outcome, planner_name, time_s, counts) = if args.planner == ARM_RRT_CONNECT {
+        if args.sampler.is_some() || args.bias.is_some() {
+            return Err(CliError::Input(format!(
+                "--sampler/--bias: {ARM_RRT_CONNECT} draws its own samples; use --planner rrt-connect (or prm) with a learned sampler"
+            )));
+        }
+        let mut params = ArmRrtConnectParams::default();
+        for (k, v) in &args.params {
+            match k.as_str() {
+                "range" => {
+                    params.range = v
                         .parse::<f64>()
                         .ok()
                         .filter(|r| r.is_finite() && *r > 0.0)
@@ -250,54 +267,66 @@ fn plan_arm<const N: usize>(
                             CliError::Input(format!(
                                 "--param range={v}: takes a positive joint-space distance (radians)"
                             ))
-                        })?,
-                    _ => {
-                        return Err(CliError::Input(format!(
-                            "--param {k}: {ARM_RRT_CONNECT} has one parameter, range"
-                        )));
-                    }
+                        })?
+                }
+                _ => {
+                    return Err(CliError::Input(format!(
+                        "--param {k}: {ARM_RRT_CONNECT} has one parameter, range"
+                    )));
                 }
             }
-            let goal_states: Vec<[f64; N]> = valid_goals.iter().map(|&i| goals[i]).collect();
-            let mut planner = ArmRrtConnect::<N>::new(params);
-            let clock = Instant::now();
-            let outcome = planner.solve(&checker, &start, &goal_states, &mut termination, &mut rng);
-            let time_s = clock.elapsed().as_secs_f64();
-            let rake = checker.rake_counts();
-            // The specialised planner checks states only in blocks of lanes.
-            let counts = (rake.blocks * LANES as u64, rake.motions);
-            (outcome, ARM_RRT_CONNECT.to_string(), time_s, counts)
-        } else {
-            let setup = PlannerSetup {
-                params: args.params.clone(),
-                sampler: None,
-            };
-            let mut planner = make_planner_with::<RealVectorSpace<N>>(&args.planner, &setup)
-                .map_err(|e| {
+        }
+        let goal_states: Vec<[f64; N]> = valid_goals.iter().map(|&i| goals[i]).collect();
+        let mut planner = ArmRrtConnect::<N>::new(params);
+        let clock = Instant::now();
+        let outcome = planner.solve(&checker, &start, &goal_states, &mut termination, &mut rng);
+        let time_s = clock.elapsed().as_secs_f64();
+        let rake = checker.rake_counts();
+        // The specialised planner checks states only in blocks of lanes.
+        let counts = (rake.blocks * LANES as u64, rake.motions);
+        (outcome, ARM_RRT_CONNECT.to_string(), time_s, counts)
+    } else {
+        let setup = PlannerSetup {
+            params: args.params.clone(),
+            sampler: None,
+        };
+        // --sampler local:DB / experience:DB: piano-learn's samplers.
+        let learned = super::learn::learned_arm_planner::<N>(args, || {
+            let goal_states = valid_goals.iter().map(|&i| goals[i]).collect();
+            let task =
+                piano_learn::arm::arm_task(label.clone(), checker.clone(), start, goal_states);
+            Ok(Some(task))
+        })?;
+        let mut planner = match learned {
+            Some(planner) => planner,
+            None => {
+                make_planner_with::<RealVectorSpace<N>>(&args.planner, &setup).map_err(|e| {
                     CliError::Input(format!(
                         "{e}; for arms also {ARM_RRT_CONNECT} (piano-arm's specialised RRT-Connect)"
                     ))
-                })?;
-            let si = Arc::new(checker.clone().space_information());
-            let mut only_valid = problem.clone();
-            only_valid.goals = valid_goals
-                .iter()
-                .map(|&i| problem.goals[i].clone())
-                .collect();
-            let planning: PlanningProblem<RealVectorSpace<N>> =
-                only_valid.planning_problem(si).map_err(input)?;
-            let clock = Instant::now();
-            let outcome: PlannerOutcome<[f64; N]> =
-                planner.solve(&planning, &mut termination, &mut rng);
-            let time_s = clock.elapsed().as_secs_f64();
-            let c = planning.si.counts();
-            (
-                outcome,
-                planner.name().to_string(),
-                time_s,
-                (c.state_checks, c.motion_checks),
-            )
+                })?
+            }
         };
+        let si = Arc::new(checker.clone().space_information());
+        let mut only_valid = problem.clone();
+        only_valid.goals = valid_goals
+            .iter()
+            .map(|&i| problem.goals[i].clone())
+            .collect();
+        let planning: PlanningProblem<RealVectorSpace<N>> =
+            only_valid.planning_problem(si).map_err(input)?;
+        let clock = Instant::now();
+        let outcome: PlannerOutcome<[f64; N]> =
+            planner.solve(&planning, &mut termination, &mut rng);
+        let time_s = clock.elapsed().as_secs_f64();
+        let c = planning.si.counts();
+        (
+            outcome,
+            planner.name().to_string(),
+            time_s,
+            (c.state_checks, c.motion_checks),
+        )
+    };
     let exact = outcome.status.is_exact();
     let path = outcome.path.as_deref();
     let invalid = path.map(|p| invalid_pieces(&checker, p, resolution));

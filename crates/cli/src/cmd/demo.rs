@@ -37,6 +37,7 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
         goal_tolerance: None,
         params: vec![],
         sampler: None,
+        bias: None,
         simplify: false,
         problem: None,
         robot_urdf: None,

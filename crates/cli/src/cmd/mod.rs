@@ -7,6 +7,7 @@ pub mod cspace;
 pub mod demo;
 pub mod grid;
 pub mod kino;
+pub mod learn;
 pub mod mdp;
 pub mod pddl;
 pub mod plan;

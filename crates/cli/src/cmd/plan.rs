@@ -53,6 +53,10 @@ pub struct Args {
     /// bridge_test, obstacle_based, max_clearance (a .cfg's `sampler` applies by default).
     #[arg(long)]
     pub sampler: Option<String>,
+    /// With `--sampler local:DB` or `experience:DB` (arm problems): the probability λ of
+    /// drawing from the learned distribution (default 0.5).
+    #[arg(long)]
+    pub bias: Option<Real>,
     /// For an MBM problem file (a set of arm problems): the `index` of the problem to
     /// plan (see docs/arm-format.md).
     #[arg(long)]
@@ -147,6 +151,7 @@ fn check_flags(args: &Args) -> Result<(), CliError> {
         ));
     }
     if let Some(s) = &args.sampler
+        && !super::learn::is_learned(s)
         && !piano_cli::planners::uses_valid_sampler(&args.planner)
     {
         return Err(CliError::Input(format!(
