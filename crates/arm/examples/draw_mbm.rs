@@ -6,7 +6,7 @@
 //! ```text
 //! cargo run --release -p piano-arm --example draw_mbm -- \
 //!     [--problems fixtures/arm/panda/bookshelf_small.json] [--index 1] [--seed 1] \
-//!     [--iterations 100000] [--out docs/modules/06_arm_planning] [--name bookshelf_small]
+//!     [--iterations 100000] [--out docs/modules/06_learning_and_arms] [--name bookshelf_small]
 //! ```
 //!
 //! The robot is the fixture Panda (`fixtures/arm/panda/panda_spherized.urdf` for the
@@ -39,7 +39,7 @@ fn parse_args() -> Result<Args, String> {
         index: None,
         seed: 1,
         iterations: 100_000,
-        out: PathBuf::from(ROOT).join("docs/modules/06_arm_planning"),
+        out: PathBuf::from(ROOT).join("docs/modules/06_learning_and_arms"),
         name: None,
     };
     let mut it = std::env::args().skip(1);
