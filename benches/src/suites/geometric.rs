@@ -14,14 +14,21 @@ use crate::report::{
     Quartiles, csv_field, machine_description, markdown_table, progress, quartiles,
     thread_cpu_seconds, write_file,
 };
-use piano_cli::planners::{PlannerSetup, canonical_name, make_planner_with};
 use piano_cspace::problem::PlanningProblem;
 use piano_cspace::{Real, StateSpace, seeded_rng};
+pub use piano_optimal::registry::PlannerSetup;
+use piano_optimal::registry::{find_geometric, make_geometric_planner};
 use piano_sampling::{PlannerStatus, ProgressPoint, Termination, simplify};
 use rayon::prelude::*;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
+
+/// The canonical name of a geometric planner (`rrtconnect` → `rrt-connect`); unknown
+/// names come back as given.
+fn canonical_name(name: &str) -> String {
+    find_geometric(name).map_or_else(|| name.to_string(), |p| p.name.to_string())
+}
 
 /// One run's measurements.
 #[derive(Clone, Debug)]
@@ -89,7 +96,7 @@ pub fn run_once<S: StateSpace + Clone + 'static>(
         start: problem.start.clone(),
         goal: problem.goal.clone(),
     };
-    let mut p = make_planner_with::<S>(planner, setup)?;
+    let mut p = make_geometric_planner::<S>(planner, setup).map_err(|e| e.to_string())?;
     let mut rng = seeded_rng(seed);
     let mut termination = Termination::time(time_limit);
     let cpu0 = thread_cpu_seconds();
@@ -185,7 +192,8 @@ impl BenchProblem {
 
     /// The setup of `planner` on this problem: the file's parameters for it, its sampler.
     pub fn setup_for(&self, planner: &str) -> PlannerSetup {
-        let ompl = canonical_name(planner).replace('-', "");
+        let ompl = find_geometric(planner)
+            .map_or_else(|| planner.replace('-', ""), |p| p.ompl.to_string());
         PlannerSetup {
             params: self
                 .planner_params

@@ -23,7 +23,7 @@ use crate::report::{
 use piano_collision::omplapp::OmplAppProblem;
 use piano_collision::scene::Scene;
 use piano_cspace::{Real, SE2Space, StateSpace, seeded_rng};
-use piano_kinodynamic::registry::{canonical_name, make_planner};
+use piano_kinodynamic::registry::{canonical_name, make_planner, ompl_name};
 use piano_kinodynamic::spec::{AnyProblem, problem_from_cfg, problem_from_scene};
 use piano_kinodynamic::{ControlSystem, KinoProblem, StateOf, Trajectory, replay};
 use piano_sampling::Termination;
@@ -44,15 +44,6 @@ pub const CFGS: &[&str] = &["2D/Maze_kcar.cfg", "2D/BugTrap_dcar.cfg"];
 
 /// The default planners (OMPL's counterpart: `rrt`, `kpiece`, `sst`, none for best-of-m).
 pub const DEFAULT_PLANNERS: &[&str] = &["kino-rrt", "kino-rrt-best", "kpiece", "sst"];
-
-fn ompl_name(planner: &str) -> Option<&'static str> {
-    match planner {
-        "kino-rrt" => Some("rrt"),
-        "kpiece" => Some("kpiece"),
-        "sst" => Some("sst"),
-        _ => None,
-    }
-}
 
 /// One run.
 #[derive(Clone, Debug)]
@@ -114,7 +105,7 @@ where
     Sys::Space: Clone,
 {
     let problem = problem.with_fresh_counters();
-    let mut p = make_planner::<Sys>(planner, &[])?;
+    let mut p = make_planner::<Sys>(planner, &[]).map_err(|e| e.to_string())?;
     let mut termination = Termination::time(limit);
     let mut rng = seeded_rng(seed);
     let cpu0 = thread_cpu_seconds();

@@ -108,6 +108,10 @@ pub enum KinoError {
         /// What is wrong and the allowed range.
         message: String,
     },
+    /// Configuring a planner by name ([`registry`]): unknown planner or parameter, a value
+    /// outside its range (planner, parameter, value and range named).
+    #[error(transparent)]
+    Param(#[from] piano_sampling::param::ParamError),
     /// A problem that is not a kinodynamic one, or a robot a system cannot drive.
     #[error("{0}")]
     Unsupported(String),

@@ -16,42 +16,12 @@ pub enum OptimalError {
     /// The robot radius is negative or not finite.
     #[error("robot radius {0} is not a finite non-negative number")]
     BadRadius(Real),
-    /// No planner of this name.
-    #[error("unknown planner {name}; the optimal planners are: {known}")]
-    UnknownPlanner {
-        /// The name asked for.
-        name: String,
-        /// The names known, comma-separated.
-        known: String,
-    },
-    /// A planner has no parameter of this name.
-    #[error("planner {planner} has no parameter {key}; its parameters are: {known}")]
-    UnknownParameter {
-        /// The planner.
-        planner: String,
-        /// The parameter asked for.
-        key: String,
-        /// Its parameters, comma-separated.
-        known: String,
-    },
-    /// A sampler was given to a planner that draws its own samples.
-    #[error(
-        "planner {planner} draws its own samples and would ignore a valid-state sampler; samplers apply to prm-star and fmt-star"
-    )]
-    SamplerIgnored {
-        /// The planner.
-        planner: String,
-    },
-    /// A parameter value cannot be read or is outside its range.
-    #[error("planner {planner}: parameter {key} must be {expected}, got {value}")]
-    BadParameter {
-        /// The planner.
-        planner: String,
-        /// The parameter.
-        key: String,
-        /// The value given.
-        value: String,
-        /// What it must be.
-        expected: &'static str,
-    },
+    /// Configuring a planner by name: unknown planner or parameter, a value outside its
+    /// range (planner, parameter, value and range named), a sampler the planner would
+    /// ignore.
+    #[error(transparent)]
+    Param(#[from] piano_sampling::param::ParamError),
+    /// A piano-sampling planner or sampler could not be made by name.
+    #[error(transparent)]
+    Sampling(#[from] piano_sampling::SamplingError),
 }

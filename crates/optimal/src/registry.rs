@@ -20,414 +20,540 @@ use crate::{
     BitStar, BitStarParams, FmtStar, FmtStarParams, InformedRrtStar, OptimalError, PrmStar,
     PrmStarParams, RrtStar, RrtStarParams,
 };
-use piano_cspace::{Real, StateSpace};
+use piano_cspace::StateSpace;
 use piano_sampling::Planner;
 use piano_sampling::nn::default_nearest;
+use piano_sampling::param::{
+    COUNT, PROBABILITY, Params, find_planner, sampler_planners, unknown_planner,
+};
+pub use piano_sampling::param::{ParamDef, ParamError, ParamRange, ParamValue, PlannerInfo};
 use piano_sampling::sampler::{Sampler, UniformValidSampler};
 use std::sync::Arc;
 
-/// The planners of this crate: name and a line each.
-pub const PLANNERS: &[(&str, &str)] = &[
-    (
-        "rrt-star",
-        "RRT* (Karaman & Frazzoli 2011): choose-parent and rewiring, asymptotically optimal",
-    ),
-    (
-        "informed-rrt-star",
-        "Informed RRT* (Gammell et al. 2014): RRT* sampling the informed set, with pruning",
-    ),
-    (
-        "prm-star",
-        "PRM* (Karaman & Frazzoli 2011): roadmap with k = e(1 + 1/d) log n neighbours",
-    ),
-    (
-        "bit-star",
-        "BIT* (Gammell et al. 2015): batches of informed samples searched in cost order, lazy edges",
-    ),
-    (
-        "fmt-star",
-        "FMT* (Janson et al. 2015): fast marching tree over a batch of samples, lazy checks",
-    ),
+const fn p(name: &'static str, range: ParamRange, doc: &'static str) -> ParamDef {
+    ParamDef::new(name, range, doc)
+}
+
+const RANGE: ParamDef = p(
+    "range",
+    ParamRange::Positive,
+    "the longest motion added in one step (default 0.2 × maximum extent)",
+);
+const GOAL_BIAS: ParamDef = p(
+    "goal_bias",
+    PROBABILITY,
+    "the probability of steering towards the goal (default 0.05)",
+);
+const REWIRE: ParamDef = p(
+    "rewire_factor",
+    ParamRange::Positive,
+    "the factor over the theorems' smallest connection constants (default 1.1)",
+);
+const K_NEAREST: ParamDef = p(
+    "use_k_nearest",
+    ParamRange::Flag,
+    "connect to the k nearest instead of a radius (default 1)",
+);
+const DELAY: ParamDef = p(
+    "delay_collision_checking",
+    ParamRange::Flag,
+    "sort parent candidates by cost and check motions lazily in that order (default 1)",
+);
+const PRUNE_THRESHOLD: ParamDef = p(
+    "prune_threshold",
+    PROBABILITY,
+    "prune only after the best cost improved by more than this fraction (default 0.05)",
+);
+const ATTEMPTS: ParamDef = p(
+    "number_sampling_attempts",
+    COUNT,
+    "proposals per informed sample (default 100)",
+);
+const FREE_SAMPLES: ParamDef = p(
+    "free_space_samples",
+    COUNT,
+    "uniform states checked to estimate the free-space measure (default 1000)",
+);
+const OBJECTIVE: ParamDef = p(
+    "objective",
+    ParamRange::Choice(&["length", "path_length", "max_min_clearance", "clearance"]),
+    "the optimisation objective (default length; max_min_clearance needs a checker that reports clearance)",
+);
+const COST_THRESHOLD: ParamDef = p(
+    "cost_threshold",
+    ParamRange::Number,
+    "stop as soon as the best cost is at least this good (default none)",
+)
+.with_aliases(&["objective.threshold"]);
+
+const fn flag(name: &'static str, doc: &'static str) -> ParamDef {
+    p(name, ParamRange::Flag, doc)
+}
+
+/// The planners of this crate, with their names, OMPL spellings and parameters.
+pub const PLANNERS: &[PlannerInfo] = &[
+    PlannerInfo {
+        name: "rrt-star",
+        ompl: "rrtstar",
+        aliases: &[],
+        doc: "RRT* (Karaman & Frazzoli 2011): choose-parent and rewiring, asymptotically optimal",
+        params: &[
+            RANGE,
+            GOAL_BIAS,
+            REWIRE,
+            K_NEAREST,
+            DELAY,
+            flag(
+                "tree_pruning",
+                "remove states that cannot improve the solution (default 0)",
+            ),
+            PRUNE_THRESHOLD,
+            flag(
+                "pruned_measure",
+                "compute the connection radius from the informed set's measure (default 0)",
+            ),
+            flag(
+                "informed_sampling",
+                "sample the informed set once a solution exists (default 0)",
+            ),
+            flag(
+                "sample_rejection",
+                "reject samples outside the informed set (default 0)",
+            ),
+            flag(
+                "new_state_rejection",
+                "do not add new states that cannot improve the solution (default 0)",
+            ),
+            flag(
+                "use_admissible_heuristic",
+                "prune and reject with the admissible cost-to-come (default 1)",
+            ),
+            ATTEMPTS,
+            FREE_SAMPLES,
+            OBJECTIVE,
+            COST_THRESHOLD,
+        ],
+        uses_valid_sampler: false,
+    },
+    PlannerInfo {
+        name: "informed-rrt-star",
+        ompl: "informedrrtstar",
+        aliases: &[],
+        doc: "Informed RRT* (Gammell et al. 2014): RRT* sampling the informed set, with pruning",
+        params: &[
+            RANGE,
+            GOAL_BIAS,
+            REWIRE,
+            K_NEAREST,
+            DELAY,
+            PRUNE_THRESHOLD,
+            ATTEMPTS,
+            FREE_SAMPLES,
+            OBJECTIVE,
+            COST_THRESHOLD,
+        ],
+        uses_valid_sampler: false,
+    },
+    PlannerInfo {
+        name: "prm-star",
+        ompl: "prmstar",
+        aliases: &[],
+        doc: "PRM* (Karaman & Frazzoli 2011): roadmap with k = e(1 + 1/d) log n neighbours",
+        params: &[K_NEAREST, REWIRE, FREE_SAMPLES, OBJECTIVE, COST_THRESHOLD],
+        uses_valid_sampler: true,
+    },
+    PlannerInfo {
+        name: "bit-star",
+        ompl: "bitstar",
+        aliases: &[],
+        doc: "BIT* (Gammell et al. 2015): batches of informed samples searched in cost order, lazy edges",
+        params: &[
+            p(
+                "samples_per_batch",
+                COUNT,
+                "valid samples added per batch (default 100)",
+            ),
+            REWIRE,
+            K_NEAREST,
+            flag(
+                "use_graph_pruning",
+                "prune the graph between batches (default 1)",
+            ),
+            p(
+                "prune_threshold_as_fractional_cost_change",
+                PROBABILITY,
+                "prune only after the solution improved by more than this fraction (default 0.05)",
+            ),
+            ATTEMPTS,
+            FREE_SAMPLES,
+            OBJECTIVE,
+            COST_THRESHOLD,
+        ],
+        uses_valid_sampler: false,
+    },
+    PlannerInfo {
+        name: "fmt-star",
+        ompl: "fmt",
+        aliases: &["fmt"],
+        doc: "FMT* (Janson et al. 2015): fast marching tree over a batch of samples, lazy checks",
+        params: &[
+            p(
+                "num_samples",
+                COUNT,
+                "samples of the first search (default 1000)",
+            ),
+            flag(
+                "nearest_k",
+                "connect to the k nearest instead of a radius (default 1)",
+            ),
+            p(
+                "radius_multiplier",
+                ParamRange::Positive,
+                "the factor 1 + η over the theorem's smallest radius (default 1.1)",
+            ),
+            flag(
+                "heuristics",
+                "order the open set by cost-to-come plus cost-to-go heuristic (default 0)",
+            ),
+            flag(
+                "extended_fmt",
+                "search again with twice the samples when the open set runs empty (default 1)",
+            ),
+            p(
+                "cache_cc",
+                ParamRange::Choice(&["1", "true", "yes", "on"]),
+                "cache motion checks (piano's FMT* always does: only 1 is accepted)",
+            ),
+            flag(
+                "anytime",
+                "search again with twice the samples after every solution (default 1)",
+            ),
+            FREE_SAMPLES,
+            OBJECTIVE,
+            COST_THRESHOLD,
+        ],
+        uses_valid_sampler: true,
+    },
 ];
+
+/// The planner of this crate named `name` in piano's or OMPL's spelling (`RRTstar`,
+/// `rrt*`, `FMT`).
+pub fn find(name: &str) -> Option<&'static PlannerInfo> {
+    find_planner(PLANNERS, name)
+}
 
 /// The canonical name of an optimal planner in piano's or OMPL's spelling
 /// (`RRTstar` → `rrt-star`, `FMT` → `fmt-star`), `None` for other planners.
 pub fn canonical_name(name: &str) -> Option<&'static str> {
-    Some(
-        match name
-            .to_ascii_lowercase()
-            .replace(['-', '_', '*'], "")
-            .as_str()
-        {
-            "rrtstar" => "rrt-star",
-            "informedrrtstar" => "informed-rrt-star",
-            "prmstar" => "prm-star",
-            "bitstar" => "bit-star",
-            "fmt" | "fmtstar" => "fmt-star",
-            _ => return None,
-        },
-    )
+    find(name).map(|p| p.name)
 }
 
 /// Whether an optimal planner draws its samples through a valid-state sampler (PRM*,
 /// FMT*), so that a sampler passed to [`make_planner`] has an effect; the tree planners
 /// (RRT*, Informed RRT*, BIT*) draw their own.
 pub fn uses_valid_sampler(name: &str) -> bool {
-    matches!(canonical_name(name), Some("prm-star" | "fmt-star"))
+    find(name).is_some_and(|p| p.uses_valid_sampler)
 }
 
 /// The OMPL class name of a planner (`rrt-star` → `RRTstar`), as the OMPL harness and
 /// OMPL.app's cfg files spell it in lower case (`rrtstar`, `fmt`).
 pub fn ompl_name(name: &str) -> Option<&'static str> {
-    Some(match canonical_name(name)? {
-        "rrt-star" => "rrtstar",
-        "informed-rrt-star" => "informedrrtstar",
-        "prm-star" => "prmstar",
-        "bit-star" => "bitstar",
-        _ => "fmt",
-    })
+    find(name).map(|p| p.ompl)
 }
 
-struct Reader<'a> {
-    planner: &'static str,
-    known: &'a [&'a str],
-}
-
-impl Reader<'_> {
-    fn number(&self, key: &str, value: &str) -> Result<Real, OptimalError> {
-        value
-            .trim()
-            .parse::<Real>()
-            .ok()
-            .filter(|x| x.is_finite())
-            .ok_or_else(|| self.bad(key, value, "a number"))
-    }
-
-    fn positive(&self, key: &str, value: &str) -> Result<Real, OptimalError> {
-        self.number(key, value)
-            .ok()
-            .filter(|&x| x > 0.0)
-            .ok_or_else(|| self.bad(key, value, "a positive number"))
-    }
-
-    fn probability(&self, key: &str, value: &str) -> Result<Real, OptimalError> {
-        self.number(key, value)
-            .ok()
-            .filter(|x| (0.0..=1.0).contains(x))
-            .ok_or_else(|| self.bad(key, value, "a number in [0, 1]"))
-    }
-
-    fn count(&self, key: &str, value: &str) -> Result<usize, OptimalError> {
-        value
-            .trim()
-            .parse::<usize>()
-            .ok()
-            .filter(|&x| x > 0 && x <= u32::MAX as usize)
-            .ok_or_else(|| self.bad(key, value, "a whole number from 1 to 4294967295"))
-    }
-
-    fn flag(&self, key: &str, value: &str) -> Result<bool, OptimalError> {
-        match value.trim().to_ascii_lowercase().as_str() {
-            "1" | "true" | "yes" | "on" => Ok(true),
-            "0" | "false" | "no" | "off" => Ok(false),
-            _ => Err(self.bad(key, value, "0 or 1 (or true/false)")),
-        }
-    }
-
-    fn bad(&self, key: &str, value: &str, expected: &'static str) -> OptimalError {
-        OptimalError::BadParameter {
-            planner: self.planner.to_string(),
-            key: key.to_string(),
-            value: piano_cspace::text::quoted(value.trim()),
-            expected,
-        }
-    }
-
-    fn unknown(&self, key: &str) -> OptimalError {
-        OptimalError::UnknownParameter {
-            planner: self.planner.to_string(),
-            key: piano_cspace::text::quoted(key),
-            known: self.known.join(", "),
-        }
+/// Sets `field` to the value given, if one was.
+fn set<T>(field: &mut T, given: Option<T>) {
+    if let Some(v) = given {
+        *field = v;
     }
 }
 
-/// The objective settings common to every planner.
-#[derive(Default)]
-struct ObjectiveSetting {
-    clearance: bool,
-    threshold: Option<Real>,
-}
-
-impl ObjectiveSetting {
-    /// Reads `objective` / `cost_threshold`; whether the key was one of them.
-    fn read(&mut self, r: &Reader<'_>, key: &str, value: &str) -> Result<bool, OptimalError> {
-        match key {
-            "objective" => {
-                self.clearance = match value.trim() {
-                    "length" | "path_length" => false,
-                    "max_min_clearance" | "clearance" => true,
-                    _ => return Err(r.bad(key, value, "length or max_min_clearance")),
-                };
-                Ok(true)
-            }
-            "cost_threshold" | "objective.threshold" => {
-                self.threshold = Some(r.number(key, value)?);
-                Ok(true)
-            }
-            _ => Ok(false),
-        }
-    }
-
-    fn build<S: StateSpace>(&self) -> Arc<dyn Objective<S>> {
-        if self.clearance {
-            Arc::new(MaxMinClearance {
-                threshold: self.threshold,
-            })
-        } else {
-            Arc::new(PathLength {
-                threshold: self.threshold,
-            })
-        }
+/// The objective of `objective` / `cost_threshold`.
+fn objective_of<S: StateSpace>(v: &Params) -> Arc<dyn Objective<S>> {
+    let threshold = v.real("cost_threshold");
+    if matches!(v.word("objective"), Some("max_min_clearance" | "clearance")) {
+        Arc::new(MaxMinClearance { threshold })
+    } else {
+        Arc::new(PathLength { threshold })
     }
 }
-
-const RRT_STAR_KEYS: &[&str] = &[
-    "range",
-    "goal_bias",
-    "rewire_factor",
-    "use_k_nearest",
-    "delay_collision_checking",
-    "tree_pruning",
-    "prune_threshold",
-    "pruned_measure",
-    "informed_sampling",
-    "sample_rejection",
-    "new_state_rejection",
-    "use_admissible_heuristic",
-    "number_sampling_attempts",
-    "free_space_samples",
-    "objective",
-    "cost_threshold",
-];
-const INFORMED_KEYS: &[&str] = &[
-    "range",
-    "goal_bias",
-    "rewire_factor",
-    "use_k_nearest",
-    "delay_collision_checking",
-    "prune_threshold",
-    "number_sampling_attempts",
-    "free_space_samples",
-    "objective",
-    "cost_threshold",
-];
-const PRM_STAR_KEYS: &[&str] = &[
-    "use_k_nearest",
-    "rewire_factor",
-    "free_space_samples",
-    "objective",
-    "cost_threshold",
-];
-const BIT_STAR_KEYS: &[&str] = &[
-    "samples_per_batch",
-    "rewire_factor",
-    "use_k_nearest",
-    "use_graph_pruning",
-    "prune_threshold_as_fractional_cost_change",
-    "number_sampling_attempts",
-    "free_space_samples",
-    "objective",
-    "cost_threshold",
-];
-const FMT_STAR_KEYS: &[&str] = &[
-    "num_samples",
-    "nearest_k",
-    "radius_multiplier",
-    "heuristics",
-    "extended_fmt",
-    "cache_cc",
-    "anytime",
-    "free_space_samples",
-    "objective",
-    "cost_threshold",
-];
 
 /// The planner `name` (see [`PLANNERS`], OMPL spellings accepted) configured by
 /// `params`. `sampler` is the valid-state sampler for PRM* and FMT* (default: uniform
 /// valid states); the tree planners draw their own samples.
 ///
-/// Ranges: `range`, `rewire_factor`, `radius_multiplier` positive; `goal_bias`,
-/// `prune_threshold`, `prune_threshold_as_fractional_cost_change` in `[0, 1]`; counts
-/// (`samples_per_batch`, `num_samples`, …) whole numbers ≥ 1; flags 0/1.
+/// Every planner here takes, besides its own parameters, `objective` (`length`, the
+/// default, or `max_min_clearance`, which needs a checker that reports clearance) and
+/// `cost_threshold` (stop as soon as the best cost is at least this good). The ranges
+/// are in each [`PlannerInfo::params`].
 ///
 /// # Errors
-/// [`OptimalError::UnknownPlanner`], [`OptimalError::UnknownParameter`] or
-/// [`OptimalError::BadParameter`] (naming the planner, the parameter and its range),
-/// [`OptimalError::SamplerIgnored`] for a sampler given to a tree planner.
+/// [`OptimalError::Param`] with [`ParamError::UnknownPlanner`],
+/// [`ParamError::UnknownParameter`] or [`ParamError::BadValue`] (naming the planner, the
+/// parameter and its range), or [`ParamError::SamplerIgnored`] for a sampler given to a
+/// tree planner.
 pub fn make_planner<S: StateSpace + 'static>(
     name: &str,
     params: &[(String, String)],
     sampler: Option<Box<dyn Sampler<S>>>,
 ) -> Result<Box<dyn Planner<S>>, OptimalError> {
-    let Some(canonical) = canonical_name(name) else {
-        return Err(OptimalError::UnknownPlanner {
-            name: piano_cspace::text::quoted(name),
-            known: PLANNERS
-                .iter()
-                .map(|(n, _)| *n)
-                .collect::<Vec<_>>()
-                .join(", "),
-        });
-    };
-    if sampler.is_some() && !uses_valid_sampler(canonical) {
-        return Err(OptimalError::SamplerIgnored {
-            planner: canonical.to_string(),
-        });
+    let info = find(name).ok_or_else(|| unknown_planner("optimal", PLANNERS, name))?;
+    if sampler.is_some()
+        && let Some(e) = info.refuse_sampler(&sampler_planners(PLANNERS))
+    {
+        return Err(e.into());
     }
-    let mut objective = ObjectiveSetting::default();
+    let v = info.read(params)?;
+    let objective = objective_of::<S>(&v);
     let valid_sampler = || sampler.unwrap_or_else(|| Box::new(UniformValidSampler::default()));
-    match canonical {
+    Ok(match info.name {
         "rrt-star" | "informed-rrt-star" => {
-            let informed = canonical == "informed-rrt-star";
-            let r = Reader {
-                planner: canonical,
-                known: if informed {
-                    INFORMED_KEYS
-                } else {
-                    RRT_STAR_KEYS
-                },
-            };
+            let informed = info.name == "informed-rrt-star";
             let mut q = if informed {
                 RrtStarParams::informed()
             } else {
                 RrtStarParams::default()
             };
-            for (k, v) in params {
-                if objective.read(&r, k, v)? {
-                    continue;
-                }
-                if informed && !INFORMED_KEYS.contains(&k.as_str()) {
-                    return Err(r.unknown(k));
-                }
-                match k.as_str() {
-                    "range" => q.range = Some(r.positive(k, v)?),
-                    "goal_bias" => q.goal_bias = r.probability(k, v)?,
-                    "rewire_factor" => q.rewire_factor = r.positive(k, v)?,
-                    "use_k_nearest" => q.use_k_nearest = r.flag(k, v)?,
-                    "delay_collision_checking" => q.delay_collision_checking = r.flag(k, v)?,
-                    "tree_pruning" => q.tree_pruning = r.flag(k, v)?,
-                    "prune_threshold" => q.prune_threshold = r.probability(k, v)?,
-                    "pruned_measure" => q.pruned_measure = r.flag(k, v)?,
-                    "informed_sampling" => q.informed_sampling = r.flag(k, v)?,
-                    "sample_rejection" => q.sample_rejection = r.flag(k, v)?,
-                    "new_state_rejection" => q.new_state_rejection = r.flag(k, v)?,
-                    "use_admissible_heuristic" => q.use_admissible_heuristic = r.flag(k, v)?,
-                    "number_sampling_attempts" => q.number_sampling_attempts = r.count(k, v)?,
-                    "free_space_samples" => q.free_space_samples = r.count(k, v)?,
-                    _ => return Err(r.unknown(k)),
-                }
+            if let Some(r) = v.real("range") {
+                q.range = Some(r);
             }
-            let o = objective.build::<S>();
+            set(&mut q.goal_bias, v.real("goal_bias"));
+            set(&mut q.rewire_factor, v.real("rewire_factor"));
+            set(&mut q.use_k_nearest, v.flag("use_k_nearest"));
+            set(
+                &mut q.delay_collision_checking,
+                v.flag("delay_collision_checking"),
+            );
+            set(&mut q.tree_pruning, v.flag("tree_pruning"));
+            set(&mut q.prune_threshold, v.real("prune_threshold"));
+            set(&mut q.pruned_measure, v.flag("pruned_measure"));
+            set(&mut q.informed_sampling, v.flag("informed_sampling"));
+            set(&mut q.sample_rejection, v.flag("sample_rejection"));
+            set(&mut q.new_state_rejection, v.flag("new_state_rejection"));
+            set(
+                &mut q.use_admissible_heuristic,
+                v.flag("use_admissible_heuristic"),
+            );
+            set(
+                &mut q.number_sampling_attempts,
+                v.count("number_sampling_attempts"),
+            );
+            set(&mut q.free_space_samples, v.count("free_space_samples"));
             if informed {
-                Ok(Box::new(InformedRrtStar::with_parts(
+                Box::new(InformedRrtStar::with_parts(
                     q,
-                    o,
+                    objective,
                     default_nearest::<S>(),
-                )))
+                ))
             } else {
-                Ok(Box::new(RrtStar::with_parts(q, o, default_nearest::<S>())))
+                Box::new(RrtStar::with_parts(q, objective, default_nearest::<S>()))
             }
         }
         "prm-star" => {
-            let r = Reader {
-                planner: canonical,
-                known: PRM_STAR_KEYS,
-            };
             let mut q = PrmStarParams::default();
-            for (k, v) in params {
-                if objective.read(&r, k, v)? {
-                    continue;
-                }
-                match k.as_str() {
-                    "use_k_nearest" => q.use_k_nearest = r.flag(k, v)?,
-                    "rewire_factor" => q.rewire_factor = r.positive(k, v)?,
-                    "free_space_samples" => q.free_space_samples = r.count(k, v)?,
-                    _ => return Err(r.unknown(k)),
-                }
-            }
-            Ok(Box::new(PrmStar::with_parts(
+            set(&mut q.use_k_nearest, v.flag("use_k_nearest"));
+            set(&mut q.rewire_factor, v.real("rewire_factor"));
+            set(&mut q.free_space_samples, v.count("free_space_samples"));
+            Box::new(PrmStar::with_parts(
                 q,
-                objective.build::<S>(),
+                objective,
                 valid_sampler(),
                 default_nearest::<S>(),
-            )))
+            ))
         }
         "bit-star" => {
-            let r = Reader {
-                planner: canonical,
-                known: BIT_STAR_KEYS,
-            };
             let mut q = BitStarParams::default();
-            for (k, v) in params {
-                if objective.read(&r, k, v)? {
-                    continue;
-                }
-                match k.as_str() {
-                    "samples_per_batch" => q.samples_per_batch = r.count(k, v)?,
-                    "rewire_factor" => q.rewire_factor = r.positive(k, v)?,
-                    "use_k_nearest" => q.use_k_nearest = r.flag(k, v)?,
-                    "use_graph_pruning" => q.use_graph_pruning = r.flag(k, v)?,
-                    "prune_threshold_as_fractional_cost_change" => {
-                        q.prune_threshold_as_fractional_cost_change = r.probability(k, v)?;
-                    }
-                    "number_sampling_attempts" => q.number_sampling_attempts = r.count(k, v)?,
-                    "free_space_samples" => q.free_space_samples = r.count(k, v)?,
-                    _ => return Err(r.unknown(k)),
-                }
-            }
-            Ok(Box::new(BitStar::with_parts(
-                q,
-                objective.build::<S>(),
-                default_nearest::<S>,
-            )))
+            set(&mut q.samples_per_batch, v.count("samples_per_batch"));
+            set(&mut q.rewire_factor, v.real("rewire_factor"));
+            set(&mut q.use_k_nearest, v.flag("use_k_nearest"));
+            set(&mut q.use_graph_pruning, v.flag("use_graph_pruning"));
+            set(
+                &mut q.prune_threshold_as_fractional_cost_change,
+                v.real("prune_threshold_as_fractional_cost_change"),
+            );
+            set(
+                &mut q.number_sampling_attempts,
+                v.count("number_sampling_attempts"),
+            );
+            set(&mut q.free_space_samples, v.count("free_space_samples"));
+            Box::new(BitStar::with_parts(q, objective, default_nearest::<S>))
         }
         _ => {
-            let r = Reader {
-                planner: canonical,
-                known: FMT_STAR_KEYS,
-            };
             let mut q = FmtStarParams::default();
-            for (k, v) in params {
-                if objective.read(&r, k, v)? {
-                    continue;
-                }
-                match k.as_str() {
-                    "num_samples" => q.num_samples = r.count(k, v)?,
-                    "nearest_k" => q.nearest_k = r.flag(k, v)?,
-                    "radius_multiplier" => q.radius_multiplier = r.positive(k, v)?,
-                    "heuristics" => q.heuristics = r.flag(k, v)?,
-                    "extended_fmt" => q.extended = r.flag(k, v)?,
-                    "cache_cc" => {
-                        if !r.flag(k, v)? {
-                            return Err(r.bad(
-                                k,
-                                v,
-                                "1 (piano's FMT* always caches motion checks)",
-                            ));
-                        }
-                    }
-                    "anytime" => q.anytime = r.flag(k, v)?,
-                    "free_space_samples" => q.free_space_samples = r.count(k, v)?,
-                    _ => return Err(r.unknown(k)),
-                }
-            }
-            Ok(Box::new(FmtStar::with_parts(
+            set(&mut q.num_samples, v.count("num_samples"));
+            set(&mut q.nearest_k, v.flag("nearest_k"));
+            set(&mut q.radius_multiplier, v.real("radius_multiplier"));
+            set(&mut q.heuristics, v.flag("heuristics"));
+            set(&mut q.extended, v.flag("extended_fmt"));
+            set(&mut q.anytime, v.flag("anytime"));
+            set(&mut q.free_space_samples, v.count("free_space_samples"));
+            Box::new(FmtStar::with_parts(
                 q,
-                objective.build::<S>(),
+                objective,
                 valid_sampler(),
                 default_nearest::<S>(),
-            )))
+            ))
         }
+    })
+}
+
+/// Every geometric planner of piano: piano-sampling's, then this crate's.
+pub fn geometric_planners() -> impl Iterator<Item = &'static PlannerInfo> {
+    piano_sampling::registry::PLANNERS.iter().chain(PLANNERS)
+}
+
+/// The geometric planner (piano-sampling's or this crate's) named `name` in piano's or
+/// OMPL's spelling.
+pub fn find_geometric(name: &str) -> Option<&'static PlannerInfo> {
+    find(name).or_else(|| piano_sampling::registry::find(name))
+}
+
+/// How a geometric planner is configured by name: its parameters and its valid-state
+/// sampler (OMPL.app's `problem.sampler`).
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct PlannerSetup {
+    /// Parameters by OMPL name (`("range", "10")`).
+    pub params: Vec<(String, String)>,
+    /// The valid-state sampler by name (see `piano_sampling::sampler::SAMPLER_NAMES`).
+    /// As in OMPL.app it applies to the planners that draw valid states
+    /// ([`PlannerInfo::uses_valid_sampler`]: PRM, Lazy PRM, EST, BiEST, PRM*, FMT*) and
+    /// the others ignore it; `None`: each planner's default.
+    pub sampler: Option<String>,
+}
+
+/// Any geometric planner of piano (piano-sampling's or this crate's) by name, configured
+/// by `setup`.
+///
+/// ```
+/// use piano_cspace::RealVectorSpace;
+/// use piano_optimal::registry::{PlannerSetup, make_geometric_planner};
+/// let setup = PlannerSetup { params: vec![("range".into(), "0.5".into())], sampler: None };
+/// let p = make_geometric_planner::<RealVectorSpace<2>>("RRTConnect", &setup).unwrap();
+/// assert_eq!(p.name(), "rrt-connect");
+/// ```
+///
+/// # Errors
+/// [`ParamError::UnknownPlanner`] listing every geometric planner, the registries'
+/// parameter errors, or an unknown sampler name.
+pub fn make_geometric_planner<S: StateSpace + 'static>(
+    name: &str,
+    setup: &PlannerSetup,
+) -> Result<Box<dyn Planner<S>>, OptimalError> {
+    let Some(info) = find_geometric(name) else {
+        let all: Vec<PlannerInfo> = geometric_planners().copied().collect();
+        return Err(unknown_planner("geometric", &all, name).into());
+    };
+    let sampler = match &setup.sampler {
+        Some(n) if info.uses_valid_sampler => {
+            Some(piano_sampling::registry::sampler_by_name::<S>(n)?)
+        }
+        _ => None,
+    };
+    if find(name).is_some() {
+        make_planner::<S>(name, &setup.params, sampler)
+    } else {
+        Ok(piano_sampling::registry::make_planner::<S>(
+            name,
+            &setup.params,
+            sampler,
+        )?)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use piano_cspace::RealVectorSpace;
+
+    type R2 = RealVectorSpace<2>;
+
+    fn one(k: &str, v: &str) -> Vec<(String, String)> {
+        vec![(k.to_string(), v.to_string())]
+    }
+
+    #[test]
+    fn names_in_every_spelling() {
+        for (given, canonical) in [
+            ("RRTstar", "rrt-star"),
+            ("rrt*", "rrt-star"),
+            ("InformedRRTstar", "informed-rrt-star"),
+            ("PRMstar", "prm-star"),
+            ("BITstar", "bit-star"),
+            ("FMT", "fmt-star"),
+            ("fmt*", "fmt-star"),
+        ] {
+            assert_eq!(canonical_name(given), Some(canonical), "{given}");
+        }
+        assert_eq!(canonical_name("rrt"), None);
+        assert_eq!(ompl_name("fmt-star"), Some("fmt"));
+        assert_eq!(
+            find_geometric("RRTConnect").map(|p| p.name),
+            Some("rrt-connect")
+        );
+        assert_eq!(geometric_planners().count(), 11);
+    }
+
+    #[test]
+    fn values_outside_their_range_name_planner_parameter_value_and_range() {
+        for (planner, k, v, range) in [
+            ("rrt-star", "goal_bias", "2", "a number in [0, 1]"),
+            ("rrt-star", "use_k_nearest", "maybe", "0 or 1"),
+            (
+                "bit-star",
+                "samples_per_batch",
+                "0",
+                "a whole number from 1",
+            ),
+            ("fmt-star", "cache_cc", "0", "one of 1"),
+            ("prm-star", "objective", "speed", "one of length"),
+            ("informed-rrt-star", "cost_threshold", "inf", "a number"),
+        ] {
+            let e = make_planner::<R2>(planner, &one(k, v), None)
+                .err()
+                .unwrap_or_else(|| panic!("{planner} {k}={v} accepted"))
+                .to_string();
+            assert!(
+                e.contains(planner) && e.contains(k) && e.contains(v) && e.contains(range),
+                "{e}"
+            );
+        }
+        // Informed RRT* has no tree_pruning switch (it always prunes).
+        let e = make_planner::<R2>("informed-rrt-star", &one("tree_pruning", "1"), None);
+        assert!(matches!(
+            e.err(),
+            Some(OptimalError::Param(ParamError::UnknownParameter { .. }))
+        ));
+        assert!(make_planner::<R2>("rrt-star", &one("objective.threshold", "3"), None).is_ok());
+    }
+
+    #[test]
+    fn samplers_apply_to_the_planners_that_draw_valid_states() {
+        let gaussian = || piano_sampling::registry::sampler_by_name::<R2>("gaussian").ok();
+        assert!(make_planner::<R2>("fmt-star", &[], gaussian()).is_ok());
+        let e = make_planner::<R2>("bit-star", &[], gaussian())
+            .err()
+            .unwrap();
+        assert_eq!(
+            e,
+            OptimalError::Param(ParamError::SamplerIgnored {
+                planner: "bit-star",
+                applies_to: vec!["prm-star", "fmt-star"],
+            })
+        );
+        let gaussian = PlannerSetup {
+            params: Vec::new(),
+            sampler: Some("gaussian".into()),
+        };
+        assert!(make_geometric_planner::<R2>("rrt", &gaussian).is_ok());
+        let nope = PlannerSetup {
+            params: Vec::new(),
+            sampler: Some("nope".into()),
+        };
+        assert!(make_geometric_planner::<R2>("prm", &nope).is_err());
+        let e = make_geometric_planner::<R2>("rrt-sharp", &PlannerSetup::default())
+            .err()
+            .unwrap()
+            .to_string();
+        assert!(e.contains("rrt-connect") && e.contains("fmt-star"), "{e}");
     }
 }

@@ -37,6 +37,7 @@
 mod est;
 pub mod gnat;
 pub mod nn;
+pub mod param;
 pub mod pdf;
 pub mod planner;
 pub mod prm;
@@ -61,36 +62,10 @@ pub use termination::{Clock, ManualClock, StopReason, Stopwatch, Termination};
 /// ([`registry`]) or loading a roadmap ([`Prm::load_roadmap`]).
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum SamplingError {
-    /// No planner of this name.
-    #[error("unknown planner {name}; known planners: {known}")]
-    UnknownPlanner {
-        /// The name asked for (quoted, capped).
-        name: String,
-        /// The names known, comma-separated.
-        known: String,
-    },
-    /// A planner has no parameter of this name.
-    #[error("planner {planner} has no parameter {key}; its parameters are: {known}")]
-    UnknownParameter {
-        /// The planner.
-        planner: String,
-        /// The parameter asked for (quoted, capped).
-        key: String,
-        /// Its parameters, comma-separated.
-        known: String,
-    },
-    /// A parameter value outside its range.
-    #[error("planner {planner}: parameter {key} must be {expected}, got {value}")]
-    BadParameter {
-        /// The planner.
-        planner: String,
-        /// The parameter.
-        key: String,
-        /// The value given (quoted, capped).
-        value: String,
-        /// The allowed range, in words.
-        expected: String,
-    },
+    /// Configuring a planner by name: unknown planner or parameter, a value outside its
+    /// range, a sampler the planner would ignore.
+    #[error(transparent)]
+    Param(#[from] param::ParamError),
     /// No valid-state sampler of this name.
     #[error("unknown sampler {name}; known samplers: {known}")]
     UnknownSampler {
@@ -98,14 +73,6 @@ pub enum SamplingError {
         name: String,
         /// The samplers known.
         known: String,
-    },
-    /// A sampler was given to a planner that draws its own samples.
-    #[error(
-        "planner {planner} draws its own uniform samples and would ignore a valid-state sampler; samplers apply to prm, lazy-prm, est, biest, prm-star and fmt-star"
-    )]
-    SamplerIgnored {
-        /// The planner.
-        planner: String,
     },
     /// The roadmap file is for another space.
     #[error("the roadmap is for space {found}, this planner plans in {expected}")]

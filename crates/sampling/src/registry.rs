@@ -15,189 +15,131 @@
 //! ```
 
 use crate::nn::default_nearest;
+use crate::param::{COUNT, PROBABILITY, find_planner, sampler_planners, unknown_planner};
+pub use crate::param::{ParamDef, ParamError, ParamRange, ParamValue, PlannerInfo};
 use crate::sampler::{SAMPLER_NAMES, Sampler, UniformSampler, UniformValidSampler};
 use crate::{
     BiEst, Est, EstParams, EstWeight, LazyPrm, Planner, Prm, PrmParams, Rrt, RrtConnect,
     RrtConnectParams, RrtParams, SamplingError,
 };
+use piano_cspace::StateSpace;
 use piano_cspace::text::quoted;
-use piano_cspace::{Real, StateSpace};
 
-/// The planners of this crate: name and a line each.
-pub const PLANNERS: &[(&str, &str)] = &[
-    (
-        "rrt-connect",
-        "RRT-Connect (Kuffner & LaValle 2000): two trees, EXTEND/CONNECT",
+const RANGE: ParamDef = ParamDef::new(
+    "range",
+    ParamRange::Positive,
+    "the longest motion added in one step (default 0.2 × the space's maximum extent)",
+);
+const GOAL_BIAS: ParamDef = ParamDef::new(
+    "goal_bias",
+    PROBABILITY,
+    "the probability of steering towards the goal (default 0.05)",
+);
+const INTERMEDIATE: ParamDef = ParamDef::new(
+    "intermediate_states",
+    ParamRange::Ignored,
+    "OMPL.app's flag; piano keeps no intermediate states",
+);
+const EST_PARAMS: &[ParamDef] = &[
+    RANGE,
+    GOAL_BIAS,
+    ParamDef::new(
+        "weight",
+        ParamRange::Choice(&["neighbours", "neighbors", "degree"]),
+        "the vertex weighting (default neighbours)",
     ),
-    ("rrt", "RRT (LaValle 1998) with goal bias"),
-    (
-        "est",
-        "EST (Hsu, Latombe & Motwani 1997): weighted expansion of a tree",
+];
+const PRM_PARAMS: &[ParamDef] = &[
+    ParamDef::new(
+        "max_nearest_neighbors",
+        COUNT,
+        "connect each milestone to this many nearest ones (default 10)",
     ),
-    ("biest", "bidirectional EST"),
-    (
-        "prm",
-        "PRM (Kavraki et al. 1996): multi-query roadmap, k-nearest connection",
+    ParamDef::new(
+        "connection_radius",
+        ParamRange::Positive,
+        "connect to every milestone within this distance instead",
     ),
-    (
-        "lazy-prm",
-        "Lazy PRM (Bohlin & Kavraki 2000): collision checks only on candidate paths",
+    ParamDef::new(
+        "range",
+        ParamRange::Positive,
+        "step of the expansion's bounce walks (default 0.2 × maximum extent)",
     ),
 ];
 
-/// What values a parameter takes.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum ParamRange {
-    /// A finite number `> 0` (lengths, radii).
-    Positive,
-    /// A probability: a number in `[0, 1]`.
-    Probability,
-    /// A whole number `≥ 1`, at most `u32::MAX`.
-    Count,
-    /// One of these words.
-    Choice(&'static [&'static str]),
-    /// Accepted for OMPL.app compatibility and ignored (its effect is built in).
-    Ignored,
-}
+/// The planners of this crate, with their names, OMPL spellings and parameters.
+pub const PLANNERS: &[PlannerInfo] = &[
+    PlannerInfo {
+        name: "rrt-connect",
+        ompl: "rrtconnect",
+        aliases: &[],
+        doc: "RRT-Connect (Kuffner & LaValle 2000): two trees, EXTEND/CONNECT",
+        params: &[RANGE, INTERMEDIATE],
+        uses_valid_sampler: false,
+    },
+    PlannerInfo {
+        name: "rrt",
+        ompl: "rrt",
+        aliases: &[],
+        doc: "RRT (LaValle 1998) with goal bias",
+        params: &[RANGE, GOAL_BIAS, INTERMEDIATE],
+        uses_valid_sampler: false,
+    },
+    PlannerInfo {
+        name: "est",
+        ompl: "est",
+        aliases: &[],
+        doc: "EST (Hsu, Latombe & Motwani 1997): weighted expansion of a tree",
+        params: EST_PARAMS,
+        uses_valid_sampler: true,
+    },
+    PlannerInfo {
+        name: "biest",
+        ompl: "biest",
+        aliases: &[],
+        doc: "bidirectional EST",
+        params: EST_PARAMS,
+        uses_valid_sampler: true,
+    },
+    PlannerInfo {
+        name: "prm",
+        ompl: "prm",
+        aliases: &[],
+        doc: "PRM (Kavraki et al. 1996): multi-query roadmap, k-nearest connection",
+        params: PRM_PARAMS,
+        uses_valid_sampler: true,
+    },
+    PlannerInfo {
+        name: "lazy-prm",
+        ompl: "lazyprm",
+        aliases: &[],
+        doc: "Lazy PRM (Bohlin & Kavraki 2000): collision checks only on candidate paths",
+        params: PRM_PARAMS,
+        uses_valid_sampler: true,
+    },
+];
 
-impl ParamRange {
-    /// The range in words, as error messages state it.
-    pub fn describe(&self) -> String {
-        match self {
-            ParamRange::Positive => "a positive number".into(),
-            ParamRange::Probability => "a number in [0, 1]".into(),
-            ParamRange::Count => format!("a whole number from 1 to {}", u32::MAX),
-            ParamRange::Choice(words) => format!("one of {}", words.join(", ")),
-            ParamRange::Ignored => "anything (ignored)".into(),
-        }
-    }
+/// The planner of this crate named `name` in piano's or OMPL.app's spelling
+/// (`RRTConnect`, `rrt_connect`).
+pub fn find(name: &str) -> Option<&'static PlannerInfo> {
+    find_planner(PLANNERS, name)
 }
-
-/// One parameter of a planner: OMPL's name, its range, what it does.
-#[derive(Clone, Copy, Debug)]
-pub struct ParamDef {
-    /// The name (OMPL's).
-    pub name: &'static str,
-    /// The allowed values.
-    pub range: ParamRange,
-    /// What it does and its default.
-    pub doc: &'static str,
-}
-
-const RANGE: ParamDef = ParamDef {
-    name: "range",
-    range: ParamRange::Positive,
-    doc: "the longest motion added in one step (default 0.2 × the space's maximum extent)",
-};
-const GOAL_BIAS: ParamDef = ParamDef {
-    name: "goal_bias",
-    range: ParamRange::Probability,
-    doc: "the probability of steering towards the goal (default 0.05)",
-};
-const INTERMEDIATE: ParamDef = ParamDef {
-    name: "intermediate_states",
-    range: ParamRange::Ignored,
-    doc: "OMPL.app's flag; piano keeps no intermediate states",
-};
 
 /// The parameters of a planner of [`PLANNERS`] (`None` for another name).
 pub fn params(planner: &str) -> Option<&'static [ParamDef]> {
-    Some(match canonical_name(planner)? {
-        "rrt-connect" => &[RANGE, INTERMEDIATE],
-        "rrt" => &[RANGE, GOAL_BIAS, INTERMEDIATE],
-        "est" | "biest" => &[
-            RANGE,
-            GOAL_BIAS,
-            ParamDef {
-                name: "weight",
-                range: ParamRange::Choice(&["neighbours", "neighbors", "degree"]),
-                doc: "the vertex weighting (default neighbours)",
-            },
-        ],
-        _ => &[
-            ParamDef {
-                name: "max_nearest_neighbors",
-                range: ParamRange::Count,
-                doc: "connect each milestone to this many nearest ones (default 10)",
-            },
-            ParamDef {
-                name: "connection_radius",
-                range: ParamRange::Positive,
-                doc: "connect to every milestone within this distance instead",
-            },
-            ParamDef {
-                name: "range",
-                range: ParamRange::Positive,
-                doc: "step of the expansion's bounce walks (default 0.2 × maximum extent)",
-            },
-        ],
-    })
+    find(planner).map(|p| p.params)
 }
 
 /// The canonical name of a planner of this crate in piano's or OMPL.app's spelling
 /// (`RRTConnect` → `rrt-connect`), `None` for other planners.
 pub fn canonical_name(name: &str) -> Option<&'static str> {
-    Some(match name.to_ascii_lowercase().replace('_', "-").as_str() {
-        "rrtconnect" | "rrt-connect" => "rrt-connect",
-        "rrt" => "rrt",
-        "est" => "est",
-        "biest" => "biest",
-        "prm" => "prm",
-        "lazyprm" | "lazy-prm" => "lazy-prm",
-        _ => return None,
-    })
+    find(name).map(|p| p.name)
 }
 
 /// Whether a planner of this crate draws states through a valid-state sampler (PRM, Lazy
 /// PRM, EST, BiEST), so that a sampler passed to [`make_planner`] has an effect.
 pub fn uses_valid_sampler(name: &str) -> bool {
-    matches!(
-        canonical_name(name),
-        Some("est" | "biest" | "prm" | "lazy-prm")
-    )
-}
-
-/// A parameter's value checked against its range.
-enum Value {
-    Real(Real),
-    Count(u32),
-    Word(String),
-    None,
-}
-
-fn read(planner: &'static str, def: &ParamDef, value: &str) -> Result<Value, SamplingError> {
-    let bad = || SamplingError::BadParameter {
-        planner: planner.to_string(),
-        key: def.name.to_string(),
-        value: quoted(value.trim()),
-        expected: def.range.describe(),
-    };
-    let v = value.trim();
-    match def.range {
-        ParamRange::Positive => v
-            .parse::<Real>()
-            .ok()
-            .filter(|x| x.is_finite() && *x > 0.0)
-            .map(Value::Real)
-            .ok_or_else(bad),
-        ParamRange::Probability => v
-            .parse::<Real>()
-            .ok()
-            .filter(|x| (0.0..=1.0).contains(x))
-            .map(Value::Real)
-            .ok_or_else(bad),
-        ParamRange::Count => v
-            .parse::<u32>()
-            .ok()
-            .filter(|&n| n >= 1)
-            .map(Value::Count)
-            .ok_or_else(bad),
-        ParamRange::Choice(words) => words
-            .contains(&v)
-            .then(|| Value::Word(v.to_string()))
-            .ok_or_else(bad),
-        ParamRange::Ignored => Ok(Value::None),
-    }
+    find(name).is_some_and(|p| p.uses_valid_sampler)
 }
 
 /// The planner `name` (see [`PLANNERS`]; OMPL.app spellings accepted) with OMPL's
@@ -206,116 +148,76 @@ fn read(planner: &'static str, def: &ParamDef, value: &str) -> Result<Value, Sam
 /// uniform states for the others).
 ///
 /// # Errors
-/// [`SamplingError::UnknownPlanner`], [`SamplingError::UnknownParameter`],
-/// [`SamplingError::BadParameter`] (naming the parameter and its range), or
-/// [`SamplingError::SamplerIgnored`] when a sampler is given to a planner that draws its
-/// own samples (RRT-Connect, RRT).
+/// [`SamplingError::Param`] with [`ParamError::UnknownPlanner`],
+/// [`ParamError::UnknownParameter`], [`ParamError::BadValue`] (naming the parameter and
+/// its range), or [`ParamError::SamplerIgnored`] when a sampler is given to a planner
+/// that draws its own samples (RRT-Connect, RRT).
 pub fn make_planner<S: StateSpace + 'static>(
     name: &str,
     params: &[(String, String)],
     sampler: Option<Box<dyn Sampler<S>>>,
 ) -> Result<Box<dyn Planner<S>>, SamplingError> {
-    let Some(canonical) = canonical_name(name) else {
-        return Err(SamplingError::UnknownPlanner {
-            name: quoted(name),
-            known: PLANNERS
-                .iter()
-                .map(|(n, _)| *n)
-                .collect::<Vec<_>>()
-                .join(", "),
-        });
-    };
-    let defs = self::params(canonical).expect("a planner of this crate");
-    if sampler.is_some() && !uses_valid_sampler(canonical) {
-        return Err(SamplingError::SamplerIgnored {
-            planner: canonical.to_string(),
-        });
+    let info = find(name).ok_or_else(|| unknown_planner("sampling-based", PLANNERS, name))?;
+    if sampler.is_some()
+        && let Some(e) = info.refuse_sampler(&sampler_planners(PLANNERS))
+    {
+        return Err(e.into());
     }
     // Every pair checked against its definition first, then applied.
-    let mut values = Vec::with_capacity(params.len());
-    for (k, v) in params {
-        let Some(def) = defs.iter().find(|d| d.name == k.trim()) else {
-            return Err(SamplingError::UnknownParameter {
-                planner: canonical.to_string(),
-                key: quoted(k),
-                known: defs.iter().map(|d| d.name).collect::<Vec<_>>().join(", "),
-            });
-        };
-        values.push((def.name, read(canonical, def, v)?));
-    }
-    let real = |v: &Value| match v {
-        Value::Real(x) => *x,
-        _ => unreachable!("checked by read"),
-    };
-    match canonical {
-        "rrt-connect" => {
-            let mut q = RrtConnectParams::default();
-            for (k, v) in &values {
-                if *k == "range" {
-                    q.range = Some(real(v));
-                }
-            }
-            Ok(Box::new(RrtConnect::<S>::new(q)))
-        }
+    let values = info.read(params)?;
+    let range = values.real("range");
+    Ok(match info.name {
+        "rrt-connect" => Box::new(RrtConnect::<S>::new(RrtConnectParams { range })),
         "rrt" => {
-            let mut q = RrtParams::default();
-            for (k, v) in &values {
-                match *k {
-                    "range" => q.range = Some(real(v)),
-                    "goal_bias" => q.goal_bias = real(v),
-                    _ => {}
-                }
+            let mut q = RrtParams {
+                range,
+                ..RrtParams::default()
+            };
+            if let Some(b) = values.real("goal_bias") {
+                q.goal_bias = b;
             }
-            Ok(Box::new(Rrt::<S>::new(q)))
+            Box::new(Rrt::<S>::new(q))
         }
         "est" | "biest" => {
-            let mut q = EstParams::default();
-            for (k, v) in &values {
-                match (*k, v) {
-                    ("range", v) => q.range = Some(real(v)),
-                    ("goal_bias", v) => q.goal_bias = real(v),
-                    ("weight", Value::Word(w)) => {
-                        q.weight = if w == "degree" {
-                            EstWeight::Degree
-                        } else {
-                            EstWeight::Neighbours
-                        };
-                    }
-                    _ => {}
-                }
+            let mut q = EstParams {
+                range,
+                ..EstParams::default()
+            };
+            if let Some(b) = values.real("goal_bias") {
+                q.goal_bias = b;
+            }
+            if let Some(w) = values.word("weight") {
+                q.weight = if w == "degree" {
+                    EstWeight::Degree
+                } else {
+                    EstWeight::Neighbours
+                };
             }
             let s = sampler.unwrap_or_else(|| Box::new(UniformSampler));
-            if canonical == "est" {
-                Ok(Box::new(Est::<S>::with_parts(q, s, default_nearest::<S>())))
+            if info.name == "est" {
+                Box::new(Est::<S>::with_parts(q, s, default_nearest::<S>()))
             } else {
-                Ok(Box::new(BiEst::<S>::with_parts(q, s, default_nearest::<S>)))
+                Box::new(BiEst::<S>::with_parts(q, s, default_nearest::<S>))
             }
         }
         _ => {
-            let mut q = PrmParams::default();
-            for (k, v) in &values {
-                match (*k, v) {
-                    ("max_nearest_neighbors", Value::Count(n)) => {
-                        q.max_nearest_neighbors = *n as usize;
-                    }
-                    ("connection_radius", v) => q.connection_radius = Some(real(v)),
-                    ("range", v) => q.range = Some(real(v)),
-                    _ => {}
-                }
+            let mut q = PrmParams {
+                range,
+                connection_radius: values.real("connection_radius"),
+                ..PrmParams::default()
+            };
+            if let Some(n) = values.count("max_nearest_neighbors") {
+                q.max_nearest_neighbors = n;
             }
-            if canonical == "prm" {
+            if info.name == "prm" {
                 let s = sampler.unwrap_or_else(|| Box::new(UniformValidSampler::default()));
-                Ok(Box::new(Prm::<S>::with_parts(q, s, default_nearest::<S>())))
+                Box::new(Prm::<S>::with_parts(q, s, default_nearest::<S>()))
             } else {
                 let s = sampler.unwrap_or_else(|| Box::new(UniformSampler));
-                Ok(Box::new(LazyPrm::<S>::with_parts(
-                    q,
-                    s,
-                    default_nearest::<S>(),
-                )))
+                Box::new(LazyPrm::<S>::with_parts(q, s, default_nearest::<S>()))
             }
         }
-    }
+    })
 }
 
 /// The valid-state sampler of this name (see [`SAMPLER_NAMES`]).
@@ -375,9 +277,10 @@ mod tests {
         let e = make_planner::<R2>("rrt-connect", &[], s()).err().unwrap();
         assert_eq!(
             e,
-            SamplingError::SamplerIgnored {
-                planner: "rrt-connect".into()
-            }
+            SamplingError::Param(ParamError::SamplerIgnored {
+                planner: "rrt-connect",
+                applies_to: vec!["est", "biest", "prm", "lazy-prm"],
+            })
         );
         assert!(make_planner::<R2>("prm", &[], s()).is_ok());
         assert!(sampler_by_name::<R2>("nope").is_err());

@@ -32,7 +32,11 @@ pub fn is_kino_planner(name: &str) -> bool {
 }
 
 fn kino_list() -> String {
-    PLANNERS.iter().map(|p| p.0).collect::<Vec<_>>().join(", ")
+    PLANNERS
+        .iter()
+        .map(|p| p.name)
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
 /// `Some(outcome)` when the problem or the planner is kinodynamic (and it was planned);
@@ -279,7 +283,8 @@ fn run<Sys: ControlSystem>(
     source: &str,
     args: &Args,
 ) -> Result<Outcome, CliError> {
-    let mut planner = make_planner::<Sys>(&args.planner, &args.params).map_err(CliError::Input)?;
+    let mut planner = make_planner::<Sys>(&args.planner, &args.params)
+        .map_err(|e| CliError::Input(e.to_string()))?;
     let mut termination = termination_of(args.time, args.iterations)?;
     endpoints_valid(problem, source)?;
     let mut rng = seeded_rng(args.seed);
