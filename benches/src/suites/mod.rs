@@ -5,6 +5,7 @@ use crate::BenchArgs;
 pub mod convergence;
 pub mod geometric;
 pub mod kinodynamic;
+pub mod mbm;
 pub mod movingai;
 pub mod omplapp;
 pub mod parallel;
@@ -48,6 +49,10 @@ pub const SUITES: &[(&str, &str)] = &[
         "deterministic parallelism: 1 vs 2 threads (value iteration, PRM), answers compared, Amdahl prediction",
     ),
     (
+        "mbm",
+        "MotionBenchMaker Panda problems (--data DIR): piano-arm's ArmRrtConnect, side by side with VAMP (--peer run.py)",
+    ),
+    (
         "pomdp",
         "POMDP solvers on the standard models: bounds over time, simulated reward, optionally vs SARSOP (--peer DIR)",
     ),
@@ -64,6 +69,7 @@ pub fn run(args: &BenchArgs) -> Result<(), String> {
         "visgraph" => visgraph::run(args),
         "pddl" => pddl::run(args),
         "pomdp" => pomdp::run(args),
+        "mbm" => mbm::run(args),
         "parallel" => parallel::run(args),
         other => Err(format!(
             "unknown suite {other:?}; known suites: {}",
