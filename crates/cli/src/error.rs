@@ -44,6 +44,15 @@ pub fn read_text(path: &std::path::Path) -> Result<String, CliError> {
 /// onto whatever it points to, and a reader never sees a half-written file.
 pub fn write_text(path: &std::path::Path, text: &str) -> Result<(), CliError> {
     use std::io::Write as _;
+    write_with(path, |file| file.write_all(text.as_bytes()))
+}
+
+/// [`write_text`] for content written in pieces: `write` streams it into the temporary
+/// file (so a large policy never sits in memory whole), which then replaces `path`.
+pub fn write_with(
+    path: &std::path::Path,
+    write: impl FnOnce(&mut std::fs::File) -> std::io::Result<()>,
+) -> Result<(), CliError> {
     let name = path
         .file_name()
         .ok_or_else(|| CliError::Input(format!("{}: not a file name", path.display())))?;
@@ -60,7 +69,7 @@ pub fn write_text(path: &std::path::Path, text: &str) -> Result<(), CliError> {
         .create_new(true)
         .open(&tmp)
         .map_err(|e| CliError::io(path, e))?;
-    if let Err(e) = file.write_all(text.as_bytes()) {
+    if let Err(e) = write(&mut file) {
         let _ = std::fs::remove_file(&tmp);
         return Err(CliError::io(path, e));
     }

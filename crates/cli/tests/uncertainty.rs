@@ -149,6 +149,43 @@ fn saved_policies_load_and_simulate_the_same() {
         err.contains("11 entries but the model has 2 states"),
         "{err}"
     );
+    // A `.gz` name writes gzip; the policy read back from it acts the same and claims
+    // the same bound, and `check` reads it too.
+    let gz = scratch("cheese.policy.gz");
+    let g = gz.display().to_string();
+    let c = json(&[
+        "pomdp",
+        &model,
+        "--policy",
+        &f,
+        "--save-policy",
+        &g,
+        "--json",
+    ]);
+    let bytes = std::fs::read(&gz).unwrap();
+    assert!(bytes.starts_with(&[0x1f, 0x8b]));
+    assert_eq!(c["policy_bytes"].as_u64().unwrap(), bytes.len() as u64);
+    assert!(bytes.len() < std::fs::metadata(&file).unwrap().len() as usize);
+    let d = json(&[
+        "pomdp",
+        &model,
+        "--policy",
+        &g,
+        "--simulate",
+        "50",
+        "--json",
+    ]);
+    assert_eq!(a["simulated"], d["simulated"]);
+    assert_eq!(a["lower_bound"], d["lower_bound"]);
+    assert_eq!(a["vectors"], d["vectors"]);
+    let (code, out, _) = piano(&["check", &g]);
+    assert_eq!(code, 0, "{out}");
+    // A truncated gzip file is exit 2 naming the file.
+    let cut = scratch("cheese-cut.policy.gz");
+    std::fs::write(&cut, &bytes[..bytes.len() / 2]).unwrap();
+    let (code, _, err) = piano(&["pomdp", &model, "--policy", &cut.display().to_string()]);
+    assert_eq!(code, 2);
+    assert!(err.contains("cheese-cut.policy.gz"), "{err}");
 }
 
 #[test]
@@ -183,7 +220,7 @@ fn bad_models_exit_2_with_file_line_and_column() {
         "nope",
     ]);
     assert_eq!(code, 2);
-    assert!(err.contains("unknown solver `nope`"), "{err}");
+    assert!(err.contains("unknown POMDP solver `nope`"), "{err}");
 }
 
 #[test]

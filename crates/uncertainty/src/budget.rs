@@ -35,6 +35,13 @@ impl Budget {
     }
 }
 
+/// CPU seconds of the calling thread, read through piano-termination's clock: pass it as
+/// [`Budget::clock`] to measure a limit as SARSOP's `--timeout` does (the solvers poll
+/// their clock from the thread that calls them).
+pub fn thread_cpu_s() -> f64 {
+    piano_termination::Clock::ThreadCpu.now().as_secs_f64()
+}
+
 /// Measures a solver's elapsed time against its [`Budget`].
 #[derive(Clone, Debug)]
 pub struct Clock {

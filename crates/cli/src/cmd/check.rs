@@ -64,8 +64,7 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
 }
 
 /// The file names `piano check` knows, for messages.
-const KNOWN: &str =
-    "*.scene.json, *.cfg, *.pddl, *.map, *.map.scen, *.pomdp, *.pomdp.gz, *.mdp.json, *.policy";
+const KNOWN: &str = "*.scene.json, *.cfg, *.pddl, *.map, *.map.scen, *.pomdp, *.pomdp.gz, *.mdp.json, *.policy, *.policy.gz";
 
 fn collect(dir: &std::path::Path, out: &mut Vec<PathBuf>) -> Result<(), CliError> {
     let rd = std::fs::read_dir(dir).map_err(|e| CliError::io(dir, e))?;
@@ -97,7 +96,7 @@ fn kind_of(path: &std::path::Path) -> Option<&'static str> {
         Some("pomdp")
     } else if name.ends_with(".mdp.json") {
         Some("mdp")
-    } else if name.ends_with(".policy") {
+    } else if name.ends_with(".policy") || name.ends_with(".policy.gz") {
         Some("policy")
     } else {
         None

@@ -2,7 +2,7 @@
 //!
 //! ```text
 //! piano pomdp MODEL [--solver qmdp|fib|blind|pbvi|perseus|sarsop|pomcp] [--time SECONDS]
-//!             [--iterations N] [--simulate RUNS] [--steps N] [--seed N] [--json]
+//!             [--cpu-time] [--iterations N] [--simulate RUNS] [--steps N] [--seed N] [--json]
 //!             [--save-policy FILE] [--policy FILE] [--svg FILE] [--repair-rows]
 //!             [--target-gap G] [--simulations N] [--exploration C] [--rollout mdp|blind|uniform]
 //! ```
@@ -11,20 +11,22 @@
 //! belief (`null` where the solver has none), `time_s` (solver time; for the online
 //! `pomcp`, the time of planning and simulating all episodes), `simulated`
 //! (`mean`, `ci95`, `runs`, `steps`; `null` without `--simulate`), plus `model`,
-//! `iterations`, `converged`, `vectors`, `policy_bytes` (the size of the file
-//! `--save-policy` wrote, else `null`) and `bound_history`: `[time_s, lower, upper]`
+//! `iterations`, `converged`, `vectors`, `pruned` (vectors dropped because another one
+//! dominates them everywhere, before saving and simulating), `policy_bytes` (the size of
+//! the file `--save-policy` wrote, after gzip for a `.gz` name, else `null`) and `bound_history`: `[time_s, lower, upper]`
 //! triples of the solver's progress (`null` for a bound it lacks), at least the first and
 //! the last, so the time to reach a bound is read from one run. `--policy FILE` skips solving and simulates a
 //! saved policy (SARSOP's `.policy` XML); its bound is the value its vectors claim at b₀.
 
-use crate::error::{read_text, write_text};
+use crate::error::{write_text, write_with};
 use crate::{CliError, Outcome};
 use piano_uncertainty::Budget;
+use piano_uncertainty::pomdp::registry::{
+    SolverKind, SolverSettings, find_solver, rollout_by_name, solve_by_name,
+};
 use piano_uncertainty::pomdp::{
-    AlphaController, AlphaPolicy, BoundParams, ModelOptions, MonteCarloEstimate, PbviParams,
-    PerseusParams, Pomcp, PomcpParams, Pomdp, PomdpSolution, Rollout, SarsopParams,
-    SimulationParams, TracePoint, blind, draw, fib, pbvi, perseus, qmdp, read_pomdp_file, sarsop,
-    simulate,
+    AlphaController, AlphaPolicy, ModelOptions, MonteCarloEstimate, PolicyEncoding, Pomcp,
+    PomcpParams, Pomdp, SimulationParams, TracePoint, draw, read_pomdp_file, simulate,
 };
 use std::path::PathBuf;
 use std::time::Instant;
@@ -42,6 +44,11 @@ pub struct Args {
     /// 64-point step of its upper-bound pruning and the final pruning of its vectors.
     #[arg(long, value_parser = positive_seconds)]
     pub time: Option<f64>,
+    /// Measure --time (and `time_s`, `bound_history`) in CPU seconds of the solving
+    /// thread instead of wall-clock seconds, as SARSOP's --timeout does; on a loaded
+    /// machine this keeps a side-by-side run fair. Offline solvers only.
+    #[arg(long)]
+    pub cpu_time: bool,
     /// Iteration cap, at least 1: trials (sarsop), expansions (pbvi), stages (perseus), sweeps (qmdp, fib, blind).
     #[arg(long, value_parser = at_least_one)]
     pub iterations: Option<usize>,
@@ -57,10 +64,12 @@ pub struct Args {
     /// Print one JSON object on stdout.
     #[arg(long)]
     pub json: bool,
-    /// Write the policy in SARSOP's .policy XML format.
+    /// Write the policy in SARSOP's .policy XML format, gzip-compressed when FILE ends in
+    /// .gz (vectors that another one dominates everywhere are pruned first).
     #[arg(long)]
     pub save_policy: Option<PathBuf>,
-    /// Do not solve: load this .policy file and simulate it.
+    /// Do not solve: load this .policy file (plain or gzip-compressed XML, at most
+    /// 1 GiB of XML once unpacked) and simulate it.
     #[arg(long)]
     pub policy: Option<PathBuf>,
     /// Write an SVG: bounds over time, and for two-state models the α-vectors.
@@ -134,64 +143,19 @@ fn budget(args: &Args) -> Budget {
     Budget {
         time_limit_s: Some(args.time.unwrap_or(DEFAULT_TIME)),
         max_iterations: args.iterations,
-        clock: None,
+        clock: args
+            .cpu_time
+            .then_some(piano_uncertainty::thread_cpu_s as fn() -> f64),
     }
 }
 
-fn solve(args: &Args, pomdp: &Pomdp) -> Result<PomdpSolution, CliError> {
-    let bound = BoundParams {
-        max_iterations: args.iterations.unwrap_or(100_000),
-        ..BoundParams::default()
-    };
-    let mut rng = piano_cspace::seeded_rng(args.seed);
-    let solution = match args.solver.as_str() {
-        "qmdp" => qmdp(pomdp, &bound),
-        "fib" => fib(pomdp, &bound),
-        "blind" => blind(pomdp, &bound),
-        "pbvi" => {
-            let budget = Budget {
-                max_iterations: Some(args.iterations.unwrap_or(usize::MAX)),
-                ..budget(args)
-            };
-            pbvi(
-                pomdp,
-                &PbviParams {
-                    budget,
-                    ..PbviParams::default()
-                },
-                &mut rng,
-            )
-        }
-        "perseus" => {
-            let budget = Budget {
-                max_iterations: Some(args.iterations.unwrap_or(usize::MAX)),
-                ..budget(args)
-            };
-            perseus(
-                pomdp,
-                &PerseusParams {
-                    budget,
-                    ..PerseusParams::default()
-                },
-                &mut rng,
-            )
-        }
-        "sarsop" | "hsvi" => sarsop(
-            pomdp,
-            &SarsopParams {
-                budget: budget(args),
-                target_gap: args.target_gap,
-                ..SarsopParams::default()
-            },
-        )
-        .map(|(s, _)| s),
-        other => {
-            return Err(CliError::Input(format!(
-                "unknown solver `{other}`; known: qmdp, fib, blind, pbvi, perseus, sarsop, pomcp"
-            )));
-        }
-    };
-    solution.map_err(input)
+/// The settings of the offline solvers (the registry checks them again).
+fn settings(args: &Args) -> SolverSettings {
+    SolverSettings {
+        budget: budget(args),
+        target_gap: args.target_gap,
+        seed: args.seed,
+    }
 }
 
 fn estimate_json(e: &Option<MonteCarloEstimate>) -> serde_json::Value {
@@ -217,22 +181,13 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
         seed: args.seed,
     };
 
-    if args.solver == "pomcp" {
+    if find_solver(&args.solver).is_some_and(|s| s.kind == SolverKind::Online) {
         if args.policy.is_some() || args.save_policy.is_some() {
-            return Err(CliError::Input(
-                "pomcp is an online planner: it has no policy to load or save".into(),
-            ));
+            return Err(input(piano_uncertainty::UncertaintyError::OnlineSolver(
+                "pomcp".into(),
+            )));
         }
-        let rollout = match args.rollout.as_str() {
-            "mdp" => Rollout::Mdp,
-            "blind" => Rollout::Blind,
-            "uniform" => Rollout::Uniform,
-            other => {
-                return Err(CliError::Input(format!(
-                    "unknown rollout `{other}`; known: mdp, blind, uniform"
-                )));
-            }
-        };
+        let rollout = rollout_by_name(&args.rollout).map_err(input)?;
         let params = PomcpParams {
             simulations: args.simulations,
             time_per_move_s: args.time,
@@ -276,8 +231,7 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
 
     let (solver, policy, lower, upper, iterations, converged, trace, time_s) = match &args.policy {
         Some(file) => {
-            let policy = AlphaPolicy::from_xml(&read_text(file)?, &file.display().to_string())
-                .map_err(input)?;
+            let policy = AlphaPolicy::read_file(file).map_err(input)?;
             policy
                 .check(&pomdp)
                 .map_err(|e| CliError::Input(format!("{}: {e}", file.display())))?;
@@ -294,7 +248,7 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
             )
         }
         None => {
-            let s = solve(&args, &pomdp)?;
+            let s = solve_by_name(&args.solver, &pomdp, &settings(&args)).map_err(input)?;
             (
                 s.solver,
                 s.policy,
@@ -307,11 +261,19 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
             )
         }
     };
+    // Pruned before it is saved *and* before it is simulated, so that the policy the
+    // file holds is the one that acts here, ties included. (The bounded solver prunes
+    // its own policy already; PBVI's and Perseus's may hold dominated vectors.)
+    let mut policy = policy;
+    let pruned = policy.prune_dominated();
     let policy_bytes = match &args.save_policy {
         Some(path) => {
-            let xml = policy.to_xml(&model_name);
-            write_text(path, &xml)?;
-            Some(xml.len())
+            let mut bytes = 0;
+            write_with(path, |file| {
+                bytes = policy.write_encoded(&model_name, PolicyEncoding::for_path(path), file)?;
+                Ok(())
+            })?;
+            Some(bytes)
         }
         None => None,
     };
@@ -346,7 +308,7 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
             serde_json::json!({
                 "solver": solver, "model": model_name, "lower_bound": lower, "upper_bound": upper,
                 "time_s": time_s, "iterations": iterations, "converged": converged,
-                "vectors": policy.vectors.len(), "simulated": estimate_json(&estimate),
+                "vectors": policy.vectors.len(), "pruned": pruned, "simulated": estimate_json(&estimate),
                 "policy_bytes": policy_bytes,
                 "bound_history": trace.iter().map(|t| serde_json::json!([t.time_s, t.lower_bound, t.upper_bound])).collect::<Vec<_>>(),
             })
@@ -361,7 +323,7 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
         );
         let show = |v: Option<f64>| v.map_or("none".to_string(), |x| format!("{x:.6}"));
         println!(
-            "{solver}: lower bound {}, upper bound {} at the initial belief; {} vectors, {iterations} iterations, {time_s:.3} s{}",
+            "{solver}: lower bound {}, upper bound {} at the initial belief; {} vectors ({pruned} dominated ones pruned), {iterations} iterations, {time_s:.3} s{}",
             show(lower),
             show(upper),
             policy.vectors.len(),
@@ -446,7 +408,7 @@ pub fn check_pomdp_file(path: &std::path::Path) -> Result<String, CliError> {
 
 /// `piano check` on a `.policy` file: an α-vector policy in SARSOP's XML format.
 pub fn check_policy_file(path: &std::path::Path) -> Result<String, CliError> {
-    let p = AlphaPolicy::from_xml(&read_text(path)?, &path.display().to_string()).map_err(input)?;
+    let p = AlphaPolicy::read_file(path).map_err(input)?;
     let n = p.vectors.first().map_or(0, |v| v.values.len());
     Ok(format!(
         "α-vector policy, {} vectors over {n} states",
