@@ -20,7 +20,38 @@
 //! assert!((c_obstacle[0].area() - 10.0).abs() < 1e-12);
 //! ```
 
-use piano_geom::{Polygon, PolygonError, Turn, Vec2, turn};
+use piano_geom::{Aabb2, Polygon, PolygonError, Real, Turn, Vec2, turn};
+
+/// An obstacle of a planar world.
+#[derive(Clone, Debug, PartialEq)]
+pub enum PlanarObstacle {
+    /// A simple polygon.
+    Polygon(Polygon),
+    /// A disc.
+    Circle {
+        /// Its centre.
+        center: Vec2,
+        /// Its radius.
+        radius: Real,
+    },
+}
+
+/// A point or disc robot translating among planar obstacles, inside a box: the input of
+/// piano-optimal's certified optimum (`piano_optimal::certify`), built from a scene by
+/// piano-collision's `Scene::planar_world`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PlanarWorld {
+    /// The obstacles.
+    pub obstacles: Vec<PlanarObstacle>,
+    /// The box the robot's centre must stay in, if any.
+    pub bounds: Option<Aabb2>,
+    /// The robot's radius (0: a point).
+    pub radius: Real,
+    /// Start position.
+    pub start: Vec2,
+    /// Goal position.
+    pub goal: Vec2,
+}
 
 /// The Minkowski sum `a ⊕ b` of two convex polygons (any orientation), counter-clockwise
 /// and without collinear vertices.

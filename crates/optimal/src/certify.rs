@@ -23,34 +23,9 @@ use crate::OptimalError;
 use piano_geom::{Aabb2, PointLocation, Polygon, Real, Vec2};
 use piano_search::visgraph::{Method, VisibilityGraph, grow_obstacles};
 
-/// An obstacle of a planar world.
-#[derive(Clone, Debug, PartialEq)]
-pub enum PlanarObstacle {
-    /// A simple polygon.
-    Polygon(Polygon),
-    /// A disc.
-    Circle {
-        /// Its centre.
-        center: Vec2,
-        /// Its radius.
-        radius: Real,
-    },
-}
-
-/// A point or disc robot among planar obstacles, inside a box.
-#[derive(Clone, Debug, PartialEq)]
-pub struct PlanarWorld {
-    /// The obstacles.
-    pub obstacles: Vec<PlanarObstacle>,
-    /// The box the robot's centre must stay in, if any.
-    pub bounds: Option<Aabb2>,
-    /// The robot's radius (0: a point).
-    pub radius: Real,
-    /// Start position.
-    pub start: Vec2,
-    /// Goal position.
-    pub goal: Vec2,
-}
+// The problem a certificate is for: a translating point or disc among planar obstacles,
+// described in piano-cspace so that scene loaders (piano-collision) can build it.
+pub use piano_cspace::cobstacle::{PlanarObstacle, PlanarWorld};
 
 /// The certified optimum: the true shortest length lies in `[lower, upper]`.
 #[derive(Clone, Debug, PartialEq)]
@@ -74,6 +49,14 @@ impl Certificate {
         } else {
             0.0
         }
+    }
+
+    /// The bounds when the path may stop up to `tolerance` short of the goal (a scene's
+    /// goal tolerance): the lower bound drops by `tolerance` (not below 0), the upper
+    /// bound stays.
+    pub fn with_goal_tolerance(mut self, tolerance: Real) -> Self {
+        self.lower = (self.lower - tolerance).max(0.0);
+        self
     }
 }
 

@@ -304,37 +304,10 @@ pub struct SceneLabel {
 /// The certified optimum of a point or disc robot among the obstacles of an R2 scene
 /// (`None` for other scenes, or when there is no path): `(lower, upper)`.
 fn certified_optimum(scene: &Scene) -> Option<(Real, Real)> {
-    use piano_optimal::certify::{PlanarObstacle, PlanarWorld, certify};
-    let radius = match (&scene.robot, scene.kind) {
-        (Robot::Point(_), SpaceKind::R2) => 0.0,
-        (Robot::Disc(d), SpaceKind::R2) => d.radius,
-        _ => return None,
-    };
-    let Workspace::Planar(world) = &scene.workspace else {
-        return None;
-    };
-    let obstacles = world
-        .obstacles()
-        .iter()
-        .map(|o| match &o.shape {
-            piano_collision::Shape2::Circle { center, radius } => PlanarObstacle::Circle {
-                center: *center,
-                radius: *radius,
-            },
-            shape => PlanarObstacle::Polygon(shape.to_polygon().expect("boxes and polygons")),
-        })
-        .collect();
-    let v = |c: &[Real]| piano_geom::Vec2::new(c[0], c[1]);
-    let world = PlanarWorld {
-        obstacles,
-        bounds: Some(bounds2(scene)),
-        radius,
-        start: v(&scene.start),
-        goal: v(&scene.goal),
-    };
-    let c = certify(&world, 64).ok()?;
-    // A goal tolerance lets a path stop short of the goal by at most that much.
-    Some(((c.lower - scene.goal_tolerance).max(0.0), c.upper))
+    let world = scene.planar_world()?;
+    let c = piano_optimal::certify::certify(&world, 64).ok()?;
+    let c = c.with_goal_tolerance(scene.goal_tolerance);
+    Some((c.lower, c.upper))
 }
 
 fn bounds2(scene: &Scene) -> Aabb2 {

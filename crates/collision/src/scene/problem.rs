@@ -2,9 +2,12 @@
 //! [`SceneProblem`] names the space, and a [`ProblemVisitor`] plans (or checks, or
 //! benchmarks) it in whichever space the file asked for.
 
-use super::{MAX_JOINTS, Robot, Scene, SceneError, SpaceKind};
+use super::{MAX_JOINTS, Robot, Scene, SceneError, SpaceKind, Workspace};
+use crate::Shape2;
+use piano_cspace::cobstacle::{PlanarObstacle, PlanarWorld};
 use piano_cspace::problem::{PlanningProblem, ProblemVisitor};
 use piano_cspace::{Real, RealVectorSpace, SE2Space, SE3Space, TorusSpace};
+use piano_geom::{Aabb2, Vec2};
 
 /// A scene's planning problem, typed by its configuration space.
 ///
@@ -188,6 +191,39 @@ impl Scene {
         Ok(arms!(1 R1 T1, 2 R2 T2, 3 R3 T3, 4 R4 T4, 5 R5 T5, 6 R6 T6, 7 R7 T7, 8 R8 T8))
     }
 
+    /// A point or disc robot's R2 scene as a [`PlanarWorld`] (boxes and polygons as
+    /// polygons, circles as discs, the bounds as the box), the input of
+    /// `piano_optimal::certify`'s certified optimum; `None` for other robots and spaces.
+    pub fn planar_world(&self) -> Option<PlanarWorld> {
+        let radius = match (&self.robot, self.kind) {
+            (Robot::Point(_), SpaceKind::R2) => 0.0,
+            (Robot::Disc(d), SpaceKind::R2) => d.radius,
+            _ => return None,
+        };
+        let Workspace::Planar(world) = &self.workspace else {
+            return None;
+        };
+        let obstacles = world
+            .obstacles()
+            .iter()
+            .map(|o| match &o.shape {
+                Shape2::Circle { center, radius } => Some(PlanarObstacle::Circle {
+                    center: *center,
+                    radius: *radius,
+                }),
+                shape => shape.to_polygon().map(PlanarObstacle::Polygon),
+            })
+            .collect::<Option<Vec<_>>>()?;
+        let v = |c: &[Real]| Vec2::new(c[0], c[1]);
+        Some(PlanarWorld {
+            obstacles,
+            bounds: Some(Aabb2::new(v(&self.bounds_min), v(&self.bounds_max))),
+            radius,
+            start: v(&self.start),
+            goal: v(&self.goal),
+        })
+    }
+
     /// `piano check` of a scene: the problem builds (bounds, states, robot and space
     /// agree) and its start and goal lie inside the bounds and are collision-free.
     /// The error names the file and the offending field (`start` or `goal`).
@@ -296,6 +332,29 @@ mod tests {
             panic!("two_link_arm is a chain in Tn");
         };
         assert_eq!(c.visit_chain(Joints), (false, 2));
+    }
+
+    #[test]
+    fn planar_world_of_a_disc_scene_and_none_for_others() {
+        let forest = fixture("disc_forest.scene.json");
+        let world = forest.planar_world().unwrap();
+        let Robot::Disc(d) = &forest.robot else {
+            panic!("disc_forest has a disc robot")
+        };
+        assert_eq!(world.radius, d.radius);
+        let Workspace::Planar(w) = &forest.workspace else {
+            panic!("disc_forest is planar")
+        };
+        assert_eq!(world.obstacles.len(), w.obstacles().len());
+        assert_eq!(world.start, Vec2::new(forest.start[0], forest.start[1]));
+        assert_eq!(world.goal, Vec2::new(forest.goal[0], forest.goal[1]));
+        assert!(
+            fixture("narrow_passage.scene.json")
+                .planar_world()
+                .is_some()
+        );
+        assert!(fixture("piano_movers.scene.json").planar_world().is_none());
+        assert!(fixture("two_link_arm.scene.json").planar_world().is_none());
     }
 
     #[test]
