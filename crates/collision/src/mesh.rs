@@ -61,10 +61,35 @@ impl TriangleMesh {
     /// mesh read from `n` bytes has at most `n / 2` vertices and `n / 2` triangles (checked
     /// by the reader tests in `tests/readers.rs`).
     ///
+    /// Texture coordinates and normals (`vt`, `vn` statements and the `/vt/vn` parts of
+    /// face references) are not read: a collision mesh has no use for them.
+    ///
     /// # Errors
     /// [`CollisionError::File`] naming `source`: not OBJ, an index out of range, a
     /// non-finite vertex, no triangles.
     pub fn parse_obj(bytes: &[u8], source: &str) -> Result<Self, CollisionError> {
+        // tobj multiplies texture and normal indices without checking them (`vt * 2 + 1`),
+        // which overflows on a relative index before the first one (`f 1/-33`, found by
+        // the obj_mesh fuzz target); with no `vt` or `vn` statement it never uses them.
+        // The statements become empty lines (tobj tokenises a line as `str`'s
+        // whitespace does, so the same test finds them).
+        let statement = |line: &[u8]| {
+            std::str::from_utf8(line)
+                .ok()
+                .and_then(|l| l.split_whitespace().next())
+                .is_some_and(|w| w == "vt" || w == "vn")
+        };
+        let positions_only: Vec<u8> = bytes
+            .split_inclusive(|&b| b == b'\n')
+            .flat_map(|line| {
+                if statement(line) {
+                    &line[line.len() - usize::from(line.ends_with(b"\n"))..]
+                } else {
+                    line
+                }
+            })
+            .copied()
+            .collect();
         let options = tobj::LoadOptions {
             triangulate: true,
             single_index: true,
@@ -75,7 +100,7 @@ impl TriangleMesh {
             message,
         };
         // Materials are never used: a loader that finds none keeps the reader off the disk.
-        let (models, _materials) = tobj::load_obj_buf(&mut &bytes[..], &options, |_| {
+        let (models, _materials) = tobj::load_obj_buf(&mut &positions_only[..], &options, |_| {
             Err(tobj::LoadError::OpenFileFailed)
         })
         .map_err(|e| file_error(format!("cannot read the OBJ mesh: {e}")))?;

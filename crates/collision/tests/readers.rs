@@ -608,6 +608,34 @@ fn obj_indices_out_of_range_and_empty_meshes_name_the_source() {
     assert!(e.to_string().starts_with("m.obj: "), "{e}");
 }
 
+/// Found by the `obj_mesh` fuzz target (2026-12-22): a relative texture index before the
+/// first texture coordinate (`f 1/-33`) overflowed tobj's `vt * 2 + 1` and panicked; so
+/// did a normal index (`vn * 3 + 2`). Texture coordinates and normals are not read now,
+/// and a mesh with them is the mesh without them.
+#[test]
+fn obj_texture_and_normal_indices_before_the_first_are_not_a_panic() {
+    let plain = b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+    let want = TriangleMesh::parse_obj(plain, "m.obj").unwrap();
+    for text in [
+        &b"v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/-33 2/-33 3/-33\n"[..],
+        b"v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nf 1//-9 2//-9 3//-9\n",
+        b"v 0 0 0\r\nv 1 0 0\r\nv 0 1 0\r\n vt 0 0\r\nvn 0 0 1\r\nf 1/1/1 2/1/1 3/1/1\r\n",
+    ] {
+        let m = TriangleMesh::parse_obj(text, "m.obj").unwrap();
+        assert_eq!(
+            (m.vertices, m.triangles),
+            (want.vertices.clone(), want.triangles.clone())
+        );
+    }
+    // The fuzzer's input itself (faces referring to missing vertices): an error naming
+    // the file.
+    let found = b"\n\nf 1 3/-33/-3\n\n\n# An3\nv 0.9 0.7 0.3\nf 1 3 3\n01 -3 5 -0.5 \nv 0.1 0.5 -0.5\n\
+v -0.1 4 -0.5\nv 0.1 3 -0.\nA walr l2\nf / 332 36 \nvt 1 2 5\nf 2 6 5\nf 15\nf 30 1\nf\x00\x061 1315\n\
+\x07f 14 12 14\nf 12 16 14\n";
+    let e = TriangleMesh::parse_obj(found, "m.obj").unwrap_err();
+    assert!(e.to_string().starts_with("m.obj: "), "{e}");
+}
+
 /// The mutation tests above are not vacuous: single random edits leave a fair share of
 /// inputs loadable (so the checks after loading run) and break a fair share.
 #[test]
