@@ -121,10 +121,10 @@ pub fn mdp_json(data: &[u8]) {
     let _ = piano_uncertainty::mdp::parse_mdp_bytes(data, "fuzz.mdp.json");
 }
 
-/// A policy in SARSOP's `.policy` XML form.
+/// A policy file's bytes as `piano` reads them: SARSOP's `.policy` XML, or that XML
+/// gzip-compressed (the reader limits the unpacked size).
 pub fn sarsop_policy(data: &[u8]) {
-    let Some(text) = text(data) else { return };
-    let _ = piano_uncertainty::pomdp::AlphaPolicy::from_xml(text, "fuzz.policy");
+    let _ = piano_uncertainty::pomdp::AlphaPolicy::from_bytes(data, "fuzz.policy");
 }
 
 /// An SRDF on its own (disabled collision pairs), then with the tree-shaped test robot
