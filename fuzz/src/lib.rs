@@ -14,22 +14,16 @@ fn text(data: &[u8]) -> Option<&str> {
     std::str::from_utf8(data).ok()
 }
 
-/// A scene file (`docs/scene-format.md`): parse, then build the typed problem of its space,
-/// then the kinodynamic problem if it has a `system`.
+/// A scene file (`docs/scene-format.md`): parse, then build the typed problem of its space
+/// (chains of any joint count), check its start and goal as `piano check` does, then
+/// build the kinodynamic problem if it has a `system`.
 pub fn scene_json(data: &[u8]) {
-    use piano_collision::scene::{Scene, SpaceKind};
     let Some(text) = text(data) else { return };
-    let Ok(scene) = Scene::parse(text, "fuzz.scene.json", None) else {
+    let Ok(scene) = piano_collision::scene::Scene::parse(text, "fuzz.scene.json", None) else {
         return;
     };
-    let _ = match scene.kind() {
-        SpaceKind::R2 => scene.r2_problem().map(drop),
-        SpaceKind::SE2 => scene.se2_problem().map(drop),
-        SpaceKind::R3 => scene.r3_problem().map(drop),
-        SpaceKind::SE3 => scene.se3_problem().map(drop),
-        SpaceKind::Rn => scene.rn_problem::<3>().map(drop),
-        SpaceKind::Tn => scene.tn_problem::<2>().map(drop),
-    };
+    let _ = scene.problem().map(drop);
+    let _ = scene.check_endpoints();
     let _ = piano_kinodynamic::spec::problem_from_scene(&scene);
 }
 
