@@ -29,8 +29,9 @@ pub struct RakeCounts {
 /// * [`StateValidityChecker::is_valid`] is the scalar f64 check (joint limits, scene,
 ///   self-collision, hierarchical early exit): the reference.
 /// * [`StateValidityChecker::segment_is_valid`] is VAMP's raked motion check in f32
-///   lanes ([`ArmChecker::check_motion_rake`]); [`SpaceInformation`] calls it after
-///   checking the motion's end state when built by [`ArmChecker::space_information`].
+///   lanes without the end state ([`ArmChecker::check_motion_rake_before_end`]):
+///   [`SpaceInformation`] checks the motion's end state in f64 first (when built by
+///   [`ArmChecker::space_information`]), so each end state is checked once.
 ///
 /// # Example
 /// ```
@@ -187,6 +188,20 @@ impl<const N: usize> ArmChecker<N> {
     /// (a segment between states within the limits stays within them); a non-finite
     /// state makes the motion invalid.
     pub fn check_motion_rake(&self, a: &[f64; N], b: &[f64; N]) -> bool {
+        self.rake(a, b, 0)
+    }
+
+    /// The rake without its end state: the same `8n` configurations shifted back by one
+    /// step (`m = 0 … 8n − 1`), for a caller that has checked `b` itself. This is what
+    /// [`StateValidityChecker::segment_is_valid`] runs: [`SpaceInformation`] checks a
+    /// motion's end state in f64 before it asks for the segment, so `b` is checked once,
+    /// in f64, and `a` (valid, checked when it was added) takes the freed lane. Same
+    /// number of blocks as [`check_motion_rake`](Self::check_motion_rake).
+    pub fn check_motion_rake_before_end(&self, a: &[f64; N], b: &[f64; N]) -> bool {
+        self.rake(a, b, 1)
+    }
+
+    fn rake(&self, a: &[f64; N], b: &[f64; N], back: usize) -> bool {
         self.motions.fetch_add(1, Ordering::Relaxed);
         let d = dist(a, b);
         if !d.is_finite() {
@@ -199,7 +214,7 @@ impl<const N: usize> ArmChecker<N> {
         let delta: [f32x8; N] = std::array::from_fn(|j| f32x8::splat((b[j] - a[j]) as f32));
         // Lane l checks m = (l + 1) n − i in round i; computed afresh each round so that
         // no rounding accumulates.
-        let base = f32x8::new(std::array::from_fn(|l| ((l + 1) * n) as f32));
+        let base = f32x8::new(std::array::from_fn(|l| ((l + 1) * n - back) as f32));
         let step = f32x8::splat(step as f32);
         for i in 0..n {
             let t = (base - f32x8::splat(i as f32)) * step;
@@ -268,7 +283,9 @@ impl<const N: usize> StateValidityChecker<[f64; N]> for ArmChecker<N> {
         self.is_valid_f64(state)
     }
 
+    /// The rake without `b`: [`SpaceInformation::check_motion`] has checked `b` in f64
+    /// before calling this.
     fn segment_is_valid(&self, a: &[f64; N], b: &[f64; N]) -> Option<bool> {
-        Some(self.check_motion_rake(a, b))
+        Some(self.check_motion_rake_before_end(a, b))
     }
 }

@@ -212,3 +212,52 @@ fn non_finite_motions_are_invalid() {
     assert!(!c.is_valid_f64(&b));
     assert!(!c.check_motion_f64(&a, &b, 32.0));
 }
+
+/// The rake behind `segment_is_valid` leaves the end state to SpaceInformation's f64
+/// check: it checks the start and the interior in the same number of blocks, agrees with
+/// the full rake wherever the end state is free in lanes, and a motion into a colliding
+/// end state is still refused by `SpaceInformation::check_motion` (in f64, once).
+#[test]
+fn segment_rake_leaves_the_end_state_to_the_f64_check() {
+    let m = Arc::new(fixture_panda());
+    let c = checker(&m, "bookshelf_small");
+    let mut rng = seeded_rng(7);
+    let (mut agree, mut b_colliding) = (0, 0);
+    let mut into_f64_colliding = Vec::new();
+    for _ in 0..300 {
+        let a: [f64; 7] = c.space().sample_uniform(&mut rng);
+        if !c.is_valid_f64(&a) || !c.is_valid_lanes(&[a])[0] {
+            continue;
+        }
+        let far: [f64; 7] = c.space().sample_uniform(&mut rng);
+        let b = c.space().interpolate(&a, &far, 0.3);
+        let full = c.check_motion_rake(&a, &b);
+        let blocks = c.rake_counts().blocks;
+        let open = c.check_motion_rake_before_end(&a, &b);
+        let open_blocks = c.rake_counts().blocks - blocks;
+        let b_lanes = c.is_valid_lanes(&[b])[0];
+        assert_eq!(full, open && b_lanes, "{a:?} -> {b:?}");
+        if full {
+            let n = ArmChecker::<7>::rake_rounds(c.space().distance(&a, &b), 32.0) as u64;
+            assert_eq!(open_blocks, n);
+        }
+        if !b_lanes {
+            b_colliding += 1;
+        }
+        if !c.is_valid_f64(&b) {
+            into_f64_colliding.push((a, b));
+        }
+        agree += 1;
+    }
+    assert!(
+        agree > 50 && b_colliding > 5,
+        "{agree} motions, {b_colliding} into collision"
+    );
+    // Through SpaceInformation: every motion into an end state the f64 check refuses
+    // is refused.
+    let si = Arc::new(c).space_information();
+    assert!(!into_f64_colliding.is_empty());
+    for (a, b) in &into_f64_colliding {
+        assert!(!si.check_motion(a, b));
+    }
+}
