@@ -308,3 +308,70 @@ shared_models! {
     // The case. Before the fix: LB 21.13, simulated 20.19 ± 0.25 (SE) at 300 trials.
     shared_rocksample_7_8: "zmdp-rocksample/RockSample_7_8.pomdp.gz", 300, 1000;
 }
+
+/// PBVI and Perseus report a lower bound only (the value of their vectors at b₀); their
+/// policies must earn it too: the simulated mean (in process and after the gzip round
+/// trip) is not significantly below it, with the same `Z` and truncation tail as above.
+#[test]
+fn pbvi_and_perseus_policies_earn_their_lower_bound() {
+    use piano_uncertainty::pomdp::registry::{SolverSettings, solve_by_name};
+    let cases: &[(&str, usize, usize)] = &[
+        ("tiger.95.POMDP", 8, 2000),
+        ("4x3.95.POMDP", 8, 1000),
+        ("cheese.95.POMDP", 8, 1000),
+        ("network.POMDP", 8, 1000),
+        ("RockSample_4_4.pomdp", 4, 500),
+    ];
+    for &(file, iterations, runs) in cases {
+        let p = read(&fixture(file));
+        for solver in ["pbvi", "perseus"] {
+            let name = format!("{file} ({solver})");
+            let settings = SolverSettings {
+                budget: Budget::iterations(iterations),
+                seed: 3,
+                ..SolverSettings::default()
+            };
+            let s = solve_by_name(solver, &p, &settings).unwrap_or_else(|e| panic!("{name}: {e}"));
+            let lb = s
+                .lower_bound
+                .unwrap_or_else(|| panic!("{name}: no lower bound"));
+            let policy = &s.policy;
+            assert!(
+                (policy.value(p.initial_belief()) - lb).abs() <= 1e-9 * (1.0 + lb.abs()),
+                "{name}: the policy's value at b0 is not the reported lower bound"
+            );
+            let mut gz = Vec::new();
+            policy
+                .write_encoded(&name, PolicyEncoding::XmlGzip, &mut gz)
+                .unwrap();
+            let loaded = AlphaPolicy::from_bytes(&gz, "saved.policy.gz").unwrap();
+            assert_eq!(&loaded, policy, "{name}: the round trip changed the policy");
+            let steps = 100;
+            let max_entry = policy
+                .vectors
+                .iter()
+                .flat_map(|v| v.values.iter().copied())
+                .fold(f64::NEG_INFINITY, f64::max);
+            let slack = p.discount().powi(steps as i32) * max_entry.max(0.0) + 1e-9;
+            let sim = SimulationParams {
+                runs,
+                steps,
+                seed: 2,
+            };
+            for (which, pol) in [("in process", policy), ("loaded", &loaded)] {
+                let e = simulate(&p, &mut AlphaController::new(&p, pol), &sim);
+                let se = e.std_dev / (e.runs as f64).sqrt();
+                println!(
+                    "{name} ({which}): LB {lb:.4}, simulated {:.4} ± {:.4} (SE)",
+                    e.mean, se
+                );
+                assert!(
+                    e.mean + Z * se >= lb - slack,
+                    "{name} ({which}): simulated {:.4} ± {:.4} (SE) is significantly below the lower bound {lb:.4}",
+                    e.mean,
+                    se
+                );
+            }
+        }
+    }
+}
