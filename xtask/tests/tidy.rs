@@ -106,24 +106,12 @@ fn layers() -> BTreeMap<String, u32> {
     out
 }
 
-/// Dependencies that break the layering today, pending their removal (issue 12: the
-/// benchmark runner still reaches into the CLI's planner table). The list may only shrink.
-const LAYER_EXCEPTIONS_PENDING: &[(&str, &str)] = &[("piano-benches", "piano-cli")];
-
 #[test]
 fn crate_dependencies_follow_the_documented_layers() {
     let layers = layers();
     let mut problems = Vec::new();
-    let mut pending_seen = Vec::new();
     for manifest in manifests() {
-        let (name, mut deps) = package(&manifest);
-        deps.retain(|dep| {
-            let pending = LAYER_EXCEPTIONS_PENDING.contains(&(name.as_str(), dep.as_str()));
-            if pending {
-                pending_seen.push((name.clone(), dep.clone()));
-            }
-            !pending
-        });
+        let (name, deps) = package(&manifest);
         let Some(&own) = layers.get(&name) else {
             problems.push(format!(
                 "{name} is not in docs/ARCHITECTURE.md's layer diagram"
@@ -139,12 +127,6 @@ fn crate_dependencies_follow_the_documented_layers() {
                 None => problems.push(format!("{name} depends on {dep}, which has no layer")),
             }
         }
-    }
-    for (from, to) in LAYER_EXCEPTIONS_PENDING {
-        assert!(
-            pending_seen.iter().any(|(f, t)| f == from && t == to),
-            "{from} no longer depends on {to}: remove the pair from LAYER_EXCEPTIONS_PENDING"
-        );
     }
     assert!(problems.is_empty(), "{}", problems.join("\n"));
 }

@@ -57,7 +57,8 @@ pub fn load(data: &Path, filter: &[String]) -> Result<Vec<BenchProblem>, String>
 }
 
 fn ompl_planner(planner: &str) -> String {
-    piano_cli::planners::ompl_name(planner)
+    piano_optimal::registry::find_geometric(planner)
+        .map_or_else(|| planner.replace('-', ""), |p| p.ompl.to_string())
 }
 
 /// Runs the OMPL harness on one problem and planner.
