@@ -14,6 +14,7 @@
 //! piano visgraph SCENE [--method auto|sweep|naive] [--json] [--svg FILE]
 //! piano bug SCENE --algo bug0|bug1|bug2|tangent [--svg FILE] [--json]
 //! piano pddl DOMAIN PROBLEM [--search astar|gbfs|bfs|wastar|sat] [--heuristic hff|hadd|hmax|lmcut|blind] [--json]
+//! piano tamp DOMAIN PROBLEM SCENE [--planner sat|search] [--constraint state|plan|objects] [--json] [--verbose] [--svg FILE]
 //! piano pomdp MODEL [--solver qmdp|fib|blind|pbvi|perseus|sarsop|pomcp] [--time S] [--simulate RUNS] [--json]
 //! piano mdp MODEL [--solver vi|pi|mpi|lrtdp] [--json] [--svg FILE]
 //! piano learn collect SET.json --out DB.json [--problems 1-80] | eval SET.json --db DB.json [--problems 81-100]   learned sampling, docs/learn-format.md
@@ -60,6 +61,8 @@ enum Command {
     Bug(cmd::bug::Args),
     /// Classical planning on a PDDL domain and problem (search or SATPlan).
     Pddl(cmd::pddl::Args),
+    /// Task and motion planning: task plans refined by the motion planner, failures fed back.
+    Tamp(cmd::tamp::Args),
     /// Solve a POMDP (.pomdp file) and simulate its policy.
     Pomdp(cmd::pomdp::Args),
     /// Solve an MDP (JSON or Cassandra format): values and policy.
@@ -106,6 +109,7 @@ fn main() -> ExitCode {
         Command::Visgraph(args) => cmd::visgraph::run(args),
         Command::Bug(args) => cmd::bug::run(args),
         Command::Pddl(args) => cmd::pddl::run(args),
+        Command::Tamp(args) => cmd::tamp::run(args),
         Command::Pomdp(args) => cmd::pomdp::run(args),
         Command::Mdp(args) => cmd::mdp::run(args),
         Command::Learn(args) => cmd::learn::run(args),

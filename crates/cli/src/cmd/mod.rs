@@ -12,4 +12,5 @@ pub mod mdp;
 pub mod pddl;
 pub mod plan;
 pub mod pomdp;
+pub mod tamp;
 pub mod visgraph;

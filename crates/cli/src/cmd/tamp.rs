@@ -1,0 +1,153 @@
+//! `piano tamp`: task and motion planning (piano-tamp, TMKit's loop).
+//!
+//! ```text
+//! piano tamp DOMAIN PROBLEM SCENE [--planner sat|search] [--constraint state|plan|objects]
+//!            [--max-steps K] [--max-plans N] [--json] [--verbose] [--svg FILE]
+//! ```
+//!
+//! The scene binds the PDDL to geometry (format: `crates/tamp/src/scene.rs`). Exit status
+//! 0 when a plan was refined, 1 when none exists within the horizon or the budget of task
+//! plans, 2 for bad input.
+
+use crate::error::{read_text, write_text};
+use crate::{CliError, Outcome};
+use piano_tamp::{ConstraintKind, Params, Problem, Status, TaskPlanner, draw, solve};
+use std::path::PathBuf;
+
+/// Arguments of `piano tamp`.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// The PDDL domain file.
+    pub domain: PathBuf,
+    /// The PDDL problem file.
+    pub problem: PathBuf,
+    /// The scene and binding file (JSON).
+    pub scene: PathBuf,
+    /// Task planner: sat (incremental SATPlan, failures as clauses) or search (GBFS with
+    /// h_FF, failed actions pruned).
+    #[arg(long, default_value = "sat")]
+    pub planner: String,
+    /// What a motion failure forbids: state (the action in that state, TMKit's default),
+    /// plan (that plan; sat only) or objects (the action while the colliding blocks stay).
+    #[arg(long, default_value = "state")]
+    pub constraint: String,
+    /// SATPlan's largest horizon (1 to 10 000).
+    #[arg(long, default_value_t = 40, value_parser = clap::value_parser!(u64).range(1..=10_000))]
+    pub max_steps: u64,
+    /// The most task plans proposed (1 to 1 000 000).
+    #[arg(long, default_value_t = 500, value_parser = clap::value_parser!(u64).range(1..=1_000_000))]
+    pub max_plans: u64,
+    /// Print one JSON object on stdout.
+    #[arg(long)]
+    pub json: bool,
+    /// Tell the story on stderr: each task plan, each motion failure, each constraint.
+    #[arg(long)]
+    pub verbose: bool,
+    /// Write the storyboard (the scene after each action) as SVG.
+    #[arg(long)]
+    pub svg: Option<PathBuf>,
+}
+
+/// Runs `piano tamp`.
+pub fn run(args: Args) -> Result<Outcome, CliError> {
+    let planner = match args.planner.as_str() {
+        "sat" => TaskPlanner::Sat,
+        "search" => TaskPlanner::Search,
+        other => {
+            return Err(CliError::Input(format!(
+                "--planner: unknown task planner {other:?}; known: sat, search"
+            )));
+        }
+    };
+    let Some(constraint) = ConstraintKind::parse(&args.constraint) else {
+        return Err(CliError::Input(format!(
+            "--constraint: unknown kind {:?}; known: state, plan, objects",
+            args.constraint
+        )));
+    };
+    let text = |p: &PathBuf| read_text(p);
+    let name = |p: &PathBuf| p.display().to_string();
+    let problem = Problem::parse(
+        &text(&args.domain)?,
+        &name(&args.domain),
+        &text(&args.problem)?,
+        &name(&args.problem),
+        &text(&args.scene)?,
+        &name(&args.scene),
+    )
+    .map_err(|e| CliError::Input(e.to_string()))?;
+    let params = Params {
+        planner,
+        constraint,
+        max_steps: args.max_steps as usize,
+        max_plans: args.max_plans as usize,
+    };
+    let r = solve(&problem, &params).map_err(|e| CliError::Input(e.to_string()))?;
+    if args.verbose {
+        eprint!("{}", r.story());
+    }
+    let solved = r.status == Status::Solved;
+    if let Some(path) = &args.svg {
+        write_text(path, &draw::storyboard(&problem, &r.steps))?;
+    }
+    if args.json {
+        let steps: Vec<serde_json::Value> = r
+            .steps
+            .iter()
+            .map(|s| {
+                serde_json::json!({
+                    "action": s.action,
+                    "held": s.held,
+                    "trajectory": s.trajectory,
+                })
+            })
+            .collect();
+        let (status, message) = match &r.status {
+            Status::Solved => ("solved", None),
+            Status::NoPlan(m) => ("no_plan", Some(m.clone())),
+            Status::GaveUp(m) => ("gave_up", Some(m.clone())),
+        };
+        let out = serde_json::json!({
+            "status": status,
+            "message": message,
+            "planner": args.planner,
+            "constraint": args.constraint,
+            "plan": r.steps.iter().map(|s| s.action.clone()).collect::<Vec<_>>(),
+            "steps": steps,
+            "task_plans": r.task_plans,
+            "motion_failures": r.motion_failures,
+            "constraints_added": r.constraints.len(),
+            "constraints": r.constraints,
+            "cached_actions": r.cache_hits,
+            "times": {
+                "total_s": r.times.total,
+                "task_s": r.times.task,
+                "motion_s": r.times.motion,
+                "integration_s": r.times.integration,
+            },
+        });
+        println!("{out}");
+    } else if solved {
+        println!(
+            "solved: {} actions, {} task plans, {} motion failures, {} constraints; {:.3} s (task {:.3}, motion {:.3}, integration {:.3})",
+            r.steps.len(),
+            r.task_plans,
+            r.motion_failures,
+            r.constraints.len(),
+            r.times.total,
+            r.times.task,
+            r.times.motion,
+            r.times.integration
+        );
+        for s in &r.steps {
+            println!("{}", s.action);
+        }
+    } else {
+        let m = match &r.status {
+            Status::NoPlan(m) | Status::GaveUp(m) => m.as_str(),
+            Status::Solved => "",
+        };
+        println!("no solution: {m}");
+    }
+    Ok(Outcome::from_found(solved))
+}
