@@ -35,6 +35,7 @@
 //! ```
 
 mod est;
+pub mod contract;
 pub mod gnat;
 pub mod nn;
 pub mod param;
