@@ -34,8 +34,8 @@
 //! assert!(outcome.status.is_exact());
 //! ```
 
-mod est;
 pub mod contract;
+mod est;
 pub mod gnat;
 pub mod nn;
 pub mod param;
