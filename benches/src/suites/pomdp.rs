@@ -24,10 +24,11 @@
 use crate::BenchArgs;
 use crate::report::{csv_field, machine_description, markdown_table, progress, write_file};
 use piano_uncertainty::Budget;
+use piano_uncertainty::pomdp::registry::{SolverKind, SolverSettings, find_solver, solve_by_name};
 use piano_uncertainty::pomdp::{
-    AlphaController, AlphaPolicy, BoundParams, ModelOptions, MonteCarloEstimate, PbviParams,
-    PerseusParams, Pomcp, PomcpParams, Pomdp, PomdpSolution, SarsopParams, SimulationParams,
-    TracePoint, blind, draw, fib, pbvi, perseus, qmdp, read_pomdp_file, sarsop, simulate,
+    AlphaController, AlphaPolicy, ModelOptions, MonteCarloEstimate, PolicyEncoding, Pomcp,
+    PomcpParams, Pomdp, PomdpSolution, SimulationParams, TracePoint, draw, read_pomdp_file,
+    simulate,
 };
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -59,6 +60,10 @@ struct Row {
     cpu_s: f64,
     wall_s: f64,
     vectors: Option<usize>,
+    /// Bytes of the policy file: plain XML (written with `--peer` for pomdpsim, and by
+    /// SARSOP), and gzip-compressed (piano's bounded solver).
+    policy_bytes: Option<u64>,
+    policy_gz_bytes: Option<u64>,
     sim: Option<MonteCarloEstimate>,
     /// pomdpsim's verdict on this policy: (mean, low, high).
     peer_sim: Option<(f64, f64, f64)>,
@@ -126,47 +131,33 @@ fn run_solver(
     args: &BenchArgs,
     seed: u64,
 ) -> Result<PomdpSolution, String> {
-    let budget = Budget {
-        time_limit_s: Some(args.time_limit),
-        max_iterations: None,
-        clock: Some(thread_cpu),
+    let settings = SolverSettings {
+        budget: Budget {
+            time_limit_s: Some(args.time_limit),
+            max_iterations: None,
+            clock: Some(thread_cpu),
+        },
+        seed,
+        ..SolverSettings::default()
     };
-    let mut rng = piano_cspace::seeded_rng(seed);
-    let r = match name {
-        "qmdp" => qmdp(pomdp, &BoundParams::default()),
-        "fib" => fib(pomdp, &BoundParams::default()),
-        "blind" => blind(pomdp, &BoundParams::default()),
-        "pbvi" => pbvi(
-            pomdp,
-            &PbviParams {
-                budget,
-                ..PbviParams::default()
-            },
-            &mut rng,
-        ),
-        "perseus" => perseus(
-            pomdp,
-            &PerseusParams {
-                budget,
-                ..PerseusParams::default()
-            },
-            &mut rng,
-        ),
-        "sarsop" => sarsop(
-            pomdp,
-            &SarsopParams {
-                budget,
-                ..SarsopParams::default()
-            },
-        )
-        .map(|x| x.0),
-        other => {
-            return Err(format!(
-                "unknown solver {other:?}; known: qmdp, fib, blind, pbvi, perseus, sarsop, pomcp"
-            ));
-        }
-    };
-    r.map_err(|e| e.to_string())
+    solve_by_name(name, pomdp, &settings).map_err(|e| e.to_string())
+}
+
+/// Writes `policy` to `dir/name` in `encoding`; its size in bytes.
+fn save_policy(
+    dir: &Path,
+    name: &str,
+    policy: &AlphaPolicy,
+    model: &str,
+    encoding: PolicyEncoding,
+) -> Result<u64, String> {
+    let path = dir.join(name);
+    let file = std::fs::File::create(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let bytes = policy
+        .write_encoded(model, encoding, file)
+        .map_err(|e| format!("{}: {e}", path.display()))?;
+    eprintln!("piano-bench: wrote {}", path.display());
+    Ok(bytes)
 }
 
 /// SARSOP's progress table: `(time, lb, ub, alphas)` rows.
@@ -294,7 +285,7 @@ pub fn run(args: &BenchArgs) -> Result<(), String> {
         bar.set_message(format!("{name} (read in {read_s:.2} s)"));
         for solver in &solvers {
             let seed = args.seed;
-            if solver == "pomcp" {
+            if find_solver(solver).is_some_and(|s| s.kind == SolverKind::Online) {
                 let c0 = thread_cpu();
                 let w0 = Instant::now();
                 let mut pomcp = Pomcp::new(&pomdp, PomcpParams::default());
@@ -315,6 +306,8 @@ pub fn run(args: &BenchArgs) -> Result<(), String> {
                     cpu_s: thread_cpu() - c0,
                     wall_s: w0.elapsed().as_secs_f64(),
                     vectors: None,
+                    policy_bytes: None,
+                    policy_gz_bytes: None,
                     sim: Some(sim),
                     peer_sim: None,
                     trace: Vec::new(),
@@ -336,6 +329,8 @@ pub fn run(args: &BenchArgs) -> Result<(), String> {
                         cpu_s: 0.0,
                         wall_s: 0.0,
                         vectors: None,
+                        policy_bytes: None,
+                        policy_gz_bytes: None,
                         sim: None,
                         peer_sim: None,
                         trace: Vec::new(),
@@ -357,17 +352,32 @@ pub fn run(args: &BenchArgs) -> Result<(), String> {
                 },
             );
             let mut peer_sim = None;
+            let mut policy_bytes = None;
+            let policy_gz_bytes = (solver == "sarsop")
+                .then(|| {
+                    save_policy(
+                        &out,
+                        &format!("{name}.piano.policy.gz"),
+                        &solution.policy,
+                        &file.display().to_string(),
+                        PolicyEncoding::XmlGzip,
+                    )
+                    .ok()
+                })
+                .flatten();
             if let Some(peer) = &args.peer
                 && solver == "sarsop"
             {
                 let pol = out.join(format!("{name}.piano.policy"));
-                if write_file(
+                policy_bytes = save_policy(
                     &out,
                     &format!("{name}.piano.policy"),
-                    &solution.policy.to_xml(&file.display().to_string()),
+                    &solution.policy,
+                    &file.display().to_string(),
+                    PolicyEncoding::Xml,
                 )
-                .is_ok()
-                {
+                .ok();
+                if policy_bytes.is_some() {
                     let unpacked = unpack(file, &out)?;
                     peer_sim = pomdpsim(
                         peer,
@@ -387,6 +397,8 @@ pub fn run(args: &BenchArgs) -> Result<(), String> {
                 cpu_s,
                 wall_s,
                 vectors: Some(solution.policy.vectors.len()),
+                policy_bytes,
+                policy_gz_bytes,
                 sim: Some(sim),
                 peer_sim,
                 trace: solution.trace,
@@ -476,8 +488,8 @@ fn run_peer(
                 .find(|l| !l.trim().is_empty())
                 .unwrap_or("")
         );
-    } else if let Ok(text) = std::fs::read_to_string(&policy) {
-        match AlphaPolicy::from_xml(&text, &policy.display().to_string()) {
+    } else {
+        match AlphaPolicy::read_file(&policy) {
             Ok(p) if p.check(pomdp).is_ok() => {
                 sim = Some(simulate(
                     pomdp,
@@ -489,7 +501,8 @@ fn run_peer(
                     },
                 ));
             }
-            Ok(_) | Err(_) => note = "its policy does not fit piano's reading of the model".into(),
+            Ok(_) => note = "its policy does not fit piano's reading of the model".into(),
+            Err(e) => note = format!("piano cannot read its policy: {e}"),
         }
     }
     let peer_sim = if last.is_some() {
@@ -512,6 +525,8 @@ fn run_peer(
         cpu_s: last.map_or(0.0, |l| l.0),
         wall_s,
         vectors: last.map(|l| l.3),
+        policy_bytes: std::fs::metadata(&policy).ok().map(|m| m.len()),
+        policy_gz_bytes: None,
         sim,
         peer_sim,
         trace,
@@ -522,13 +537,13 @@ fn run_peer(
 fn report(args: &BenchArgs, rows: &[Row], machine: &str, runs: usize) -> Result<(), String> {
     let out = args.out_dir();
     let mut raw = String::from(
-        "model,solver,lower_bound,upper_bound,cpu_s,wall_s,vectors,sim_mean,sim_ci95,pomdpsim_mean,pomdpsim_low,pomdpsim_high,note\n",
+        "model,solver,lower_bound,upper_bound,cpu_s,wall_s,vectors,policy_bytes,policy_gz_bytes,sim_mean,sim_ci95,pomdpsim_mean,pomdpsim_low,pomdpsim_high,note\n",
     );
     let mut traces = String::from("model,solver,time_s,lower_bound,upper_bound,vectors\n");
     for r in rows {
         let _ = writeln!(
             raw,
-            "{},{},{},{},{:.3},{:.3},{},{},{},{},{},{},{}",
+            "{},{},{},{},{:.3},{:.3},{},{},{},{},{},{},{},{},{}",
             csv_field(&r.model),
             csv_field(&r.solver),
             fmt(r.lb, 6),
@@ -536,6 +551,8 @@ fn report(args: &BenchArgs, rows: &[Row], machine: &str, runs: usize) -> Result<
             r.cpu_s,
             r.wall_s,
             r.vectors.map_or(String::new(), |v| v.to_string()),
+            r.policy_bytes.map_or(String::new(), |v| v.to_string()),
+            r.policy_gz_bytes.map_or(String::new(), |v| v.to_string()),
             fmt(r.sim.as_ref().map(|s| s.mean), 4),
             fmt(r.sim.as_ref().map(|s| s.ci95), 4),
             fmt(r.peer_sim.map(|s| s.0), 4),
@@ -573,6 +590,7 @@ fn report(args: &BenchArgs, rows: &[Row], machine: &str, runs: usize) -> Result<
         "upper",
         "cpu s",
         "vectors",
+        "policy MB (XML / gz)",
         "simulated (piano)",
         "simulated (pomdpsim)",
         "note",
@@ -586,6 +604,12 @@ fn report(args: &BenchArgs, rows: &[Row], machine: &str, runs: usize) -> Result<
             fmt(r.ub, 5),
             format!("{:.2}", r.cpu_s),
             r.vectors.map_or("—".into(), |v| v.to_string()),
+            {
+                let mb = |b: Option<u64>| {
+                    b.map_or("—".to_string(), |b| format!("{:.2}", b as f64 / 1e6))
+                };
+                format!("{} / {}", mb(r.policy_bytes), mb(r.policy_gz_bytes))
+            },
             r.sim
                 .as_ref()
                 .map_or("—".into(), |s| format!("{:.3} ± {:.3}", s.mean, s.ci95)),
