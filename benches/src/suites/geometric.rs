@@ -167,8 +167,8 @@ pub struct BenchProblem {
     pub space: String,
     /// Runs one planner once.
     pub run: RunFn,
-    /// Planner settings from the problem file (`rrt.range=10`): (planner, key, value).
-    pub planner_params: Vec<(String, String, String)>,
+    /// The problem file's `[planner]` instances and their settings (`rrt.range=10`).
+    pub planner_params: Vec<(String, Vec<(String, String)>)>,
     /// The problem's valid-state sampler, if not uniform.
     pub sampler: Option<String>,
 }
@@ -195,12 +195,7 @@ impl BenchProblem {
         let ompl = find_geometric(planner)
             .map_or_else(|| planner.replace('-', ""), |p| p.ompl.to_string());
         PlannerSetup {
-            params: self
-                .planner_params
-                .iter()
-                .filter(|(p, k, _)| *p == ompl && k != "name")
-                .map(|(_, k, v)| (k.clone(), v.clone()))
-                .collect(),
+            params: piano_collision::omplapp::planner_params(&self.planner_params, &ompl),
             sampler: self.sampler.clone(),
         }
     }

@@ -42,14 +42,7 @@ pub fn load(data: &Path, filter: &[String]) -> Result<Vec<BenchProblem>, String>
             OmplSpace::SE3 => BenchProblem::new(&p.name, p.se3_problem().expect("SE3")),
         };
         b.cfg = Some(path.clone());
-        b.planner_params = p
-            .planners
-            .iter()
-            .flat_map(|(n, ps)| {
-                ps.iter()
-                    .map(move |(k, v)| (n.clone(), k.clone(), v.clone()))
-            })
-            .collect();
+        b.planner_params = p.planners.clone();
         b.sampler = (p.sampler != "uniform").then(|| p.sampler.clone());
         out.push(b);
     }
