@@ -68,3 +68,36 @@ impl Progress {
         self.points.clear();
     }
 }
+
+/// The heap entry of the crate's best-first searches over one cost (PRM*'s shortest
+/// paths, FMT*'s open set): `BinaryHeap` pops the best `cost` first in the objective's
+/// direction (`smaller_is_better`: the smallest first, else the largest), among equal
+/// costs the smaller `node`. Entries with equal cost and node are equal.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct CostEntry {
+    pub(crate) cost: Cost,
+    pub(crate) node: u32,
+    pub(crate) smaller_is_better: bool,
+}
+
+impl PartialEq for CostEntry {
+    fn eq(&self, other: &Self) -> bool {
+        self.cmp(other) == Ordering::Equal
+    }
+}
+impl Eq for CostEntry {}
+impl PartialOrd for CostEntry {
+    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
+        Some(self.cmp(other))
+    }
+}
+impl Ord for CostEntry {
+    fn cmp(&self, other: &Self) -> Ordering {
+        let by_cost = if self.smaller_is_better {
+            other.cost.total_cmp(&self.cost)
+        } else {
+            self.cost.total_cmp(&other.cost)
+        };
+        by_cost.then(other.node.cmp(&self.node))
+    }
+}

@@ -30,7 +30,7 @@
 //! sampling-based method for optimal motion planning in many dimensions", IJRR 34(7),
 //! 2015. OMPL's `FMT` (defaults: 1000 samples, k-nearest, radius multiplier 1.1).
 
-use crate::common::{Progress, cost_order};
+use crate::common::{CostEntry as Open, Progress, cost_order};
 use crate::connection::{estimate_free_measure, fmt_star_k, fmt_star_radius};
 use crate::objective::{Cost, Objective, default_objective};
 use piano_cspace::problem::PlanningProblem;
@@ -85,35 +85,6 @@ impl Default for FmtStarParams {
 }
 
 const NONE: u32 = u32::MAX;
-
-#[derive(Clone, Copy, Debug)]
-struct Open {
-    key: Cost,
-    node: u32,
-    smaller_is_better: bool,
-}
-
-impl PartialEq for Open {
-    fn eq(&self, other: &Self) -> bool {
-        self.cmp(other) == Ordering::Equal
-    }
-}
-impl Eq for Open {}
-impl PartialOrd for Open {
-    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
-        Some(self.cmp(other))
-    }
-}
-impl Ord for Open {
-    fn cmp(&self, other: &Self) -> Ordering {
-        let by = if self.smaller_is_better {
-            other.key.total_cmp(&self.key)
-        } else {
-            self.key.total_cmp(&other.key)
-        };
-        by.then(other.node.cmp(&self.node))
-    }
-}
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum Mark {
@@ -405,7 +376,7 @@ impl<S: StateSpace + 'static> Planner<S> for FmtStar<S> {
                         self.mark[x as usize] = Mark::Open;
                         let h = obj.cost_to_go(si, &self.states[x as usize], &problem.goal);
                         heap.push(Open {
-                            key: key(self.cost[x as usize], h),
+                            cost: key(self.cost[x as usize], h),
                             node: x,
                             smaller_is_better,
                         });

@@ -27,7 +27,7 @@
 //! IJRR 30(7), 2011. L. E. Kavraki et al., "Probabilistic roadmaps for path planning in
 //! high-dimensional configuration spaces", IEEE T-RA 12(4), 1996.
 
-use crate::common::{Progress, uniform01};
+use crate::common::{CostEntry as Entry, Progress, uniform01};
 use crate::connection::{estimate_free_measure, k_nearest, k_rrg, prm_star_radius};
 use crate::objective::{Cost, Objective, default_objective};
 use piano_cspace::problem::PlanningProblem;
@@ -38,7 +38,6 @@ use piano_sampling::sampler::{Sampler, UniformValidSampler};
 use piano_sampling::{
     Planner, PlannerGraph, PlannerOutcome, PlannerStats, PlannerStatus, ProgressPoint, Termination,
 };
-use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 use std::sync::Arc;
 
@@ -81,36 +80,6 @@ impl Default for PrmStarParams {
 }
 
 const NONE: u32 = u32::MAX;
-
-#[derive(Clone, Copy, Debug)]
-struct Entry {
-    cost: Cost,
-    node: u32,
-    better_is_smaller: bool,
-}
-
-impl PartialEq for Entry {
-    fn eq(&self, other: &Self) -> bool {
-        self.cmp(other) == Ordering::Equal
-    }
-}
-impl Eq for Entry {}
-impl PartialOrd for Entry {
-    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
-        Some(self.cmp(other))
-    }
-}
-impl Ord for Entry {
-    /// The max-heap pops the best cost first (ties: the smaller node).
-    fn cmp(&self, other: &Self) -> Ordering {
-        let by_cost = if self.better_is_smaller {
-            other.cost.total_cmp(&self.cost)
-        } else {
-            self.cost.total_cmp(&other.cost)
-        };
-        by_cost.then(other.node.cmp(&self.node))
-    }
-}
 
 /// The PRM* planner.
 pub struct PrmStar<S: StateSpace> {
@@ -272,7 +241,7 @@ impl<S: StateSpace> PrmStar<S> {
             heap.push(Entry {
                 cost: self.cost[x as usize],
                 node: x,
-                better_is_smaller,
+                smaller_is_better: better_is_smaller,
             });
         }
         while let Some(Entry { cost, node, .. }) = heap.pop() {
@@ -288,7 +257,7 @@ impl<S: StateSpace> PrmStar<S> {
                     heap.push(Entry {
                         cost: via,
                         node: v,
-                        better_is_smaller,
+                        smaller_is_better: better_is_smaller,
                     });
                 }
             }
