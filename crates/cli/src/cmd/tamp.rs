@@ -87,6 +87,7 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
         eprint!("{}", r.story());
     }
     let solved = r.status == Status::Solved;
+    let mut report = String::new();
     if let Some(path) = &args.svg {
         write_text(path, &draw::storyboard(&problem, &r.steps))?;
     }
@@ -126,10 +127,10 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
                 "integration_s": r.times.integration,
             },
         });
-        println!("{out}");
+        report.push_str(&format!("{out}\n"));
     } else if solved {
-        println!(
-            "solved: {} actions, {} task plans, {} motion failures, {} constraints; {:.3} s (task {:.3}, motion {:.3}, integration {:.3})",
+        report.push_str(&format!(
+            "solved: {} actions, {} task plans, {} motion failures, {} constraints; {:.3} s (task {:.3}, motion {:.3}, integration {:.3})\n",
             r.steps.len(),
             r.task_plans,
             r.motion_failures,
@@ -138,16 +139,23 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
             r.times.task,
             r.times.motion,
             r.times.integration
-        );
+        ));
         for s in &r.steps {
-            println!("{}", s.action);
+            report.push_str(&format!("{}\n", s.action));
         }
     } else {
         let m = match &r.status {
             Status::NoPlan(m) | Status::GaveUp(m) => m.as_str(),
             Status::Solved => "",
         };
-        println!("no solution: {m}");
+        report.push_str(&format!("no solution: {m}\n"));
+    }
+    // A reader that closed the pipe (`| head`) has what it wanted: not an error.
+    use std::io::Write as _;
+    if let Err(e) = std::io::stdout().lock().write_all(report.as_bytes())
+        && e.kind() != std::io::ErrorKind::BrokenPipe
+    {
+        return Err(CliError::io("stdout", e));
     }
     Ok(Outcome::from_found(solved))
 }
