@@ -291,3 +291,33 @@ fn cage_problem_17_from_the_shared_set() {
         assert!(report["invalid_motions_4x"].as_u64().is_some());
     }
 }
+
+#[test]
+fn piano_check_reads_mbm_sets_urdf_and_srdf_and_names_the_line_of_a_bad_field() {
+    let set = fixture("box.json");
+    let urdf = fixture("panda_spherized.urdf");
+    let srdf = fixture("panda.srdf");
+    let (code, out, _) = piano(&["check", &set, &urdf, &srdf]);
+    assert_eq!(code, 0, "{out}");
+    assert!(
+        out.contains("MBM problem set \"box\"") && out.contains("59 spheres"),
+        "{out}"
+    );
+    assert!(out.contains("59 collision spheres"), "{out}");
+    assert!(out.contains("SRDF: 34 disabled collision pairs"), "{out}");
+    // A start outside the joint limits: FAIL naming the file, line and field.
+    let mut v: Value = serde_json::from_str(&std::fs::read_to_string(&set).unwrap()).unwrap();
+    v["problems"][0]["start"][0] = serde_json::json!(9.5);
+    let bad = serde_json::to_string_pretty(&v).unwrap();
+    let dir = std::env::temp_dir().join(format!("piano-check-arm-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("box.json");
+    std::fs::write(&file, &bad).unwrap();
+    let (code, out, _) = piano(&["check", file.to_str().unwrap()]);
+    assert_ne!(code, 0, "{out}");
+    assert!(
+        out.contains("FAIL") && out.contains("box.json:") && out.contains("start[0]"),
+        "{out}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}

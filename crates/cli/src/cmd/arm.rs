@@ -443,3 +443,85 @@ fn state_fault<const N: usize>(checker: &ArmChecker<N>, q: &[f64; N]) -> Option<
         None
     }
 }
+
+/// `piano check` on an MBM problem file: the file against the bundled Panda (its
+/// spherised URDF and SRDF) through [`piano_arm::check_problem_files`]. `None` when the
+/// JSON file is not an MBM problem set.
+pub fn check_problem_set_file(path: &std::path::Path) -> Result<Option<String>, CliError> {
+    let text = crate::error::read_text(path)?;
+    // A file that does not parse but names `problems` is taken for a broken problem set,
+    // so that the reader's error (file, line) is what is reported.
+    let broken =
+        serde_json::from_str::<serde_json::Value>(&text).is_err() && text.contains("\"problems\"");
+    if !is_problem_set(&text) && !broken {
+        return Ok(None);
+    }
+    let dir = bundled_panda_dir();
+    let urdf = dir.join("panda_spherized.urdf");
+    let report = piano_arm::check_problem_files(path, &urdf, &urdf, Some(&dir.join("panda.srdf")))
+        .map_err(|e| CliError::Input(e.to_string()))?;
+    let mut summary = format!(
+        "MBM problem set {}, robot {} ({} joints, {} spheres, {} self-collision pairs): {} problems ({} marked valid), {} obstacles",
+        quoted(&report.set),
+        quoted(&report.robot),
+        report.dof,
+        report.spheres,
+        report.self_pairs,
+        report.problems,
+        report.marked_valid,
+        report.obstacles
+    );
+    for (what, list) in [
+        ("colliding start", &report.colliding_starts),
+        ("every goal colliding", &report.colliding_goals),
+    ] {
+        if !list.is_empty() {
+            summary.push_str(&format!(
+                "; marked valid but {what}: problems {}",
+                list.iter()
+                    .map(|i| i.to_string())
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ));
+        }
+    }
+    Ok(Some(summary))
+}
+
+/// `piano check` on a URDF: its kinematic tree, and its sphere model when its collision
+/// geometry is spheres (a URDF with meshes has none; that is said, not failed).
+pub fn check_urdf_file(path: &std::path::Path) -> Result<String, CliError> {
+    let robot =
+        piano_arm::Robot::from_urdf_file(path).map_err(|e| CliError::Input(e.to_string()))?;
+    let movable = robot
+        .joints
+        .iter()
+        .filter(|j| j.kind != piano_arm::JointKind::Fixed)
+        .count();
+    let spheres = match piano_arm::SphereModel::from_urdf_file(path) {
+        Ok(s) => format!(
+            "{} collision spheres",
+            s.links.iter().map(|(_, v)| v.len()).sum::<usize>()
+        ),
+        Err(piano_arm::ArmError::NotASphere { .. }) => {
+            "collision geometry not spheres (no sphere model)".to_string()
+        }
+        Err(e) => return Err(CliError::Input(e.to_string())),
+    };
+    Ok(format!(
+        "URDF robot {}: {} links, {} joints ({movable} movable), {spheres}",
+        quoted(&robot.name),
+        robot.links.len(),
+        robot.joints.len()
+    ))
+}
+
+/// `piano check` on an SRDF: its disabled self-collision pairs.
+pub fn check_srdf_file(path: &std::path::Path) -> Result<String, CliError> {
+    let pairs = piano_arm::DisabledPairs::from_srdf_file(path)
+        .map_err(|e| CliError::Input(e.to_string()))?;
+    Ok(format!(
+        "SRDF: {} disabled collision pairs",
+        pairs.pairs.len()
+    ))
+}

@@ -64,7 +64,7 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
 }
 
 /// The file names `piano check` knows, for messages.
-const KNOWN: &str = "*.scene.json, *.cfg, *.pddl, *.map, *.map.scen, *.pomdp, *.pomdp.gz, *.mdp.json, *.policy, *.policy.gz";
+const KNOWN: &str = "*.scene.json, *.cfg, *.pddl, *.map, *.map.scen, *.pomdp, *.pomdp.gz, *.mdp.json, *.policy, *.policy.gz, *.urdf, *.srdf; named: MBM problem sets (*.json)";
 
 fn collect(dir: &std::path::Path, out: &mut Vec<PathBuf>) -> Result<(), CliError> {
     let rd = std::fs::read_dir(dir).map_err(|e| CliError::io(dir, e))?;
@@ -98,6 +98,10 @@ fn kind_of(path: &std::path::Path) -> Option<&'static str> {
         Some("mdp")
     } else if name.ends_with(".policy") || name.ends_with(".policy.gz") {
         Some("policy")
+    } else if name.ends_with(".urdf") {
+        Some("urdf")
+    } else if name.ends_with(".srdf") {
+        Some("srdf")
     } else {
         None
     }
@@ -115,6 +119,15 @@ fn check_file(path: &std::path::Path) -> Result<String, CliError> {
         Some("pomdp") => crate::cmd::pomdp::check_pomdp_file(path),
         Some("mdp") => crate::cmd::mdp::check_mdp_file(path),
         Some("policy") => crate::cmd::pomdp::check_policy_file(path),
+        Some("urdf") => crate::cmd::arm::check_urdf_file(path),
+        Some("srdf") => crate::cmd::arm::check_srdf_file(path),
+        // A named JSON file of no other kind may be an MBM problem set (not collected by
+        // --all: any JSON file would be).
+        _ if path.extension().is_some_and(|e| e == "json")
+            && let Some(summary) = crate::cmd::arm::check_problem_set_file(path)? =>
+        {
+            Ok(summary)
+        }
         _ => Err(CliError::Input(format!(
             "{}: not a kind of file piano check knows ({KNOWN})",
             path.display()
