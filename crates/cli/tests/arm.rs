@@ -321,3 +321,39 @@ fn piano_check_reads_mbm_sets_urdf_and_srdf_and_names_the_line_of_a_bad_field() 
     );
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn plan_html_writes_the_offline_player_and_is_refused_on_other_files() {
+    let dir = std::env::temp_dir().join(format!("piano-html-arm-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let html = dir.join("box.html");
+    let set = fixture("box.json");
+    let (code, out, err) = piano(&[
+        "plan",
+        &set,
+        "--problem",
+        "1",
+        "--seed",
+        "3",
+        "--html",
+        html.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{out}{err}");
+    let page = std::fs::read_to_string(&html).unwrap();
+    assert!(page.starts_with("<!DOCTYPE html>") || page.starts_with("<!doctype html>"));
+    assert!(page.contains(piano_arm::draw::PLAYER_DATA_ID));
+    // Self-contained: nothing loaded from anywhere.
+    assert!(!page.contains("http://") && !page.contains("https://") && !page.contains("src="));
+    // A scene file is no arm problem set: --html is refused, naming the flag.
+    let scene =
+        PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../fixtures")).join("scenes");
+    let first = std::fs::read_dir(&scene)
+        .unwrap()
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .find(|p| p.to_string_lossy().ends_with(".scene.json"))
+        .expect("a scene fixture");
+    let (code, out, err) = piano(&["plan", first.to_str().unwrap(), "--html", "x.html"]);
+    assert_ne!(code, 0, "{out}");
+    assert!(err.contains("--html"), "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}

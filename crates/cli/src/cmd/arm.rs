@@ -54,6 +54,7 @@ pub fn dispatch(args: &Args) -> Result<Option<Outcome>, CliError> {
     if !text.as_deref().is_some_and(is_problem_set) {
         for (flag, given) in [
             ("--problem", args.problem.is_some()),
+            ("--html", args.html.is_some()),
             ("--robot-urdf", args.robot_urdf.is_some()),
             ("--robot-srdf", args.robot_srdf.is_some()),
             ("--bias", args.bias.is_some()),
@@ -399,6 +400,30 @@ fn plan_arm<const N: usize>(
             counts.0,
             args.seed
         );
+    }
+    if let Some(html_path) = &args.html {
+        let shown: Vec<[f64; N]> = match path {
+            Some(p) => p.to_vec(),
+            None => vec![start, goals[valid_goals[0]]],
+        };
+        let options = piano_arm::draw::DrawOptions {
+            title: format!(
+                "{label}: {}",
+                if solved {
+                    format!("{planner_name}, length {}", Fixed(length.unwrap_or(0.0), 3))
+                } else {
+                    "no solution (start and goal)".to_string()
+                }
+            ),
+            ..Default::default()
+        };
+        let html =
+            piano_arm::draw::player_html(checker.model(), checker.environment(), &shown, &options)
+                .map_err(input)?;
+        write_text(html_path, &html)?;
+        if !args.json {
+            println!("player written to {}", html_path.display());
+        }
     }
     if let Some(svg_path) = &args.svg {
         // The path when there is one; else the start and the first valid goal.

@@ -34,6 +34,7 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
         seed: args.seed,
         json: args.json,
         svg: Some(args.svg.clone()),
+        html: None,
         goal_tolerance: None,
         params: vec![],
         sampler: None,

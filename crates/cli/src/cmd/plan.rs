@@ -38,6 +38,9 @@ pub struct Args {
     /// Write a picture of the scene, the planner's graph and the path.
     #[arg(long)]
     pub svg: Option<PathBuf>,
+    /// Arm problem sets: write a self-contained HTML page that plays the path in 3D.
+    #[arg(long)]
+    pub html: Option<PathBuf>,
     /// Override the scene's goal tolerance.
     #[arg(long = "goal-tolerance")]
     pub goal_tolerance: Option<Real>,
