@@ -25,7 +25,7 @@ fn blocked_json_report_has_the_plan_trajectories_failures_and_times() {
     let (dom, prob, scene) = (
         d.join("domain.pddl"),
         d.join("blocked-2.pddl"),
-        d.join("blocked-2.scene.json"),
+        d.join("blocked-2.tamp.json"),
     );
     let svg = std::env::temp_dir().join(format!("piano-tamp-test-{}.svg", std::process::id()));
     let out = piano(&[
@@ -89,7 +89,7 @@ fn blocked_json_report_has_the_plan_trajectories_failures_and_times() {
 fn unsolvable_and_bad_input_exit_with_1_and_2() {
     let d = fixtures();
     let (dom, prob) = (d.join("domain.pddl"), d.join("blocked-2.pddl"));
-    let lidded = d.join("lidded-2.scene.json");
+    let lidded = d.join("lidded-2.tamp.json");
     let out = piano(&[
         "tamp",
         dom.to_str().unwrap(),
@@ -131,4 +131,28 @@ fn unsolvable_and_bad_input_exit_with_1_and_2() {
     ]);
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("needs the SAT planner"));
+}
+
+#[test]
+fn check_reads_tamp_scenes_and_names_the_file_and_field_of_a_bad_one() {
+    let good = fixtures().join("blocked-4.tamp.json");
+    let out = piano(&["check", good.to_str().unwrap()]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(String::from_utf8_lossy(&out.stdout).contains("4 blocks"));
+
+    let bad = std::env::temp_dir().join(format!("piano-check-{}.tamp.json", std::process::id()));
+    std::fs::write(&bad, "{\n  \"bounds\": 1\n}\n").unwrap();
+    let out = piano(&["check", bad.to_str().unwrap()]);
+    std::fs::remove_file(&bad).ok();
+    assert_eq!(out.status.code(), Some(2));
+    let text =
+        String::from_utf8_lossy(&out.stdout).to_string() + &String::from_utf8_lossy(&out.stderr);
+    assert!(
+        text.contains(bad.to_str().unwrap()) && text.contains("line 2") && text.contains("bounds"),
+        "{text}"
+    );
 }

@@ -5,7 +5,7 @@
 //! mixing the bias with uniform draws keeps probabilistic completeness. This crate has
 //! the two phases:
 //!
-//! * **training** ([`collect`]): solve training problems with RRT-Connect (seeded),
+//! * **training** ([`collect()`]): solve training problems with RRT-Connect (seeded),
 //!   shortcut each path, keep its *critical configurations* (states near obstacles or
 //!   in passages), and store them with the problem's workspace description in an
 //!   [`ExperienceDb`] — a versioned JSON file (docs/learn-format.md);

@@ -172,7 +172,7 @@ fn check(p: &Problem, r: &piano_tamp::TampResult) -> usize {
 
 #[test]
 fn blocked_is_solved_by_every_planner_and_constraint_kind_and_the_results_check_out() {
-    let p = load("blocked-2.pddl", "blocked-2.scene.json");
+    let p = load("blocked-2.pddl", "blocked-2.tamp.json");
     let mut lengths = Vec::new();
     for (planner, kind) in [
         (TaskPlanner::Sat, ConstraintKind::Plan),
@@ -222,7 +222,7 @@ fn more_blocks_still_solve_and_check_out() {
     for n in [4, 8] {
         let p = load(
             &format!("blocked-{n}.pddl"),
-            &format!("blocked-{n}.scene.json"),
+            &format!("blocked-{n}.tamp.json"),
         );
         let r = solve(
             &p,
@@ -238,7 +238,7 @@ fn more_blocks_still_solve_and_check_out() {
 
 #[test]
 fn the_same_seed_gives_the_same_result() {
-    let p = load("blocked-2.pddl", "blocked-2.scene.json");
+    let p = load("blocked-2.pddl", "blocked-2.tamp.json");
     let a = solve(&p, &Params::default()).unwrap();
     let b = solve(&p, &Params::default()).unwrap();
     assert_eq!(a.steps, b.steps);
@@ -247,7 +247,7 @@ fn the_same_seed_gives_the_same_result() {
 
 #[test]
 fn an_unsolvable_problem_ends_after_the_horizon_with_a_clear_message() {
-    let p = load("blocked-2.pddl", "lidded-2.scene.json");
+    let p = load("blocked-2.pddl", "lidded-2.tamp.json");
     let params = Params {
         max_steps: 6,
         ..Default::default()
@@ -272,7 +272,7 @@ fn an_unsolvable_problem_ends_after_the_horizon_with_a_clear_message() {
 fn scene_errors_name_the_file_the_line_and_the_field() {
     let read = |f: &str| std::fs::read_to_string(dir().join(f)).unwrap();
     let (d, pr) = (read("domain.pddl"), read("blocked-2.pddl"));
-    let good = read("blocked-2.scene.json");
+    let good = read("blocked-2.tamp.json");
     let parse = |s: &str| {
         Problem::parse(&d, "domain.pddl", &pr, "blocked-2.pddl", s, "s.json")
             .err()

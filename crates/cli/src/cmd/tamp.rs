@@ -159,3 +159,17 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
     }
     Ok(Outcome::from_found(solved))
 }
+
+/// `piano check` on a TAMP scene file (`*.tamp.json`): reads it as `piano tamp` does and
+/// summarises it. The binding to a PDDL problem is checked only by `piano tamp`, which has
+/// both files.
+pub fn check_scene_file(path: &std::path::Path) -> Result<String, CliError> {
+    let scene = piano_tamp::Scene::parse(&read_text(path)?, &path.display().to_string())
+        .map_err(|e| CliError::Input(e.to_string()))?;
+    Ok(format!(
+        "TAMP scene: {} blocks, {} regions, {} obstacles",
+        scene.blocks.len(),
+        scene.regions.len(),
+        scene.obstacles.len()
+    ))
+}

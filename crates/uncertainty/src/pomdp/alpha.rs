@@ -203,7 +203,7 @@ impl AlphaPolicy {
         String::from_utf8(out).expect("the writer writes ASCII and the escaped model name")
     }
 
-    /// Writes the policy in SARSOP's XML format to `out` (see the [module](self) notes on
+    /// Writes the policy in SARSOP's XML format to `out` (see the notes of this module on
     /// sparse vectors and digits), without building the text in memory first.
     ///
     /// # Errors
