@@ -120,6 +120,23 @@ struct Encoder<'t> {
 const UNREACHED: usize = usize::MAX;
 
 impl<'t> Encoder<'t> {
+    /// The operators true in the solver's model at steps `0..k`, in step order.
+    fn plan_from_model<C: batsat::Callbacks>(
+        &self,
+        solver: &batsat::Solver<C>,
+        k: usize,
+    ) -> Vec<usize> {
+        let mut plan = Vec::new();
+        for step in &self.op_var[..k] {
+            for (o, &v) in step.iter().enumerate() {
+                if v != 0 && solver.value_var(batsat::Var::unsafe_from_idx(v - 1)) == lbool::TRUE {
+                    plan.push(o);
+                }
+            }
+        }
+        plan
+    }
+
     /// Prepares the encoding: planning-graph levels, interfering pairs (∀-step) and
     /// invariant mutexes, within `term`'s time and memory budgets (the pairs can be
     /// quadratic in the operators).
@@ -618,18 +635,8 @@ pub fn satplan(task: &Task, params: &SatParams) -> SatResult {
         result.solve_calls += 1;
         let r = solver.solve_limited(&assumptions);
         if r == lbool::TRUE {
-            let mut plan = Vec::new();
-            for t in 0..k {
-                for (o, &v) in enc.op_var[t].iter().enumerate() {
-                    if v != 0
-                        && solver.value_var(batsat::Var::unsafe_from_idx(v - 1)) == lbool::TRUE
-                    {
-                        plan.push(o);
-                    }
-                }
-            }
             result.status = SatStatus::Solved;
-            result.plan = plan;
+            result.plan = enc.plan_from_model(&solver, k);
             result.steps = k;
             return result;
         }
@@ -1035,19 +1042,8 @@ impl<'t> SatSession<'t> {
             result.solve_calls = self.solve_calls;
             let r = self.solver.solve_limited(&assumptions);
             if r == lbool::TRUE {
-                let mut plan = Vec::new();
-                for t in 0..k {
-                    for (o, &v) in self.enc.op_var[t].iter().enumerate() {
-                        if v != 0
-                            && self.solver.value_var(batsat::Var::unsafe_from_idx(v - 1))
-                                == lbool::TRUE
-                        {
-                            plan.push(o);
-                        }
-                    }
-                }
                 result.status = SatStatus::Solved;
-                result.plan = plan;
+                result.plan = self.enc.plan_from_model(&self.solver, k);
                 result.steps = k;
                 return result;
             }
