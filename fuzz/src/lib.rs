@@ -148,3 +148,68 @@ pub fn pomdp_gz(data: &[u8]) {
     };
     let _ = parse_pomdp_bytes(&bytes, "fuzz.pomdp.gz", &ModelOptions::default());
 }
+
+/// The domains and problems a fuzzed plan file is checked against: the Sussman anomaly
+/// (untyped, unit costs) and elevators with action costs (typed, numeric costs).
+const PLAN_TASKS: [(&str, &str); 2] = [
+    (
+        include_str!("../../fixtures/pddl/blocksworld/domain.pddl"),
+        include_str!("../../fixtures/pddl/blocksworld/p00-sussman.pddl"),
+    ),
+    (
+        include_str!("../../fixtures/pddl/extra/elevators-opt08-costs/domain.pddl"),
+        include_str!("../../fixtures/pddl/extra/elevators-opt08-costs/p01.pddl"),
+    ),
+];
+
+/// The parsed and grounded [`PLAN_TASKS`], built once per fuzzing process.
+fn plan_tasks() -> &'static [(
+    piano_task::pddl::Domain,
+    piano_task::pddl::Problem,
+    piano_task::Task,
+)] {
+    static TASKS: std::sync::OnceLock<
+        Vec<(
+            piano_task::pddl::Domain,
+            piano_task::pddl::Problem,
+            piano_task::Task,
+        )>,
+    > = std::sync::OnceLock::new();
+    TASKS.get_or_init(|| {
+        PLAN_TASKS
+            .iter()
+            .map(|(d, p)| {
+                let domain =
+                    piano_task::pddl::parse_domain(d, "domain.pddl").expect("fixture domain");
+                let problem = piano_task::pddl::parse_problem(p, "problem.pddl", &domain)
+                    .expect("fixture problem");
+                let task = piano_task::ground(&domain, &problem).expect("fixture grounds");
+                (domain, problem, task)
+            })
+            .collect()
+    })
+}
+
+/// A plan file (`piano pddl --validate`): the first byte picks one of [`PLAN_TASKS`], the
+/// rest is read as the plan. A plan that reads is validated twice, on the ground task and
+/// directly on the PDDL (independent of the grounder); the two verdicts must agree — a
+/// disagreement is a wrong answer of one of them and fails the target.
+pub fn pddl_plan(data: &[u8]) {
+    let Some((&pick, rest)) = data.split_first() else {
+        return;
+    };
+    let Some(text) = text(rest) else { return };
+    let tasks = plan_tasks();
+    let (domain, problem, task) = &tasks[usize::from(pick) % tasks.len()];
+    let Ok(steps) = piano_task::pddl::parse_plan(text, "fuzz.plan") else {
+        return;
+    };
+    let direct = piano_task::validate_pddl(domain, problem, &steps);
+    let grounded =
+        piano_task::plan_indices(task, &steps).and_then(|plan| piano_task::validate(task, &plan));
+    match (&direct, &grounded) {
+        (Ok(a), Ok(b)) => assert_eq!(a, b, "the two validators report different plans"),
+        (Err(_), Err(_)) => {}
+        _ => panic!("validators disagree: direct {direct:?}, grounded {grounded:?}"),
+    }
+}

@@ -35,6 +35,8 @@ const TARGETS: &[(&str, &str, &[&str])] = &[
     ("sarsop_policy", "pomdp", &[".policy"]),
     // Plain models: the target compresses its input before reading it.
     ("pomdp_gz", "pomdp", &[".pomdp", ".POMDP"]),
+    // Plan files start with a byte choosing the task; their seeds are in fuzz/seeds.
+    ("pddl_plan", "pddl", &[".plan"]),
 ];
 
 pub(crate) const USAGE: &str = "usage: cargo xtask fuzz [--time SECONDS] [--runs N] [--target NAME]
