@@ -166,7 +166,7 @@ pub struct Termination {
     best_cost: Option<f64>,
     memory_limit: Option<usize>,
     memory: usize,
-    cancel: Option<Arc<AtomicBool>>,
+    cancel: Vec<Arc<AtomicBool>>,
     stopped: Option<StopReason>,
 }
 
@@ -190,7 +190,7 @@ impl Termination {
             best_cost: None,
             memory_limit: None,
             memory: 0,
-            cancel: None,
+            cancel: Vec::new(),
             stopped: None,
         }
     }
@@ -244,9 +244,10 @@ impl Termination {
     }
 
     /// Also stop when `flag` becomes true (set by another thread, a signal handler, a
-    /// server's cancel request).
+    /// server's cancel request). Each call adds a flag: any one of them stops the run (a
+    /// portfolio gives each member its own flag on top of the caller's).
     pub fn with_cancel(mut self, flag: Arc<AtomicBool>) -> Self {
-        self.cancel = Some(flag);
+        self.cancel.push(flag);
         self
     }
 
@@ -285,11 +286,7 @@ impl Termination {
 
     /// The first limit reached, in a fixed order: cancel, iterations, cost, memory, time.
     fn reached(&self) -> Option<StopReason> {
-        if self
-            .cancel
-            .as_ref()
-            .is_some_and(|c| c.load(Ordering::Relaxed))
-        {
+        if self.cancel.iter().any(|c| c.load(Ordering::Relaxed)) {
             Some(StopReason::Cancelled)
         } else if self.max_iterations.is_some_and(|m| self.iterations >= m) {
             Some(StopReason::IterationLimit)

@@ -96,6 +96,28 @@ fn a_cancel_flag_raised_by_another_thread_stops_the_run() {
 }
 
 #[test]
+fn every_cancel_flag_stops_the_run_and_a_clone_keeps_them_all() {
+    let caller = Arc::new(AtomicBool::new(false));
+    let own = Arc::new(AtomicBool::new(false));
+    let t = Termination::iterations(10).with_cancel(caller.clone());
+    let member = t.clone().with_cancel(own.clone());
+    assert!(!member.is_exhausted());
+    own.store(true, Ordering::Relaxed);
+    assert!(member.is_exhausted());
+    assert!(
+        !t.is_exhausted(),
+        "the member's own flag does not cancel the caller"
+    );
+    own.store(false, Ordering::Relaxed);
+    caller.store(true, Ordering::Relaxed);
+    assert!(
+        member.is_exhausted(),
+        "the caller's flag still cancels the member"
+    );
+    assert!(t.is_exhausted());
+}
+
+#[test]
 fn restart_keeps_the_limits_and_forgets_the_progress() {
     let clock = ManualClock::default();
     let mut t = Termination::iterations(3).with_clock(Clock::Manual(clock.clone()));
