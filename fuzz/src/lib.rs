@@ -9,6 +9,16 @@
 
 use std::path::Path;
 
+/// Splits an input into a selector byte and the file's bytes: a first byte that is a
+/// control or non-ASCII byte (below 0x20 or from 0x80) is the selector, anything else
+/// starts the file itself (selector 0), so plain fixture files seed the corpus as they are.
+fn selector(data: &[u8]) -> (u8, &[u8]) {
+    match data.split_first() {
+        Some((&b, rest)) if !(0x20..0x80).contains(&b) => (b, rest),
+        _ => (0, data),
+    }
+}
+
 /// The input as text, or `None` (readers take UTF-8 text; other bytes cannot reach them).
 fn text(data: &[u8]) -> Option<&str> {
     std::str::from_utf8(data).ok()
@@ -190,8 +200,8 @@ fn plan_tasks() -> &'static [(
     })
 }
 
-/// A plan file (`piano pddl --validate`): the first byte picks one of [`PLAN_TASKS`], the
-/// rest is read as the plan. A plan that reads is validated twice, on the ground task and
+/// A plan file (`piano pddl --validate`): the [`selector`] byte picks one of
+/// [`PLAN_TASKS`], the rest is read as the plan. A plan that reads is validated twice, on the ground task and
 /// directly on the PDDL (independent of the grounder); the two verdicts must agree — a
 /// disagreement is a wrong answer of one of them and fails the target.
 pub fn pddl_plan(data: &[u8]) {
@@ -211,5 +221,59 @@ pub fn pddl_plan(data: &[u8]) {
         (Ok(a), Ok(b)) => assert_eq!(a, b, "the two validators report different plans"),
         (Err(_), Err(_)) => {}
         _ => panic!("validators disagree: direct {direct:?}, grounded {grounded:?}"),
+    }
+}
+
+/// A visibility-graph problem file (`piano visgraph`, `piano bug`): the [`selector`] byte
+/// picks a bug algorithm (Bug0, Bug1, Bug2) and whether the obstacles are grown by a disc
+/// (bit 0x80), the rest is the JSON. A file that reads is solved by the visibility graph (the exact
+/// shortest path) and simulated by the bug algorithm in the same world; a bug run that
+/// reaches the goal must find a path no shorter than the shortest one, in a world where
+/// the visibility graph found one — otherwise one of them is wrong and the target fails.
+pub fn visgraph_json(data: &[u8]) {
+    use piano_bug::{Algorithm, BugParams, Status, World, simulate};
+    use piano_search::visgraph::{Method, VisgraphFile, VisibilityGraph, grow_obstacles};
+    let Some((&pick, rest)) = data.split_first() else {
+        return;
+    };
+    let Some(text) = text(rest) else { return };
+    let Ok(problem) = VisgraphFile::parse(text, "fuzz.json") else {
+        return;
+    };
+    let obstacles = if pick & 0x80 != 0 {
+        match grow_obstacles(&problem.obstacles, 0.25, 8) {
+            Ok(grown) => grown,
+            Err(_) => return,
+        }
+    } else {
+        problem.obstacles
+    };
+    let Ok(graph) = VisibilityGraph::build(&obstacles, problem.start, problem.goal, Method::Auto)
+    else {
+        return;
+    };
+    let shortest = graph.shortest_path().map(|(_, length)| length);
+    let algorithm = [Algorithm::Bug0, Algorithm::Bug1, Algorithm::Bug2][usize::from(pick & 3) % 3];
+    let Ok(world) = World::new(obstacles) else {
+        return;
+    };
+    let Ok(run) = simulate(
+        &world,
+        problem.start,
+        problem.goal,
+        algorithm,
+        &BugParams::default(),
+    ) else {
+        return;
+    };
+    if run.status == Status::Reached {
+        let Some(shortest) = shortest else {
+            panic!("{algorithm:?} reached a goal the visibility graph finds unreachable");
+        };
+        assert!(
+            run.length >= shortest * (1.0 - 1e-9) - 1e-9,
+            "{algorithm:?} drove {} but the shortest path is {shortest}",
+            run.length
+        );
     }
 }

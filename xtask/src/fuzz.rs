@@ -35,8 +35,9 @@ const TARGETS: &[(&str, &str, &[&str])] = &[
     ("sarsop_policy", "pomdp", &[".policy"]),
     // Plain models: the target compresses its input before reading it.
     ("pomdp_gz", "pomdp", &[".pomdp", ".POMDP"]),
-    // Plan files start with a byte choosing the task; their seeds are in fuzz/seeds.
+    // An optional first byte (a control or non-ASCII byte) chooses the task or algorithm.
     ("pddl_plan", "pddl", &[".plan"]),
+    ("visgraph_json", "visgraph", &[".json"]),
 ];
 
 pub(crate) const USAGE: &str = "usage: cargo xtask fuzz [--time SECONDS] [--runs N] [--target NAME]

@@ -49,7 +49,10 @@ use piano_geom::{PointLocation, Polygon, Segment2, Turn, Vec2, turn};
 use std::cmp::Ordering;
 use treap::Treap;
 
+mod file;
 mod treap;
+
+pub use file::{MAX_FILE_BYTES, VisgraphFile};
 
 /// The largest coordinate magnitude [`VisibilityGraph::build`] and [`grow_obstacles`]
 /// accept: 10⁶. Within it, every length is finite and every product in the orientation
