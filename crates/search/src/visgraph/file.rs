@@ -134,8 +134,9 @@ impl VisgraphFile {
 
 /// The 1-based line of the first occurrence of `needle` in `text` (1 when absent).
 fn line_of(text: &str, needle: &str) -> usize {
-    text.find(needle)
-        .map_or(1, |at| text[..at].bytes().filter(|&b| b == b'\n').count() + 1)
+    text.find(needle).map_or(1, |at| {
+        text[..at].bytes().filter(|&b| b == b'\n').count() + 1
+    })
 }
 
 #[cfg(test)]
@@ -156,7 +157,9 @@ mod tests {
     #[test]
     fn errors_name_the_file_line_and_field() {
         let text = "{\"obstacles\": [[[0,0],[1,0],[0,1,5]]],\n \"start\": [0,0], \"goal\": [1,1]}";
-        let e = VisgraphFile::parse(text, "bad.json").unwrap_err().to_string();
+        let e = VisgraphFile::parse(text, "bad.json")
+            .unwrap_err()
+            .to_string();
         assert!(e.starts_with("bad.json:1:"), "{e}");
         assert!(e.contains("obstacles[0][2]"), "{e}");
         let e = VisgraphFile::parse("{\"obstacles\": [],\n\"start\": [0,0]}", "m.json")
