@@ -205,9 +205,7 @@ fn plan_tasks() -> &'static [(
 /// directly on the PDDL (independent of the grounder); the two verdicts must agree — a
 /// disagreement is a wrong answer of one of them and fails the target.
 pub fn pddl_plan(data: &[u8]) {
-    let Some((&pick, rest)) = data.split_first() else {
-        return;
-    };
+    let (pick, rest) = selector(data);
     let Some(text) = text(rest) else { return };
     let tasks = plan_tasks();
     let (domain, problem, task) = &tasks[usize::from(pick) % tasks.len()];
@@ -233,9 +231,7 @@ pub fn pddl_plan(data: &[u8]) {
 pub fn visgraph_json(data: &[u8]) {
     use piano_bug::{Algorithm, BugParams, Status, World, simulate};
     use piano_search::visgraph::{Method, VisgraphFile, VisibilityGraph, grow_obstacles};
-    let Some((&pick, rest)) = data.split_first() else {
-        return;
-    };
+    let (pick, rest) = selector(data);
     let Some(text) = text(rest) else { return };
     let Ok(problem) = VisgraphFile::parse(text, "fuzz.json") else {
         return;
