@@ -287,6 +287,16 @@ impl<S: StateSpace> SpaceInformation<S> {
         }
     }
 
+    /// Adds checks made elsewhere to the counters (a portfolio runs its members on copies
+    /// of this space information and counts here the checks of the members its answer
+    /// rests on).
+    pub fn add_counts(&self, counts: ValidityCounts) {
+        self.state_checks
+            .fetch_add(counts.state_checks, Ordering::Relaxed);
+        self.motion_checks
+            .fetch_add(counts.motion_checks, Ordering::Relaxed);
+    }
+
     /// Sets the counters back to zero.
     pub fn reset_counts(&self) {
         self.state_checks.store(0, Ordering::Relaxed);

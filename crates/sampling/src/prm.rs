@@ -18,8 +18,11 @@
 //! PRM checks the motions from a new milestone to its neighbours in parallel on rayon's
 //! current pool (run `solve` inside `rayon::ThreadPool::install` to choose the threads);
 //! the roadmap, the path and the counts are the same on any number of threads. Sampling
-//! and the nearest-neighbour queries stay sequential. Lazy PRM is sequential (its checks
-//! are few by design).
+//! and the nearest-neighbour queries stay sequential. Lazy PRM checks the unchecked
+//! milestones of a candidate path in parallel (all of them are checked anyway, and the
+//! verdicts are applied in path order); its edge checks stay sequential, because they
+//! stop at the first invalid edge and checking the rest speculatively would change the
+//! check counts (and so the answer's statistics) with the thread count.
 //!
 //! # Guarantees
 //! Probabilistically complete. With the k-nearest or fixed-radius rules here, not
@@ -622,18 +625,23 @@ impl<S: StateSpace + 'static> LazyPrm<S> {
                 .roadmap
                 .shortest_path(space, start, goal, &|v| known[v] != Known::Invalid)?;
             // Milestones first: a bad one removes all its edges at once.
+            // They are independent: checked in parallel, applied in path order.
             let mut bad_vertex = false;
-            for &v in &ids {
-                if self.known[v] == Known::Unchecked {
-                    let ok = si.is_valid(&self.roadmap.states[v]);
-                    self.known[v] = if ok { Known::Valid } else { Known::Invalid };
-                    if !ok {
-                        bad_vertex = true;
-                        let nbrs: Vec<u32> =
-                            self.roadmap.adjacency[v].iter().map(|&(n, _)| n).collect();
-                        for n in nbrs {
-                            self.roadmap.remove_edge(v, n as usize);
-                        }
+            let unchecked: Vec<usize> = ids
+                .iter()
+                .copied()
+                .filter(|&v| self.known[v] == Known::Unchecked)
+                .collect();
+            let states = &self.roadmap.states;
+            let verdicts = crate::parallel::map_in_order(&unchecked, |&v| si.is_valid(&states[v]));
+            for (v, ok) in unchecked.into_iter().zip(verdicts) {
+                self.known[v] = if ok { Known::Valid } else { Known::Invalid };
+                if !ok {
+                    bad_vertex = true;
+                    let nbrs: Vec<u32> =
+                        self.roadmap.adjacency[v].iter().map(|&(n, _)| n).collect();
+                    for n in nbrs {
+                        self.roadmap.remove_edge(v, n as usize);
                     }
                 }
             }

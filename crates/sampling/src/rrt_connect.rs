@@ -7,6 +7,11 @@
 //! steps until B reaches `q_new` (a solution) or a step is blocked. Then the trees swap
 //! roles. Every edge is added only after the motion validator accepts it.
 //!
+//! # Parallelism
+//! None inside one run (each step extends the trees the previous one left); the parallel
+//! form is a [`portfolio`](crate::portfolio) of seeded runs, whose answer is the same on
+//! any number of threads.
+//!
 //! # Guarantees
 //! Probabilistically complete: if a path with positive clearance exists, the probability
 //! of failing to find one decays to zero with the number of iterations. Not optimal.

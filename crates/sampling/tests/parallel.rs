@@ -1,11 +1,12 @@
-//! Planners that check motions in parallel give the same answer on any number of threads:
-//! the same path, the same roadmap size and the same number of collision checks on 1, 2, 3
-//! and 8 threads (more threads than this machine has cores included).
+//! Planners with parallel parts give the same answer on any number of threads: the same
+//! path, the same graph size, iterations and number of collision checks on 1, 2, 3 and 8
+//! threads (more threads than this machine has cores included).
 
 use piano_collision::scene::Scene;
 use piano_cspace::problem::PlanningProblem;
 use piano_cspace::{StateSpace, seeded_rng};
-use piano_sampling::{Planner, Prm, PrmParams, Termination};
+use piano_sampling::portfolio::{Portfolio, PortfolioParams, Winner};
+use piano_sampling::{LazyPrm, Planner, Prm, PrmParams, RrtConnect, RrtConnectParams, Termination};
 use std::path::Path;
 
 fn scene(name: &str) -> Scene {
@@ -17,24 +18,30 @@ fn scene(name: &str) -> Scene {
     .unwrap()
 }
 
-/// Everything a run reports, as bits: path coordinates, counts.
-fn run<S: StateSpace + 'static>(problem: &PlanningProblem<S>, seed: u64, threads: usize) -> String {
+/// Everything a run reports, as bits: status, path coordinates, counts.
+fn run<S: StateSpace + 'static>(
+    problem: &PlanningProblem<S>,
+    make: &(dyn Fn() -> Box<dyn Planner<S>> + Sync),
+    iterations: u64,
+    seed: u64,
+    threads: usize,
+) -> String {
     rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
         .unwrap()
         .install(|| {
             problem.si.reset_counts();
-            let mut prm = Prm::new(PrmParams::default());
-            let out = prm.solve(
+            let mut planner = make();
+            let out = planner.solve(
                 problem,
-                &mut Termination::iterations(20_000),
+                &mut Termination::iterations(iterations),
                 &mut seeded_rng(seed),
             );
             let checks = problem.si.counts();
             let path: Vec<Vec<u64>> = out
                 .path
-                .expect("PRM solves the fixture")
+                .expect("the planner solves the fixture")
                 .iter()
                 .map(|s| {
                     problem
@@ -46,36 +53,124 @@ fn run<S: StateSpace + 'static>(problem: &PlanningProblem<S>, seed: u64, threads
                         .collect()
                 })
                 .collect();
+            let g = planner.graph();
             format!(
-                "{path:?} milestones {} edges {} iterations {} checks {:?}",
-                prm.milestone_count(),
-                prm.edge_count(),
-                out.stats.iterations,
+                "{:?} {path:?} stats {:?} graph {} {} checks {:?}",
+                out.status,
+                out.stats,
+                g.states.len(),
+                g.edges.len(),
                 checks
             )
         })
+}
+
+fn same_on_any_threads<S: StateSpace + 'static>(
+    what: &str,
+    problem: &PlanningProblem<S>,
+    make: &(dyn Fn() -> Box<dyn Planner<S>> + Sync),
+    iterations: u64,
+    seeds: &[u64],
+) {
+    for &seed in seeds {
+        let reference = run(problem, make, iterations, seed, 1);
+        for threads in [2, 3, 8] {
+            assert_eq!(
+                reference,
+                run(problem, make, iterations, seed, threads),
+                "{what}, seed {seed}, {threads} threads"
+            );
+        }
+    }
 }
 
 #[test]
 fn prm_gives_the_same_roadmap_and_path_on_any_number_of_threads() {
     let r2 = scene("point_maze.scene.json").r2_problem().unwrap();
     let se2 = scene("piano_movers.scene.json").se2_problem().unwrap();
-    for seed in [1, 2] {
-        let reference = run(&r2, seed, 1);
-        for threads in [2, 3, 8] {
-            assert_eq!(
-                reference,
-                run(&r2, seed, threads),
-                "R2, seed {seed}, {threads} threads"
-            );
-        }
-        let reference = run(&se2, seed, 1);
-        for threads in [2, 3, 8] {
-            assert_eq!(
-                reference,
-                run(&se2, seed, threads),
-                "SE2, seed {seed}, {threads} threads"
-            );
-        }
+    let prm2 = || Box::new(Prm::new(PrmParams::default())) as Box<dyn Planner<_>>;
+    same_on_any_threads("PRM, R2", &r2, &prm2, 20_000, &[1, 2]);
+    let prm3 = || Box::new(Prm::new(PrmParams::default())) as Box<dyn Planner<_>>;
+    same_on_any_threads("PRM, SE2", &se2, &prm3, 20_000, &[1, 2]);
+}
+
+#[test]
+fn lazy_prm_gives_the_same_roadmap_and_path_on_any_number_of_threads() {
+    let r2 = scene("point_maze.scene.json").r2_problem().unwrap();
+    let lazy = || Box::new(LazyPrm::new(PrmParams::default())) as Box<dyn Planner<_>>;
+    same_on_any_threads("Lazy PRM, R2", &r2, &lazy, 20_000, &[1, 2, 3, 4]);
+}
+
+/// Members with a budget too small for many seeds (RRT-Connect needs 700-5 600
+/// iterations on piano_movers): the winner is a later member, so the
+/// rule (lowest index that succeeds) and the cancellation of members above it matter.
+fn small_budget_portfolio(winner: Winner) -> PortfolioParams {
+    PortfolioParams {
+        members: 8,
+        member_iterations: 1_500,
+        winner,
     }
+}
+
+#[test]
+fn the_portfolio_gives_the_same_winner_path_and_counts_on_any_number_of_threads() {
+    let se2 = scene("piano_movers.scene.json").se2_problem().unwrap();
+    for winner in [Winner::FirstSolved, Winner::Shortest] {
+        let make = move || {
+            Box::new(Portfolio::new(small_budget_portfolio(winner), || {
+                Box::new(RrtConnect::new(RrtConnectParams::default())) as Box<dyn Planner<_>>
+            })) as Box<dyn Planner<_>>
+        };
+        same_on_any_threads("portfolio, SE2", &se2, &make, 1_000_000, &[1, 2, 3]);
+    }
+}
+
+#[test]
+fn the_first_solved_portfolio_answers_as_its_members_tried_one_after_another() {
+    let se2 = scene("piano_movers.scene.json").se2_problem().unwrap();
+    let params = small_budget_portfolio(Winner::FirstSolved);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(3)
+        .build()
+        .unwrap();
+    let mut found_a_late_winner = false;
+    for seed in [1, 2, 3, 4] {
+        let mut portfolio = Portfolio::new(params.clone(), || {
+            Box::new(RrtConnect::new(RrtConnectParams::default())) as Box<dyn Planner<_>>
+        });
+        se2.si.reset_counts();
+        let out = pool.install(|| {
+            portfolio.solve(&se2, &mut Termination::unlimited(), &mut seeded_rng(seed))
+        });
+        let counts = se2.si.counts();
+        // The sequential reading of the rule, with plain RRT-Connect runs (after the
+        // portfolio's own check of the start and the goal).
+        se2.si.reset_counts();
+        assert_eq!(piano_sampling::planner::check_start_and_goal(&se2), None);
+        let mut iterations = 0;
+        let mut expect = None;
+        for (i, &sub) in portfolio.seeds().iter().enumerate() {
+            let mut p = RrtConnect::new(RrtConnectParams::default());
+            let o = p.solve(
+                &se2,
+                &mut Termination::iterations(params.member_iterations),
+                &mut seeded_rng(sub),
+            );
+            iterations += o.stats.iterations;
+            if o.status.is_exact() {
+                expect = Some((i, o.path));
+                break;
+            }
+        }
+        let (i, path) = expect.expect("one of 8 members solves piano_movers");
+        found_a_late_winner |= i > 0;
+        assert_eq!(portfolio.winner(), Some(i), "seed {seed}");
+        assert_eq!(out.path, path, "seed {seed}");
+        assert_eq!(out.stats.iterations, iterations, "seed {seed}");
+        assert_eq!(counts, se2.si.counts(), "seed {seed}");
+    }
+    assert!(
+        found_a_late_winner,
+        "the budget is small enough that member 0 sometimes fails"
+    );
 }
