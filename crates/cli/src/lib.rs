@@ -7,3 +7,4 @@
 
 pub mod draw;
 pub mod planners;
+pub mod serve;

@@ -17,6 +17,7 @@
 //! piano tamp DOMAIN PROBLEM SCENE [--planner sat|search] [--constraint state|plan|objects] [--json] [--verbose] [--svg FILE]
 //! piano pomdp MODEL [--solver qmdp|fib|blind|pbvi|perseus|sarsop|pomcp] [--time S] [--simulate RUNS] [--json]
 //! piano mdp MODEL [--solver vi|pi|mpi|lrtdp] [--json] [--svg FILE]
+//! piano serve [--port N] [--bind ADDR]   the browser playground (http://127.0.0.1:8080/)
 //! piano learn collect SET.json --out DB.json [--problems 1-80] | eval SET.json --db DB.json [--problems 81-100]   learned sampling, docs/learn-format.md
 //! ```
 
@@ -69,6 +70,8 @@ enum Command {
     Mdp(cmd::mdp::Args),
     /// Learning to plan: collect experience, evaluate learned sampling (piano-learn).
     Learn(cmd::learn::Args),
+    /// The browser playground: a local web server with the course's algorithms.
+    Serve(cmd::serve::Args),
 }
 
 fn main() -> ExitCode {
@@ -113,6 +116,7 @@ fn main() -> ExitCode {
         Command::Pomdp(args) => cmd::pomdp::run(args),
         Command::Mdp(args) => cmd::mdp::run(args),
         Command::Learn(args) => cmd::learn::run(args),
+        Command::Serve(args) => cmd::serve::run(args),
     };
     match result {
         Ok(outcome) => outcome.exit_code(),

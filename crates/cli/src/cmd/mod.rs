@@ -12,5 +12,6 @@ pub mod mdp;
 pub mod pddl;
 pub mod plan;
 pub mod pomdp;
+pub mod serve;
 pub mod tamp;
 pub mod visgraph;

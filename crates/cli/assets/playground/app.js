@@ -1,0 +1,655 @@
+// piano playground: the page's views. Every number shown comes from the server's JSON
+// API (piano serve), which runs the library's algorithms; this file only draws and plays
+// back the traces the API returns.
+"use strict";
+
+// ---------- shared helpers ----------
+
+const $ = (id) => document.getElementById(id);
+
+async function api(path, body) {
+  const opts = body === undefined ? {} : {
+    method: "POST",
+    headers: { "content-type": "application/json" },
+    body: JSON.stringify(body),
+  };
+  const res = await fetch(path, opts);
+  const text = await res.text();
+  let data;
+  try { data = JSON.parse(text); } catch (_) { data = text; }
+  if (!res.ok) throw new Error((data && data.error) || `HTTP ${res.status}`);
+  return data;
+}
+
+const fmt = (v, d = 4) => (v === null || v === undefined) ? "none" : Number(v).toFixed(d);
+
+// A player: play, pause, step, speed and reset over `total()` frames; `draw(frame)`
+// shows a frame. The frame count of the last run is in data-frames of the player box.
+function makePlayer(name, draw) {
+  const box = document.querySelector(`.player[data-for="${name}"]`);
+  box.innerHTML = `
+    <button data-act="play">Play</button>
+    <button data-act="pause">Pause</button>
+    <button data-act="step">Step</button>
+    <button data-act="reset">Reset</button>
+    <label>speed <input data-act="speed" type="range" min="0" max="6" value="3"></label>
+    <span class="frame"></span>`;
+  const p = { frame: 0, total: 0, timer: null, box };
+  const speed = () => [1, 2, 5, 20, 60, 200, 1000][box.querySelector('[data-act="speed"]').value];
+  const show = () => {
+    box.querySelector(".frame").textContent = `${p.frame} / ${p.total}`;
+    box.dataset.frame = p.frame;
+    box.dataset.frames = p.total;
+    draw(p.frame);
+  };
+  p.pause = () => { if (p.timer) clearInterval(p.timer); p.timer = null; };
+  p.play = () => {
+    p.pause();
+    if (p.frame >= p.total) p.frame = 0;
+    p.timer = setInterval(() => {
+      p.frame = Math.min(p.total, p.frame + speed());
+      show();
+      if (p.frame >= p.total) p.pause();
+    }, 30);
+  };
+  p.load = (total, autoplay = true) => { p.pause(); p.total = total; p.frame = 0; show(); if (autoplay) p.play(); };
+  p.end = () => { p.pause(); p.frame = p.total; show(); };
+  p.redraw = show;
+  box.addEventListener("click", (e) => {
+    const act = e.target.dataset.act;
+    if (act === "play") p.play();
+    if (act === "pause") p.pause();
+    if (act === "step") { p.pause(); p.frame = Math.min(p.total, p.frame + 1); show(); }
+    if (act === "reset") { p.pause(); p.frame = 0; show(); }
+  });
+  return p;
+}
+
+// A world-to-canvas transform with y up: world box [x0, x1] × [y0, y1].
+function view(canvas, x0, y0, x1, y1) {
+  const sx = canvas.width / (x1 - x0), sy = canvas.height / (y1 - y0);
+  return {
+    px: (x, y) => [(x - x0) * sx, canvas.height - (y - y0) * sy],
+    world: (cx, cy) => [x0 + cx / sx, y0 + (canvas.height - cy) / sy],
+    scale: sx,
+  };
+}
+
+function mousePos(canvas, e) {
+  const r = canvas.getBoundingClientRect();
+  return [(e.clientX - r.left) * canvas.width / r.width, (e.clientY - r.top) * canvas.height / r.height];
+}
+
+// ---------- tabs ----------
+
+function showView(name) {
+  for (const v of document.querySelectorAll(".view")) v.classList.toggle("active", v.id === `view-${name}`);
+  for (const a of document.querySelectorAll("#tabs a")) a.classList.toggle("active", a.dataset.view === name);
+}
+window.addEventListener("hashchange", () => showView(location.hash.slice(1) || "grid"));
+
+// ---------- grid search ----------
+
+const grid = { w: 40, h: 30, blocked: null, start: [3, 15], goal: [36, 15], result: null };
+
+function gridNew(w, h) {
+  grid.w = w; grid.h = h; grid.blocked = new Uint8Array(w * h); grid.result = null;
+}
+
+function gridFromMovingAi(text) {
+  const lines = text.split(/\r?\n/);
+  const h = +lines.find((l) => l.startsWith("height")).split(/\s+/)[1];
+  const w = +lines.find((l) => l.startsWith("width")).split(/\s+/)[1];
+  const at = lines.findIndex((l) => l.trim() === "map") + 1;
+  gridNew(w, h);
+  for (let y = 0; y < h; y++) {
+    const row = lines[at + y] || "";
+    for (let x = 0; x < w; x++) grid.blocked[y * w + x] = ".G".includes(row[x] || "@") ? 0 : 1;
+  }
+}
+
+function gridToMovingAi() {
+  let s = `type octile\nheight ${grid.h}\nwidth ${grid.w}\nmap\n`;
+  for (let y = 0; y < grid.h; y++) {
+    let row = "";
+    for (let x = 0; x < grid.w; x++) row += grid.blocked[y * grid.w + x] ? "@" : ".";
+    s += row + "\n";
+  }
+  return s;
+}
+
+function gridCell(canvas) {
+  return Math.min(canvas.width / grid.w, canvas.height / grid.h);
+}
+
+function gridDraw(frame) {
+  const c = $("grid-canvas"), g = c.getContext("2d"), s = gridCell(c);
+  g.clearRect(0, 0, c.width, c.height);
+  g.fillStyle = "#fff"; g.fillRect(0, 0, grid.w * s, grid.h * s);
+  const r = grid.result;
+  if (r) {
+    const order = r.order;
+    const n = Math.min(frame, order.length);
+    for (let i = 0; i < n; i++) {
+      const [x, y] = order[i];
+      g.fillStyle = i === n - 1 ? "#f28e2b" : "#bcd7ee";
+      g.fillRect(x * s, y * s, s, s);
+    }
+  }
+  g.fillStyle = "#444";
+  for (let y = 0; y < grid.h; y++) for (let x = 0; x < grid.w; x++) {
+    if (grid.blocked[y * grid.w + x]) g.fillRect(x * s, y * s, s, s);
+  }
+  if (r && r.path.length > 1) {
+    // A*-like searches: the path once every expansion is shown; D* Lite: the robot drives.
+    const drive = r.algorithm === "dstar-lite";
+    const upto = drive ? Math.min(frame + 1, r.path.length) : (frame >= r.order.length ? r.path.length : 0);
+    if (upto > 1) {
+      g.strokeStyle = "#2166ac"; g.lineWidth = Math.max(2, s / 3); g.beginPath();
+      r.path.slice(0, upto).forEach(([x, y], i) => (i ? g.lineTo : g.moveTo).call(g, (x + 0.5) * s, (y + 0.5) * s));
+      g.stroke();
+    }
+    if (drive && upto >= 1) {
+      const [x, y] = r.path[upto - 1];
+      g.fillStyle = "#7b3294"; g.beginPath(); g.arc((x + 0.5) * s, (y + 0.5) * s, s * 0.6, 0, 7); g.fill();
+    }
+  }
+  for (const [cell, col] of [[grid.start, "#1a9850"], [grid.goal, "#d73027"]]) {
+    g.fillStyle = col; g.beginPath(); g.arc((cell[0] + 0.5) * s, (cell[1] + 0.5) * s, Math.max(3, s * 0.45), 0, 7); g.fill();
+  }
+  $("grid-start").textContent = grid.start.join(",");
+  $("grid-goal").textContent = grid.goal.join(",");
+}
+
+const gridPlayer = makePlayer("grid", gridDraw);
+
+async function gridRun() {
+  $("grid-error").textContent = "";
+  const body = {
+    map: gridToMovingAi(), start: grid.start, goal: grid.goal, algo: $("grid-algo").value,
+    weight: +$("grid-weight").value, four: $("grid-four").checked, sensor: +$("grid-sensor").value,
+  };
+  try {
+    const r = await api("/api/grid", body);
+    grid.result = r;
+    $("grid-length").textContent = fmt(r.length, 6);
+    $("grid-expansions").textContent = r.expansions;
+    $("grid-time").textContent = `${(r.search_time_s * 1000).toFixed(2)} ms`;
+    $("grid-shown").textContent = r.algorithm === "dstar-lite" ? `robot path (${r.replans.length} replans)` : "expansion order";
+    gridPlayer.load(r.algorithm === "dstar-lite" ? r.path.length : r.order.length);
+  } catch (e) {
+    $("grid-error").textContent = e.message;
+  }
+}
+
+function gridMouse() {
+  const c = $("grid-canvas");
+  let mode = null;
+  const cellAt = (e) => {
+    const [mx, my] = mousePos(c, e), s = gridCell(c);
+    const x = Math.floor(mx / s), y = Math.floor(my / s);
+    return x >= 0 && y >= 0 && x < grid.w && y < grid.h ? [x, y] : null;
+  };
+  const apply = (e) => {
+    const cell = cellAt(e);
+    if (!cell) return;
+    if (mode === "start" || mode === "goal") {
+      if (!grid.blocked[cell[1] * grid.w + cell[0]]) grid[mode] = cell;
+    } else {
+      const same = (a) => a[0] === cell[0] && a[1] === cell[1];
+      if (!same(grid.start) && !same(grid.goal)) grid.blocked[cell[1] * grid.w + cell[0]] = mode === "erase" ? 0 : 1;
+    }
+    grid.result = null; gridPlayer.load(0, false);
+  };
+  c.addEventListener("pointerdown", (e) => {
+    const cell = cellAt(e);
+    if (!cell) return;
+    const same = (a) => a[0] === cell[0] && a[1] === cell[1];
+    mode = same(grid.start) ? "start" : same(grid.goal) ? "goal" : e.shiftKey ? "erase" : "paint";
+    apply(e);
+  });
+  c.addEventListener("pointermove", (e) => { if (mode) apply(e); });
+  window.addEventListener("pointerup", () => { mode = null; });
+}
+
+async function gridInit() {
+  gridNew(40, 30);
+  for (let y = 5; y < 25; y++) grid.blocked[y * grid.w + 20] = 1;
+  gridMouse();
+  $("grid-run").onclick = gridRun;
+  $("grid-clear").onclick = () => { grid.blocked.fill(0); grid.result = null; gridPlayer.load(0, false); };
+  $("grid-map").onchange = async () => {
+    const name = $("grid-map").value;
+    if (!name) { gridNew(40, 30); grid.start = [3, 15]; grid.goal = [36, 15]; }
+    else {
+      gridFromMovingAi(await api(`/api/maps/${name}`));
+      // First and last free cells as start and goal.
+      const free = [];
+      for (let i = 0; i < grid.w * grid.h; i++) if (!grid.blocked[i]) free.push(i);
+      grid.start = [free[0] % grid.w, Math.floor(free[0] / grid.w)];
+      const last = free[free.length - 1];
+      grid.goal = [last % grid.w, Math.floor(last / grid.w)];
+    }
+    gridPlayer.load(0, false);
+  };
+  try {
+    for (const m of await api("/api/maps")) {
+      const o = document.createElement("option");
+      o.value = m.name; o.textContent = `${m.file} (${m.width} × ${m.height})`;
+      $("grid-map").appendChild(o);
+    }
+  } catch (e) { $("grid-error").textContent = e.message; }
+  gridPlayer.load(0, false);
+}
+
+// ---------- sampling planners in the plane ----------
+
+const plane = {
+  bounds: [0, 0, 10, 10],
+  polygons: [
+    [[3, 0], [4, 0], [4, 6.5], [3, 6.5]],
+    [[6, 3.5], [7, 3.5], [7, 10], [6, 10]],
+  ],
+  draft: [],
+  start: [1, 1],
+  goal: [9, 9],
+  result: null,
+};
+
+function planScene() {
+  const r = +$("plan-radius").value;
+  return {
+    name: "playground",
+    space: "R2",
+    bounds: { min: plane.bounds.slice(0, 2), max: plane.bounds.slice(2) },
+    robot: r > 0 ? { type: "disc", radius: r } : { type: "point" },
+    obstacles: plane.polygons.map((p) => ({ type: "polygon", vertices: p })),
+    start: plane.start,
+    goal: plane.goal,
+  };
+}
+
+function planDraw(frame) {
+  const c = $("plan-canvas"), g = c.getContext("2d"), v = view(c, ...plane.bounds);
+  g.clearRect(0, 0, c.width, c.height);
+  g.fillStyle = "#555";
+  for (const p of plane.polygons) {
+    g.beginPath(); p.forEach(([x, y], i) => (i ? g.lineTo : g.moveTo).call(g, ...v.px(x, y))); g.closePath(); g.fill();
+  }
+  if (plane.draft.length) {
+    g.strokeStyle = "#555"; g.beginPath();
+    plane.draft.forEach(([x, y], i) => (i ? g.lineTo : g.moveTo).call(g, ...v.px(x, y))); g.stroke();
+    for (const [x, y] of plane.draft) { g.fillStyle = "#555"; g.fillRect(...v.px(x, y).map((u) => u - 2), 4, 4); }
+  }
+  const r = plane.result;
+  if (r) {
+    const st = r.graph.states, n = Math.min(frame, st.length);
+    const colors = ["#4e79a7", "#e15759", "#59a14f", "#b07aa1", "#f28e2b"];
+    g.lineWidth = 1;
+    for (const [a, b] of r.graph.edges) {
+      if (Math.max(a, b) >= n) continue;
+      g.strokeStyle = colors[(r.graph.labels[b] || 0) % colors.length] + "99";
+      g.beginPath(); g.moveTo(...v.px(...st[a])); g.lineTo(...v.px(...st[b])); g.stroke();
+    }
+    for (let i = 0; i < n; i++) {
+      g.fillStyle = colors[(r.graph.labels[i] || 0) % colors.length];
+      const [x, y] = v.px(...st[i]); g.fillRect(x - 1.5, y - 1.5, 3, 3);
+    }
+    if (r.path && frame >= st.length) {
+      g.strokeStyle = "#ff7f0e"; g.lineWidth = 3; g.beginPath();
+      r.path.forEach((q, i) => (i ? g.lineTo : g.moveTo).call(g, ...v.px(q[0], q[1]))); g.stroke();
+    }
+  }
+  const rad = Math.max(5, +$("plan-radius").value * v.scale);
+  for (const [q, col] of [[plane.start, "#1a9850"], [plane.goal, "#d73027"]]) {
+    g.fillStyle = col; g.beginPath(); g.arc(...v.px(...q), rad, 0, 7); g.fill();
+  }
+  planCostPlot(frame);
+}
+
+function planCostPlot(frame) {
+  const c = $("plan-cost"), g = c.getContext("2d");
+  g.clearRect(0, 0, c.width, c.height);
+  const r = plane.result;
+  if (!r || !r.cost_by_iteration.length) {
+    g.fillStyle = "#888"; g.fillText(r ? "one solution (no anytime improvements)" : "run a planner", 10, 20); return;
+  }
+  const pts = r.cost_by_iteration, maxIt = Math.max(r.iterations, 1);
+  const costs = pts.map((p) => p[1]), hi = Math.max(...costs), lo = Math.min(...costs);
+  const X = (it) => 30 + (c.width - 40) * it / maxIt, Y = (v) => c.height - 20 - (c.height - 40) * (hi === lo ? 0.5 : (v - lo) / (hi - lo));
+  const shownIt = maxIt * Math.min(1, frame / Math.max(1, r.graph.states.length));
+  g.strokeStyle = "#4e79a7"; g.lineWidth = 2; g.beginPath();
+  let started = false;
+  pts.forEach(([it, v], i) => {
+    if (it > shownIt) return;
+    const next = i + 1 < pts.length ? Math.min(pts[i + 1][0], shownIt) : shownIt;
+    if (!started) { g.moveTo(X(it), Y(v)); started = true; } else g.lineTo(X(it), Y(v));
+    g.lineTo(X(next), Y(v));
+  });
+  g.stroke();
+  g.fillStyle = "#333";
+  g.fillText(hi.toFixed(3), 0, 14); g.fillText(lo.toFixed(3), 0, c.height - 22); g.fillText(`iteration ${maxIt}`, c.width - 90, c.height - 5);
+}
+
+const planPlayer = makePlayer("sampling", planDraw);
+
+async function planRun() {
+  $("plan-error").textContent = "";
+  if (plane.draft.length >= 3) planClose();
+  const params = {};
+  if ($("plan-range").value !== "") params.range = +$("plan-range").value;
+  const body = {
+    scene: planScene(), planner: $("plan-planner").value, seed: +$("plan-seed").value,
+    iterations: +$("plan-iterations").value, params,
+  };
+  if ($("plan-sampler").value) body.sampler = $("plan-sampler").value;
+  try {
+    const r = await api("/api/plan", body);
+    plane.result = r;
+    $("plan-solved").textContent = r.solved ? "yes" : `no (${r.status})`;
+    $("plan-length").textContent = fmt(r.length, 6);
+    $("plan-best").textContent = fmt(r.best_cost, 6);
+    $("plan-iters").textContent = r.iterations;
+    $("plan-checks").textContent = r.collision_checks;
+    $("plan-states").textContent = r.graph_states;
+    $("plan-time").textContent = `${(r.time_s * 1000).toFixed(1)} ms`;
+    planPlayer.load(r.graph.states.length);
+  } catch (e) {
+    $("plan-error").textContent = e.message;
+  }
+}
+
+function planClose() {
+  if (plane.draft.length >= 3) plane.polygons.push(plane.draft);
+  plane.draft = []; plane.result = null; planPlayer.load(0, false);
+}
+
+function planMouse() {
+  const c = $("plan-canvas");
+  let drag = null;
+  const at = (e) => view(c, ...plane.bounds).world(...mousePos(c, e));
+  c.addEventListener("pointerdown", (e) => {
+    const p = at(e), near = (q) => Math.hypot(q[0] - p[0], q[1] - p[1]) < 0.3;
+    if (near(plane.start)) drag = "start";
+    else if (near(plane.goal)) drag = "goal";
+    else { plane.draft.push([+p[0].toFixed(3), +p[1].toFixed(3)]); plane.result = null; planPlayer.load(0, false); }
+  });
+  c.addEventListener("pointermove", (e) => {
+    if (!drag) return;
+    const [x, y] = at(e);
+    plane[drag] = [+Math.min(10, Math.max(0, x)).toFixed(3), +Math.min(10, Math.max(0, y)).toFixed(3)];
+    plane.result = null; planPlayer.load(0, false);
+  });
+  c.addEventListener("dblclick", () => { plane.draft.pop(); planClose(); });
+  window.addEventListener("pointerup", () => { drag = null; });
+}
+
+async function fillPlanners(select, preferred) {
+  const wanted = ["rrt", "rrt-connect", "est", "prm", "rrt-star", "informed-rrt-star", "bit-star"];
+  try {
+    const all = await api("/api/planners");
+    const names = all.map((p) => p.name);
+    const order = wanted.filter((n) => names.includes(n)).concat(names.filter((n) => !wanted.includes(n)));
+    for (const n of order) {
+      const o = document.createElement("option");
+      o.value = n; o.textContent = n; o.title = (all.find((p) => p.name === n) || {}).doc || "";
+      select.appendChild(o);
+    }
+    select.value = preferred;
+  } catch (e) { console.error(e); }
+}
+
+async function planInit() {
+  planMouse();
+  $("plan-run").onclick = planRun;
+  $("plan-close").onclick = planClose;
+  $("plan-clear").onclick = () => { plane.polygons = []; plane.draft = []; plane.result = null; planPlayer.load(0, false); };
+  $("plan-radius").onchange = () => planPlayer.redraw();
+  await fillPlanners($("plan-planner"), "rrt-connect");
+  planPlayer.load(0, false);
+}
+
+// ---------- bug algorithms (the sampling view's world) ----------
+
+const bugs = { result: null };
+
+function bugDraw(frame) {
+  const c = $("bug-canvas"), g = c.getContext("2d"), v = view(c, ...plane.bounds);
+  g.clearRect(0, 0, c.width, c.height);
+  g.fillStyle = "#555";
+  for (const p of plane.polygons) {
+    g.beginPath(); p.forEach(([x, y], i) => (i ? g.lineTo : g.moveTo).call(g, ...v.px(x, y))); g.closePath(); g.fill();
+  }
+  g.strokeStyle = "#999"; g.setLineDash([4, 4]); g.beginPath();
+  g.moveTo(...v.px(...plane.start)); g.lineTo(...v.px(...plane.goal)); g.stroke(); g.setLineDash([]);
+  const r = bugs.result;
+  if (r) {
+    const n = Math.min(frame + 1, r.trace.length);
+    g.strokeStyle = "#2166ac"; g.lineWidth = 2; g.beginPath();
+    r.trace.slice(0, n).forEach(([x, y], i) => (i ? g.lineTo : g.moveTo).call(g, ...v.px(x, y))); g.stroke();
+    for (const e of r.events) {
+      if (e.index >= n || e.kind === "end") continue;
+      g.fillStyle = e.kind === "hit" ? "#d73027" : "#1a9850";
+      const [x, y] = v.px(...e.at); g.fillRect(x - 4, y - 4, 8, 8);
+    }
+    const [x, y] = v.px(...r.trace[n - 1]);
+    if (r.algorithm === "tangent") {
+      g.strokeStyle = "#7b329455"; g.beginPath(); g.arc(x, y, +$("bug-range").value * v.scale, 0, 7); g.stroke();
+    }
+    g.fillStyle = "#7b3294"; g.beginPath(); g.arc(x, y, 6, 0, 7); g.fill();
+  }
+  for (const [q, col] of [[plane.start, "#1a9850"], [plane.goal, "#d73027"]]) {
+    g.fillStyle = col; g.beginPath(); g.arc(...v.px(...q), 5, 0, 7); g.fill();
+  }
+}
+
+const bugPlayer = makePlayer("bug", bugDraw);
+
+async function bugRun() {
+  $("bug-error").textContent = "";
+  const scene = planScene();
+  scene.robot = { type: "point" };
+  try {
+    const r = await api("/api/bug", { scene, algo: $("bug-algo").value, side: $("bug-side").value, range: +$("bug-range").value });
+    bugs.result = r;
+    $("bug-status").textContent = r.status;
+    $("bug-length").textContent = fmt(r.path_length, 6);
+    $("bug-distance").textContent = fmt(r.straight_distance, 6);
+    $("bug-hits").textContent = r.events.filter((e) => e.kind === "hit").length;
+    bugPlayer.load(r.trace.length - 1);
+  } catch (e) { $("bug-error").textContent = e.message; }
+}
+
+function bugInit() {
+  const c = $("bug-canvas");
+  let drag = null;
+  const at = (e) => view(c, ...plane.bounds).world(...mousePos(c, e));
+  c.addEventListener("pointerdown", (e) => {
+    const p = at(e), near = (q) => Math.hypot(q[0] - p[0], q[1] - p[1]) < 0.3;
+    drag = near(plane.start) ? "start" : near(plane.goal) ? "goal" : null;
+  });
+  c.addEventListener("pointermove", (e) => {
+    if (!drag) return;
+    const [x, y] = at(e);
+    plane[drag] = [+Math.min(10, Math.max(0, x)).toFixed(3), +Math.min(10, Math.max(0, y)).toFixed(3)];
+    bugs.result = null; bugPlayer.load(0, false);
+  });
+  window.addEventListener("pointerup", () => { drag = null; });
+  $("bug-run").onclick = bugRun;
+  window.addEventListener("hashchange", () => { if (location.hash === "#bug") bugPlayer.redraw(); });
+  bugPlayer.load(0, false);
+}
+
+// ---------- C-space: a 2-link arm and its torus ----------
+
+const arm = {
+  links: [1.0, 0.8],
+  obstacles: [{ type: "circle", center: [1.1, 0.9], radius: 0.3 }, { type: "circle", center: [-0.9, 1.1], radius: 0.3 }, { type: "circle", center: [0.8, -1.2], radius: 0.35 }],
+  q: [0, 0],
+  goal: [2.6, 0.9],
+  raster: null,
+  result: null,
+};
+
+function armScene() {
+  return {
+    name: "playground arm", space: "Tn",
+    robot: { type: "chain", base: [0, 0], links: arm.links, width: 0.08 },
+    obstacles: arm.obstacles, start: arm.q, goal: arm.goal,
+  };
+}
+
+function armDraw(frame) {
+  const r = arm.result;
+  let q = arm.q;
+  if (r && r.path && frame > 0) {
+    // Play the path in the workspace: interpolate along its states (short way round).
+    const path = r.path, t = frame / 100 * (path.length - 1);
+    const i = Math.min(path.length - 2, Math.floor(t)), f = t - i;
+    const lerp = (a, b) => { let d = b - a; d -= 2 * Math.PI * Math.round(d / (2 * Math.PI)); return a + f * d; };
+    q = path.length > 1 ? [lerp(path[i][0], path[i + 1][0]), lerp(path[i][1], path[i + 1][1])] : path[0];
+  }
+  const w = $("cs-work"), g = w.getContext("2d"), v = view(w, -2.2, -2.2, 2.2, 2.2);
+  g.clearRect(0, 0, w.width, w.height);
+  g.fillStyle = "#555";
+  for (const o of arm.obstacles) { g.beginPath(); g.arc(...v.px(...o.center), o.radius * v.scale, 0, 7); g.fill(); }
+  const joints = (qq) => {
+    const p1 = [arm.links[0] * Math.cos(qq[0]), arm.links[0] * Math.sin(qq[0])];
+    const p2 = [p1[0] + arm.links[1] * Math.cos(qq[0] + qq[1]), p1[1] + arm.links[1] * Math.sin(qq[0] + qq[1])];
+    return [[0, 0], p1, p2];
+  };
+  for (const [qq, col, lw] of [[arm.goal, "#d7302777", 4], [q, "#2166ac", 6]]) {
+    g.strokeStyle = col; g.lineWidth = lw; g.beginPath();
+    joints(qq).forEach((p, i) => (i ? g.lineTo : g.moveTo).call(g, ...v.px(...p))); g.stroke();
+  }
+  const t = $("cs-torus"), h = t.getContext("2d"), tv = view(t, -Math.PI, -Math.PI, Math.PI, Math.PI);
+  h.clearRect(0, 0, t.width, t.height);
+  if (arm.raster) {
+    const n = arm.raster.resolution, s = t.width / n;
+    h.fillStyle = "#999";
+    arm.raster.rows.forEach((row, j) => { for (let i = 0; i < n; i++) if (row[i] === "@") h.fillRect(i * s, t.height - (j + 1) * s, s + 0.5, s + 0.5); });
+  }
+  if (r && r.path) {
+    h.strokeStyle = "#ff7f0e"; h.lineWidth = 2;
+    for (let i = 0; i + 1 < r.path.length; i++) {
+      const a = r.path[i], b = r.path[i + 1];
+      // Edges across the torus seam are drawn as two pieces would be; skip the seam jump.
+      if (Math.abs(a[0] - b[0]) > Math.PI || Math.abs(a[1] - b[1]) > Math.PI) continue;
+      h.beginPath(); h.moveTo(...tv.px(...a)); h.lineTo(...tv.px(...b)); h.stroke();
+    }
+  }
+  const wrap = (a) => a - 2 * Math.PI * Math.floor((a + Math.PI) / (2 * Math.PI));
+  for (const [qq, col] of [[q, "#2166ac"], [arm.goal, "#d73027"]]) {
+    h.fillStyle = col; h.beginPath(); h.arc(...tv.px(wrap(qq[0]), wrap(qq[1])), 5, 0, 7); h.fill();
+  }
+  $("cs-start").textContent = arm.q.map((a) => a.toFixed(3)).join(", ");
+  $("cs-goal").textContent = arm.goal.map((a) => a.toFixed(3)).join(", ");
+}
+
+const csPlayer = makePlayer("cspace", armDraw);
+
+async function armRaster() {
+  try { arm.raster = await api("/api/cspace", { scene: armScene(), resolution: 128 }); }
+  catch (e) { $("cs-error").textContent = e.message; }
+  csPlayer.redraw();
+}
+
+async function armRun() {
+  $("cs-error").textContent = "";
+  try {
+    const r = await api("/api/plan", {
+      scene: armScene(), planner: $("cs-planner").value, seed: +$("cs-seed").value, iterations: +$("cs-iterations").value,
+    });
+    arm.result = r;
+    $("cs-solved").textContent = r.solved ? "yes" : `no (${r.status})`;
+    $("cs-length").textContent = fmt(r.length, 6);
+    $("cs-states").textContent = r.graph_states;
+    $("cs-checks").textContent = r.collision_checks;
+    csPlayer.load(100);
+  } catch (e) { $("cs-error").textContent = e.message; }
+}
+
+async function armInit() {
+  const t = $("cs-torus");
+  let drag = null;
+  const set = (e) => {
+    const q = view(t, -Math.PI, -Math.PI, Math.PI, Math.PI).world(...mousePos(t, e));
+    arm[drag] = [+q[0].toFixed(3), +q[1].toFixed(3)]; arm.result = null; csPlayer.load(0, false);
+  };
+  t.addEventListener("pointerdown", (e) => { drag = e.shiftKey ? "goal" : "q"; set(e); });
+  t.addEventListener("pointermove", (e) => { if (drag) set(e); });
+  window.addEventListener("pointerup", () => { drag = null; });
+  $("cs-run").onclick = armRun;
+  await fillPlanners($("cs-planner"), "rrt-connect");
+  await armRaster();
+}
+
+// ---------- Dubins and Reeds–Shepp ----------
+
+const curve = { from: [2, 2, 0], to: [7, 6, Math.PI / 2], result: null };
+
+function curveDraw(frame) {
+  const c = $("curve-canvas"), g = c.getContext("2d"), v = view(c, 0, 0, 10, 10);
+  g.clearRect(0, 0, c.width, c.height);
+  const r = curve.result;
+  if (r) {
+    g.strokeStyle = "#2166ac"; g.lineWidth = 2; g.beginPath();
+    r.poses.forEach(([x, y], i) => (i ? g.lineTo : g.moveTo).call(g, ...v.px(x, y))); g.stroke();
+    if (frame > 0) {
+      const [x, y, th] = r.poses[Math.min(r.poses.length - 1, frame)];
+      const [cx, cy] = v.px(x, y);
+      g.save(); g.translate(cx, cy); g.rotate(-th); g.fillStyle = "#7b3294"; g.fillRect(-18, -9, 36, 18); g.restore();
+    }
+  }
+  for (const [p, col] of [[curve.from, "#1a9850"], [curve.to, "#d73027"]]) {
+    const [cx, cy] = v.px(p[0], p[1]), [tx, ty] = v.px(p[0] + Math.cos(p[2]), p[1] + Math.sin(p[2]));
+    g.strokeStyle = col; g.fillStyle = col; g.lineWidth = 3;
+    g.beginPath(); g.arc(cx, cy, 8, 0, 7); g.fill();
+    g.beginPath(); g.moveTo(cx, cy); g.lineTo(tx, ty); g.stroke();
+    g.beginPath(); g.arc(tx, ty, 5, 0, 7); g.fill();
+  }
+  $("curve-from").textContent = curve.from.map((a) => a.toFixed(3)).join(", ");
+  $("curve-to").textContent = curve.to.map((a) => a.toFixed(3)).join(", ");
+}
+
+const curvePlayer = makePlayer("curves", curveDraw);
+
+async function curveRun() {
+  $("curve-error").textContent = "";
+  try {
+    const r = await api("/api/curve", { kind: $("curve-kind").value, from: curve.from, to: curve.to, radius: +$("curve-radius").value, samples: 200 });
+    curve.result = r;
+    $("curve-length").textContent = fmt(r.length, 6);
+    $("curve-word").textContent = r.word;
+    curvePlayer.load(r.poses.length - 1, false);
+  } catch (e) { $("curve-error").textContent = e.message; }
+}
+
+function curveInit() {
+  const c = $("curve-canvas");
+  let drag = null;
+  const at = (e) => view(c, 0, 0, 10, 10).world(...mousePos(c, e));
+  c.addEventListener("pointerdown", (e) => {
+    const p = at(e);
+    for (const key of ["from", "to"]) {
+      const q = curve[key];
+      if (Math.hypot(q[0] + Math.cos(q[2]) - p[0], q[1] + Math.sin(q[2]) - p[1]) < 0.3) drag = [key, "turn"];
+      else if (Math.hypot(q[0] - p[0], q[1] - p[1]) < 0.3) drag = [key, "move"];
+    }
+  });
+  c.addEventListener("pointermove", (e) => {
+    if (!drag) return;
+    const p = at(e), q = curve[drag[0]];
+    if (drag[1] === "move") { q[0] = p[0]; q[1] = p[1]; } else q[2] = Math.atan2(p[1] - q[1], p[0] - q[0]);
+    curveRun();
+  });
+  window.addEventListener("pointerup", () => { drag = null; });
+  $("curve-kind").onchange = curveRun;
+  $("curve-radius").onchange = curveRun;
+  curveRun();
+}
+
+// ---------- start ----------
+
+showView(location.hash.slice(1) || "grid");
+window.playground = { grid, plane, bugs, arm, curve, ready: Promise.all([gridInit(), planInit(), bugInit(), armInit(), curveInit()]) };

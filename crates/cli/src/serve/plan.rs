@@ -1,0 +1,375 @@
+//! `POST /api/plan`: a geometric planner (piano-sampling's and piano-optimal's registries)
+//! on a planar scene sent as scene JSON (docs/scene-format.md), with the planner's graph
+//! for the page to draw; `GET /api/planners`: the planners by name.
+//!
+//! The numbers equal `piano plan SCENE --planner P --seed S --iterations N --json` on the
+//! same scene: the same registry, the same seeded generator, the same termination.
+
+use super::{ApiError, App, parse_body};
+use axum::body::Bytes;
+use axum::extract::State;
+use axum::extract::rejection::BytesRejection;
+use axum::response::{IntoResponse, Response};
+use piano_collision::scene::{ChainVisitor, Robot, Scene, SceneProblem, SpaceKind};
+use piano_cspace::problem::PlanningProblem;
+use piano_cspace::{RealVectorSpace, StateSpace, TorusSpace, seeded_rng};
+use piano_optimal::registry::{PlannerSetup, geometric_planners, make_geometric_planner};
+use piano_sampling::Termination;
+use serde::Deserialize;
+use serde_json::{Value, json};
+use std::collections::BTreeMap;
+use std::time::Instant;
+
+/// The most graph vertices sent back (the count is always exact).
+const MAX_GRAPH: usize = 200_000;
+
+/// A planning request.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct PlanRequest {
+    /// The scene, as a scene file's JSON (no meshes).
+    scene: Value,
+    /// The planner's name (`rrt-connect`, `rrt-star`, …).
+    #[serde(default = "rrt_connect")]
+    planner: String,
+    /// The generator's seed.
+    #[serde(default = "one")]
+    seed: u64,
+    /// The iteration budget.
+    iterations: Option<u64>,
+    /// The time budget in seconds.
+    time: Option<f64>,
+    /// Planner parameters by OMPL's names (`range`, `goal_bias`, …).
+    #[serde(default)]
+    params: BTreeMap<String, Value>,
+    /// The valid-state sampler of PRM/EST (`uniform`, `gaussian`, `bridge_test`, …).
+    sampler: Option<String>,
+}
+
+fn rrt_connect() -> String {
+    "rrt-connect".into()
+}
+fn one() -> u64 {
+    1
+}
+
+/// `GET /api/planners`: names and one line each.
+pub(crate) async fn planners() -> Response {
+    let list: Vec<Value> = geometric_planners()
+        .map(|p| json!({ "name": p.name, "doc": p.doc }))
+        .collect();
+    axum::Json(Value::Array(list)).into_response()
+}
+
+/// `POST /api/plan`.
+pub(crate) async fn plan(
+    State(app): State<App>,
+    body: Result<Bytes, BytesRejection>,
+) -> Result<Response, ApiError> {
+    let req: PlanRequest = parse_body(body)?;
+    let limits = app.limits;
+    let termination = budget(&req, limits.time_s, limits.iterations)?;
+    let out = app
+        .job(move |cancel| run(&req, termination.with_cancel(cancel)))
+        .await?;
+    Ok(axum::Json(out).into_response())
+}
+
+/// The termination the request asks for, within the server's limits: a time budget of at
+/// most `max_time` s (the default when none is given), at most `max_iterations`.
+fn budget(req: &PlanRequest, max_time: f64, max_iterations: u64) -> Result<Termination, ApiError> {
+    if let Some(t) = req.time
+        && !(t > 0.0 && t <= max_time)
+    {
+        return Err(ApiError::bad(format!(
+            "field time: {t} s is outside (0, {max_time}] (the server's time budget)"
+        )));
+    }
+    if let Some(n) = req.iterations
+        && !(1..=max_iterations).contains(&n)
+    {
+        return Err(ApiError::bad(format!(
+            "field iterations: {n} is outside 1..={max_iterations} (the server's budget)"
+        )));
+    }
+    let t = Termination::time(req.time.unwrap_or(max_time));
+    Ok(match req.iterations {
+        Some(n) => t.with_iterations(n),
+        None => t,
+    })
+}
+
+/// Refuses what the playground does not plan: files (meshes), spaces other than R2 and
+/// chains in Rn/Tn.
+pub(crate) fn scene_of(value: &Value) -> Result<Scene, ApiError> {
+    fn has_file(v: &Value) -> bool {
+        match v {
+            Value::Object(m) => m.contains_key("file") || m.values().any(has_file),
+            Value::Array(a) => a.iter().any(has_file),
+            _ => false,
+        }
+    }
+    if !value.is_object() {
+        return Err(ApiError::bad("field scene: expected a scene object"));
+    }
+    if has_file(value) {
+        return Err(ApiError::bad(
+            "field scene: the playground takes no files (meshes); use boxes, circles and polygons",
+        ));
+    }
+    let scene = Scene::parse(&value.to_string(), "scene", None)
+        .map_err(|e| ApiError::bad(format!("field {e}")))?;
+    if !matches!(scene.kind, SpaceKind::R2 | SpaceKind::Rn | SpaceKind::Tn) {
+        return Err(ApiError::bad(format!(
+            "field scene.space: the playground plans in R2 (a point or disc) and in a chain's Rn/Tn, not {:?}",
+            scene.kind
+        )));
+    }
+    Ok(scene)
+}
+
+fn run(req: &PlanRequest, termination: Termination) -> Result<Value, ApiError> {
+    let scene = scene_of(&req.scene)?;
+    let params = req
+        .params
+        .iter()
+        .map(|(k, v)| {
+            let v = match v {
+                Value::String(s) => s.clone(),
+                Value::Number(n) => n.to_string(),
+                Value::Bool(b) => b.to_string(),
+                _ => {
+                    return Err(ApiError::bad(format!(
+                        "field params.{k}: expected a number, string or boolean"
+                    )));
+                }
+            };
+            Ok((k.clone(), v))
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    let job = Job {
+        planner: &req.planner,
+        setup: PlannerSetup {
+            params,
+            sampler: req.sampler.clone(),
+        },
+        seed: req.seed,
+        termination,
+    };
+    let problem = scene
+        .problem()
+        .map_err(|e| ApiError::bad(format!("field {e}")))?;
+    match (problem, &scene.robot) {
+        (SceneProblem::R2(p), Robot::Point(_) | Robot::Disc(_)) => job.run(p),
+        (SceneProblem::Chain(p), Robot::Chain(_)) => p.visit_chain(job),
+        _ => Err(ApiError::bad(
+            "field scene.robot: the playground plans for a point or disc in R2, or a chain",
+        )),
+    }
+}
+
+/// One planning run's settings.
+struct Job<'a> {
+    planner: &'a str,
+    setup: PlannerSetup,
+    seed: u64,
+    termination: Termination,
+}
+
+impl ChainVisitor for Job<'_> {
+    type Output = Result<Value, ApiError>;
+    fn rn<const N: usize>(self, problem: PlanningProblem<RealVectorSpace<N>>) -> Self::Output {
+        self.run(problem)
+    }
+    fn tn<const N: usize>(self, problem: PlanningProblem<TorusSpace<N>>) -> Self::Output {
+        self.run(problem)
+    }
+}
+
+impl Job<'_> {
+    fn run<S: StateSpace + 'static>(
+        mut self,
+        problem: PlanningProblem<S>,
+    ) -> Result<Value, ApiError> {
+        let mut planner = make_geometric_planner::<S>(self.planner, &self.setup)
+            .map_err(|e| ApiError::bad(format!("field planner: {e}")))?;
+        let space = problem.space();
+        for (what, state) in [
+            ("start", Some(&problem.start)),
+            ("goal", problem.goal.state()),
+        ] {
+            let Some(state) = state else { continue };
+            if !space.satisfies_bounds(state) {
+                return Err(ApiError::bad(format!(
+                    "field scene.{what}: outside the bounds"
+                )));
+            }
+            // The checker itself, so the collision-check counts stay the planner's.
+            if !problem.si.checker().is_valid(state) {
+                return Err(ApiError::bad(format!("field scene.{what}: in collision")));
+            }
+        }
+        let mut rng = seeded_rng(self.seed);
+        let clock = Instant::now();
+        let outcome = planner.solve(&problem, &mut self.termination, &mut rng);
+        let time_s = clock.elapsed().as_secs_f64();
+        let cancelled = self.termination.stop_reason().map(|r| r.as_str()) == Some("cancelled");
+        let counts = problem.si.counts();
+        let length = outcome
+            .path
+            .as_ref()
+            .map(|p| problem.si.path_length(p) + 0.0);
+        let solved = outcome.status.is_exact();
+        let progress = planner.progress();
+        let best_cost = match progress.last() {
+            Some(p) => Some(p.best_cost),
+            None if solved => length,
+            None => None,
+        };
+        let graph = planner.graph();
+        let coords = |s: &S::State| space.coordinates(s);
+        let n = graph.states.len().min(MAX_GRAPH);
+        let edges: Vec<[usize; 2]> = graph
+            .edges
+            .iter()
+            .filter(|(a, b)| *a < n && *b < n)
+            .map(|&(a, b)| [a, b])
+            .collect();
+        Ok(json!({
+            "solved": solved,
+            "status": outcome.status,
+            "planner": planner.name(),
+            "space": space.name(),
+            "time_s": time_s,
+            "cancelled": cancelled,
+            "path": outcome.path.as_ref().map(|p| p.iter().map(coords).collect::<Vec<_>>()),
+            "length": length,
+            "collision_checks": counts.state_checks,
+            "motion_checks": counts.motion_checks,
+            "iterations": outcome.stats.iterations,
+            "graph_states": outcome.stats.graph_states,
+            "seed": self.seed,
+            "best_cost": best_cost,
+            "cost_history": progress.iter().map(|p| [p.time, p.best_cost]).collect::<Vec<_>>(),
+            "cost_by_iteration": progress.iter().map(|p| json!([p.iterations, p.best_cost])).collect::<Vec<_>>(),
+            "graph": {
+                "states": graph.states.iter().take(n).map(coords).collect::<Vec<_>>(),
+                "edges": edges,
+                "labels": graph.labels.iter().take(n).collect::<Vec<_>>(),
+                "truncated": graph.states.len() > n,
+            },
+        }))
+    }
+}
+
+/// The finest C-space raster `/api/cspace` draws (cells per joint).
+const MAX_RASTER: usize = 256;
+
+/// A C-space raster request: a 2-joint chain's scene.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct CspaceRequest {
+    /// The scene (space `Tn` or `Rn`, a chain of 2 links).
+    scene: Value,
+    /// Cells per joint (default 128).
+    #[serde(default = "one_two_eight")]
+    resolution: usize,
+}
+
+fn one_two_eight() -> usize {
+    128
+}
+
+/// `POST /api/cspace`: which joint pairs of a 2-link chain are free, on a raster whose
+/// cell `(i, j)` centre is `q = lo + (i + ½, j + ½)·(hi − lo)/resolution` (joint space
+/// `[-π, π)²` for `Tn`, the scene's bounds for `Rn`), checked by the scene's own validity
+/// checker.
+pub(crate) async fn cspace(
+    State(app): State<App>,
+    body: Result<Bytes, BytesRejection>,
+) -> Result<Response, ApiError> {
+    let req: CspaceRequest = parse_body(body)?;
+    if !(2..=MAX_RASTER).contains(&req.resolution) {
+        return Err(ApiError::bad(format!(
+            "field resolution: {} is outside 2..={MAX_RASTER}",
+            req.resolution
+        )));
+    }
+    let out = app
+        .job(move |_| {
+            let scene = scene_of(&req.scene)?;
+            let problem = scene
+                .problem()
+                .map_err(|e| ApiError::bad(format!("field {e}")))?;
+            let SceneProblem::Chain(p) = problem else {
+                return Err(ApiError::bad(
+                    "field scene: the C-space raster is for a chain of 2 links (space Tn or Rn)",
+                ));
+            };
+            p.visit_chain(Raster {
+                n: req.resolution,
+                lo: scene.bounds_min.clone(),
+                hi: scene.bounds_max.clone(),
+            })
+        })
+        .await?;
+    Ok(axum::Json(out).into_response())
+}
+
+/// Rasterises a 2-joint chain's C-space.
+struct Raster {
+    n: usize,
+    lo: Vec<f64>,
+    hi: Vec<f64>,
+}
+
+impl Raster {
+    fn run<S: StateSpace>(
+        &self,
+        problem: &PlanningProblem<S>,
+        lo: [f64; 2],
+        hi: [f64; 2],
+    ) -> Result<Value, ApiError> {
+        let space = problem.space();
+        if space.dimension() != 2 {
+            return Err(ApiError::bad(format!(
+                "field scene.robot.links: the C-space raster is for 2 links, not {}",
+                space.dimension()
+            )));
+        }
+        let n = self.n;
+        let mut rows = Vec::with_capacity(n);
+        for j in 0..n {
+            let q1 = lo[1] + (j as f64 + 0.5) * (hi[1] - lo[1]) / n as f64;
+            let mut row = String::with_capacity(n);
+            for i in 0..n {
+                let q0 = lo[0] + (i as f64 + 0.5) * (hi[0] - lo[0]) / n as f64;
+                let state = space
+                    .state_from_coordinates(&[q0, q1])
+                    .map_err(|e| ApiError::bad(e.to_string()))?;
+                row.push(if problem.si.checker().is_valid(&state) {
+                    '.'
+                } else {
+                    '@'
+                });
+            }
+            rows.push(row);
+        }
+        Ok(json!({ "resolution": n, "lo": lo, "hi": hi, "rows": rows }))
+    }
+}
+
+impl ChainVisitor for Raster {
+    type Output = Result<Value, ApiError>;
+    fn rn<const N: usize>(self, problem: PlanningProblem<RealVectorSpace<N>>) -> Self::Output {
+        let (lo, hi) = match (self.lo.as_slice(), self.hi.as_slice()) {
+            ([a, b, ..], [c, d, ..]) => ([*a, *b], [*c, *d]),
+            _ => return Err(ApiError::bad("field scene.bounds: two joint limits needed")),
+        };
+        self.run(&problem, lo, hi)
+    }
+    fn tn<const N: usize>(self, problem: PlanningProblem<TorusSpace<N>>) -> Self::Output {
+        let pi = std::f64::consts::PI;
+        self.run(&problem, [-pi, -pi], [pi, pi])
+    }
+}

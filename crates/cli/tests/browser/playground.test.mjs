@@ -1,0 +1,252 @@
+// Browser tests of `piano serve`'s playground: Debian's Chromium driven by
+// playwright-core. Each view is loaded, drawn on with the mouse, run, and the number the
+// page shows is compared with `piano … --json` on the same world and seed; a screenshot
+// of each view goes to artefacts/ (kept as a test artefact, not compared).
+//
+//   PIANO_BIN=target/debug/piano node playground.test.mjs
+//
+// Environment: PIANO_BIN (default ../../../../target/debug/piano), CHROMIUM (default
+// /usr/bin/chromium), ARTEFACTS (default ./artefacts).
+
+import { chromium } from "playwright-core";
+import { spawn, spawnSync } from "node:child_process";
+import { mkdtempSync, mkdirSync, writeFileSync, rmSync } from "node:fs";
+import { tmpdir } from "node:os";
+import { join, dirname, resolve } from "node:path";
+import { fileURLToPath } from "node:url";
+import assert from "node:assert/strict";
+
+const here = dirname(fileURLToPath(import.meta.url));
+const repo = resolve(here, "../../../..");
+const piano = resolve(process.env.PIANO_BIN || join(repo, "target/debug/piano"));
+const browserPath = process.env.CHROMIUM || "/usr/bin/chromium";
+const artefacts = resolve(process.env.ARTEFACTS || join(here, "artefacts"));
+mkdirSync(artefacts, { recursive: true });
+const scratch = mkdtempSync(join(tmpdir(), "piano-browser-"));
+
+// `piano ARGS --json`: exit 0 (found) or 1 (ran, found nothing) both print the JSON.
+function cli(args) {
+  const r = spawnSync(piano, args, { cwd: repo, encoding: "utf8" });
+  if (r.status !== 0 && r.status !== 1) throw new Error(`piano ${args.join(" ")}: exit ${r.status}: ${r.stderr}`);
+  return JSON.parse(r.stdout);
+}
+
+function startServer() {
+  return new Promise((ok, fail) => {
+    const child = spawn(piano, ["serve", "--port", "0"], { cwd: repo, stdio: ["ignore", "pipe", "inherit"] });
+    let buf = "";
+    child.stdout.on("data", (d) => {
+      buf += d;
+      const m = buf.match(/listening on (http:\/\/\S+\/)/);
+      if (m) ok({ child, url: m[1] });
+    });
+    child.on("exit", (code) => fail(new Error(`piano serve exited with ${code}`)));
+  });
+}
+
+const results = [];
+async function check(name, fn) {
+  const t0 = Date.now();
+  try {
+    await fn();
+    results.push([name, "ok", Date.now() - t0]);
+    console.log(`ok   ${name} (${Date.now() - t0} ms)`);
+  } catch (e) {
+    results.push([name, "FAILED", Date.now() - t0]);
+    console.log(`FAIL ${name}: ${e.stack || e}`);
+  }
+}
+
+const { child: server, url } = await startServer();
+const profile = mkdtempSync(join(tmpdir(), "piano-chromium-"));
+const context = await chromium.launchPersistentContext(profile, {
+  executablePath: browserPath,
+  headless: true,
+  viewport: { width: 1400, height: 1000 },
+  args: [
+    "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+    "--disable-background-networking", "--disable-component-update", "--disable-sync",
+  ],
+});
+const page = context.pages()[0] || (await context.newPage());
+const pageErrors = [];
+page.on("pageerror", (e) => pageErrors.push(String(e)));
+
+async function open(view) {
+  await page.goto(`${url}#${view}`);
+  await page.evaluate(() => window.playground.ready);
+}
+
+// The canvas pixel of a canvas coordinate (the canvases are shown at their own size).
+async function at(canvasId, x, y) {
+  const box = await page.locator(`#${canvasId}`).boundingBox();
+  return [box.x + x, box.y + y];
+}
+
+// Clicks a run button and waits for the view's number (or its error line) to change.
+async function runAndWait(button, numberId) {
+  const errorId = numberId.split("-")[0] + "-error";
+  await page.evaluate(([id, err]) => {
+    document.getElementById(id).textContent = "…";
+    document.getElementById(err).textContent = "";
+  }, [numberId, errorId]);
+  await page.click(`#${button}`);
+  await page.waitForFunction(([id, err]) => document.getElementById(id).textContent !== "…" || document.getElementById(err).textContent !== "",
+    [numberId, errorId], { timeout: 60000 });
+  const error = await page.locator(`#${errorId}`).textContent();
+  if (error) throw new Error(`the page shows an error: ${error}`);
+}
+
+const text = (id) => page.locator(`#${id}`).textContent();
+
+await check("grid: paint a wall, drag the goal, every search equals piano grid --json", async () => {
+  await open("grid");
+  // The empty 40 x 30 grid, 20 px cells: a wall down column 10 from row 2 to row 27.
+  let [x, y] = await at("grid-canvas", 10 * 20 + 10, 2 * 20 + 10);
+  await page.mouse.move(x, y); await page.mouse.down();
+  for (let row = 2; row <= 27; row++) { [x, y] = await at("grid-canvas", 210, row * 20 + 10); await page.mouse.move(x, y, { steps: 2 }); }
+  await page.mouse.up();
+  // Drag the goal from (36, 15) to (30, 4).
+  [x, y] = await at("grid-canvas", 36 * 20 + 10, 15 * 20 + 10);
+  await page.mouse.move(x, y); await page.mouse.down();
+  [x, y] = await at("grid-canvas", 30 * 20 + 10, 4 * 20 + 10);
+  await page.mouse.move(x, y, { steps: 5 }); await page.mouse.up();
+  assert.equal(await text("grid-goal"), "30,4");
+  const map = await page.evaluate(() => gridToMovingAi());
+  const rows = map.trim().split("\n").slice(4);
+  for (let row = 2; row <= 27; row++) assert.equal(rows[row][10], "@", `painted wall at 10,${row}`);
+  assert.equal(rows[1][10], ".", "nothing painted above the stroke");
+  const file = join(scratch, "drawn.map");
+  writeFileSync(file, map);
+  for (const algo of ["astar", "dijkstra", "bfs", "jps", "wastar", "dstar-lite"]) {
+    await page.selectOption("#grid-algo", algo);
+    await runAndWait("grid-run", "grid-expansions");
+    const want = cli(["grid", file, "--start", "3,15", "--goal", "30,4", "--algo", algo, "--json"]).results[0];
+    assert.equal(await text("grid-length"), want.length.toFixed(6), `${algo} length`);
+    assert.equal(await text("grid-expansions"), String(want.expansions), `${algo} expansions`);
+  }
+  // Player: step shows one more frame; the end shows the path.
+  await page.click('.player[data-for="grid"] [data-act="reset"]');
+  await page.click('.player[data-for="grid"] [data-act="step"]');
+  assert.equal(await page.locator('.player[data-for="grid"]').getAttribute("data-frame"), "1");
+  await page.evaluate(() => { const p = document.querySelector('.player[data-for="grid"]'); p.querySelector('[data-act="play"]').click(); });
+  await page.screenshot({ path: join(artefacts, "grid.png") });
+});
+
+await check("grid: a bundled Moving AI map (arena) equals piano grid --json", async () => {
+  await open("grid");
+  await page.selectOption("#grid-map", "arena");
+  await page.waitForFunction(() => window.playground.grid.w === 49);
+  await page.selectOption("#grid-algo", "astar");
+  await runAndWait("grid-run", "grid-expansions");
+  const [s, g] = await page.evaluate(() => [window.playground.grid.start, window.playground.grid.goal]);
+  const want = cli(["grid", "fixtures/movingai/arena.map", "--start", s.join(","), "--goal", g.join(","), "--algo", "astar", "--json"]).results[0];
+  assert.equal(await text("grid-length"), want.length.toFixed(6));
+  assert.equal(await text("grid-expansions"), String(want.expansions));
+  await page.screenshot({ path: join(artefacts, "grid-arena.png") });
+});
+
+await check("sampling: draw a polygon, plan, numbers equal piano plan --json", async () => {
+  await open("sampling");
+  // 60 px per unit, y up: a triangle in the gap between the two walls.
+  for (const [wx, wy] of [[4.3, 3], [5.5, 4], [4.3, 5]]) {
+    const [x, y] = await at("plan-canvas", wx * 60, 600 - wy * 60);
+    await page.mouse.click(x, y);
+  }
+  await page.click("#plan-close");
+  assert.equal(await page.evaluate(() => window.playground.plane.polygons.length), 3);
+  const scene = await page.evaluate(() => planScene());
+  const file = join(scratch, "drawn.scene.json");
+  writeFileSync(file, JSON.stringify(scene));
+  for (const [planner, seed, iterations] of [["rrt-connect", 5, 2000], ["rrt-star", 2, 1500], ["prm", 1, 500], ["bit-star", 3, 300]]) {
+    await page.selectOption("#plan-planner", planner);
+    await page.fill("#plan-seed", String(seed));
+    await page.fill("#plan-iterations", String(iterations));
+    await runAndWait("plan-run", "plan-checks");
+    const want = cli(["plan", file, "--planner", planner, "--seed", String(seed), "--iterations", String(iterations), "--json"]);
+    assert.equal(await text("plan-length"), want.length === null ? "none" : want.length.toFixed(6), `${planner} length`);
+    assert.equal(await text("plan-checks"), String(want.collision_checks), `${planner} collision checks`);
+    assert.equal(await text("plan-states"), String(want.graph_states), `${planner} graph states`);
+    assert.equal(await text("plan-iters"), String(want.iterations), `${planner} iterations`);
+  }
+  await page.evaluate(() => document.querySelector('.player[data-for="sampling"] [data-act="pause"]').click());
+  await page.evaluate(() => document.querySelector('.player[data-for="sampling"] [data-act="play"]').click());
+  await page.waitForTimeout(300);
+  await page.screenshot({ path: join(artefacts, "sampling.png") });
+});
+
+await check("bug: the sampling view's world, every bug algorithm equals piano bug --json", async () => {
+  await open("bug");
+  // Drag the goal from (9, 9) to (9, 2): behind the second wall's lower end.
+  let [x, y] = await at("bug-canvas", 9 * 60, 600 - 9 * 60);
+  await page.mouse.move(x, y); await page.mouse.down();
+  [x, y] = await at("bug-canvas", 9 * 60, 600 - 2 * 60);
+  await page.mouse.move(x, y, { steps: 4 }); await page.mouse.up();
+  const scene = await page.evaluate(() => { const s = planScene(); s.robot = { type: "point" }; return s; });
+  assert.ok(Math.hypot(scene.goal[0] - 9, scene.goal[1] - 2) < 0.1, `goal ${scene.goal}`);
+  const file = join(scratch, "bug.scene.json");
+  writeFileSync(file, JSON.stringify(scene));
+  for (const algo of ["bug0", "bug1", "bug2", "tangent"]) {
+    await page.selectOption("#bug-algo", algo);
+    await runAndWait("bug-run", "bug-length");
+    const want = cli(["bug", file, "--algo", algo, "--json"]);
+    assert.equal(await text("bug-status"), want.status, `${algo} status`);
+    assert.equal(await text("bug-length"), want.path_length.toFixed(6), `${algo} length`);
+  }
+  await page.waitForTimeout(500);
+  await page.screenshot({ path: join(artefacts, "bug.png") });
+});
+
+await check("cspace: set the goal on the torus, plan, numbers equal piano plan --json", async () => {
+  await open("cspace");
+  await page.waitForFunction(() => window.playground.arm.raster !== null);
+  // Shift-drag on the torus canvas sets the goal: 400 px for 2π, centre = (0, 0).
+  const [x, y] = await at("cs-torus", 200 - 2.0 / Math.PI * 200, 200 + 0.5 / Math.PI * 200);
+  await page.keyboard.down("Shift"); await page.mouse.click(x, y); await page.keyboard.up("Shift");
+  const scene = await page.evaluate(() => armScene());
+  assert.ok(Math.abs(scene.goal[0] + 2.0) < 0.05 && Math.abs(scene.goal[1] + 0.5) < 0.05, `goal ${scene.goal}`);
+  const file = join(scratch, "arm.scene.json");
+  writeFileSync(file, JSON.stringify(scene));
+  await runAndWait("cs-run", "cs-checks");
+  const want = cli(["plan", file, "--planner", "rrt-connect", "--seed", "1", "--iterations", "5000", "--json"]);
+  assert.equal(await text("cs-length"), want.length === null ? "none" : want.length.toFixed(6));
+  assert.equal(await text("cs-checks"), String(want.collision_checks));
+  await page.waitForTimeout(500);
+  await page.screenshot({ path: join(artefacts, "cspace.png") });
+});
+
+await check("curves: drag a pose, the shown length is the API's closed form", async () => {
+  await open("curves");
+  await page.waitForFunction(() => window.playground.curve.result !== null);
+  // Drag the goal pose from (7, 6) to (8, 2).
+  let [x, y] = await at("curve-canvas", 7 * 60, 600 - 6 * 60);
+  await page.mouse.move(x, y); await page.mouse.down();
+  [x, y] = await at("curve-canvas", 8 * 60, 600 - 2 * 60);
+  await page.mouse.move(x, y, { steps: 4 }); await page.mouse.up();
+  await page.waitForTimeout(300);
+  for (const kind of ["dubins", "reeds-shepp"]) {
+    await page.selectOption("#curve-kind", kind);
+    await page.waitForFunction((k) => window.playground.curve.result && window.playground.curve.result.kind === k, kind);
+    const body = await page.evaluate(() => ({ from: window.playground.curve.from, to: window.playground.curve.to }));
+    const res = await fetch(`${url}api/curve`, { method: "POST", headers: { "content-type": "application/json" }, body: JSON.stringify({ kind, ...body, radius: 1 }) });
+    const want = await res.json();
+    assert.equal(await text("curve-length"), want.length.toFixed(6), kind);
+    const d = Math.hypot(body.to[0] - body.from[0], body.to[1] - body.from[1]);
+    assert.ok(want.length >= d - 1e-9, "no shorter than the straight line");
+  }
+  await page.click('.player[data-for="curves"] [data-act="play"]');
+  await page.waitForTimeout(500);
+  await page.screenshot({ path: join(artefacts, "curves.png") });
+});
+
+await check("no script errors on the page", async () => {
+  assert.deepEqual(pageErrors, []);
+});
+
+await context.close();
+server.kill();
+rmSync(profile, { recursive: true, force: true });
+rmSync(scratch, { recursive: true, force: true });
+const failed = results.filter((r) => r[1] !== "ok");
+console.log(`${results.length - failed.length} passed, ${failed.length} failed; screenshots in ${artefacts}`);
+process.exit(failed.length ? 1 : 0);
