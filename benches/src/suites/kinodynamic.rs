@@ -175,7 +175,7 @@ fn load(args: &BenchArgs) -> Result<Vec<Problem>, String> {
             .map_err(|e| e.to_string())?
             .ok_or_else(|| format!("{f}: no system"))?;
         out.push(Problem {
-            name: scene.name.clone(),
+            name: scene.name().to_string(),
             cfg: None,
             any,
         });

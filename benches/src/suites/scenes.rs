@@ -28,7 +28,7 @@ pub fn load(dir: &std::path::Path, filter: &[String]) -> Result<Vec<BenchProblem
         let b = s
             .problem()
             .map_err(|e| e.to_string())?
-            .visit(ToBench(&s.name));
+            .visit(ToBench(s.name()));
         out.push(b);
     }
     Ok(out)

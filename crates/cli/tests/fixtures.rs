@@ -40,7 +40,7 @@ fn circle_hits_polygon(c: Vec2, r: Real, p: &Polygon) -> bool {
 
 /// The robot's placed outline(s) and disc(s) at coordinates `q`.
 fn planar_robot(scene: &Scene, q: &[Real]) -> (Vec<Polygon>, Vec<(Vec2, Real)>) {
-    match &scene.robot {
+    match scene.robot() {
         Robot::Point(_) => (vec![], vec![(Vec2::new(q[0], q[1]), 0.0)]),
         Robot::Disc(d) => (vec![], vec![(Vec2::new(q[0], q[1]), d.radius)]),
         Robot::Polygon(p) => (
@@ -53,7 +53,7 @@ fn planar_robot(scene: &Scene, q: &[Real]) -> (Vec<Polygon>, Vec<(Vec2, Real)>) 
 }
 
 fn planar_valid(scene: &Scene, q: &[Real]) -> bool {
-    let Workspace::Planar(world) = &scene.workspace else {
+    let Workspace::Planar(world) = scene.workspace() else {
         unreachable!()
     };
     let (polys, discs) = planar_robot(scene, q);
@@ -84,7 +84,7 @@ fn planar_valid(scene: &Scene, q: &[Real]) -> bool {
             }
         }
     }
-    if let Robot::Chain(c) = &scene.robot
+    if let Robot::Chain(c) = scene.robot()
         && c.self_collision
     {
         for i in 0..polys.len() {
@@ -113,7 +113,7 @@ fn point_triangle_distance(p: Vec3, t: &Triangle3) -> Real {
 }
 
 fn sphere_valid(scene: &Scene, q: &[Real], radius: Real) -> bool {
-    let Workspace::Spatial(world) = &scene.workspace else {
+    let Workspace::Spatial(world) = scene.workspace() else {
         unreachable!()
     };
     let p = Vec3::new(q[0], q[1], q[2]);
@@ -147,7 +147,7 @@ fn sphere_valid(scene: &Scene, q: &[Real], radius: Real) -> bool {
 }
 
 fn mesh_valid(scene: &Scene, pose: piano_geom::Pose3) -> bool {
-    let (Workspace::Spatial(world), Robot::Mesh(robot)) = (&scene.workspace, &scene.robot) else {
+    let (Workspace::Spatial(world), Robot::Mesh(robot)) = (scene.workspace(), scene.robot()) else {
         unreachable!()
     };
     let placed: Vec<Triangle3> = (0..robot.mesh.triangles.len())
@@ -172,7 +172,7 @@ fn mesh_valid(scene: &Scene, pose: piano_geom::Pose3) -> bool {
 }
 
 fn independent_valid(scene: &Scene, q: &[Real]) -> bool {
-    match (scene.kind, &scene.robot) {
+    match (scene.kind(), scene.robot()) {
         (SpaceKind::R2 | SpaceKind::Rn | SpaceKind::Tn, _)
         | (SpaceKind::SE2, Robot::Polygon(_)) => planar_valid(scene, q),
         (SpaceKind::R3, Robot::Sphere(s)) => sphere_valid(scene, q, s.radius),
@@ -208,7 +208,7 @@ fn plan_and_recheck<S: StateSpace + Clone + 'static>(scene: &Scene, problem: Pla
         assert!(
             outcome.status.is_exact(),
             "{}: {:?}",
-            scene.name,
+            scene.name(),
             outcome.status
         );
         outcome.path.unwrap()
@@ -216,9 +216,10 @@ fn plan_and_recheck<S: StateSpace + Clone + 'static>(scene: &Scene, problem: Pla
     let path = run();
     let again = run();
     assert_eq!(
-        path, again,
+        path,
+        again,
         "{}: the same seed gave a different path",
-        scene.name
+        scene.name()
     );
     assert_eq!(path.first(), Some(&problem.start));
     assert!(
@@ -226,7 +227,7 @@ fn plan_and_recheck<S: StateSpace + Clone + 'static>(scene: &Scene, problem: Pla
             .goal
             .is_satisfied(problem.space(), path.last().unwrap()),
         "{}: the path misses the goal",
-        scene.name
+        scene.name()
     );
     let space = problem.space().clone();
     let scene_for_check = scene.clone();
@@ -238,7 +239,7 @@ fn plan_and_recheck<S: StateSpace + Clone + 'static>(scene: &Scene, problem: Pla
     assert!(
         fine.check_path(&path),
         "{}: the path fails the independent check at 10x resolution",
-        scene.name
+        scene.name()
     );
     assert!(
         fine.counts().state_checks as usize > path.len(),
@@ -277,7 +278,7 @@ fn independent_checker_rejects_collisions() {
         &window,
         &[0.0, 2.0, 0.0, 0.0, 0.0, 0.0, 1.0]
     ));
-    assert!(independent_valid(&window, &window.start));
+    assert!(independent_valid(&window, window.start()));
     let cage = Scene::load(&dir.join("sphere_cage.scene.json")).unwrap();
     assert!(!independent_valid(&cage, &[0.55, 1.5, 1.0]));
     assert!(!independent_valid(&cage, &[4.5, 1.5, 2.0]));

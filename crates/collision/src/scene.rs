@@ -3,9 +3,10 @@
 //!
 //! [`Scene::parse`] reads the JSON text (errors name the file, the field path and, for
 //! syntax and type errors, the line and column); [`Scene::load`] reads a file and the
-//! meshes it refers to (paths relative to the scene file). A loaded scene builds the
-//! typed planning problem of its space with [`Scene::r2_problem`], [`Scene::se2_problem`],
-//! … .
+//! meshes it refers to (paths relative to the scene file). A loaded scene is validated
+//! (its fields are read through accessors) and builds the typed planning problem of its
+//! space: [`Scene::problem`] for any space, [`Scene::r2_problem`], [`Scene::se2_problem`],
+//! … for a known one.
 //!
 //! # Example
 //! ```
@@ -217,38 +218,41 @@ pub enum Workspace {
     Spatial(Arc<World3>),
 }
 
-/// A loaded, validated scene.
+/// A loaded, validated scene: the robot fits the space, the bounds make a space, the
+/// start and goal have the space's coordinates and lie inside the bounds, the resolution,
+/// tolerance and weight are in range. The fields are private so that these hold; read
+/// them through the accessors of the same names.
 #[derive(Clone)]
 pub struct Scene {
     /// Its name (the file name when the file gives none).
-    pub name: String,
+    name: String,
     /// Its description.
-    pub description: String,
+    description: String,
     /// Where it was read from (for messages).
-    pub source: String,
+    source: String,
     /// The configuration space.
-    pub kind: SpaceKind,
+    kind: SpaceKind,
     /// Lower bounds: positions for R2/SE2/R3/SE3, joints for Rn (empty for Tn).
-    pub bounds_min: Vec<Real>,
+    bounds_min: Vec<Real>,
     /// Upper bounds, as `bounds_min`.
-    pub bounds_max: Vec<Real>,
+    bounds_max: Vec<Real>,
     /// The robot.
-    pub robot: Robot,
+    robot: Robot,
     /// The obstacles.
-    pub workspace: Workspace,
+    workspace: Workspace,
     /// The start configuration's coordinates.
-    pub start: Vec<Real>,
+    start: Vec<Real>,
     /// The goal configuration's coordinates.
-    pub goal: Vec<Real>,
+    goal: Vec<Real>,
     /// Motion resolution, as a fraction of the space's maximum extent.
-    pub resolution: Real,
+    resolution: Real,
     /// Goal tolerance in the space's metric (0: the exact goal).
-    pub goal_tolerance: Real,
+    goal_tolerance: Real,
     /// Weight of the rotation in the SE(2)/SE(3) metric (OMPL's 0.5 and 1.0 by default).
-    pub rotation_weight: Real,
+    rotation_weight: Real,
     /// The dynamics of a kinodynamic problem (`"system"`), read by piano-kinodynamic;
     /// `None` for geometric problems.
-    pub system: Option<serde_json::Value>,
+    system: Option<serde_json::Value>,
 }
 
 fn json_error(file: &str, e: serde_path_to_error::Error<serde_json::Error>) -> SceneError {
@@ -870,6 +874,91 @@ impl Scene {
     /// The configuration space.
     pub fn kind(&self) -> SpaceKind {
         self.kind
+    }
+
+    /// Its name (the file name without `.scene.json` when the file gives none).
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// Its description (empty when the file gives none).
+    pub fn description(&self) -> &str {
+        &self.description
+    }
+
+    /// Where it was read from: the file, or the name given to [`Scene::parse`].
+    pub fn source(&self) -> &str {
+        &self.source
+    }
+
+    /// Lower bounds: positions for R2/SE2/R3/SE3 (2 or 3 values), joints for Rn (one per
+    /// joint), empty for Tn.
+    pub fn bounds_min(&self) -> &[Real] {
+        &self.bounds_min
+    }
+
+    /// Upper bounds, as [`Scene::bounds_min`]; every axis is wider than zero.
+    pub fn bounds_max(&self) -> &[Real] {
+        &self.bounds_max
+    }
+
+    /// The robot (its kind fits [`Scene::kind`]).
+    pub fn robot(&self) -> &Robot {
+        &self.robot
+    }
+
+    /// The obstacles (planar for R2, SE2, Rn and Tn scenes, except planar mesh robots in
+    /// SE2, which live in a spatial world; spatial for R3 and SE3).
+    pub fn workspace(&self) -> &Workspace {
+        &self.workspace
+    }
+
+    /// The start configuration's coordinates (the space's layout: `[x, y, theta]` for
+    /// SE2, `[x, y, z, qx, qy, qz, qw]` for SE3, one value per joint for chains).
+    pub fn start(&self) -> &[Real] {
+        &self.start
+    }
+
+    /// The goal configuration's coordinates, as [`Scene::start`].
+    pub fn goal(&self) -> &[Real] {
+        &self.goal
+    }
+
+    /// Motion resolution, as a fraction of the space's maximum extent.
+    pub fn resolution(&self) -> Real {
+        self.resolution
+    }
+
+    /// Goal tolerance in the space's metric (0: the exact goal).
+    pub fn goal_tolerance(&self) -> Real {
+        self.goal_tolerance
+    }
+
+    /// Weight of the rotation in the SE(2)/SE(3) metric.
+    pub fn rotation_weight(&self) -> Real {
+        self.rotation_weight
+    }
+
+    /// The dynamics of a kinodynamic problem (the file's `"system"`, read by
+    /// piano-kinodynamic); `None` for geometric problems.
+    pub fn system(&self) -> Option<&serde_json::Value> {
+        self.system.as_ref()
+    }
+
+    /// The scene with another goal tolerance (`piano plan --goal-tolerance`).
+    ///
+    /// # Errors
+    /// A tolerance that is negative or not finite, named as the file's `goal_tolerance`
+    /// field would be.
+    pub fn with_goal_tolerance(mut self, tolerance: Real) -> Result<Self, SceneError> {
+        if !(tolerance >= 0.0 && tolerance.is_finite()) {
+            return Err(self.err(
+                "goal_tolerance",
+                format!("must be a non-negative number, got {}", Num(tolerance)),
+            ));
+        }
+        self.goal_tolerance = tolerance;
+        Ok(self)
     }
 
     /// The number of joints for chain scenes (Rn, Tn), else `None`.

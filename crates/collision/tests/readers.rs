@@ -204,7 +204,7 @@ fn exercise_scene(text: &str) {
     let Ok(scene) = Scene::parse(text, "fuzz.scene.json", Some(&base)) else {
         return;
     };
-    let obstacles = match &scene.workspace {
+    let obstacles = match scene.workspace() {
         Workspace::Planar(w) => w.obstacles().len(),
         Workspace::Spatial(w) => w.obstacles().len(),
     };
@@ -215,9 +215,9 @@ fn exercise_scene(text: &str) {
     );
     assert!(
         scene
-            .bounds_min
+            .bounds_min()
             .iter()
-            .zip(&scene.bounds_max)
+            .zip(scene.bounds_max())
             .all(|(l, h)| l < h)
     );
     // Build the problem, check the start and a few random states and motions (a width

@@ -198,10 +198,10 @@ fn positive(file: &str, field: &str, v: Real) -> Result<Real, KinoError> {
 
 /// Reads a scene's `system` field; `Ok(None)` when the scene has none.
 pub fn problem_from_scene(scene: &Scene) -> Result<Option<AnyProblem>, KinoError> {
-    let Some(value) = &scene.system else {
+    let Some(value) = scene.system() else {
         return Ok(None);
     };
-    let file = scene.source.as_str();
+    let file = scene.source();
     let mut body = value.clone();
     let kind = match body.as_object_mut().map(|o| o.remove("type")) {
         None => {
@@ -232,7 +232,7 @@ pub fn problem_from_scene(scene: &Scene) -> Result<Option<AnyProblem>, KinoError
         };
         spec_err(file, &field, cap_tokens(&e.inner().to_string()))
     })?;
-    let tolerance = scene.goal_tolerance;
+    let tolerance = scene.goal_tolerance();
     if tolerance.is_nan() || tolerance <= 0.0 {
         return Err(spec_err(
             file,
@@ -240,18 +240,18 @@ pub fn problem_from_scene(scene: &Scene) -> Result<Option<AnyProblem>, KinoError
             "a kinodynamic scene needs a positive goal_tolerance (a car cannot be steered onto a state exactly)",
         ));
     }
-    let resolution = scene.resolution;
+    let resolution = scene.resolution();
     let wrong = |what: &str| spec_err(file, "system.type", what.to_string());
     let se2_space = || -> Result<SE2Space, KinoError> {
         SE2Space::try_new(
-            [scene.bounds_min[0], scene.bounds_min[1]],
-            [scene.bounds_max[0], scene.bounds_max[1]],
-            scene.rotation_weight,
+            [scene.bounds_min()[0], scene.bounds_min()[1]],
+            [scene.bounds_max()[0], scene.bounds_max()[1]],
+            scene.rotation_weight(),
         )
         .map_err(|e| spec_err(file, "bounds", e.to_string()))
     };
     let se2_checker = || -> Result<Arc<dyn StateValidityChecker<Se2>>, KinoError> {
-        match (&scene.kind, &scene.robot) {
+        match (&scene.kind(), scene.robot()) {
             (SpaceKind::SE2, Robot::Polygon(r)) => Ok(Arc::new(r.clone())),
             (SpaceKind::SE2, Robot::Mesh(r)) => Ok(Arc::new(r.clone())),
             _ => Err(wrong(
@@ -284,8 +284,8 @@ pub fn problem_from_scene(scene: &Scene) -> Result<Option<AnyProblem>, KinoError
                     resolution,
                 )),
                 propagation: propagation_of(file, &propagation)?,
-                start: pose(&scene.start),
-                goal: pose(&scene.goal),
+                start: pose(scene.start()),
+                goal: pose(scene.goal()),
                 goal_tolerance: tolerance,
             })
         }
@@ -305,8 +305,8 @@ pub fn problem_from_scene(scene: &Scene) -> Result<Option<AnyProblem>, KinoError
                     resolution,
                 )),
                 propagation: propagation_of(file, &propagation)?,
-                start: pose(&scene.start),
-                goal: pose(&scene.goal),
+                start: pose(scene.start()),
+                goal: pose(scene.goal()),
                 goal_tolerance: tolerance,
             })
         }
@@ -334,9 +334,9 @@ pub fn problem_from_scene(scene: &Scene) -> Result<Option<AnyProblem>, KinoError
                 velocity_weight.unwrap_or(0.3),
             )?;
             let space = DynamicCar::space_with(
-                [scene.bounds_min[0], scene.bounds_min[1]],
-                [scene.bounds_max[0], scene.bounds_max[1]],
-                scene.rotation_weight,
+                [scene.bounds_min()[0], scene.bounds_min()[1]],
+                [scene.bounds_max()[0], scene.bounds_max()[1]],
+                scene.rotation_weight(),
                 max_speed,
                 max_steer,
                 weight,
@@ -353,8 +353,8 @@ pub fn problem_from_scene(scene: &Scene) -> Result<Option<AnyProblem>, KinoError
                     space, checker, resolution,
                 )),
                 propagation: propagation_of(file, &propagation)?,
-                start: (pose(&scene.start), start_velocity.unwrap_or([0.0; 2])),
-                goal: (pose(&scene.goal), goal_velocity.unwrap_or([0.0; 2])),
+                start: (pose(scene.start()), start_velocity.unwrap_or([0.0; 2])),
+                goal: (pose(scene.goal()), goal_velocity.unwrap_or([0.0; 2])),
                 goal_tolerance: tolerance,
             })
         }
@@ -366,15 +366,16 @@ pub fn problem_from_scene(scene: &Scene) -> Result<Option<AnyProblem>, KinoError
             start_velocity,
             goal_velocity,
         } => {
-            let body: Arc<dyn StateValidityChecker<[Real; 2]>> = match (&scene.kind, &scene.robot) {
-                (SpaceKind::R2, Robot::Point(r)) => Arc::new(r.clone()),
-                (SpaceKind::R2, Robot::Disc(r)) => Arc::new(r.clone()),
-                _ => {
-                    return Err(wrong(
-                        "a double integrator needs space R2 with a point or disc robot",
-                    ));
-                }
-            };
+            let body: Arc<dyn StateValidityChecker<[Real; 2]>> =
+                match (&scene.kind(), scene.robot()) {
+                    (SpaceKind::R2, Robot::Point(r)) => Arc::new(r.clone()),
+                    (SpaceKind::R2, Robot::Disc(r)) => Arc::new(r.clone()),
+                    _ => {
+                        return Err(wrong(
+                            "a double integrator needs space R2 with a point or disc robot",
+                        ));
+                    }
+                };
             let max_speed = positive(file, "system.max_speed", max_speed)?;
             let weight = positive(
                 file,
@@ -384,8 +385,8 @@ pub fn problem_from_scene(scene: &Scene) -> Result<Option<AnyProblem>, KinoError
             let b = bounds_of(file, "system.controls", &controls)?;
             let accel = b.high[0].abs().max(b.low[0].abs());
             let mut di = DoubleIntegrator::new(
-                [scene.bounds_min[0], scene.bounds_min[1]],
-                [scene.bounds_max[0], scene.bounds_max[1]],
+                [scene.bounds_min()[0], scene.bounds_min()[1]],
+                [scene.bounds_max()[0], scene.bounds_max()[1]],
                 max_speed,
                 accel,
                 weight,
@@ -401,11 +402,11 @@ pub fn problem_from_scene(scene: &Scene) -> Result<Option<AnyProblem>, KinoError
                 )),
                 propagation: propagation_of(file, &propagation)?,
                 start: (
-                    [scene.start[0], scene.start[1]],
+                    [scene.start()[0], scene.start()[1]],
                     start_velocity.unwrap_or([0.0; 2]),
                 ),
                 goal: (
-                    [scene.goal[0], scene.goal[1]],
+                    [scene.goal()[0], scene.goal()[1]],
                     goal_velocity.unwrap_or([0.0; 2]),
                 ),
                 goal_tolerance: tolerance,

@@ -141,7 +141,7 @@ fn plan_geometric<S: StateSpace<State = Se2> + Clone + 'static>(
     let path = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"))
         .join("../../fixtures/kinodynamic/parking_lot.scene.json");
     let scene = Scene::load(&path).unwrap();
-    let Robot::Polygon(robot) = &scene.robot else {
+    let Robot::Polygon(robot) = scene.robot() else {
         panic!()
     };
     let si = Arc::new(SpaceInformation::new(

@@ -61,6 +61,7 @@ pub mod objective;
 mod prm_star;
 pub mod registry;
 mod rrt_star;
+pub mod solve;
 
 pub use bit_star::{BitStar, BitStarParams};
 pub use error::OptimalError;

@@ -41,23 +41,23 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
         )));
     }
     let scene = Scene::load(&args.scene).map_err(|e| CliError::Input(e.to_string()))?;
-    if args.theta.is_some() && !matches!(scene.robot, Robot::Polygon(_)) {
+    if args.theta.is_some() && !matches!(scene.robot(), Robot::Polygon(_)) {
         return Err(CliError::Input(format!(
             "{}: --theta fixes the heading of a polygon robot (SE2 scenes); this scene's robot has none",
-            scene.source
+            scene.source()
         )));
     }
-    let svg = match (&scene.robot, &scene.workspace) {
+    let svg = match (scene.robot(), scene.workspace()) {
         (Robot::Chain(c), _) if c.joint_count() == 2 => {
-            let limits = (scene.kind == SpaceKind::Rn)
-                .then(|| (scene.bounds_min.clone(), scene.bounds_max.clone()));
+            let limits = (scene.kind() == SpaceKind::Rn)
+                .then(|| (scene.bounds_min().to_vec(), scene.bounds_max().to_vec()));
             let view = ChainView::new(c, limits);
-            let start = [scene.start[0], scene.start[1]];
-            let goal = [scene.goal[0], scene.goal[1]];
+            let start = [scene.start()[0], scene.start()[1]];
+            let goal = [scene.goal()[0], scene.goal()[1]];
             let graph = PlannerGraph::default();
             let mut left =
                 Svg::with_header(SceneView::<TorusSpace<2>>::view_box(&view), 560.0, 28.0);
-            left.caption(&format!("{}: workspace", scene.name), 15.0);
+            left.caption(&format!("{}: workspace", scene.name()), 15.0);
             SceneView::<TorusSpace<2>>::draw_background(&view, &mut left);
             SceneView::<TorusSpace<2>>::draw_robot(
                 &view,
@@ -71,7 +71,7 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
                 &mut left,
                 &Style::fill("#d73027").with_opacity(0.8),
             );
-            let right = if scene.kind == SpaceKind::Tn {
+            let right = if scene.kind() == SpaceKind::Tn {
                 let picture = PlanPicture {
                     space: &TorusSpace::<2>,
                     graph: &graph,
@@ -99,16 +99,16 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
             side_by_side(vec![left, right], 16.0)
         }
         (Robot::Polygon(robot), Workspace::Planar(world)) => {
-            let theta = args.theta.unwrap_or(scene.start[2]);
+            let theta = args.theta.unwrap_or(scene.start()[2]);
             let shape = robot.polygon.transformed(&pose2(0.0, 0.0, theta));
             let bounds = Aabb2::new(
-                Vec2::new(scene.bounds_min[0], scene.bounds_min[1]),
-                Vec2::new(scene.bounds_max[0], scene.bounds_max[1]),
+                Vec2::new(scene.bounds_min()[0], scene.bounds_min()[1]),
+                Vec2::new(scene.bounds_max()[0], scene.bounds_max()[1]),
             );
             let mut left = Svg::with_header(bounds, 560.0, 28.0);
-            left.caption(&format!("{}: workspace", scene.name), 15.0);
+            left.caption(&format!("{}: workspace", scene.name()), 15.0);
             draw_world2(&mut left, world);
-            let start = Vec2::new(scene.start[0], scene.start[1]);
+            let start = Vec2::new(scene.start()[0], scene.start()[1]);
             left.polygon(
                 shape.transformed(&pose2(start.x, start.y, 0.0)).vertices(),
                 &Style::fill("#1a9850").with_opacity(0.8),
@@ -122,7 +122,7 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
             for o in world.obstacles() {
                 let ob = o.shape.to_polygon_approx(48);
                 let pieces = translating_cobstacle(&shape, &ob)
-                    .map_err(|e| CliError::Input(format!("{}: {e}", scene.source)))?;
+                    .map_err(|e| CliError::Input(format!("{}: {e}", scene.source())))?;
                 for p in pieces {
                     right.polygon(p.vertices(), &Style::fill("#8c96a3").with_opacity(0.9));
                 }
@@ -130,18 +130,18 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
             draw_world2(&mut right, world);
             right.dot(start, 5.0, &Style::fill_stroke("#1a9850", "#222222", 1.0));
             right.dot(
-                Vec2::new(scene.goal[0], scene.goal[1]),
+                Vec2::new(scene.goal()[0], scene.goal()[1]),
                 5.0,
                 &Style::fill_stroke("#d73027", "#222222", 1.0),
             );
             side_by_side(vec![left, right], 16.0)
         }
         (Robot::Disc(d), Workspace::Planar(world)) => {
-            let view = DiscView::disc(d, &scene.bounds_min, &scene.bounds_max);
+            let view = DiscView::disc(d, scene.bounds_min(), scene.bounds_max());
             let mut left = Svg::with_header(view.bounds, 560.0, 28.0);
-            left.caption(&format!("{}: workspace", scene.name), 15.0);
+            left.caption(&format!("{}: workspace", scene.name()), 15.0);
             SceneView::<RealVectorSpace<2>>::draw_background(&view, &mut left);
-            let start = [scene.start[0], scene.start[1]];
+            let start = [scene.start()[0], scene.start()[1]];
             SceneView::<RealVectorSpace<2>>::draw_robot(
                 &view,
                 &start,
@@ -173,7 +173,7 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
                     other => {
                         let pieces =
                             translating_cobstacle(&disc, &other.to_polygon().expect("a polygon"))
-                                .map_err(|e| CliError::Input(format!("{}: {e}", scene.source)))?;
+                                .map_err(|e| CliError::Input(format!("{}: {e}", scene.source())))?;
                         for p in pieces {
                             right.polygon(p.vertices(), &Style::fill("#8c96a3"));
                         }
@@ -187,7 +187,7 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
                 &Style::fill_stroke("#1a9850", "#222222", 1.0),
             );
             right.dot(
-                Vec2::new(scene.goal[0], scene.goal[1]),
+                Vec2::new(scene.goal()[0], scene.goal()[1]),
                 5.0,
                 &Style::fill_stroke("#d73027", "#222222", 1.0),
             );
@@ -196,7 +196,8 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
         _ => {
             return Err(CliError::Input(format!(
                 "{}: piano cspace draws 2-joint chains, polygon robots (SE2) and point or disc robots (R2); this scene has a {:?} space",
-                scene.source, scene.kind
+                scene.source(),
+                scene.kind()
             )));
         }
     };

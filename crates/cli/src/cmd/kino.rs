@@ -78,11 +78,12 @@ pub fn dispatch(args: &Args) -> Result<Option<Outcome>, CliError> {
         return run_any(any, &view, &cfg.name, &cfg.source, args).map(Some);
     }
     let mut scene = Scene::load(&args.scene).map_err(|e| input(e.to_string()))?;
-    if scene.system.is_none() {
+    if scene.system().is_none() {
         if kino {
             return Err(input(format!(
                 "{}: planner {} needs a kinodynamic scene (a \"system\" field, see docs/scene-format.md)",
-                scene.source, args.planner
+                scene.source(),
+                args.planner
             )));
         }
         return Ok(None);
@@ -90,32 +91,34 @@ pub fn dispatch(args: &Args) -> Result<Option<Outcome>, CliError> {
     if !kino {
         return Err(input(format!(
             "{}: a kinodynamic scene (it has a \"system\"); plan it with --planner {}",
-            scene.source,
+            scene.source(),
             kino_list()
         )));
     }
     if let Some(t) = args.goal_tolerance {
-        scene.goal_tolerance = t;
+        scene = scene
+            .with_goal_tolerance(t)
+            .map_err(|e| input(e.to_string()))?;
     }
     let Some(any) = problem_from_scene(&scene).map_err(|e| input(e.to_string()))? else {
         return Ok(None);
     };
     let b = |v: &[Real]| Aabb2::new(Vec2::new(v[0], v[1]), Vec2::new(v[0], v[1]));
-    let view = match &scene.robot {
+    let view = match scene.robot() {
         Robot::Polygon(r) => View::Polygon(PolygonView {
             robot: r.clone(),
-            bounds: b(&scene.bounds_min).merged(&b(&scene.bounds_max)),
+            bounds: b(scene.bounds_min()).merged(&b(scene.bounds_max())),
         }),
-        Robot::Mesh(r) => View::Top(TopView::mesh(r, &scene.bounds_min, &scene.bounds_max)),
-        Robot::Disc(r) => View::Disc(DiscView::disc(r, &scene.bounds_min, &scene.bounds_max)),
+        Robot::Mesh(r) => View::Top(TopView::mesh(r, scene.bounds_min(), scene.bounds_max())),
+        Robot::Disc(r) => View::Disc(DiscView::disc(r, scene.bounds_min(), scene.bounds_max())),
         Robot::Point(r) => View::Disc(DiscView {
             world: r.world.clone(),
-            bounds: b(&scene.bounds_min).merged(&b(&scene.bounds_max)),
+            bounds: b(scene.bounds_min()).merged(&b(scene.bounds_max())),
             radius: 0.0,
         }),
         _ => unreachable!("problem_from_scene accepts only these robots"),
     };
-    run_any(any, &view, &scene.name, &scene.source, args).map(Some)
+    run_any(any, &view, scene.name(), scene.source(), args).map(Some)
 }
 
 /// `piano check` for a scene's `system` field: parse it and check the full start and goal
@@ -135,10 +138,10 @@ pub fn check_system(scene: &Scene) -> Result<Option<String>, CliError> {
         Ok(())
     }
     match &any {
-        AnyProblem::KinematicCar(p) => ends(p, &scene.source)?,
-        AnyProblem::Unicycle(p) => ends(p, &scene.source)?,
-        AnyProblem::DynamicCar(p) => ends(p, &scene.source)?,
-        AnyProblem::DoubleIntegrator(p) => ends(p, &scene.source)?,
+        AnyProblem::KinematicCar(p) => ends(p, scene.source())?,
+        AnyProblem::Unicycle(p) => ends(p, scene.source())?,
+        AnyProblem::DynamicCar(p) => ends(p, scene.source())?,
+        AnyProblem::DoubleIntegrator(p) => ends(p, scene.source())?,
     }
     Ok(Some(format!(
         "system {}, propagation step {}",

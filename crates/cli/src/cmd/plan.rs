@@ -132,7 +132,9 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
     }
     let mut scene = Scene::load(&args.scene).map_err(|e| CliError::Input(e.to_string()))?;
     if let Some(t) = args.goal_tolerance {
-        scene.goal_tolerance = t;
+        scene = scene
+            .with_goal_tolerance(t)
+            .map_err(|e| CliError::Input(e.to_string()))?;
     }
     plan_scene(&scene, &args)
 }
@@ -174,12 +176,12 @@ pub fn plan_scene(scene: &Scene, args: &Args) -> Result<Outcome, CliError> {
         .problem()
         .map_err(|e| CliError::Input(e.to_string()))?;
     let label = SceneLabel {
-        name: scene.name.clone(),
-        source: scene.source.clone(),
+        name: scene.name().to_string(),
+        source: scene.source().to_string(),
         optimum: certified_optimum(scene),
     };
-    let (lo, hi) = (&scene.bounds_min, &scene.bounds_max);
-    match (problem, &scene.robot, &scene.workspace) {
+    let (lo, hi) = (scene.bounds_min(), scene.bounds_max());
+    match (problem, scene.robot(), scene.workspace()) {
         (SceneProblem::R2(p), Robot::Point(r), _) => {
             let view = DiscView {
                 world: r.world.clone(),
@@ -214,7 +216,7 @@ pub fn plan_scene(scene: &Scene, args: &Args) -> Result<Outcome, CliError> {
             run_planner(p, &TopView::mesh(r, lo, hi), &label, args)
         }
         (SceneProblem::Chain(p), Robot::Chain(c), _) => {
-            let limits = (scene.kind == SpaceKind::Rn).then(|| (lo.clone(), hi.clone()));
+            let limits = (scene.kind() == SpaceKind::Rn).then(|| (lo.to_vec(), hi.to_vec()));
             p.visit_chain(PlanChain {
                 view: ChainView::new(c, limits),
                 label: &label,
@@ -224,7 +226,8 @@ pub fn plan_scene(scene: &Scene, args: &Args) -> Result<Outcome, CliError> {
         // The scene loader pairs every space with its robots.
         (_, _, _) => Err(CliError::Input(format!(
             "{}: the scene's robot does not fit its space {:?}",
-            scene.source, scene.kind
+            scene.source(),
+            scene.kind()
         ))),
     }
 }
@@ -309,14 +312,14 @@ pub struct SceneLabel {
 fn certified_optimum(scene: &Scene) -> Option<(Real, Real)> {
     let world = scene.planar_world()?;
     let c = piano_optimal::certify::certify(&world, 64).ok()?;
-    let c = c.with_goal_tolerance(scene.goal_tolerance);
+    let c = c.with_goal_tolerance(scene.goal_tolerance());
     Some((c.lower, c.upper))
 }
 
 fn bounds2(scene: &Scene) -> Aabb2 {
     Aabb2::new(
-        piano_geom::Vec2::new(scene.bounds_min[0], scene.bounds_min[1]),
-        piano_geom::Vec2::new(scene.bounds_max[0], scene.bounds_max[1]),
+        piano_geom::Vec2::new(scene.bounds_min()[0], scene.bounds_min()[1]),
+        piano_geom::Vec2::new(scene.bounds_max()[0], scene.bounds_max()[1]),
     )
 }
 
@@ -553,7 +556,7 @@ pub fn check_scene_file(path: &Path) -> Result<String, CliError> {
     let input = |e: piano_collision::scene::SceneError| CliError::Input(e.to_string());
     let scene = Scene::load(path).map_err(input)?;
     scene.check_endpoints().map_err(input)?;
-    let obstacles = match &scene.workspace {
+    let obstacles = match scene.workspace() {
         Workspace::Planar(w) => w.obstacles().len(),
         Workspace::Spatial(w) => w.obstacles().len(),
     };
@@ -562,7 +565,9 @@ pub fn check_scene_file(path: &Path) -> Result<String, CliError> {
         .unwrap_or_default();
     Ok(format!(
         "scene {:?} in {:?}, {} obstacles; start and goal valid{system}",
-        scene.name, scene.kind, obstacles
+        scene.name(),
+        scene.kind(),
+        obstacles
     ))
 }
 

@@ -85,14 +85,14 @@ pub fn load_planar(path: &Path, segments: usize) -> Result<PlanarInput, CliError
         .unwrap_or_default();
     if name.ends_with(".scene.json") {
         let scene = Scene::load(path).map_err(|e| CliError::Input(e.to_string()))?;
-        if scene.kind != SpaceKind::R2 {
+        if scene.kind() != SpaceKind::R2 {
             return Err(CliError::Input(format!(
                 "{}: space: needs an R2 scene (point or disc robot), got {:?}",
                 path.display(),
-                scene.kind
+                scene.kind()
             )));
         }
-        let disc = match &scene.robot {
+        let disc = match scene.robot() {
             Robot::Point(_) => None,
             Robot::Disc(d) => Some(d.radius),
             _ => {
@@ -102,7 +102,7 @@ pub fn load_planar(path: &Path, segments: usize) -> Result<PlanarInput, CliError
                 )));
             }
         };
-        let Workspace::Planar(world) = &scene.workspace else {
+        let Workspace::Planar(world) = scene.workspace() else {
             return Err(CliError::Input(format!(
                 "{}: needs a planar workspace",
                 path.display()
@@ -122,11 +122,11 @@ pub fn load_planar(path: &Path, segments: usize) -> Result<PlanarInput, CliError
             }
         }
         let v = |c: &[f64]| Vec2::new(c[0], c[1]);
-        let bounds = Aabb2::new(v(&scene.bounds_min), v(&scene.bounds_max));
+        let bounds = Aabb2::new(v(scene.bounds_min()), v(scene.bounds_max()));
         Ok(PlanarInput {
             obstacles,
-            start: v(&scene.start),
-            goal: v(&scene.goal),
+            start: v(scene.start()),
+            goal: v(scene.goal()),
             disc,
             expected: None,
             bounds: Some(bounds),

@@ -135,30 +135,44 @@ impl Scene {
     /// scene's bounds, the robot as its validity checker, the motion resolution, the start
     /// and the goal with the goal tolerance.
     ///
-    /// Loading a scene and planning on it, in any space, is three lines with a visitor
-    /// that runs a planner (here piano-sampling's RRT-Connect):
+    /// Loading a scene and planning on it with a planner named by a string, in any space,
+    /// is three lines: piano-optimal's `Solve` is a visitor that makes the planner (any of
+    /// piano-sampling's or piano-optimal's, with OMPL's parameter names) and runs it.
     ///
     /// ```
     /// use piano_collision::scene::Scene;
-    /// use piano_cspace::problem::{PlanningProblem, ProblemVisitor};
-    /// use piano_cspace::{StateSpace, seeded_rng};
-    /// use piano_sampling::{Planner, RrtConnect, Termination};
+    /// use piano_optimal::solve::Solve;
+    /// use piano_sampling::Termination;
+    /// # let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/scenes");
     ///
-    /// /// Plans with RRT-Connect; the path's coordinates, if one was found.
-    /// struct Plan;
-    /// impl ProblemVisitor for Plan {
-    ///     type Output = Option<Vec<Vec<f64>>>;
-    ///     fn visit<S: StateSpace + Clone + 'static>(self, p: PlanningProblem<S>) -> Self::Output {
-    ///         let mut planner = RrtConnect::<S>::new(Default::default());
-    ///         let out = planner.solve(&p, &mut Termination::iterations(10_000), &mut seeded_rng(1));
-    ///         Some(out.path?.iter().map(|s| p.space().coordinates(s)).collect())
+    /// let scene = Scene::load(&dir.join("piano_movers.scene.json"))?;
+    /// let solve = Solve::new("rrt-connect", Termination::iterations(20_000)).param("range", "2");
+    /// let solved = scene.problem()?.visit(solve)?;
+    ///
+    /// assert!(solved.status.is_exact());
+    /// assert_eq!(solved.space, "SE(2)");
+    /// assert_eq!(solved.path.unwrap()[0], scene.start());
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    ///
+    /// Other work on the problem, whatever its space, is a [`ProblemVisitor`] of one
+    /// generic method (here the problem's dimension):
+    ///
+    /// ```
+    /// use piano_collision::scene::Scene;
+    /// use piano_cspace::StateSpace;
+    /// use piano_cspace::problem::{PlanningProblem, ProblemVisitor};
+    ///
+    /// struct Dimension;
+    /// impl ProblemVisitor for Dimension {
+    ///     type Output = usize;
+    ///     fn visit<S: StateSpace + Clone + 'static>(self, p: PlanningProblem<S>) -> usize {
+    ///         p.space().coordinates(&p.start).len()
     ///     }
     /// }
-    ///
     /// let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/scenes");
-    /// let scene = Scene::load(&dir.join("narrow_passage.scene.json"))?;
-    /// let path = scene.problem()?.visit(Plan).expect("a path through the passage");
-    /// assert_eq!(path.first().map(Vec::as_slice), Some(scene.start.as_slice()));
+    /// let scene = Scene::load(&dir.join("window_se3.scene.json"))?;
+    /// assert_eq!(scene.problem()?.visit(Dimension), 7); // x, y, z and a unit quaternion
     /// # Ok::<(), piano_collision::scene::SceneError>(())
     /// ```
     pub fn problem(&self) -> Result<SceneProblem, SceneError> {

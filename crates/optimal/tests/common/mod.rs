@@ -20,10 +20,10 @@ pub fn scene(rel: &str) -> Scene {
 pub fn planar_world(scene: &Scene) -> PlanarWorld {
     scene
         .planar_world()
-        .unwrap_or_else(|| panic!("{}: not a point or disc robot in R2", scene.source))
+        .unwrap_or_else(|| panic!("{}: not a point or disc robot in R2", scene.source()))
 }
 
 /// The certified optimum of an R2 fixture scene.
 pub fn optimum(scene: &Scene) -> Certificate {
-    certify(&planar_world(scene), 64).unwrap_or_else(|e| panic!("{}: {e}", scene.source))
+    certify(&planar_world(scene), 64).unwrap_or_else(|e| panic!("{}: {e}", scene.source()))
 }
