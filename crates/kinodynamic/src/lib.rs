@@ -60,6 +60,7 @@
 //! assert!(replay(&problem, &si, &trajectory).solves());
 //! ```
 
+pub mod contract;
 pub mod dubins;
 pub mod kpiece;
 pub mod nn;
