@@ -273,3 +273,71 @@ pub fn visgraph_json(data: &[u8]) {
         );
     }
 }
+
+/// A TAMP scene (`*.tamp.json`, `docs/modules/08…`): read alone, then bound to the blocked
+/// domain and its two-block problem from `fixtures/tamp/blocked` as `piano tamp` binds
+/// them (every block, slot and action of the binding checked against the PDDL).
+pub fn tamp_scene(data: &[u8]) {
+    let Some(text) = text(data) else { return };
+    if piano_tamp::Scene::parse(text, "fuzz.tamp.json").is_err() {
+        return;
+    }
+    let _ = piano_tamp::Problem::parse(
+        include_str!("../../fixtures/tamp/blocked/domain.pddl"),
+        "domain.pddl",
+        include_str!("../../fixtures/tamp/blocked/blocked-2.pddl"),
+        "blocked-2.pddl",
+        text,
+        "fuzz.tamp.json",
+    );
+}
+
+/// The planar training and test problems of `fixtures/learn` as learning tasks, built
+/// once per fuzzing process.
+fn plane_tasks() -> &'static [piano_learn::Task<2>] {
+    static TASKS: std::sync::OnceLock<Vec<piano_learn::Task<2>>> = std::sync::OnceLock::new();
+    TASKS.get_or_init(|| {
+        let family = piano_learn::plane::PlaneFamily::parse(
+            include_str!("../../fixtures/learn/passages_test.json"),
+            "passages_test.json",
+        )
+        .expect("fixture family");
+        let name = family.family.clone();
+        family
+            .problems
+            .iter()
+            .take(4)
+            .map(|p| piano_learn::plane::task(p, &name))
+            .collect()
+    })
+}
+
+/// An experience database (`docs/learn-format.md`): read, then, for a planar database,
+/// both retrievals (local primitives and whole paths) on planar test problems, as
+/// `piano learn eval` does before planning.
+pub fn learn_db(data: &[u8]) {
+    use piano_learn::sampler::{experience_centres, local_centres};
+    let Some(text) = text(data) else { return };
+    let Ok(db) = piano_learn::ExperienceDb::parse(text, "fuzz-db.json") else {
+        return;
+    };
+    if db.dof != 2 {
+        return;
+    }
+    for task in plane_tasks() {
+        let _ = local_centres::<2>(&db, &task.workspace);
+        let _ = experience_centres::<2>(&db, &task.start, &task.goals, &task.workspace);
+    }
+}
+
+/// A planar problem family (`fixtures/learn/*.json`): read, then each problem as a
+/// learning task.
+pub fn learn_family(data: &[u8]) {
+    let Some(text) = text(data) else { return };
+    let Ok(family) = piano_learn::plane::PlaneFamily::parse(text, "fuzz-family.json") else {
+        return;
+    };
+    for p in &family.problems {
+        let _ = piano_learn::plane::task(p, &family.family);
+    }
+}

@@ -38,6 +38,10 @@ const TARGETS: &[(&str, &str, &[&str])] = &[
     // An optional first byte (a control or non-ASCII byte) chooses the task or algorithm.
     ("pddl_plan", "pddl", &[".plan"]),
     ("visgraph_json", "visgraph", &[".json"]),
+    ("tamp_scene", "tamp", &[".tamp.json"]),
+    // Experience databases are generated (`piano learn collect`); their seed is in fuzz/seeds.
+    ("learn_db", "learn", &[".db.json"]),
+    ("learn_family", "learn", &[".json"]),
 ];
 
 pub(crate) const USAGE: &str = "usage: cargo xtask fuzz [--time SECONDS] [--runs N] [--target NAME]
