@@ -89,10 +89,10 @@ fn run(req: &BugRequest) -> Result<Value, ApiError> {
         }
     }
     let scene = super::plan::scene_of(&req.scene)?;
-    let Workspace::Planar(world) = &scene.workspace else {
+    let Workspace::Planar(world) = scene.workspace() else {
         return Err(ApiError::bad("field scene: needs a planar workspace"));
     };
-    if scene.start.len() != 2 || scene.goal.len() != 2 {
+    if scene.start().len() != 2 || scene.goal().len() != 2 {
         return Err(ApiError::bad(
             "field scene.space: bug algorithms need an R2 scene",
         ));
@@ -106,7 +106,7 @@ fn run(req: &BugRequest) -> Result<Value, ApiError> {
                 .unwrap_or_else(|| o.shape.to_polygon_approx(SEGMENTS))
         })
         .collect();
-    match &scene.robot {
+    match scene.robot() {
         Robot::Point(_) => {}
         Robot::Disc(d) => {
             obstacles = piano_search::visgraph::grow_obstacles(&obstacles, d.radius, SEGMENTS)
@@ -120,8 +120,8 @@ fn run(req: &BugRequest) -> Result<Value, ApiError> {
     }
     let world = World::new(obstacles).map_err(|e| ApiError::bad(format!("field scene: {e}")))?;
     let (start, goal) = (
-        Vec2::new(scene.start[0], scene.start[1]),
-        Vec2::new(scene.goal[0], scene.goal[1]),
+        Vec2::new(scene.start()[0], scene.start()[1]),
+        Vec2::new(scene.goal()[0], scene.goal()[1]),
     );
     let params = BugParams {
         side,

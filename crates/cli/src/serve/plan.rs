@@ -119,10 +119,10 @@ pub(crate) fn scene_of(value: &Value) -> Result<Scene, ApiError> {
     }
     let scene = Scene::parse(&value.to_string(), "scene", None)
         .map_err(|e| ApiError::bad(format!("field {e}")))?;
-    if !matches!(scene.kind, SpaceKind::R2 | SpaceKind::Rn | SpaceKind::Tn) {
+    if !matches!(scene.kind(), SpaceKind::R2 | SpaceKind::Rn | SpaceKind::Tn) {
         return Err(ApiError::bad(format!(
             "field scene.space: the playground plans in R2 (a point or disc) and in a chain's Rn/Tn, not {:?}",
-            scene.kind
+            scene.kind()
         )));
     }
     Ok(scene)
@@ -159,7 +159,7 @@ fn run(req: &PlanRequest, termination: Termination) -> Result<Value, ApiError> {
     let problem = scene
         .problem()
         .map_err(|e| ApiError::bad(format!("field {e}")))?;
-    match (problem, &scene.robot) {
+    match (problem, scene.robot()) {
         (SceneProblem::R2(p), Robot::Point(_) | Robot::Disc(_)) => job.run(p),
         (SceneProblem::Chain(p), Robot::Chain(_)) => p.visit_chain(job),
         _ => Err(ApiError::bad(
@@ -308,8 +308,8 @@ pub(crate) async fn cspace(
             };
             p.visit_chain(Raster {
                 n: req.resolution,
-                lo: scene.bounds_min.clone(),
-                hi: scene.bounds_max.clone(),
+                lo: scene.bounds_min().to_vec(),
+                hi: scene.bounds_max().to_vec(),
             })
         })
         .await?;
