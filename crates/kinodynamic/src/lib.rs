@@ -18,8 +18,9 @@
 //! * **Planners** ([`KinoRrt`] with one random control or the best of `m`, [`Kpiece`]
 //!   (KPIECE1), [`Sst`] (Stable Sparse RRT)), which return [`Trajectory`]s — a start and
 //!   the controls applied from it — that [`replay`] re-integrates and re-checks.
-//! * **Problems** ([`spec`]): the `"system"` field of scene files and OMPL.app's control
-//!   problems (`Maze_kcar`, `BugTrap_dcar`) with OMPL.app's exact models.
+//! * **Problems** (`spec`, behind the default `collision` feature, the only part that
+//!   needs piano-collision and parry): the `"system"` field of scene files and OMPL.app's
+//!   control problems (`Maze_kcar`, `BugTrap_dcar`) with OMPL.app's exact models.
 //!
 //! ## The key decision: a trajectory is its controls
 //!
@@ -71,6 +72,7 @@ pub mod reeds_shepp;
 pub mod registry;
 pub mod rrt;
 pub mod shooting;
+#[cfg(feature = "collision")]
 pub mod spec;
 pub mod sst;
 pub mod system;

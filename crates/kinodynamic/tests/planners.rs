@@ -1,6 +1,7 @@
 //! Every planner on every system: over fixed seeds, returned trajectories replay valid
 //! (controls re-integrated from the start, every step end re-checked) and exact ones end
 //! within the goal tolerance; the same seed gives the same trajectory.
+#![cfg(feature = "collision")]
 
 use piano_collision::scene::Scene;
 use piano_cspace::seeded_rng;

@@ -2,6 +2,7 @@
 //! `piano_kinodynamic::spec::problem_from_scene`) never panics and never accepts a
 //! setting whose planning would need unbounded memory, on the fixtures mutated at random;
 //! and the 96 GB duration of issue 11 is refused at load time, naming the field.
+#![cfg(feature = "collision")]
 
 use piano_collision::scene::Scene;
 use piano_kinodynamic::Propagation;

@@ -3,16 +3,11 @@
 //! and under piano-sampling's geometric planners.
 
 use dubins_paths::f64::{DubinsPath as Oracle, PosRot};
-use piano_collision::scene::{Robot, Scene};
 use piano_cspace::conformance::check_space;
-use piano_cspace::problem::PlanningProblem;
-use piano_cspace::validity::SpaceInformation;
 use piano_cspace::{Se2, StateSpace, seeded_rng};
 use piano_kinodynamic::{DubinsSpace, ReedsSheppSpace};
-use piano_sampling::{Planner, Rrt, RrtConnect, Termination};
 use rand::RngExt;
 use std::f64::consts::PI;
-use std::sync::Arc;
 
 fn random_pose(rng: &mut impl rand::Rng, r: f64) -> Se2 {
     Se2::new(
@@ -132,55 +127,67 @@ fn dubins_space_is_a_quasi_metric_and_otherwise_conforms() {
     assert!(geodesic_checks > 1000, "{geodesic_checks}");
 }
 
-/// A polygon car in the parking lot, planned by geometric planners in a Dubins or
-/// Reeds–Shepp space; the path is re-checked along the car's curves at 10× resolution.
-fn plan_geometric<S: StateSpace<State = Se2> + Clone + 'static>(
-    space: S,
-    planner: &mut dyn Planner<S>,
-) -> usize {
-    let path = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../../fixtures/kinodynamic/parking_lot.scene.json");
-    let scene = Scene::load(&path).unwrap();
-    let Robot::Polygon(robot) = scene.robot() else {
-        panic!()
-    };
-    let si = Arc::new(SpaceInformation::new(
-        space.clone(),
-        Arc::new(robot.clone()),
-    ));
-    let problem = PlanningProblem::new(
-        si.clone(),
-        Se2::new(3.0, 3.0, 0.0),
-        Se2::new(14.0, 17.0, PI / 2.0),
-    );
-    let mut solved = 0;
-    for seed in 1..=3 {
-        let outcome = planner.solve(
-            &problem,
-            &mut Termination::iterations(20_000),
-            &mut seeded_rng(seed),
-        );
-        if let Some(p) = outcome.path.filter(|_| outcome.status.is_exact()) {
-            assert!(
-                si.at_resolution(si.resolution() / 10.0).check_path(&p),
-                "seed {seed}"
-            );
-            assert!(space.distance(p.last().unwrap(), &Se2::new(14.0, 17.0, PI / 2.0)) < 1e-9);
-            solved += 1;
-        }
-    }
-    solved
-}
+/// Geometric planners on the curvature-constrained spaces need a scene's car (the
+/// `collision` feature).
+#[cfg(feature = "collision")]
+mod geometric {
+    use super::*;
+    use piano_collision::scene::{Robot, Scene};
+    use piano_cspace::problem::PlanningProblem;
+    use piano_cspace::validity::SpaceInformation;
+    use piano_sampling::{Planner, Rrt, RrtConnect, Termination};
+    use std::sync::Arc;
 
-#[test]
-fn geometric_planners_run_unchanged_on_dubins_and_reeds_shepp_spaces() {
-    let rho = 1.0 / 0.6f64.tan();
-    let dubins = DubinsSpace::new([0.0, 0.0], [28.0, 20.0], rho).unwrap();
-    assert!(plan_geometric(dubins.clone(), &mut Rrt::new(Default::default())) >= 2);
-    let rs = ReedsSheppSpace::new([0.0, 0.0], [28.0, 20.0], rho).unwrap();
-    assert!(plan_geometric(rs.clone(), &mut Rrt::new(Default::default())) >= 2);
-    // RRT-Connect's goal tree is traversed backwards: a valid Reeds–Shepp path still.
-    assert!(plan_geometric(rs, &mut RrtConnect::new(Default::default())) >= 2);
+    /// A polygon car in the parking lot, planned by geometric planners in a Dubins or
+    /// Reeds–Shepp space; the path is re-checked along the car's curves at 10× resolution.
+    fn plan_geometric<S: StateSpace<State = Se2> + Clone + 'static>(
+        space: S,
+        planner: &mut dyn Planner<S>,
+    ) -> usize {
+        let path = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+            .join("../../fixtures/kinodynamic/parking_lot.scene.json");
+        let scene = Scene::load(&path).unwrap();
+        let Robot::Polygon(robot) = scene.robot() else {
+            panic!()
+        };
+        let si = Arc::new(SpaceInformation::new(
+            space.clone(),
+            Arc::new(robot.clone()),
+        ));
+        let problem = PlanningProblem::new(
+            si.clone(),
+            Se2::new(3.0, 3.0, 0.0),
+            Se2::new(14.0, 17.0, PI / 2.0),
+        );
+        let mut solved = 0;
+        for seed in 1..=3 {
+            let outcome = planner.solve(
+                &problem,
+                &mut Termination::iterations(20_000),
+                &mut seeded_rng(seed),
+            );
+            if let Some(p) = outcome.path.filter(|_| outcome.status.is_exact()) {
+                assert!(
+                    si.at_resolution(si.resolution() / 10.0).check_path(&p),
+                    "seed {seed}"
+                );
+                assert!(space.distance(p.last().unwrap(), &Se2::new(14.0, 17.0, PI / 2.0)) < 1e-9);
+                solved += 1;
+            }
+        }
+        solved
+    }
+
+    #[test]
+    fn geometric_planners_run_unchanged_on_dubins_and_reeds_shepp_spaces() {
+        let rho = 1.0 / 0.6f64.tan();
+        let dubins = DubinsSpace::new([0.0, 0.0], [28.0, 20.0], rho).unwrap();
+        assert!(plan_geometric(dubins.clone(), &mut Rrt::new(Default::default())) >= 2);
+        let rs = ReedsSheppSpace::new([0.0, 0.0], [28.0, 20.0], rho).unwrap();
+        assert!(plan_geometric(rs.clone(), &mut Rrt::new(Default::default())) >= 2);
+        // RRT-Connect's goal tree is traversed backwards: a valid Reeds–Shepp path still.
+        assert!(plan_geometric(rs, &mut RrtConnect::new(Default::default())) >= 2);
+    }
 }
 
 /// The module page's example of why the Euclidean metric misleads: the pose 1 to the left
