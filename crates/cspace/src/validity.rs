@@ -92,6 +92,42 @@ pub enum MotionCheck<State> {
     },
 }
 
+/// Decides whether the motion between two states is valid (OMPL's `MotionValidator`):
+/// the hook through which every planner checks an edge, [`SpaceInformation::check_motion`].
+///
+/// Without one, [`SpaceInformation`] validates motions discretely
+/// ([`SpaceInformation::check_motion_discrete`]: the end state first, then interior states
+/// of the space's interpolation in bisection order, or the checker's exact
+/// [`StateValidityChecker::segment_is_valid`] where the space interpolates linearly). A
+/// validator replaces that rule for a space or a robot that knows better (continuous
+/// collision checking, a swept volume, a motion primitive's own check); it checks states
+/// through `si` ([`SpaceInformation::is_valid`]) so that they are counted, and may fall
+/// back on the discrete rule.
+///
+/// ```
+/// use piano_cspace::validity::{MotionValidator, SpaceInformation};
+/// use piano_cspace::{RealVectorSpace, StateSpace};
+/// use std::sync::Arc;
+///
+/// /// Motions no longer than 1, checked discretely.
+/// struct Short;
+/// impl MotionValidator<RealVectorSpace<2>> for Short {
+///     fn check_motion(&self, si: &SpaceInformation<RealVectorSpace<2>>, a: &[f64; 2], b: &[f64; 2]) -> bool {
+///         si.distance(a, b) <= 1.0 && si.check_motion_discrete(a, b)
+///     }
+/// }
+/// let plane = RealVectorSpace::new([0.0, 0.0], [10.0, 10.0]).unwrap();
+/// let si = SpaceInformation::new(plane, Arc::new(|_: &[f64; 2]| true))
+///     .with_motion_validator(Arc::new(Short));
+/// assert!(si.check_motion(&[1.0, 1.0], &[1.5, 1.5]));
+/// assert!(!si.check_motion(&[1.0, 1.0], &[5.0, 1.0]));
+/// assert_eq!(si.counts().motion_checks, 2);
+/// ```
+pub trait MotionValidator<S: StateSpace>: Send + Sync {
+    /// Whether the motion from `a` (assumed valid, as OMPL assumes) to `b` is valid.
+    fn check_motion(&self, si: &SpaceInformation<S>, a: &S::State, b: &S::State) -> bool;
+}
+
 /// A state space together with its validity checker and motion resolution: everything a
 /// planner needs to know about where it may go (OMPL's `SpaceInformation`).
 pub struct SpaceInformation<S: StateSpace> {
@@ -100,6 +136,7 @@ pub struct SpaceInformation<S: StateSpace> {
     resolution: Real,
     longest_valid_segment: Real,
     exact_segments: bool,
+    motion_validator: Option<Arc<dyn MotionValidator<S>>>,
     state_checks: AtomicU64,
     motion_checks: AtomicU64,
 }
@@ -138,6 +175,7 @@ impl<S: StateSpace> SpaceInformation<S> {
             resolution,
             longest_valid_segment,
             exact_segments: false,
+            motion_validator: None,
             state_checks: AtomicU64::new(0),
             motion_checks: AtomicU64::new(0),
         }
@@ -154,6 +192,18 @@ impl<S: StateSpace> SpaceInformation<S> {
     /// Whether motions are checked exactly where the checker can.
     pub fn uses_exact_segments(&self) -> bool {
         self.exact_segments
+    }
+
+    /// Checks motions with `validator` instead of the discrete rule (see
+    /// [`MotionValidator`]); copies made by [`SpaceInformation::at_resolution`] keep it.
+    pub fn with_motion_validator(mut self, validator: Arc<dyn MotionValidator<S>>) -> Self {
+        self.motion_validator = Some(validator);
+        self
+    }
+
+    /// The motion validator, when one replaces the discrete rule.
+    pub fn motion_validator(&self) -> Option<&Arc<dyn MotionValidator<S>>> {
+        self.motion_validator.as_ref()
     }
 
     /// The state space.
@@ -184,6 +234,7 @@ impl<S: StateSpace> SpaceInformation<S> {
     {
         let mut si = Self::with_resolution(self.space.clone(), self.checker.clone(), resolution);
         si.exact_segments = self.exact_segments;
+        si.motion_validator = self.motion_validator.clone();
         si
     }
 
@@ -207,10 +258,22 @@ impl<S: StateSpace> SpaceInformation<S> {
         self.space.valid_segment_count(a, b, self.resolution).max(1)
     }
 
-    /// Whether the motion from `a` (assumed valid, as OMPL assumes) to `b` is valid: `b`
-    /// first, then the interior states in bisection order.
+    /// Whether the motion from `a` (assumed valid, as OMPL assumes) to `b` is valid, by the
+    /// [`MotionValidator`] if one was given, else by [`SpaceInformation::check_motion_discrete`].
+    /// Counts one motion check.
     pub fn check_motion(&self, a: &S::State, b: &S::State) -> bool {
         self.motion_checks.fetch_add(1, Ordering::Relaxed);
+        match &self.motion_validator {
+            Some(v) => v.check_motion(self, a, b),
+            None => self.check_motion_discrete(a, b),
+        }
+    }
+
+    /// OMPL's discrete motion validation (the default [`MotionValidator`]): `b` first, then
+    /// the interior states of the space's interpolation in bisection order; where the space
+    /// interpolates linearly ([`SpaceInformation::with_exact_segments`]) and the checker
+    /// decides segments, its exact verdict. Counts the states it checks, not a motion.
+    pub fn check_motion_discrete(&self, a: &S::State, b: &S::State) -> bool {
         if !self.is_valid(b) {
             return false;
         }
@@ -245,8 +308,42 @@ impl<S: StateSpace> SpaceInformation<S> {
 
     /// Checks the motion from `a` towards `b` in order from the start, and reports where
     /// it first became invalid (OMPL's `checkMotion` with `lastValid`).
+    ///
+    /// With a [`MotionValidator`], the motion the answer stands for (the whole motion when
+    /// `Valid`, the motion to `last_valid` otherwise) must pass the validator too; when it
+    /// does not, the answer is `Invalid` with `last_valid = a` (fraction 0), so a planner
+    /// never keeps a motion the validator refused.
     pub fn check_motion_until(&self, a: &S::State, b: &S::State) -> MotionCheck<S::State> {
         self.motion_checks.fetch_add(1, Ordering::Relaxed);
+        let found = self.check_motion_until_discrete(a, b);
+        let Some(validator) = &self.motion_validator else {
+            return found;
+        };
+        // Refused by the validator: no step of the motion is known to be valid.
+        let (end, first_invalid_fraction) = match &found {
+            MotionCheck::Valid => (b, 1.0 / self.motion_segments(a, b) as Real),
+            MotionCheck::Invalid {
+                last_valid,
+                last_valid_fraction,
+                first_invalid_fraction,
+            } => {
+                if *last_valid_fraction == 0.0 {
+                    return found;
+                }
+                (last_valid, *first_invalid_fraction)
+            }
+        };
+        if validator.check_motion(self, a, end) {
+            return found;
+        }
+        MotionCheck::Invalid {
+            last_valid: a.clone(),
+            last_valid_fraction: 0.0,
+            first_invalid_fraction,
+        }
+    }
+
+    fn check_motion_until_discrete(&self, a: &S::State, b: &S::State) -> MotionCheck<S::State> {
         let n = self.motion_segments(a, b);
         let inv = 1.0 / n as Real;
         let mut last_valid = a.clone();
@@ -317,6 +414,67 @@ mod tests {
     use crate::{RealVectorSpace, StateSpace};
     use std::collections::HashSet;
     use std::sync::Mutex;
+
+    /// Refuses every motion that leaves x < 5 (a fence the state checker does not know).
+    struct Fence;
+    impl MotionValidator<RealVectorSpace<2>> for Fence {
+        fn check_motion(
+            &self,
+            si: &SpaceInformation<RealVectorSpace<2>>,
+            a: &[Real; 2],
+            b: &[Real; 2],
+        ) -> bool {
+            a[0] < 5.0 && b[0] < 5.0 && si.check_motion_discrete(a, b)
+        }
+    }
+
+    fn fenced() -> SpaceInformation<RealVectorSpace<2>> {
+        let plane = RealVectorSpace::new([0.0, 0.0], [10.0, 10.0]).unwrap();
+        SpaceInformation::new(plane, Arc::new(|_: &[Real; 2]| true))
+            .with_motion_validator(Arc::new(Fence))
+    }
+
+    #[test]
+    fn a_motion_validator_replaces_the_discrete_rule_and_survives_copies() {
+        let si = fenced();
+        assert!(si.check_motion(&[1.0, 1.0], &[4.0, 1.0]));
+        assert!(!si.check_motion(&[1.0, 1.0], &[6.0, 1.0]));
+        assert!(!si.check_path(&[[1.0, 1.0], [4.0, 1.0], [6.0, 1.0]]));
+        assert_eq!(si.counts().motion_checks, 4);
+        // Every state is valid, so only the validator refuses.
+        assert!(si.is_valid(&[6.0, 1.0]));
+        let fine = si.at_resolution(0.001);
+        assert!(fine.motion_validator().is_some());
+        assert!(!fine.check_motion(&[1.0, 1.0], &[6.0, 1.0]));
+    }
+
+    #[test]
+    fn check_motion_until_never_keeps_a_motion_the_validator_refused() {
+        let si = fenced();
+        assert_eq!(
+            si.check_motion_until(&[1.0, 1.0], &[4.0, 1.0]),
+            MotionCheck::Valid
+        );
+        match si.check_motion_until(&[1.0, 1.0], &[6.0, 1.0]) {
+            MotionCheck::Invalid {
+                last_valid,
+                last_valid_fraction,
+                ..
+            } => {
+                assert_eq!(last_valid, [1.0, 1.0]);
+                assert_eq!(last_valid_fraction, 0.0);
+            }
+            MotionCheck::Valid => panic!("the fence was crossed"),
+        }
+        // Without a validator the same motion is valid.
+        let plane = RealVectorSpace::new([0.0, 0.0], [10.0, 10.0]).unwrap();
+        let open = SpaceInformation::new(plane, Arc::new(|_: &[Real; 2]| true));
+        assert!(open.check_motion(&[1.0, 1.0], &[6.0, 1.0]));
+        assert_eq!(
+            open.check_motion_until(&[1.0, 1.0], &[6.0, 1.0]),
+            MotionCheck::Valid
+        );
+    }
 
     #[test]
     fn bisection_visits_every_interior_state_once_end_first() {
