@@ -95,7 +95,7 @@ fn load_50_clients_grid_then_rrt_connect() {
     let arena = fixture("fixtures/movingai/arena.map");
     phase(
         &server,
-        "grid A* (arena.map 49x49, (1,1)->(47,47) region)",
+        "grid A* (arena.map 49x49, (19,26)->(44,30))",
         "/api/grid",
         json!({ "map": arena, "start": [19, 26], "goal": [44, 30], "algo": "astar" }),
         "length",
@@ -104,10 +104,10 @@ fn load_50_clients_grid_then_rrt_connect() {
         serde_json::from_str(&fixture("fixtures/scenes/narrow_passage.scene.json")).unwrap();
     phase(
         &server,
-        "RRT-Connect (narrow_passage, seed 3, 2000 iterations)",
+        "RRT-Connect (narrow_passage, seed 3, at most 20000 iterations)",
         "/api/plan",
-        json!({ "scene": scene, "planner": "rrt-connect", "seed": 3, "iterations": 2000 }),
-        "length",
+        json!({ "scene": scene, "planner": "rrt-connect", "seed": 3, "iterations": 20000 }),
+        "collision_checks",
     );
     std::thread::sleep(Duration::from_millis(100));
     assert!(server.alive());
