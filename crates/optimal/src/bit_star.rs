@@ -26,6 +26,14 @@
 //! One planner iteration is one unit of work: drawing one sample, expanding one vertex or
 //! processing one edge; the termination condition is polled before each.
 //!
+//! # Parallelism
+//! None: BIT* runs on one thread whatever rayon's pool. Its search is one ordered edge
+//! queue whose every step depends on the previous one, and a batch's samples are drawn
+//! one per iteration from one generator, with a validity check that decides whether the
+//! next draw is still needed; drawing ahead to check in parallel would consume the
+//! generator differently and change the answer. For threads, run several seeds in a
+//! [`piano_sampling::portfolio`].
+//!
 //! # Guarantees
 //! Asymptotically optimal and probabilistically complete (for the rewire factor > 1);
 //! the best cost never gets worse; every tree edge has passed the motion validator.

@@ -16,6 +16,14 @@
 //! the same, so the solution keeps improving with doubling sample sets (each search is a
 //! complete FMT* run on all samples so far; the best cost is kept).
 //!
+//! # Parallelism
+//! The expansion of a state runs in parallel on rayon's current pool (run `solve` inside
+//! `rayon::ThreadPool::install` to choose the threads): the neighbour queries of its
+//! unvisited neighbours, each one's search for its best open parent and its one motion
+//! check are independent, and they are applied in neighbour order
+//! ([`piano_sampling::parallel`]). Path, tree, costs and check counts are the same on any
+//! number of threads. Sampling stays sequential (one generator, its draws in order).
+//!
 //! # Guarantees
 //! Asymptotically optimal in the number of samples (Janson et al., Theorem 4.1);
 //! probabilistically complete; every tree edge has passed the motion validator. Each
@@ -36,6 +44,7 @@ use crate::objective::{Cost, Objective, default_objective};
 use piano_cspace::problem::PlanningProblem;
 use piano_cspace::{Real, Rng, StateSpace};
 use piano_sampling::nn::{NearestNeighbors, default_nearest};
+use piano_sampling::parallel::map_in_order;
 use piano_sampling::planner::check_start_and_goal;
 use piano_sampling::sampler::{Sampler, UniformValidSampler};
 use piano_sampling::{
@@ -178,18 +187,37 @@ impl<S: StateSpace> FmtStar<S> {
         if self.neighbours[x as usize].is_some() {
             return;
         }
+        self.neighbours[x as usize] = Some(self.query(space, x, k, r));
+    }
+
+    /// The neighbours of `x` (itself excluded): a pure query of the nearest-neighbour
+    /// structure, so it may run on any thread.
+    fn query(&self, space: &S, x: u32, k: usize, r: Option<Real>) -> Vec<(u32, Real)> {
         let mut out = Vec::new();
         let s = &self.states[x as usize];
         match r {
             Some(r) => self.nn.within_radius(space, s, r, &mut out),
             None => self.nn.k_nearest(space, s, k + 1, &mut out),
         }
-        let list = out
-            .into_iter()
+        out.into_iter()
             .filter(|&(id, _)| id != x as usize)
             .map(|(id, d)| (id as u32, d))
+            .collect()
+    }
+
+    /// The neighbour lists of every state in `xs` that has none yet, queried in parallel
+    /// ([`map_in_order`]); the same lists as one [`Self::near`] call each.
+    fn near_all(&mut self, space: &S, xs: &[u32], k: usize, r: Option<Real>) {
+        let missing: Vec<u32> = xs
+            .iter()
+            .copied()
+            .filter(|&x| self.neighbours[x as usize].is_none())
             .collect();
-        self.neighbours[x as usize] = Some(list);
+        let this = &*self;
+        let lists = map_in_order(&missing, |&x| this.query(space, x, k, r));
+        for (x, list) in missing.into_iter().zip(lists) {
+            self.neighbours[x as usize] = Some(list);
+        }
     }
 
     fn path_to(&self, mut id: u32) -> Vec<S::State> {
@@ -332,25 +360,33 @@ impl<S: StateSpace + 'static> Planner<S> for FmtStar<S> {
                     self.near(space, z, k, radius);
                     let near_z = self.neighbours[z as usize].take().expect("computed");
                     fresh.clear();
-                    for &(x, _) in &near_z {
-                        if self.mark[x as usize] != Mark::Unvisited {
-                            continue;
-                        }
-                        self.near(space, x, k, radius);
+                    // Every unvisited neighbour x of z is decided on its own: its best open
+                    // parent y (open costs do not change while z is expanded) and the one
+                    // motion check y -> x. The decisions run in parallel and are applied in
+                    // neighbour order, as the sequential loop would apply them.
+                    let candidates: Vec<u32> = near_z
+                        .iter()
+                        .map(|&(x, _)| x)
+                        .filter(|&x| self.mark[x as usize] == Mark::Unvisited)
+                        .collect();
+                    self.near_all(space, &candidates, k, radius);
+                    let this = &*self;
+                    let failed_ref = &failed;
+                    let decisions = map_in_order(&candidates, |&x| {
                         let mut best: Option<(u32, Cost)> = None;
-                        for &(y, d) in self.neighbours[x as usize].as_ref().expect("computed") {
-                            if self.mark[y as usize] != Mark::Open {
+                        for &(y, d) in this.neighbours[x as usize].as_ref().expect("computed") {
+                            if this.mark[y as usize] != Mark::Open {
                                 continue;
                             }
                             let c = obj.combine(
-                                self.cost[y as usize],
+                                this.cost[y as usize],
                                 if cost_is_distance {
                                     d
                                 } else {
                                     obj.motion_cost(
                                         si,
-                                        &self.states[y as usize],
-                                        &self.states[x as usize],
+                                        &this.states[y as usize],
+                                        &this.states[x as usize],
                                     )
                                 },
                             );
@@ -358,11 +394,16 @@ impl<S: StateSpace + 'static> Planner<S> for FmtStar<S> {
                                 best = Some((y, c));
                             }
                         }
-                        let Some((y, c)) = best else { continue };
-                        if failed.contains(&(y, x)) {
-                            continue;
+                        let (y, c) = best?;
+                        if failed_ref.contains(&(y, x)) {
+                            return None;
                         }
-                        if si.check_motion(&self.states[y as usize], &self.states[x as usize]) {
+                        let valid =
+                            si.check_motion(&this.states[y as usize], &this.states[x as usize]);
+                        Some((x, y, c, valid))
+                    });
+                    for (x, y, c, valid) in decisions.into_iter().flatten() {
+                        if valid {
                             self.cost[x as usize] = c;
                             self.parent[x as usize] = y;
                             fresh.push(x);

@@ -14,6 +14,13 @@
 //! costs only decrease). The best cost is therefore exact after every iteration, and
 //! every improvement is recorded with its time and iteration ([`Planner::progress`]).
 //!
+//! # Parallelism
+//! A new milestone's motions to its neighbours are checked in parallel on rayon's
+//! current pool (run `solve` inside `rayon::ThreadPool::install` to choose the threads)
+//! and applied in neighbour order ([`piano_sampling::parallel`]); roadmap, costs, path
+//! and check counts are the same on any number of threads. Sampling, the neighbour query
+//! and the cost propagation stay sequential.
+//!
 //! # Guarantees
 //! Asymptotically optimal; probabilistically complete. Every roadmap edge has passed the
 //! motion validator. The best cost never gets worse.
@@ -33,6 +40,7 @@ use crate::objective::{Cost, Objective, default_objective};
 use piano_cspace::problem::PlanningProblem;
 use piano_cspace::{Real, Rng, StateSpace};
 use piano_sampling::nn::{NearestNeighbors, default_nearest};
+use piano_sampling::parallel::map_in_order;
 use piano_sampling::planner::check_start_and_goal;
 use piano_sampling::sampler::{Sampler, UniformValidSampler};
 use piano_sampling::{
@@ -195,6 +203,9 @@ impl<S: StateSpace> PrmStar<S> {
         }
         let cost_is_distance = obj.motion_cost_is_distance();
         let better_is_smaller = obj.is_better(obj.identity(), obj.infinite());
+        // The neighbours worth a motion check (pruning reads only costs that stay fixed
+        // during the loop), then their checks in parallel, applied in neighbour order.
+        let mut candidates: Vec<(u32, Real)> = Vec::with_capacity(nbh.len());
         for &(id, d) in nbh.iter() {
             let id = id as u32;
             if id == x {
@@ -217,7 +228,14 @@ impl<S: StateSpace> PrmStar<S> {
                     continue;
                 }
             }
-            if !si.check_motion(&self.states[x as usize], &self.states[id as usize]) {
+            candidates.push((id, d));
+        }
+        let states = &self.states;
+        let valid = map_in_order(&candidates, |&(id, _)| {
+            si.check_motion(&states[x as usize], &states[id as usize])
+        });
+        for (&(id, d), valid) in candidates.iter().zip(valid) {
+            if !valid {
                 continue;
             }
             let c = if cost_is_distance {

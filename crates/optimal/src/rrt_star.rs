@@ -25,6 +25,10 @@
 //! of more than `prune_threshold`); and the connection radius uses the informed set's
 //! measure (`pruned_measure`).
 //!
+//! # Parallelism
+//! None: one tree grown one sample at a time, each step on the tree the previous step
+//! left. For threads, run several seeds in a [`piano_sampling::portfolio`].
+//!
 //! # Guarantees
 //! Asymptotically optimal for the radius rule with `γ > γ*` and for the k-nearest rule
 //! with `k > e(1 + 1/d)` (piano's default, OMPL's `1.1 · 2^{d+1} e (1 + 1/d)`, is far
