@@ -36,7 +36,7 @@ use piano_cspace::validity::{SpaceInformation, StateValidityChecker};
 use piano_cspace::{MAX_BOUND, Real, RealVectorSpace, SE2Space, SE3Space, StateSpace, TorusSpace};
 use piano_geom::{Polygon, Quat, Vec2, Vec3};
 use serde::Deserialize;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::sync::Arc;
 
 mod problem;
@@ -351,6 +351,416 @@ fn quat_from(file: &str, field: &str, q: Option<[Real; 4]>) -> Result<Quat, Scen
     }
 }
 
+/// Reads a mesh a scene names (`field` is its field, for messages), moved by `offset`;
+/// meshes need a scene file to resolve their path against.
+fn load_mesh(
+    file: &str,
+    base_dir: Option<&Path>,
+    field: &str,
+    name: &str,
+    offset: Option<[Real; 3]>,
+) -> Result<Arc<TriangleMesh>, SceneError> {
+    let Some(dir) = base_dir else {
+        return Err(SceneError::at(
+            file,
+            field,
+            "meshes need a scene file to resolve their path against",
+        ));
+    };
+    let path = dir.join(name);
+    let mesh =
+        TriangleMesh::load_obj(&path).map_err(|e| SceneError::at(file, field, e.to_string()))?;
+    // Meshes share the bounds' limit, so that placed vertices stay finite.
+    let within = |v: &Vec3| v.abs().max_element() <= MAX_BOUND;
+    let offset_field = field.replace(".file", ".offset");
+    if let Some(o) = offset {
+        finite(file, &offset_field, &o)?;
+        if !within(&Vec3::from(o)) {
+            return Err(SceneError::at(
+                file,
+                &offset_field,
+                "beyond ±10^12, the largest coordinate piano plans in",
+            ));
+        }
+    }
+    let mesh = match offset {
+        Some(o) => mesh.translated(Vec3::from(o)),
+        None => mesh,
+    };
+    if let Some(i) = mesh.vertices.iter().position(|v| !within(v)) {
+        return Err(SceneError::at(
+            file,
+            field,
+            format!(
+                "vertex {i} (offset included) is beyond ±10^12, the largest coordinate piano plans in"
+            ),
+        ));
+    }
+    Ok(Arc::new(mesh))
+}
+
+/// Whether the robot lives in a spatial workspace (else planar), or why robot and space
+/// do not fit.
+fn is_spatial(robot: &RobotDoc, kind: SpaceKind, file: &str) -> Result<bool, SceneError> {
+    Ok(match (robot, kind) {
+        (RobotDoc::Mesh { .. }, SpaceKind::SE2 | SpaceKind::SE3) => true,
+        (RobotDoc::Mesh { .. }, _) => {
+            return Err(SceneError::at(
+                file,
+                "robot",
+                "a mesh robot needs space SE2 (planar) or SE3",
+            ));
+        }
+        (RobotDoc::Point, SpaceKind::R2) | (RobotDoc::Disc { .. }, SpaceKind::R2) => false,
+        (RobotDoc::Polygon { .. }, SpaceKind::SE2) => false,
+        (RobotDoc::Chain { .. }, SpaceKind::Rn | SpaceKind::Tn) => false,
+        (RobotDoc::Point, SpaceKind::R3) | (RobotDoc::Sphere { .. }, SpaceKind::R3) => true,
+        (robot, space) => {
+            let what = match robot {
+                RobotDoc::Point => "point (R2 or R3)",
+                RobotDoc::Disc { .. } => "disc (R2)",
+                RobotDoc::Polygon { .. } => "polygon (SE2)",
+                RobotDoc::Chain { .. } => "chain (Rn or Tn)",
+                RobotDoc::Sphere { .. } => "sphere (R3)",
+                RobotDoc::Mesh { .. } => "mesh (SE2 or SE3)",
+            };
+            return Err(SceneError::at(
+                file,
+                "robot.type",
+                format!("a {what} robot does not move in space {space:?}"),
+            ));
+        }
+    })
+}
+
+/// The obstacles, checked and built into the workspace the robot lives in.
+fn workspace_of(
+    obstacles: &[ObstacleDoc],
+    robot: &RobotDoc,
+    spatial: bool,
+    file: &str,
+    base_dir: Option<&Path>,
+) -> Result<Workspace, SceneError> {
+    let polygon_vertices: usize = obstacles
+        .iter()
+        .map(|o| match o {
+            ObstacleDoc::Polygon { vertices } => vertices.len(),
+            _ => 0,
+        })
+        .chain(match robot {
+            RobotDoc::Polygon { vertices } => Some(vertices.len()),
+            _ => None,
+        })
+        .sum();
+    if polygon_vertices > MAX_SCENE_POLYGON_VERTICES {
+        return Err(SceneError::at(
+            file,
+            "obstacles",
+            format!(
+                "{polygon_vertices} polygon vertices in all; a scene has at most {MAX_SCENE_POLYGON_VERTICES}"
+            ),
+        ));
+    }
+    let mut shapes2 = Vec::new();
+    let mut shapes3 = Vec::new();
+    for (i, o) in obstacles.iter().enumerate() {
+        let field = format!("obstacles[{i}]");
+        let planar_only = |name: &str| {
+            SceneError::at(
+                file,
+                &format!("{field}.type"),
+                format!("a {name} is a planar obstacle, but this scene's workspace is 3D"),
+            )
+        };
+        let spatial_only = |name: &str| {
+            SceneError::at(
+                file,
+                &format!("{field}.type"),
+                format!("a {name} is a 3D obstacle, but this scene's workspace is planar"),
+            )
+        };
+        match o {
+            ObstacleDoc::Box {
+                center,
+                size,
+                angle,
+            } => {
+                if spatial {
+                    return Err(planar_only("box (use cuboid in 3D)"));
+                }
+                finite(file, &format!("{field}.center"), center)?;
+                positive(file, &format!("{field}.size[0]"), size[0])?;
+                positive(file, &format!("{field}.size[1]"), size[1])?;
+                let angle = angle.unwrap_or(0.0);
+                finite(file, &format!("{field}.angle"), &[angle])?;
+                shapes2.push(Shape2::Box {
+                    center: Vec2::from(*center),
+                    half_extents: Vec2::new(0.5 * size[0], 0.5 * size[1]),
+                    angle,
+                });
+            }
+            ObstacleDoc::Circle { center, radius } => {
+                if spatial {
+                    return Err(planar_only("circle (use sphere in 3D)"));
+                }
+                finite(file, &format!("{field}.center"), center)?;
+                positive(file, &format!("{field}.radius"), *radius)?;
+                shapes2.push(Shape2::Circle {
+                    center: Vec2::from(*center),
+                    radius: *radius,
+                });
+            }
+            ObstacleDoc::Polygon { vertices } => {
+                if spatial {
+                    return Err(planar_only("polygon"));
+                }
+                shapes2.push(Shape2::Polygon(polygon_from(
+                    file,
+                    &format!("{field}.vertices"),
+                    vertices,
+                )?));
+            }
+            ObstacleDoc::Cuboid {
+                center,
+                size,
+                rotation,
+            } => {
+                if !spatial {
+                    return Err(spatial_only("cuboid (use box in 2D)"));
+                }
+                finite(file, &format!("{field}.center"), center)?;
+                for (k, s) in size.iter().enumerate() {
+                    positive(file, &format!("{field}.size[{k}]"), *s)?;
+                }
+                shapes3.push(Shape3::Cuboid {
+                    center: Vec3::from(*center),
+                    half_extents: Vec3::from(*size) * 0.5,
+                    rotation: quat_from(file, &format!("{field}.rotation"), *rotation)?,
+                });
+            }
+            ObstacleDoc::Sphere { center, radius } => {
+                if !spatial {
+                    return Err(spatial_only("sphere (use circle in 2D)"));
+                }
+                finite(file, &format!("{field}.center"), center)?;
+                positive(file, &format!("{field}.radius"), *radius)?;
+                shapes3.push(Shape3::Sphere {
+                    center: Vec3::from(*center),
+                    radius: *radius,
+                });
+            }
+            ObstacleDoc::Capsule { a, b, radius } => {
+                if !spatial {
+                    return Err(spatial_only("capsule"));
+                }
+                finite(file, &format!("{field}.a"), a)?;
+                finite(file, &format!("{field}.b"), b)?;
+                positive(file, &format!("{field}.radius"), *radius)?;
+                shapes3.push(Shape3::Capsule {
+                    a: Vec3::from(*a),
+                    b: Vec3::from(*b),
+                    radius: *radius,
+                });
+            }
+            ObstacleDoc::Cylinder {
+                center,
+                height,
+                radius,
+                rotation,
+            } => {
+                if !spatial {
+                    return Err(spatial_only("cylinder"));
+                }
+                finite(file, &format!("{field}.center"), center)?;
+                positive(file, &format!("{field}.height"), *height)?;
+                positive(file, &format!("{field}.radius"), *radius)?;
+                shapes3.push(Shape3::Cylinder {
+                    center: Vec3::from(*center),
+                    half_height: 0.5 * height,
+                    radius: *radius,
+                    rotation: quat_from(file, &format!("{field}.rotation"), *rotation)?,
+                });
+            }
+            ObstacleDoc::Mesh { file: name, offset } => {
+                if !spatial {
+                    return Err(spatial_only("mesh"));
+                }
+                shapes3.push(Shape3::Mesh(load_mesh(
+                    file,
+                    base_dir,
+                    &format!("{field}.file"),
+                    name,
+                    *offset,
+                )?));
+            }
+        }
+    }
+    Ok(if spatial {
+        Workspace::Spatial(Arc::new(
+            World3::new(shapes3).map_err(|e| SceneError::at(file, "obstacles", e.to_string()))?,
+        ))
+    } else {
+        Workspace::Planar(Arc::new(
+            World2::new(shapes2).map_err(|e| SceneError::at(file, "obstacles", e.to_string()))?,
+        ))
+    })
+}
+
+/// The robot, checked and placed in its workspace.
+fn robot_of(
+    robot: &RobotDoc,
+    workspace: &Workspace,
+    file: &str,
+    base_dir: Option<&Path>,
+) -> Result<Robot, SceneError> {
+    Ok(match (robot, workspace) {
+        (RobotDoc::Point, Workspace::Planar(w)) => Robot::Point(PointRobot::new(w.clone())),
+        (RobotDoc::Point, Workspace::Spatial(w)) => Robot::Sphere(SphereRobot::new(w.clone(), 0.0)),
+        (RobotDoc::Disc { radius }, Workspace::Planar(w)) => {
+            positive(file, "robot.radius", *radius)?;
+            Robot::Disc(DiscRobot::new(w.clone(), *radius))
+        }
+        (RobotDoc::Polygon { vertices }, Workspace::Planar(w)) => {
+            let p = polygon_from(file, "robot.vertices", vertices)?;
+            Robot::Polygon(
+                RigidPolygonRobot::new(w.clone(), p)
+                    .map_err(|e| SceneError::at(file, "robot.vertices", e.to_string()))?,
+            )
+        }
+        (
+            RobotDoc::Chain {
+                base,
+                links,
+                width,
+                self_collision,
+            },
+            Workspace::Planar(w),
+        ) => {
+            if links.is_empty() || links.len() > MAX_JOINTS {
+                return Err(SceneError::at(
+                    file,
+                    "robot.links",
+                    format!("a chain needs 1 to {MAX_JOINTS} links, got {}", links.len()),
+                ));
+            }
+            for (i, l) in links.iter().enumerate() {
+                positive(file, &format!("robot.links[{i}]"), *l)?;
+            }
+            let base = base.unwrap_or([0.0, 0.0]);
+            finite(file, "robot.base", &base)?;
+            let width = width.unwrap_or(0.0);
+            if !(width >= 0.0 && width.is_finite()) {
+                return Err(SceneError::at(
+                    file,
+                    "robot.width",
+                    format!("must be a non-negative number, got {}", Num(width)),
+                ));
+            }
+            let arm = PlanarArm::new(Vec2::from(base), links.clone());
+            Robot::Chain(
+                ChainRobot::new(w.clone(), arm, 0.5 * width, self_collision.unwrap_or(false))
+                    .map_err(|e| SceneError::at(file, "robot", e.to_string()))?,
+            )
+        }
+        (RobotDoc::Sphere { radius }, Workspace::Spatial(w)) => {
+            if !(*radius >= 0.0 && radius.is_finite()) {
+                return Err(SceneError::at(
+                    file,
+                    "robot.radius",
+                    format!("must be a non-negative number, got {}", Num(*radius)),
+                ));
+            }
+            Robot::Sphere(SphereRobot::new(w.clone(), *radius))
+        }
+        (RobotDoc::Mesh { file: name, offset }, Workspace::Spatial(w)) => {
+            let mesh = load_mesh(file, base_dir, "robot.file", name, *offset)?;
+            Robot::Mesh(
+                MeshRobot::new(w.clone(), mesh)
+                    .map_err(|e| SceneError::at(file, "robot.file", e.to_string()))?,
+            )
+        }
+        _ => unreachable!("robot and workspace were matched above"),
+    })
+}
+
+/// The bounds of the space: positions (R2, SE2, R3, SE3), joint limits (Rn), none (Tn).
+fn bounds_of(
+    kind: SpaceKind,
+    robot: &Robot,
+    bounds: Option<&BoundsDoc>,
+    file: &str,
+) -> Result<(Vec<Real>, Vec<Real>), SceneError> {
+    let position_dims = match kind {
+        SpaceKind::R2 | SpaceKind::SE2 => Some(2),
+        SpaceKind::R3 | SpaceKind::SE3 => Some(3),
+        SpaceKind::Rn => match robot {
+            Robot::Chain(c) => Some(c.joint_count()),
+            _ => None,
+        },
+        SpaceKind::Tn => None,
+    };
+    Ok(match (position_dims, bounds) {
+        (Some(n), Some(b)) => {
+            if b.min.len() != n || b.max.len() != n {
+                return Err(SceneError::at(
+                    file,
+                    "bounds",
+                    format!(
+                        "space {kind:?} needs {n} values in min and max, got {} and {}",
+                        b.min.len(),
+                        b.max.len()
+                    ),
+                ));
+            }
+            finite(file, "bounds.min", &b.min)?;
+            finite(file, "bounds.max", &b.max)?;
+            for (field, values) in [("bounds.min", &b.min), ("bounds.max", &b.max)] {
+                if let Some((i, v)) = values.iter().enumerate().find(|(_, v)| v.abs() > MAX_BOUND) {
+                    return Err(SceneError::at(
+                        file,
+                        &format!("{field}[{i}]"),
+                        format!(
+                            "{} is beyond ±10^12, the largest bound piano plans in",
+                            Num(*v)
+                        ),
+                    ));
+                }
+            }
+            for i in 0..n {
+                // An empty interval leaves nothing to plan in and no extent to scale
+                // ranges and resolutions by.
+                if b.min[i] >= b.max[i] {
+                    return Err(SceneError::at(
+                        file,
+                        "bounds",
+                        format!(
+                            "min[{i}] = {} must be below max[{i}] = {} (every axis needs a positive width)",
+                            Num(b.min[i]),
+                            Num(b.max[i])
+                        ),
+                    ));
+                }
+            }
+            (b.min.clone(), b.max.clone())
+        }
+        (Some(n), None) => {
+            return Err(SceneError::at(
+                file,
+                "bounds",
+                format!("space {kind:?} needs bounds with {n} values in min and max"),
+            ));
+        }
+        (None, Some(_)) => {
+            return Err(SceneError::at(
+                file,
+                "bounds",
+                "a Tn space (revolute joints without limits) takes no bounds",
+            ));
+        }
+        (None, None) => (vec![], vec![]),
+    })
+}
+
 impl Scene {
     /// Reads a scene file and the meshes it names.
     pub fn load(path: &Path) -> Result<Self, SceneError> {
@@ -371,393 +781,10 @@ impl Scene {
 
     fn build(doc: SceneDoc, file: &str, base_dir: Option<&Path>) -> Result<Self, SceneError> {
         let kind = doc.space;
-        let mesh_path = |field: &str, name: &str| -> Result<PathBuf, SceneError> {
-            match base_dir {
-                Some(d) => Ok(d.join(name)),
-                None => Err(SceneError::at(
-                    file,
-                    field,
-                    "meshes need a scene file to resolve their path against",
-                )),
-            }
-        };
-        let load_mesh = |field: &str,
-                         name: &str,
-                         offset: Option<[Real; 3]>|
-         -> Result<Arc<TriangleMesh>, SceneError> {
-            let path = mesh_path(field, name)?;
-            let mesh = TriangleMesh::load_obj(&path)
-                .map_err(|e| SceneError::at(file, field, e.to_string()))?;
-            // Meshes share the bounds' limit, so that placed vertices stay finite.
-            let within = |v: &Vec3| v.abs().max_element() <= MAX_BOUND;
-            let offset_field = field.replace(".file", ".offset");
-            if let Some(o) = offset {
-                finite(file, &offset_field, &o)?;
-                if !within(&Vec3::from(o)) {
-                    return Err(SceneError::at(
-                        file,
-                        &offset_field,
-                        "beyond ±10^12, the largest coordinate piano plans in",
-                    ));
-                }
-            }
-            let mesh = match offset {
-                Some(o) => mesh.translated(Vec3::from(o)),
-                None => mesh,
-            };
-            if let Some(i) = mesh.vertices.iter().position(|v| !within(v)) {
-                return Err(SceneError::at(
-                    file,
-                    field,
-                    format!(
-                        "vertex {i} (offset included) is beyond ±10^12, the largest coordinate piano plans in"
-                    ),
-                ));
-            }
-            Ok(Arc::new(mesh))
-        };
-
-        // Which workspace the robot lives in.
-        let spatial = match (&doc.robot, kind) {
-            (RobotDoc::Mesh { .. }, SpaceKind::SE2 | SpaceKind::SE3) => true,
-            (RobotDoc::Mesh { .. }, _) => {
-                return Err(SceneError::at(
-                    file,
-                    "robot",
-                    "a mesh robot needs space SE2 (planar) or SE3",
-                ));
-            }
-            (RobotDoc::Point, SpaceKind::R2) | (RobotDoc::Disc { .. }, SpaceKind::R2) => false,
-            (RobotDoc::Polygon { .. }, SpaceKind::SE2) => false,
-            (RobotDoc::Chain { .. }, SpaceKind::Rn | SpaceKind::Tn) => false,
-            (RobotDoc::Point, SpaceKind::R3) | (RobotDoc::Sphere { .. }, SpaceKind::R3) => true,
-            (robot, space) => {
-                let what = match robot {
-                    RobotDoc::Point => "point (R2 or R3)",
-                    RobotDoc::Disc { .. } => "disc (R2)",
-                    RobotDoc::Polygon { .. } => "polygon (SE2)",
-                    RobotDoc::Chain { .. } => "chain (Rn or Tn)",
-                    RobotDoc::Sphere { .. } => "sphere (R3)",
-                    RobotDoc::Mesh { .. } => "mesh (SE2 or SE3)",
-                };
-                return Err(SceneError::at(
-                    file,
-                    "robot.type",
-                    format!("a {what} robot does not move in space {space:?}"),
-                ));
-            }
-        };
-
-        // Obstacles.
-        let polygon_vertices: usize = doc
-            .obstacles
-            .iter()
-            .map(|o| match o {
-                ObstacleDoc::Polygon { vertices } => vertices.len(),
-                _ => 0,
-            })
-            .chain(match &doc.robot {
-                RobotDoc::Polygon { vertices } => Some(vertices.len()),
-                _ => None,
-            })
-            .sum();
-        if polygon_vertices > MAX_SCENE_POLYGON_VERTICES {
-            return Err(SceneError::at(
-                file,
-                "obstacles",
-                format!(
-                    "{polygon_vertices} polygon vertices in all; a scene has at most {MAX_SCENE_POLYGON_VERTICES}"
-                ),
-            ));
-        }
-        let mut shapes2 = Vec::new();
-        let mut shapes3 = Vec::new();
-        for (i, o) in doc.obstacles.iter().enumerate() {
-            let field = format!("obstacles[{i}]");
-            let planar_only = |name: &str| {
-                SceneError::at(
-                    file,
-                    &format!("{field}.type"),
-                    format!("a {name} is a planar obstacle, but this scene's workspace is 3D"),
-                )
-            };
-            let spatial_only = |name: &str| {
-                SceneError::at(
-                    file,
-                    &format!("{field}.type"),
-                    format!("a {name} is a 3D obstacle, but this scene's workspace is planar"),
-                )
-            };
-            match o {
-                ObstacleDoc::Box {
-                    center,
-                    size,
-                    angle,
-                } => {
-                    if spatial {
-                        return Err(planar_only("box (use cuboid in 3D)"));
-                    }
-                    finite(file, &format!("{field}.center"), center)?;
-                    positive(file, &format!("{field}.size[0]"), size[0])?;
-                    positive(file, &format!("{field}.size[1]"), size[1])?;
-                    let angle = angle.unwrap_or(0.0);
-                    finite(file, &format!("{field}.angle"), &[angle])?;
-                    shapes2.push(Shape2::Box {
-                        center: Vec2::from(*center),
-                        half_extents: Vec2::new(0.5 * size[0], 0.5 * size[1]),
-                        angle,
-                    });
-                }
-                ObstacleDoc::Circle { center, radius } => {
-                    if spatial {
-                        return Err(planar_only("circle (use sphere in 3D)"));
-                    }
-                    finite(file, &format!("{field}.center"), center)?;
-                    positive(file, &format!("{field}.radius"), *radius)?;
-                    shapes2.push(Shape2::Circle {
-                        center: Vec2::from(*center),
-                        radius: *radius,
-                    });
-                }
-                ObstacleDoc::Polygon { vertices } => {
-                    if spatial {
-                        return Err(planar_only("polygon"));
-                    }
-                    shapes2.push(Shape2::Polygon(polygon_from(
-                        file,
-                        &format!("{field}.vertices"),
-                        vertices,
-                    )?));
-                }
-                ObstacleDoc::Cuboid {
-                    center,
-                    size,
-                    rotation,
-                } => {
-                    if !spatial {
-                        return Err(spatial_only("cuboid (use box in 2D)"));
-                    }
-                    finite(file, &format!("{field}.center"), center)?;
-                    for (k, s) in size.iter().enumerate() {
-                        positive(file, &format!("{field}.size[{k}]"), *s)?;
-                    }
-                    shapes3.push(Shape3::Cuboid {
-                        center: Vec3::from(*center),
-                        half_extents: Vec3::from(*size) * 0.5,
-                        rotation: quat_from(file, &format!("{field}.rotation"), *rotation)?,
-                    });
-                }
-                ObstacleDoc::Sphere { center, radius } => {
-                    if !spatial {
-                        return Err(spatial_only("sphere (use circle in 2D)"));
-                    }
-                    finite(file, &format!("{field}.center"), center)?;
-                    positive(file, &format!("{field}.radius"), *radius)?;
-                    shapes3.push(Shape3::Sphere {
-                        center: Vec3::from(*center),
-                        radius: *radius,
-                    });
-                }
-                ObstacleDoc::Capsule { a, b, radius } => {
-                    if !spatial {
-                        return Err(spatial_only("capsule"));
-                    }
-                    finite(file, &format!("{field}.a"), a)?;
-                    finite(file, &format!("{field}.b"), b)?;
-                    positive(file, &format!("{field}.radius"), *radius)?;
-                    shapes3.push(Shape3::Capsule {
-                        a: Vec3::from(*a),
-                        b: Vec3::from(*b),
-                        radius: *radius,
-                    });
-                }
-                ObstacleDoc::Cylinder {
-                    center,
-                    height,
-                    radius,
-                    rotation,
-                } => {
-                    if !spatial {
-                        return Err(spatial_only("cylinder"));
-                    }
-                    finite(file, &format!("{field}.center"), center)?;
-                    positive(file, &format!("{field}.height"), *height)?;
-                    positive(file, &format!("{field}.radius"), *radius)?;
-                    shapes3.push(Shape3::Cylinder {
-                        center: Vec3::from(*center),
-                        half_height: 0.5 * height,
-                        radius: *radius,
-                        rotation: quat_from(file, &format!("{field}.rotation"), *rotation)?,
-                    });
-                }
-                ObstacleDoc::Mesh { file: name, offset } => {
-                    if !spatial {
-                        return Err(spatial_only("mesh"));
-                    }
-                    shapes3.push(Shape3::Mesh(load_mesh(
-                        &format!("{field}.file"),
-                        name,
-                        *offset,
-                    )?));
-                }
-            }
-        }
-        let workspace = if spatial {
-            Workspace::Spatial(Arc::new(
-                World3::new(shapes3)
-                    .map_err(|e| SceneError::at(file, "obstacles", e.to_string()))?,
-            ))
-        } else {
-            Workspace::Planar(Arc::new(
-                World2::new(shapes2)
-                    .map_err(|e| SceneError::at(file, "obstacles", e.to_string()))?,
-            ))
-        };
-
-        // Robot.
-        let robot = match (&doc.robot, &workspace) {
-            (RobotDoc::Point, Workspace::Planar(w)) => Robot::Point(PointRobot::new(w.clone())),
-            (RobotDoc::Point, Workspace::Spatial(w)) => {
-                Robot::Sphere(SphereRobot::new(w.clone(), 0.0))
-            }
-            (RobotDoc::Disc { radius }, Workspace::Planar(w)) => {
-                positive(file, "robot.radius", *radius)?;
-                Robot::Disc(DiscRobot::new(w.clone(), *radius))
-            }
-            (RobotDoc::Polygon { vertices }, Workspace::Planar(w)) => {
-                let p = polygon_from(file, "robot.vertices", vertices)?;
-                Robot::Polygon(
-                    RigidPolygonRobot::new(w.clone(), p)
-                        .map_err(|e| SceneError::at(file, "robot.vertices", e.to_string()))?,
-                )
-            }
-            (
-                RobotDoc::Chain {
-                    base,
-                    links,
-                    width,
-                    self_collision,
-                },
-                Workspace::Planar(w),
-            ) => {
-                if links.is_empty() || links.len() > MAX_JOINTS {
-                    return Err(SceneError::at(
-                        file,
-                        "robot.links",
-                        format!("a chain needs 1 to {MAX_JOINTS} links, got {}", links.len()),
-                    ));
-                }
-                for (i, l) in links.iter().enumerate() {
-                    positive(file, &format!("robot.links[{i}]"), *l)?;
-                }
-                let base = base.unwrap_or([0.0, 0.0]);
-                finite(file, "robot.base", &base)?;
-                let width = width.unwrap_or(0.0);
-                if !(width >= 0.0 && width.is_finite()) {
-                    return Err(SceneError::at(
-                        file,
-                        "robot.width",
-                        format!("must be a non-negative number, got {}", Num(width)),
-                    ));
-                }
-                let arm = PlanarArm::new(Vec2::from(base), links.clone());
-                Robot::Chain(
-                    ChainRobot::new(w.clone(), arm, 0.5 * width, self_collision.unwrap_or(false))
-                        .map_err(|e| SceneError::at(file, "robot", e.to_string()))?,
-                )
-            }
-            (RobotDoc::Sphere { radius }, Workspace::Spatial(w)) => {
-                if !(*radius >= 0.0 && radius.is_finite()) {
-                    return Err(SceneError::at(
-                        file,
-                        "robot.radius",
-                        format!("must be a non-negative number, got {}", Num(*radius)),
-                    ));
-                }
-                Robot::Sphere(SphereRobot::new(w.clone(), *radius))
-            }
-            (RobotDoc::Mesh { file: name, offset }, Workspace::Spatial(w)) => {
-                let mesh = load_mesh("robot.file", name, *offset)?;
-                Robot::Mesh(
-                    MeshRobot::new(w.clone(), mesh)
-                        .map_err(|e| SceneError::at(file, "robot.file", e.to_string()))?,
-                )
-            }
-            _ => unreachable!("robot and workspace were matched above"),
-        };
-
-        // Bounds.
-        let position_dims = match kind {
-            SpaceKind::R2 | SpaceKind::SE2 => Some(2),
-            SpaceKind::R3 | SpaceKind::SE3 => Some(3),
-            SpaceKind::Rn => match &robot {
-                Robot::Chain(c) => Some(c.joint_count()),
-                _ => None,
-            },
-            SpaceKind::Tn => None,
-        };
-        let (bounds_min, bounds_max) = match (position_dims, &doc.bounds) {
-            (Some(n), Some(b)) => {
-                if b.min.len() != n || b.max.len() != n {
-                    return Err(SceneError::at(
-                        file,
-                        "bounds",
-                        format!(
-                            "space {kind:?} needs {n} values in min and max, got {} and {}",
-                            b.min.len(),
-                            b.max.len()
-                        ),
-                    ));
-                }
-                finite(file, "bounds.min", &b.min)?;
-                finite(file, "bounds.max", &b.max)?;
-                for (field, values) in [("bounds.min", &b.min), ("bounds.max", &b.max)] {
-                    if let Some((i, v)) =
-                        values.iter().enumerate().find(|(_, v)| v.abs() > MAX_BOUND)
-                    {
-                        return Err(SceneError::at(
-                            file,
-                            &format!("{field}[{i}]"),
-                            format!(
-                                "{} is beyond ±10^12, the largest bound piano plans in",
-                                Num(*v)
-                            ),
-                        ));
-                    }
-                }
-                for i in 0..n {
-                    // An empty interval leaves nothing to plan in and no extent to scale
-                    // ranges and resolutions by.
-                    if b.min[i] >= b.max[i] {
-                        return Err(SceneError::at(
-                            file,
-                            "bounds",
-                            format!(
-                                "min[{i}] = {} must be below max[{i}] = {} (every axis needs a positive width)",
-                                Num(b.min[i]),
-                                Num(b.max[i])
-                            ),
-                        ));
-                    }
-                }
-                (b.min.clone(), b.max.clone())
-            }
-            (Some(n), None) => {
-                return Err(SceneError::at(
-                    file,
-                    "bounds",
-                    format!("space {kind:?} needs bounds with {n} values in min and max"),
-                ));
-            }
-            (None, Some(_)) => {
-                return Err(SceneError::at(
-                    file,
-                    "bounds",
-                    "a Tn space (revolute joints without limits) takes no bounds",
-                ));
-            }
-            (None, None) => (vec![], vec![]),
-        };
+        let spatial = is_spatial(&doc.robot, kind, file)?;
+        let workspace = workspace_of(&doc.obstacles, &doc.robot, spatial, file, base_dir)?;
+        let robot = robot_of(&doc.robot, &workspace, file, base_dir)?;
+        let (bounds_min, bounds_max) = bounds_of(kind, &robot, doc.bounds.as_ref(), file)?;
 
         let coordinate_count = match kind {
             SpaceKind::R2 => 2,
