@@ -7,6 +7,7 @@ use crate::lanes::{LANES, LaneEnvironment, LaneRobot};
 use crate::model::ArmModel;
 use piano_cspace::RealVectorSpace;
 use piano_cspace::validity::{SpaceInformation, StateValidityChecker};
+use piano_sampling::simplify::MotionChecker;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicU64, Ordering};
 use wide::f32x8;
@@ -276,6 +277,41 @@ fn dist<const N: usize>(a: &[f64; N], b: &[f64; N]) -> f64 {
         .map(|(x, y)| (x - y) * (x - y))
         .sum::<f64>()
         .sqrt()
+}
+
+/// Simplification through the rake: every motion checked in lanes, its end state
+/// included (no f64 check per state), as [`ArmRrtConnect`](crate::ArmRrtConnect) checks
+/// the motions it adds. With [`Pipeline::vamp`](piano_sampling::simplify::Pipeline::vamp)
+/// this is VAMP's post-processing; re-check the result with
+/// [`ArmChecker::check_path_f64`] when f64 certainty is wanted.
+///
+/// # Example
+/// ```
+/// use piano_arm::{ArmChecker, ArmModel, Environment};
+/// use piano_cspace::seeded_rng;
+/// use piano_sampling::Termination;
+/// use piano_sampling::simplify::Pipeline;
+///
+/// let urdf = r#"<robot name="stick"><link name="base"/>
+///   <link name="arm"><collision><geometry><sphere radius="0.1"/></geometry>
+///     <origin xyz="1 0 0"/></collision></link>
+///   <joint name="j" type="revolute"><parent link="base"/><child link="arm"/>
+///     <axis xyz="0 0 1"/><limit lower="-3" upper="3"/></joint></robot>"#;
+/// let model = ArmModel::from_texts((urdf, "s"), (urdf, "s"), None).unwrap();
+/// let checker = ArmChecker::<1>::new(model, Environment::new(vec![]), 32.0).unwrap();
+/// let mut path = vec![[0.0], [1.0], [0.5], [2.0]];
+/// Pipeline::vamp().run(&checker, &mut path, &mut Termination::time(1.0), &mut seeded_rng(1));
+/// assert_eq!(path, vec![[0.0], [2.0]]); // nothing in the way: the straight motion
+/// ```
+impl<const N: usize> MotionChecker<RealVectorSpace<N>> for ArmChecker<N> {
+    fn space(&self) -> &RealVectorSpace<N> {
+        &self.space
+    }
+
+    /// [`ArmChecker::check_motion_rake`].
+    fn check_motion(&self, a: &[f64; N], b: &[f64; N]) -> bool {
+        self.check_motion_rake(a, b)
+    }
 }
 
 impl<const N: usize> StateValidityChecker<[f64; N]> for ArmChecker<N> {

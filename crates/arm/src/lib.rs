@@ -111,7 +111,7 @@ pub use error::ArmError;
 pub use lanes::{LANES, LaneEnvironment, LaneRobot};
 pub use mbm::{CylinderRule, GoalSet, MbmProblem, ObstacleSpec, ProblemSet};
 pub use model::{ArmModel, Transform};
-pub use rrtc::{ArmRrtConnect, ArmRrtConnectParams};
+pub use rrtc::{ArmRrtConnect, ArmRrtConnectParams, DEFAULT_RANGE};
 pub use simd::SimdLevel;
 pub use urdf::{DisabledPairs, Joint, JointKind, Robot, Sphere, SphereModel};
 /// The lane type: 8 f32 values.

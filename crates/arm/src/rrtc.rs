@@ -33,10 +33,16 @@ use crate::checker::ArmChecker;
 use piano_cspace::{Rng, StateSpace};
 use piano_sampling::{PlannerOutcome, PlannerStats, PlannerStatus, Termination};
 
-/// Parameters of [`ArmRrtConnect`]; the defaults are VAMP's.
+/// The default [`ArmRrtConnectParams::range`]: 1 rad, VAMP's range for the Panda and the
+/// Fetch (its Python `ROBOT_RRT_RANGES`; its C++ `RRTCSettings` default is 2), the value
+/// VAMP's MotionBenchMaker runs and `cargo xtask bench --suite mbm` use, and what
+/// `piano plan SET.json --planner arm-rrt-connect` uses without `--param range=R`.
+pub const DEFAULT_RANGE: f64 = 1.0;
+
+/// Parameters of [`ArmRrtConnect`]; the defaults are VAMP's for the Panda.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ArmRrtConnectParams {
-    /// The longest motion added in one step (joint-space L2).
+    /// The longest motion added in one step (joint-space L2); default [`DEFAULT_RANGE`].
     pub range: f64,
     /// Whether samples outside a node's dynamic domain are rejected.
     pub dynamic_domain: bool,
@@ -55,7 +61,7 @@ pub struct ArmRrtConnectParams {
 impl Default for ArmRrtConnectParams {
     fn default() -> Self {
         Self {
-            range: 2.0,
+            range: DEFAULT_RANGE,
             dynamic_domain: true,
             dd_radius: 4.0,
             dd_alpha: 1e-4,
@@ -208,7 +214,11 @@ impl<const N: usize> ArmRrtConnect<N> {
             self.trees[1].add(*g, ROOT);
         }
         let p = self.params.clone();
-        let range = if p.range > 0.0 { p.range } else { 2.0 };
+        let range = if p.range > 0.0 {
+            p.range
+        } else {
+            DEFAULT_RANGE
+        };
         let space = checker.space();
         let mut a = 0usize;
         while !termination.should_stop() {
