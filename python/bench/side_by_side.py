@@ -169,7 +169,7 @@ def grids():
                         g.add_edge((x, y), (X, Y), weight=math.sqrt(2) if dx and dy else 1.0)
         for s, t, opt in queries:
             a = time.perf_counter(); r = gm.search(s, t); tp.append(time.perf_counter() - a)
-            assert abs(r.length - opt) < 1e-6
+            assert abs(r.length - opt) < 1e-3  # the .scen optima are printed with 3 to 8 decimals
             matrix = (~occ).astype(int).tolist()
             pg = PfGrid(matrix=matrix)
             a = time.perf_counter()

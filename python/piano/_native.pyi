@@ -95,7 +95,7 @@ class Problem:
         start: Sequence[float],
         goal: Sequence[float],
         *,
-        is_valid: Optional[Callable[[npt.NDArray[np.float64]], bool]] = None,
+        is_valid: Optional[Callable[[Tuple[float, ...]], bool]] = None,
         is_valid_batch: Optional[Callable[[npt.NDArray[np.float64]], Any]] = None,
         goal_tolerance: float = 0.0,
         resolution: float = 0.01,

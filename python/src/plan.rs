@@ -17,7 +17,7 @@ use piano_geom::{Aabb2, Vec2};
 use piano_sampling::{PlannerStatus, Termination};
 use pyo3::exceptions::PyFileNotFoundError;
 use pyo3::prelude::*;
-use pyo3::types::{PyBool, PyDict};
+use pyo3::types::{PyBool, PyDict, PyTuple};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
@@ -327,7 +327,7 @@ fn run<S: StateSpace + Clone + 'static>(
     ends?;
     let simplify = opts.simplify;
     let seed = opts.seed;
-    let (outcome, time_s, simplified, progress, planner) = py.detach(move || {
+    let work = move || {
         let mut rng = seeded_rng(seed);
         let clock = Instant::now();
         let outcome = planner.solve(&problem, &mut termination, &mut rng);
@@ -347,7 +347,19 @@ fn run<S: StateSpace + Clone + 'static>(
         };
         let progress = planner.progress();
         ((outcome, problem), time_s, simplified, progress, planner)
+    };
+    // A Python validity function needs the GIL: on several threads the parallel parts
+    // (PRM's neighbour checks, ...) would only queue for it, so such runs get one thread
+    // (the same answer on any number, piano's invariant).
+    let one_thread = failure.is_some();
+    let ran = py.detach(move || {
+        if one_thread {
+            piano_sampling::parallel::with_threads(1, work).map_err(|e| e.to_string())
+        } else {
+            Ok(work())
+        }
     });
+    let (outcome, time_s, simplified, progress, planner) = ran.map_err(value_error)?;
     let (outcome, problem) = outcome;
     if let Some(f) = failure {
         f.raise()?;
@@ -768,7 +780,7 @@ impl CallbackFailure {
     }
 }
 
-/// A validity checker that asks Python: `is_valid(q)` with a 1-D array per state, or
+/// A validity checker that asks Python: `is_valid(q)` with a tuple of floats per state, or
 /// `is_valid_batch(Q)` with an `(m, d)` array for all interior states of a motion at once.
 struct PyChecker<S: StateSpace> {
     space: S,
@@ -816,8 +828,13 @@ impl<S: StateSpace> StateValidityChecker<S::State> for PyChecker<S> {
         }
         Python::attach(|py| match (&self.is_valid, &self.is_valid_batch) {
             (Some(f), _) => {
-                let q = PyArray1::from_vec(py, self.space.coordinates(state));
-                match f.call1(py, (q,)).and_then(|v| v.bind(py).is_truthy()) {
+                // A tuple of Python floats, as OMPL's bindings index a state: pure-Python
+                // geometry on NumPy scalars runs several times slower.
+                let q = PyTuple::new(py, self.space.coordinates(state));
+                match q
+                    .and_then(|q| f.call1(py, (q,)))
+                    .and_then(|v| v.bind(py).is_truthy())
+                {
                     Ok(b) => b,
                     Err(e) => {
                         self.failure.record(e);
@@ -911,7 +928,8 @@ impl Problem {
     /// `low`..`high`, from `start` to `goal` (coordinates: R^n as is, SE(2) `x, y,
     /// theta`, SE(3) `x, y, z, qx, qy, qz, qw`).
     ///
-    /// `is_valid(q)` takes a 1-D float array and returns whether the state is free;
+    /// `is_valid(q)` takes the state's coordinates as a tuple of floats (index it like
+    /// OMPL's states; `numpy.asarray(q)` makes an array) and returns whether it is free;
     /// `is_valid_batch(Q)` takes an `(m, d)` array and returns `m` booleans (or one
     /// boolean for all): given, piano checks every motion with one call. Give either or
     /// both (then single states go to `is_valid`). `resolution` is the motion-check step
