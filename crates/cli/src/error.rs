@@ -35,6 +35,15 @@ pub fn read_text(path: &std::path::Path) -> Result<String, CliError> {
     piano_collision::read_input_text(path).map_err(|e| CliError::io(path, e))
 }
 
+/// Says where a picture or other output file went, as every subcommand does after
+/// writing one: `WHAT written to PATH` on stdout, or nothing when stdout is one JSON
+/// object (`--json`, whose caller named the file).
+pub fn say_written(what: &str, path: &std::path::Path, json: bool) {
+    if !json {
+        println!("{what} written to {}", path.display());
+    }
+}
+
 /// Writes a whole file, with the path in the error. Every picture, policy and JSON file
 /// the CLI writes goes through here.
 ///

@@ -5,6 +5,8 @@
 //! ([`draw`]). Only this crate and `xtask` write files; the library crates it glues do
 //! no output IO.
 
+pub mod choices;
 pub mod draw;
 pub mod planners;
+pub mod progress;
 pub mod serve;

@@ -19,12 +19,20 @@
 //! piano mdp MODEL [--solver vi|pi|mpi|lrtdp] [--json] [--svg FILE]
 //! piano serve [--port N] [--bind ADDR]   the browser playground (http://127.0.0.1:8080/)
 //! piano learn collect SET.json --out DB.json [--problems 1-80] | eval SET.json --db DB.json [--problems 81-100]   learned sampling, docs/learn-format.md
+//! piano completions bash|zsh|fish|elvish|powershell   a shell completion script, on stdout
+//! piano man [SUBCOMMAND]              the man page (roff), on stdout
 //! ```
+//!
+//! One vocabulary across the subcommands: `--time S` (alias `--time-limit`) is the time
+//! limit in seconds, `--iterations N` the iteration cap, `--seed N` the seed, `--json` one
+//! JSON object on stdout with `time_s`, `seed` and `status` where they apply, `--svg FILE`
+//! a picture (the command says where it wrote it). Negative numbers parse as values
+//! (`--time -1`) and are refused with the flag's range.
 
 mod cmd;
 mod error;
 
-use clap::{Parser, Subcommand};
+use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 use std::process::ExitCode;
 
 pub use error::CliError;
@@ -70,12 +78,74 @@ enum Command {
     Mdp(cmd::mdp::Args),
     /// Learning to plan: collect experience, evaluate learned sampling (piano-learn).
     Learn(cmd::learn::Args),
+    /// Print a shell completion script on stdout (see README: Installing).
+    Completions(CompletionsArgs),
+    /// Print the man page (roff) of piano or of one subcommand on stdout.
+    Man(ManArgs),
     /// The browser playground: a local web server with the course's algorithms.
     Serve(cmd::serve::Args),
 }
 
+/// Arguments of `piano completions`.
+#[derive(clap::Args)]
+struct CompletionsArgs {
+    /// The shell.
+    shell: clap_complete::Shell,
+}
+
+/// Arguments of `piano man`.
+#[derive(clap::Args)]
+struct ManArgs {
+    /// A subcommand (default: the page of `piano` itself).
+    subcommand: Option<String>,
+}
+
+/// The command line's definition: the derived one, with negative numbers accepted as
+/// values everywhere (so `--time -1` reaches the flag's own range check). Parsing, the
+/// completions and the man page all come from it.
+fn command() -> clap::Command {
+    fn negatives(cmd: clap::Command) -> clap::Command {
+        cmd.allow_negative_numbers(true).mut_subcommands(negatives)
+    }
+    negatives(Cli::command())
+}
+
+/// Prints the completion script or the man page.
+fn generate(what: &Command) -> Result<Outcome, CliError> {
+    let mut out = std::io::stdout().lock();
+    let io = |e| CliError::io("<stdout>", e);
+    match what {
+        Command::Completions(a) => {
+            clap_complete::generate(a.shell, &mut command(), "piano", &mut out);
+        }
+        Command::Man(a) => {
+            let page = match &a.subcommand {
+                None => command(),
+                Some(name) => {
+                    let cmd = command();
+                    let sub = cmd.find_subcommand(name).cloned().ok_or_else(|| {
+                        CliError::Input(format!(
+                            "piano man: no subcommand {name:?}; `piano --help` lists them"
+                        ))
+                    })?;
+                    // Printed once before exit: leaking the page's name is harmless.
+                    let sub_name: &'static str =
+                        Box::leak(format!("piano-{}", sub.get_name()).into_boxed_str());
+                    sub.name(sub_name)
+                }
+            };
+            clap_mangen::Man::new(page).render(&mut out).map_err(io)?;
+        }
+        _ => unreachable!("generate is called for completions and man only"),
+    }
+    Ok(Outcome::Success)
+}
+
 fn main() -> ExitCode {
-    let cli = match Cli::try_parse() {
+    let parsed = command()
+        .try_get_matches()
+        .and_then(|mut m| Cli::from_arg_matches_mut(&mut m));
+    let cli = match parsed {
         Ok(cli) => cli,
         Err(e) => {
             use clap::error::ErrorKind;
@@ -116,6 +186,7 @@ fn main() -> ExitCode {
         Command::Pomdp(args) => cmd::pomdp::run(args),
         Command::Mdp(args) => cmd::mdp::run(args),
         Command::Learn(args) => cmd::learn::run(args),
+        c @ (Command::Completions(_) | Command::Man(_)) => generate(&c),
         Command::Serve(args) => cmd::serve::run(args),
     };
     match result {

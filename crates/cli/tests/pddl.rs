@@ -128,10 +128,14 @@ fn scratch(name: &str) -> PathBuf {
 fn bad_time_limits_are_flag_errors_naming_the_range() {
     let (d, p) = pair("blocksworld", "p00-sussman.pddl");
     for bad in ["-1", "nan", "inf", "1e30", "0", "abc"] {
+        // `--time` and its alias `--time-limit`; the message names the flag's own name.
         let flag = format!("--time-limit={bad}");
         let (code, out, err) = piano(&["pddl", &d, &p, &flag]);
         assert_eq!(code, 2, "{bad}: {out}{err}");
-        assert!(err.contains("--time-limit"), "{bad}: {err}");
+        assert!(err.contains("--time <S>"), "{bad}: {err}");
+        let (code, _, spaced) = piano(&["pddl", &d, &p, "--time", bad]);
+        assert_eq!(code, 2, "{bad}: {spaced}");
+        assert!(spaced.contains("greater than 0"), "{bad}: {spaced}");
         assert!(
             err.contains("greater than 0 and at most 1000000"),
             "{bad}: {err}"
@@ -149,7 +153,9 @@ fn bad_time_limits_are_flag_errors_naming_the_range() {
     ] {
         let (code, _, err) = piano(&["pddl", &d, &p, flag, bad]);
         assert_eq!(code, 2, "{flag} {bad}: {err}");
-        let range = err.contains("expected an integer from") || err.contains("is not in 1..=");
+        let range = err.contains("expected an integer from")
+            || err.contains("is not in 1..=")
+            || err.contains("expected a whole number from 1 to 1000000");
         assert!(err.contains(flag) && range, "{flag} {bad}: {err}");
     }
 }

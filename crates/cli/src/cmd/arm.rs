@@ -3,7 +3,7 @@
 //! through piano-arm's checker, or by piano-arm's specialised RRT-Connect
 //! (`--planner arm-rrt-connect`). See docs/arm-format.md.
 
-use super::plan::{Args, status_text, termination_of};
+use super::plan::{Args, status_name, status_text, termination_of};
 use crate::error::write_text;
 use crate::{CliError, Outcome};
 use piano_arm::{
@@ -14,7 +14,7 @@ use piano_cli::planners::{PlannerSetup, make_planner_with};
 use piano_cspace::problem::PlanningProblem;
 use piano_cspace::text::{Fixed, nums, quoted};
 use piano_cspace::{RealVectorSpace, StateSpace, seeded_rng};
-use piano_sampling::{PlannerOutcome, PlannerStatus};
+use piano_sampling::PlannerOutcome;
 use serde::Serialize;
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -168,7 +168,8 @@ fn load_model(set: &ProblemSet, args: &Args) -> Result<ArmModel, CliError> {
 #[derive(Serialize)]
 struct ArmReport {
     solved: bool,
-    status: PlannerStatus,
+    status: &'static str,
+    stopped_by: Option<&'static str>,
     planner: String,
     problem: String,
     space: String,
@@ -329,6 +330,7 @@ fn plan_arm<const N: usize>(
         )
     };
     let exact = outcome.status.is_exact();
+    let stop = termination.stop_reason();
     let path = outcome.path.as_deref();
     let invalid = path.map(|p| invalid_pieces(&checker, p, resolution));
     let invalid_4x = path.map(|p| invalid_pieces(&checker, p, 4.0 * resolution));
@@ -353,7 +355,8 @@ fn plan_arm<const N: usize>(
     if args.json {
         let report = ArmReport {
             solved,
-            status: outcome.status,
+            status: status_name(outcome.status, stop),
+            stopped_by: stop.map(piano_sampling::StopReason::as_str),
             planner: planner_name.clone(),
             problem: label.clone(),
             space: space.name(),
@@ -392,9 +395,9 @@ fn plan_arm<const N: usize>(
         println!(
             "{label}: no solution ({}) by {planner_name} after {time_s:.3} s and {} iterations ({} collision checks, seed {})",
             if exact {
-                "the path failed the f64 re-check"
+                "the path failed the f64 re-check".to_string()
             } else {
-                status_text(outcome.status)
+                status_text(outcome.status, stop)
             },
             outcome.stats.iterations,
             counts.0,

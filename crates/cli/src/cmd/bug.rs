@@ -127,6 +127,7 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
     let reached = run.status == piano_bug::Status::Reached;
     if let Some(svg_path) = &args.svg {
         crate::error::write_text(svg_path, &picture(&world, &run, &input, &input.obstacles))?;
+        crate::error::say_written("picture", svg_path, args.json);
     }
     if args.json {
         let events: Vec<_> = run

@@ -22,8 +22,9 @@ use std::path::PathBuf;
 pub struct Args {
     /// The scene file.
     pub scene: PathBuf,
-    /// Where to write the picture.
-    #[arg(long, default_value = "cspace.svg")]
+    /// Where to write the picture (by default `cspace.svg` in the current folder; the
+    /// command says where it wrote it).
+    #[arg(long, value_name = "FILE", default_value = "cspace.svg")]
     pub svg: PathBuf,
     /// Heading of a polygon robot, in radians (default: the start's).
     #[arg(long)]

@@ -11,8 +11,9 @@ pub const DEMO_SCENE: &str = include_str!("../../../../fixtures/scenes/piano_mov
 /// Arguments of `piano demo`.
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// Where to write the picture.
-    #[arg(long, default_value = "piano-demo.svg")]
+    /// Where to write the picture (by default `piano-demo.svg` in the current folder;
+    /// the command says where it wrote it).
+    #[arg(long, value_name = "FILE", default_value = "piano-demo.svg")]
     pub svg: PathBuf,
     /// Seed of the random generator.
     #[arg(long, default_value_t = 1)]
@@ -29,6 +30,7 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
     let plan = super::plan::Args {
         scene: PathBuf::from("piano_movers.scene.json"),
         planner: "rrt-connect".into(),
+        list_params: false,
         time: Some(30.0),
         iterations: Some(200_000),
         seed: args.seed,

@@ -5,10 +5,13 @@
 //!                [--weight W] [--four] [--sensor R] [--picture N] [--svg FILE] [--json]
 //! ```
 //!
-//! With `--json` one object: `map`, `algorithm`, `results` (per scenario: `start`,
-//! `goal`, `length`, `expected`, `expansions`), `scenarios`, `matches` (lengths within
-//! 1e-4 of the expected optimum, or the file's printed precision), `search_time_s`
-//! (searches only, the map already loaded). `dstar-lite` simulates a robot that starts
+//! A single query (`--start`, `--goal`) prints its length and path; a `--scen` run one
+//! line per scenario and how many optimal lengths matched. With `--json` one object:
+//! `map`, `algorithm`, `status` (`solved`, or `unreachable` when some goal is), `results`
+//! (per scenario: `start`, `goal`, `length`, `expected`, `expansions`, and for a single
+//! query `path`, its cells), `scenarios`, `matches` (lengths within 1e-4 of the expected
+//! optimum, or the file's printed precision), `search_time_s` (searches only, the map
+//! already loaded) and `time_s` (searches and the jump table). `dstar-lite` simulates a robot that starts
 //! knowing nothing and senses cells within `--sensor` cells: its `length` is the length it
 //! drove, which need not be optimal. The picture shows the expanded cells of one
 //! scenario (`--picture N`, default the last one) as a heat map in expansion order.
@@ -34,6 +37,7 @@ const MAX_WEIGHT: f64 = 1e6;
 
 /// Arguments of `piano grid`.
 #[derive(clap::Args, Debug)]
+#[command(after_long_help = piano_cli::choices::grid_help())]
 pub struct Args {
     /// The Moving AI `.map` file.
     pub map: PathBuf,
@@ -222,20 +226,15 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
         Connectivity::Eight
     };
     let algo = args.algo.as_str();
-    const ALGOS: [&str; 7] = [
-        "astar",
-        "dijkstra",
-        "bfs",
-        "jps",
-        "jps-plus",
-        "wastar",
-        "dstar-lite",
-    ];
-    if !ALGOS.contains(&algo) {
+    let names: Vec<&str> = piano_cli::choices::GRID_ALGORITHMS
+        .iter()
+        .map(|a| a.0)
+        .collect();
+    if !names.contains(&algo) {
         return Err(CliError::Input(format!(
             "piano grid: unknown --algo {} ({})",
             echo(algo),
-            ALGOS.join(", ")
+            names.join(", ")
         )));
     }
     if (algo == "jps" || algo == "jps-plus") && args.four {
@@ -310,23 +309,29 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
         });
     }
     let found_all = rows.iter().all(|r| r.length.is_some());
+    let single = args.scen.is_none();
     let matches = rows.iter().filter(|r| r.matches).count();
     if let Some(svg_path) = &args.svg
         && let Some(row) = rows.get(picture)
     {
         crate::error::write_text(svg_path, &picture_of(&grid, row, algo))?;
+        crate::error::say_written("picture", svg_path, args.json);
     }
     if args.json {
         let results: Vec<_> = rows
             .iter()
             .map(|r| {
-                json!({
+                let mut o = json!({
                     "start": [r.start.0, r.start.1],
                     "goal": [r.goal.0, r.goal.1],
                     "length": r.length,
                     "expected": r.expected,
                     "expansions": r.expansions,
-                })
+                });
+                if single {
+                    o["path"] = json!(r.path.iter().map(|c| [c.0, c.1]).collect::<Vec<_>>());
+                }
+                o
             })
             .collect();
         let mut out = json!({
@@ -337,11 +342,36 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
             "scenarios": rows.len(),
             "matches": matches,
             "search_time_s": search_time,
+            "time_s": search_time + table_time,
+            "status": if found_all { "solved" } else { "unreachable" },
         });
         if table.is_some() {
             out["table_time_s"] = json!(table_time);
         }
         println!("{out}");
+    } else if single {
+        // One query: its path, not a scenario summary.
+        let r = &rows[0];
+        match r.length {
+            Some(l) => {
+                let cells: Vec<String> =
+                    r.path.iter().map(|c| format!("{},{}", c.0, c.1)).collect();
+                println!(
+                    "{algo}: ({}, {}) -> ({}, {}): length {l:.6}, {} cells, {} expansions, search time {search_time:.4} s",
+                    r.start.0,
+                    r.start.1,
+                    r.goal.0,
+                    r.goal.1,
+                    r.path.len(),
+                    r.expansions
+                );
+                println!("path: {}", cells.join(" "));
+            }
+            None => println!(
+                "{algo}: ({}, {}) -> ({}, {}): no path (the goal is unreachable), {} expansions",
+                r.start.0, r.start.1, r.goal.0, r.goal.1, r.expansions
+            ),
+        }
     } else {
         for r in &rows {
             println!(

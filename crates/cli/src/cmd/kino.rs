@@ -8,7 +8,7 @@
 //! end re-checked). `--svg` draws the tree of propagated controls, the trajectory and the
 //! robot's footprint along it.
 
-use crate::cmd::plan::{Args, status_text, termination_of};
+use crate::cmd::plan::{Args, status_name, status_text, termination_of};
 use crate::error::write_text;
 use crate::{CliError, Outcome};
 use piano_cli::draw::{DiscView, GOAL, PATH, PolygonView, START, SceneView, TREES, TopView};
@@ -21,7 +21,6 @@ use piano_geom::{Aabb2, Vec2};
 use piano_kinodynamic::registry::{PLANNERS, canonical_name, make_planner};
 use piano_kinodynamic::spec::{AnyProblem, problem_from_cfg, problem_from_scene};
 use piano_kinodynamic::{ControlSystem, KinoProblem, StateOf, replay};
-use piano_sampling::PlannerStatus;
 use serde::Serialize;
 use std::fmt::Write as _;
 use std::time::Instant;
@@ -255,7 +254,8 @@ struct ReplayJson {
 #[derive(Serialize)]
 struct KinoReport {
     solved: bool,
-    status: PlannerStatus,
+    status: &'static str,
+    stopped_by: Option<&'static str>,
     planner: String,
     problem: String,
     space: String,
@@ -294,6 +294,7 @@ fn run<Sys: ControlSystem>(
     let clock = Instant::now();
     let outcome = planner.solve(problem, &mut termination, &mut rng);
     let time_s = clock.elapsed().as_secs_f64();
+    let stop = termination.stop_reason();
     let counts = problem.si.counts();
     let space = problem.si.space();
     let step = problem.propagation.step;
@@ -306,7 +307,8 @@ fn run<Sys: ControlSystem>(
     if args.json {
         let report = KinoReport {
             solved,
-            status: outcome.status,
+            status: status_name(outcome.status, stop),
+            stopped_by: stop.map(piano_sampling::StopReason::as_str),
             planner: planner.name().to_string(),
             problem: name.to_string(),
             space: space.name(),
@@ -379,7 +381,7 @@ fn run<Sys: ControlSystem>(
             ),
             None => println!(
                 "{name}: no solution ({}) by {} after {:.3} s and {} iterations (seed {})",
-                status_text(outcome.status),
+                status_text(outcome.status, stop),
                 planner.name(),
                 time_s,
                 outcome.stats.iterations,
@@ -395,7 +397,7 @@ fn run<Sys: ControlSystem>(
             match traj {
                 Some(t) if solved => format!("duration {:.2}", t.duration(step)),
                 Some(_) => format!("approximate, {:.2} from the goal", outcome.goal_distance),
-                None => status_text(outcome.status).to_string(),
+                None => status_text(outcome.status, stop),
             },
             outcome.stats.graph_states
         );

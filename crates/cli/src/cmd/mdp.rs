@@ -25,6 +25,7 @@ use std::time::Instant;
 
 /// Arguments of `piano mdp`.
 #[derive(clap::Args, Debug)]
+#[command(after_long_help = piano_cli::choices::mdp_help())]
 pub struct Args {
     /// The model: a .json file in piano's MDP format, or Cassandra's .pomdp/.mdp text.
     pub model: PathBuf,
@@ -164,6 +165,7 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
             path,
             &grid.policy_svg(gm, &solution.values, &solution.policy, &title),
         )?;
+        crate::error::say_written("picture", path, args.json);
     }
     let names = mdp.state_names();
     let actions = mdp.action_names();

@@ -2,11 +2,11 @@
 //!
 //! ```text
 //! piano pddl DOMAIN PROBLEM [--search astar|gbfs|bfs|wastar|sat] [--heuristic hff|hadd|hmax|lmcut|blind]
-//!            [--time-limit S] [--memory-limit MB] [--json] [--dot FILE] [--svg FILE]
+//!            [--time S] [--memory-limit MB] [--json] [--dot FILE] [--svg FILE]
 //!            [--dimacs FILE [--horizon K] [--dimacs-max-mb MB]] [--plan-out FILE] [--validate PLAN]
 //! ```
 //!
-//! Budgets: `--time-limit` (seconds, 0 < S ≤ 1 000 000, default none) and `--memory-limit`
+//! Budgets: `--time` (alias `--time-limit`; seconds, 0 < S ≤ 1 000 000, default none) and `--memory-limit`
 //! (MB, 1 to 1 048 576, default 4096) hold for grounding and for the search or SATPlan
 //! together: the time from the start of the command, the memory as piano-task's estimate
 //! of the bytes the ground task and the search (state table, nodes, open list) or the SAT
@@ -14,6 +14,7 @@
 
 use crate::error::{read_text, write_text};
 use crate::{CliError, Outcome};
+use piano_cspace::text::Num;
 use piano_task::{
     HeuristicKind, Limit, Limits, SatEncoding, SatParams, SatStatus, SearchAlgorithm, SearchParams,
     SearchStatus, TaskError, dimacs_limited, draw, ground_with, pddl, plan_indices, satplan,
@@ -24,6 +25,7 @@ use std::time::{Duration, Instant};
 
 /// Arguments of `piano pddl`.
 #[derive(clap::Args, Debug)]
+#[command(after_long_help = piano_cli::choices::pddl_help())]
 pub struct Args {
     /// The PDDL domain file.
     pub domain: PathBuf,
@@ -35,8 +37,10 @@ pub struct Args {
     /// Heuristic: hff, hadd, hmax, lmcut or blind (default: hff for gbfs/wastar, lmcut for astar).
     #[arg(long)]
     pub heuristic: Option<String>,
-    /// Weight of weighted A* (1 to 1 000 000).
-    #[arg(long, default_value_t = 5, value_parser = clap::value_parser!(u64).range(1..=1_000_000))]
+    /// Weight of weighted A*: a number from 1 to 1 000 000 written as for `grid --weight`
+    /// (`5`, `5.0`); it must be whole, because a task's costs and heuristic values are
+    /// whole numbers.
+    #[arg(long, default_value = "5", value_parser = whole_weight)]
     pub weight: u64,
     /// SATPlan exclusion axioms: sequential (complete exclusion) or forall (parallel ∀-step).
     #[arg(long, default_value = "sequential")]
@@ -45,7 +49,7 @@ pub struct Args {
     #[arg(long, default_value_t = 200, value_parser = usize_in(0, MAX_HORIZON))]
     pub max_steps: usize,
     /// Time limit in seconds for grounding and planning together (0 < S ≤ 1 000 000).
-    #[arg(long, value_parser = seconds)]
+    #[arg(long = "time", visible_alias = "time-limit", value_name = "S", value_parser = seconds)]
     pub time_limit: Option<Duration>,
     /// Memory limit in MB (1 MB = 2^20 bytes) for grounding and planning (1 to 1 048 576).
     #[arg(long, default_value_t = 4096, value_parser = usize_in(1, 1 << 20))]
@@ -89,10 +93,29 @@ fn input(e: TaskError) -> CliError {
 /// The largest horizon `--horizon` and `--max-steps` accept.
 const MAX_HORIZON: usize = 100_000;
 
-/// The largest `--time-limit`, in seconds (about 11.6 days).
+/// The largest `--time`, in seconds (about 11.6 days).
 const MAX_SECONDS: f64 = 1e6;
 
-/// Parses `--time-limit`: a number of seconds in (0, 1 000 000].
+/// `--weight`: a decimal number that is whole and in 1..=1 000 000.
+fn whole_weight(text: &str) -> Result<u64, String> {
+    let range = "a whole number from 1 to 1000000 (such as 5 or 5.0)";
+    let w: f64 = text
+        .trim()
+        .parse()
+        .map_err(|_| format!("expected {range}"))?;
+    if !(1.0..=1e6).contains(&w) {
+        return Err(format!("{} is out of range: expected {range}", Num(w)));
+    }
+    if w.fract() != 0.0 {
+        return Err(format!(
+            "{} is not whole: PDDL tasks have whole costs, so weighted A* takes {range}",
+            Num(w)
+        ));
+    }
+    Ok(w as u64)
+}
+
+/// Parses `--time`: a number of seconds in (0, 1 000 000].
 fn seconds(text: &str) -> Result<Duration, String> {
     let range = format!("a number of seconds greater than 0 and at most {MAX_SECONDS:.0}");
     let s: f64 = text
@@ -215,6 +238,11 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
                 )));
             }
         };
+        let progress = piano_cli::progress::Progress::start(
+            &format!("SATPlan: horizons up to {}", args.max_steps),
+            args.time_limit.map(|t| t.as_secs_f64()),
+            args.json,
+        );
         let r = satplan(
             &task,
             &SatParams {
@@ -223,6 +251,7 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
                 limits,
             },
         );
+        progress.finish();
         let status = match r.status {
             SatStatus::Solved => format!("solved at horizon {}", r.steps),
             SatStatus::NoPlanWithin(k) => format!("no plan within {k} steps"),
@@ -257,10 +286,17 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
             record_edges: if drawing { args.max_drawn * 4 } else { 0 },
             ..Default::default()
         };
+        let progress = piano_cli::progress::Progress::start(
+            &format!("{} with {}", algorithm.name(), heuristic.name()),
+            args.time_limit.map(|t| t.as_secs_f64()),
+            args.json,
+        );
         let r = search(&task, &params);
+        progress.finish();
         if let Some(trace) = &r.trace {
             if let Some(path) = &args.dot {
                 write_text(path, &draw::search_dot(&task, trace))?;
+                crate::error::say_written("search space (DOT)", path, args.json);
             }
             if let Some(path) = &args.svg {
                 let picture = match (args.svg_search_space, draw::blocks_svg(&task, &r.plan)) {
@@ -268,6 +304,7 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
                     _ => draw::search_svg(&task, trace, args.max_drawn),
                 };
                 write_text(path, &picture)?;
+                crate::error::say_written("picture", path, args.json);
             }
         }
         let status = match r.status {
@@ -292,6 +329,7 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
         && let Some(svg) = draw::blocks_svg(&task, &plan).filter(|_| solved)
     {
         write_text(svg_path, &svg)?;
+        crate::error::say_written("picture", svg_path, args.json);
     }
     if solved {
         // Every plan is checked before it is reported.

@@ -10,24 +10,35 @@ use piano_cspace::problem::PlanningProblem;
 use piano_cspace::text::{Fixed, Num, nums, quoted};
 use piano_cspace::{Real, RealVectorSpace, StateSpace, TorusSpace, seeded_rng};
 use piano_geom::Aabb2;
-use piano_sampling::{PlannerStatus, Termination};
+use piano_sampling::{PlannerStatus, StopReason, Termination};
 use serde::Serialize;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 /// Arguments of `piano plan`.
 #[derive(clap::Args, Debug, Clone)]
+#[command(after_long_help = piano_cli::choices::plan_help())]
 pub struct Args {
-    /// The scene file (`*.scene.json`, see docs/scene-format.md).
+    /// The scene file (`*.scene.json`, see docs/scene-format.md), an OMPL.app `.cfg` or
+    /// a MotionBenchMaker problem set (with --problem).
+    #[arg(
+        required_unless_present = "list_params",
+        default_value = "-",
+        hide_default_value = true
+    )]
     pub scene: PathBuf,
-    /// The planner (`rrt-connect`, ...).
+    /// The planner: one of those listed below (--help), in piano's or OMPL's spelling.
     #[arg(long, default_value = "rrt-connect")]
     pub planner: String,
-    /// Wall-time limit in seconds (default 10 when no iteration limit is given).
+    /// Print the --planner's parameters (name, type, range, default) and exit; no
+    /// scene is needed.
     #[arg(long)]
+    pub list_params: bool,
+    /// Wall-time limit in seconds, > 0 (default 10 when no iteration limit is given).
+    #[arg(long, visible_alias = "time-limit", value_name = "S")]
     pub time: Option<Real>,
     /// Iteration limit (planner iterations; deterministic across machines).
-    #[arg(long)]
+    #[arg(long, value_name = "N")]
     pub iterations: Option<u64>,
     /// Seed of the random generator.
     #[arg(long, default_value_t = 1)]
@@ -84,7 +95,10 @@ fn parse_param(s: &str) -> Result<(String, String), String> {
 #[derive(Serialize)]
 struct PlanReport {
     solved: bool,
-    status: PlannerStatus,
+    /// [`status_name`]: the planner's status, naming the limit that stopped it.
+    status: &'static str,
+    /// The limit that stopped the run (`null` when the planner finished on its own).
+    stopped_by: Option<&'static str>,
     planner: String,
     problem: String,
     space: String,
@@ -118,6 +132,9 @@ struct PlanReport {
 
 /// Runs `piano plan`.
 pub fn run(args: Args) -> Result<Outcome, CliError> {
+    if args.list_params {
+        return list_params(&args.planner);
+    }
     check_flags(&args)?;
     // MotionBenchMaker problem files: robot arms.
     if let Some(outcome) = super::arm::dispatch(&args)? {
@@ -297,6 +314,41 @@ fn plan_cfg(args: &Args) -> Result<Outcome, CliError> {
     }
 }
 
+/// `--list-params`: the planner's parameters from its registry.
+fn list_params(name: &str) -> Result<Outcome, CliError> {
+    if name == super::arm::ARM_RRT_CONNECT {
+        println!(
+            "{name}: piano-arm's RRT-Connect for MotionBenchMaker arm problems\n{}",
+            piano_cli::choices::params_table(&[piano_sampling::param::ParamDef::new(
+                "range",
+                piano_sampling::param::ParamRange::Positive,
+                // A one-shot print before exit: leaking the formatted line is harmless.
+                Box::leak(
+                    format!(
+                        "the longest extension, joint-space L2 in radians (default {})",
+                        Num(piano_arm::ArmRrtConnectParams::default().range)
+                    )
+                    .into_boxed_str(),
+                ),
+            )])
+        );
+        return Ok(Outcome::Success);
+    }
+    let info = piano_cli::choices::find_planner(name).ok_or_else(|| {
+        CliError::Input(format!(
+            "--planner {}: not a planner piano knows; `piano plan --help` lists them",
+            quoted(name)
+        ))
+    })?;
+    println!("{}: {}", info.name, info.doc);
+    if info.params.is_empty() {
+        println!("(no parameters)");
+    } else {
+        print!("{}", piano_cli::choices::params_table(info.params));
+    }
+    Ok(Outcome::Success)
+}
+
 /// How a problem is named in output.
 pub struct SceneLabel {
     /// Display name.
@@ -360,8 +412,15 @@ fn run_planner<S: StateSpace + 'static>(
     endpoints_valid(&problem, &scene.source)?;
     let mut rng = seeded_rng(args.seed);
     let clock = Instant::now();
+    let progress = piano_cli::progress::Progress::start(
+        &format!("{} on {}", planner.name(), scene.name),
+        termination.time_limit().map(|t| t.as_secs_f64()),
+        args.json,
+    );
     let outcome = planner.solve(&problem, &mut termination, &mut rng);
+    progress.finish();
     let time_s = clock.elapsed().as_secs_f64();
+    let stop = termination.stop_reason();
     let counts = problem.si.counts();
     let space = problem.space();
     let solved = outcome.status.is_exact();
@@ -402,7 +461,8 @@ fn run_planner<S: StateSpace + 'static>(
     if args.json {
         let report = PlanReport {
             solved,
-            status: outcome.status,
+            status: status_name(outcome.status, stop),
+            stopped_by: stop.map(StopReason::as_str),
             planner: planner.name().to_string(),
             problem: scene.name.clone(),
             space: space.name(),
@@ -447,7 +507,7 @@ fn run_planner<S: StateSpace + 'static>(
             (_, status) => println!(
                 "{}: no solution ({}) by {} after {:.3} s and {} iterations ({} collision checks, seed {})",
                 scene.name,
-                status_text(status),
+                status_text(status, stop),
                 planner.name(),
                 time_s,
                 outcome.stats.iterations,
@@ -483,7 +543,7 @@ fn run_planner<S: StateSpace + 'static>(
             if solved {
                 format!("path length {}", Fixed(length.unwrap_or(0.0), 3))
             } else {
-                format!("no solution: {}", status_text(outcome.status))
+                format!("no solution: {}", status_text(outcome.status, stop))
             },
             graph.states.len()
         );
@@ -540,14 +600,36 @@ fn endpoints_valid<S: StateSpace>(
     Ok(())
 }
 
-/// A human description of a status.
-pub fn status_text(status: PlannerStatus) -> &'static str {
+/// The JSON `status` of a planning run: the planner's status, with the limit that
+/// stopped a run without a solution named (`time_limit`, `iteration_limit`,
+/// `cost_threshold`, `memory_limit`, `cancelled`) instead of a bare "timeout".
+pub fn status_name(status: PlannerStatus, stop: Option<StopReason>) -> &'static str {
     match status {
-        PlannerStatus::ExactSolution => "exact solution",
-        PlannerStatus::ApproximateSolution => "approximate solution only",
-        PlannerStatus::Timeout => "no solution within the budget",
-        PlannerStatus::InvalidStart => "the start state is invalid (out of bounds or in collision)",
-        PlannerStatus::InvalidGoal => "the goal state is invalid (out of bounds or in collision)",
+        PlannerStatus::ExactSolution => "exact_solution",
+        PlannerStatus::ApproximateSolution => "approximate_solution",
+        PlannerStatus::Timeout => stop.map_or("no_solution", StopReason::as_str),
+        PlannerStatus::InvalidStart => "invalid_start",
+        PlannerStatus::InvalidGoal => "invalid_goal",
+    }
+}
+
+/// A human description of a status; `stop` is the limit that stopped the run, if one
+/// did, so that "no solution" says which budget ran out.
+pub fn status_text(status: PlannerStatus, stop: Option<StopReason>) -> String {
+    match status {
+        PlannerStatus::ExactSolution => "exact solution".into(),
+        PlannerStatus::ApproximateSolution => "approximate solution only".into(),
+        PlannerStatus::Timeout => match stop {
+            Some(StopReason::Cancelled) => "cancelled before a solution was found".into(),
+            Some(r) => format!("the {r} was reached before a solution was found"),
+            None => "the planner stopped without a solution".into(),
+        },
+        PlannerStatus::InvalidStart => {
+            "the start state is invalid (out of bounds or in collision)".into()
+        }
+        PlannerStatus::InvalidGoal => {
+            "the goal state is invalid (out of bounds or in collision)".into()
+        }
     }
 }
 

@@ -33,6 +33,7 @@ use std::time::Instant;
 
 /// Arguments of `piano pomdp`.
 #[derive(clap::Args, Debug)]
+#[command(after_long_help = piano_cli::choices::pomdp_help())]
 pub struct Args {
     /// The model, in Cassandra's .pomdp format (gzip-compressed files are unpacked).
     pub model: PathBuf,
@@ -42,7 +43,7 @@ pub struct Args {
     /// Solver time limit in seconds, > 0 (POMCP: per decision, on top of --simulations).
     /// sarsop checks it inside each trial too and overshoots by at most one backup, one
     /// 64-point step of its upper-bound pruning and the final pruning of its vectors.
-    #[arg(long, value_parser = positive_seconds)]
+    #[arg(long, visible_alias = "time-limit", value_name = "S", value_parser = positive_seconds)]
     pub time: Option<f64>,
     /// Measure --time (and `time_s`, `bound_history`) in CPU seconds of the solving
     /// thread instead of wall-clock seconds, as SARSOP's --timeout does; on a loaded
@@ -198,7 +199,13 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
         let t0 = Instant::now();
         let runs = if args.simulate == 0 { 1 } else { args.simulate };
         let mut pomcp = Pomcp::new(&pomdp, params);
+        let progress = piano_cli::progress::Progress::start(
+            &format!("pomcp: {runs} episodes of {} steps", args.steps),
+            None,
+            args.json,
+        );
         let estimate = simulate(&pomdp, &mut pomcp, &SimulationParams { runs, ..sim });
+        progress.finish();
         let time_s = t0.elapsed().as_secs_f64();
         if args.json {
             println!(
@@ -248,7 +255,14 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
             )
         }
         None => {
-            let s = solve_by_name(&args.solver, &pomdp, &settings(&args)).map_err(input)?;
+            let progress = piano_cli::progress::Progress::start(
+                &format!("{}: solving", args.solver),
+                Some(args.time.unwrap_or(DEFAULT_TIME)),
+                args.json,
+            );
+            let s = solve_by_name(&args.solver, &pomdp, &settings(&args));
+            progress.finish();
+            let s = s.map_err(input)?;
             (
                 s.solver,
                 s.policy,
@@ -279,7 +293,17 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
     };
     let estimate = if args.simulate > 0 {
         let mut c = AlphaController::new(&pomdp, &policy);
-        Some(simulate(&pomdp, &mut c, &sim))
+        let progress = piano_cli::progress::Progress::start(
+            &format!(
+                "simulating {} episodes of {} steps",
+                args.simulate, args.steps
+            ),
+            None,
+            args.json,
+        );
+        let estimate = simulate(&pomdp, &mut c, &sim);
+        progress.finish();
+        Some(estimate)
     } else {
         None
     };
@@ -301,6 +325,7 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
             None => draw::bounds_svg(&[(solver, &trace)], &title),
         };
         write_text(path, &svg)?;
+        crate::error::say_written("picture", path, args.json);
     }
     if args.json {
         println!(

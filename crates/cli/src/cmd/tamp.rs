@@ -90,6 +90,7 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
     let mut report = String::new();
     if let Some(path) = &args.svg {
         write_text(path, &draw::storyboard(&problem, &r.steps))?;
+        crate::error::say_written("storyboard", path, args.json);
     }
     if args.json {
         let steps: Vec<serde_json::Value> = r

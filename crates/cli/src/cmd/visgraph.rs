@@ -237,6 +237,7 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
     };
     if let Some(svg_path) = &args.svg {
         crate::error::write_text(svg_path, &picture(&vg, &original, &input, best.as_ref()))?;
+        crate::error::say_written("picture", svg_path, args.json);
     }
     if args.json {
         let out = json!({

@@ -1,0 +1,352 @@
+//! One vocabulary across the subcommands (issue 18): the same flag names and aliases, the
+//! same number types, negative values refused with the flag's range, JSON `status`
+//! naming the limit that stopped a run, every picture's path said, the choices listed
+//! in `--help` from the registries, completions and man pages, and no progress output
+//! when stderr is not a terminal.
+
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+/// Runs piano in the repository root: (exit code, stdout, stderr).
+fn piano(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_piano"))
+        .args(args)
+        .current_dir(root())
+        .output()
+        .expect("run piano");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("piano-vocab-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+const SCENE: &str = "fixtures/scenes/narrow_passage.scene.json";
+const DOMAIN: &str = "fixtures/pddl/blocksworld/domain.pddl";
+const PROBLEM: &str = "fixtures/pddl/blocksworld/p00-sussman.pddl";
+const TIGER: &str = "fixtures/pomdp/tiger.95.POMDP";
+
+#[test]
+fn a_negative_time_is_refused_by_its_range_in_every_subcommand() {
+    for args in [
+        vec!["plan", SCENE, "--time", "-1"],
+        vec!["pddl", DOMAIN, PROBLEM, "--time", "-1"],
+        vec!["pomdp", TIGER, "--time", "-1"],
+    ] {
+        let (code, out, err) = piano(&args);
+        assert_eq!(code, 2, "{args:?}: {out}{err}");
+        // The value reached the flag's own check: not clap's "unexpected argument".
+        assert!(!err.contains("unexpected argument"), "{args:?}: {err}");
+        assert!(err.contains("--time"), "{args:?}: {err}");
+        assert!(err.contains("-1"), "{args:?}: {err}");
+    }
+}
+
+#[test]
+fn time_limit_is_an_alias_of_time_everywhere() {
+    let (code, out, err) = piano(&[
+        "plan",
+        SCENE,
+        "--time-limit",
+        "5",
+        "--iterations",
+        "20000",
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{out}{err}");
+    let (code, out, err) = piano(&["pddl", DOMAIN, PROBLEM, "--time-limit", "30", "--json"]);
+    assert_eq!(code, 0, "{out}{err}");
+    let (code, out, err) = piano(&["pddl", DOMAIN, PROBLEM, "--time", "30", "--json"]);
+    assert_eq!(code, 0, "{out}{err}");
+    let (code, out, err) = piano(&["pomdp", TIGER, "--solver", "qmdp", "--time-limit", "2"]);
+    assert_eq!(code, 0, "{out}{err}");
+    for sub in ["plan", "pddl", "pomdp"] {
+        let (_, help, _) = piano(&[sub, "--help"]);
+        assert!(
+            help.contains("--time <S>") && help.contains("time-limit"),
+            "{sub}: {help}"
+        );
+    }
+}
+
+#[test]
+fn status_names_the_limit_that_stopped_the_run() {
+    // The iteration budget runs out long before RRT-Connect crosses the passage.
+    let (code, out, err) = piano(&["plan", SCENE, "--iterations", "5", "--json"]);
+    assert_eq!(code, 1, "{out}{err}");
+    let v: Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["status"], "iteration_limit", "{out}");
+    assert_eq!(v["stopped_by"], "iteration_limit", "{out}");
+    assert_eq!(v["seed"], 1);
+    assert!(v["time_s"].as_f64().is_some());
+    // A time limit far below one iteration's cost stops it by time instead.
+    let (code, out, err) = piano(&["plan", SCENE, "--time", "1e-9", "--json"]);
+    assert_eq!(code, 1, "{out}{err}");
+    let v: Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["status"], "time_limit", "{out}");
+    // The text says which limit, too.
+    let (_, out, _) = piano(&["plan", SCENE, "--iterations", "5"]);
+    assert!(out.contains("the iteration limit was reached"), "{out}");
+    // Solved: the planner finished on its own.
+    let (code, out, _) = piano(&["plan", SCENE, "--iterations", "50000", "--json"]);
+    assert_eq!(code, 0);
+    let v: Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["status"], "exact_solution", "{out}");
+    assert_eq!(v["stopped_by"], Value::Null, "{out}");
+}
+
+#[test]
+fn weights_are_decimals_in_grid_and_pddl() {
+    let (code, out, err) = piano(&[
+        "pddl", DOMAIN, PROBLEM, "--search", "wastar", "--weight", "2.0", "--json",
+    ]);
+    assert_eq!(code, 0, "{out}{err}");
+    let (code, _, err) = piano(&[
+        "pddl", DOMAIN, PROBLEM, "--search", "wastar", "--weight", "2.5",
+    ]);
+    assert_eq!(code, 2);
+    assert!(
+        err.contains("--weight") && err.contains("not whole"),
+        "{err}"
+    );
+    let (code, _, err) = piano(&["pddl", DOMAIN, PROBLEM, "--weight", "-3"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("out of range"), "{err}");
+    let (code, out, err) = piano(&[
+        "grid",
+        "fixtures/movingai/arena.map",
+        "--start",
+        "2,2",
+        "--goal",
+        "40,40",
+        "--algo",
+        "wastar",
+        "--weight",
+        "1.5",
+    ]);
+    assert_eq!(code, 0, "{out}{err}");
+}
+
+#[test]
+fn a_single_grid_query_reports_its_path_not_a_scenario_summary() {
+    let (code, out, err) = piano(&[
+        "grid",
+        "fixtures/movingai/arena.map",
+        "--start",
+        "2,2",
+        "--goal",
+        "40,40",
+    ]);
+    assert_eq!(code, 0, "{out}{err}");
+    assert!(!out.contains("scenarios"), "{out}");
+    let path = out
+        .lines()
+        .find_map(|l| l.strip_prefix("path: "))
+        .expect("a path line");
+    let cells: Vec<&str> = path.split(' ').collect();
+    assert_eq!(cells.first(), Some(&"2,2"), "{out}");
+    assert_eq!(cells.last(), Some(&"40,40"), "{out}");
+    assert!(out.contains(&format!("{} cells", cells.len())), "{out}");
+    let (_, out, _) = piano(&[
+        "grid",
+        "fixtures/movingai/arena.map",
+        "--start",
+        "2,2",
+        "--goal",
+        "40,40",
+        "--json",
+    ]);
+    let v: Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["status"], "solved");
+    assert_eq!(
+        v["results"][0]["path"].as_array().unwrap().len(),
+        cells.len()
+    );
+    assert!(v["time_s"].as_f64().is_some());
+}
+
+#[test]
+fn every_picture_writer_says_where() {
+    let dir = scratch("pictures");
+    let svg = |name: &str| dir.join(name).to_str().unwrap().to_string();
+    let runs: Vec<Vec<String>> = vec![
+        vec![
+            "grid",
+            "fixtures/movingai/arena.map",
+            "--start",
+            "2,2",
+            "--goal",
+            "40,40",
+        ],
+        vec!["bug", "fixtures/bug/bug_field.scene.json"],
+        vec!["pddl", DOMAIN, PROBLEM],
+        vec!["mdp", "fixtures/mdp/russell_norvig_4x3.mdp.json"],
+        vec!["pomdp", TIGER, "--solver", "qmdp"],
+        vec!["visgraph", "fixtures/visgraph/u_trap.json"],
+    ]
+    .into_iter()
+    .map(|v| v.into_iter().map(String::from).collect())
+    .collect();
+    for (k, mut args) in runs.into_iter().enumerate() {
+        let file = svg(&format!("p{k}.svg"));
+        args.extend(["--svg".to_string(), file.clone()]);
+        let a: Vec<&str> = args.iter().map(String::as_str).collect();
+        if a[0] == "visgraph" && !root().join(a[1]).exists() {
+            continue;
+        }
+        let (code, out, err) = piano(&a);
+        assert!(code == 0 || code == 1, "{a:?}: {out}{err}");
+        assert!(
+            out.contains(&format!("written to {file}")),
+            "{a:?} does not say where: {out}"
+        );
+        assert!(std::fs::read_to_string(&file).unwrap().contains("<svg"));
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn help_lists_the_choices_from_the_registries() {
+    let (_, help, _) = piano(&["plan", "--help"]);
+    for p in [
+        "rrt-connect",
+        "rrt-star",
+        "bit-star",
+        "fmt-star",
+        "kpiece",
+        "sst",
+        "arm-rrt-connect",
+    ] {
+        assert!(help.contains(&format!("  {p} ")), "{p}: {help}");
+    }
+    for s in [
+        "gaussian",
+        "bridge_test",
+        "max_clearance",
+        "max_min_clearance",
+    ] {
+        assert!(help.contains(s), "{s}");
+    }
+    let (_, help, _) = piano(&["pomdp", "--help"]);
+    for s in ["qmdp", "fib", "blind", "pbvi", "perseus", "sarsop", "pomcp"] {
+        assert!(help.contains(&format!("  {s} ")), "{s}: {help}");
+    }
+    let (_, help, _) = piano(&["pddl", "--help"]);
+    for s in ["astar", "gbfs", "wastar", "sat", "hff", "lmcut", "hmax"] {
+        assert!(help.contains(&format!("  {s} ")), "{s}: {help}");
+    }
+    let (_, help, _) = piano(&["grid", "--help"]);
+    for s in ["jps-plus", "dstar-lite", "dijkstra"] {
+        assert!(help.contains(&format!("  {s} ")), "{s}: {help}");
+    }
+    let (_, help, _) = piano(&["mdp", "--help"]);
+    assert!(help.contains("  lrtdp "), "{help}");
+    let (_, help, _) = piano(&["cspace", "--help"]);
+    assert!(
+        help.contains("cspace.svg") && help.contains("current folder"),
+        "{help}"
+    );
+    let (_, help, _) = piano(&["demo", "--help"]);
+    assert!(
+        help.contains("piano-demo.svg") && help.contains("current folder"),
+        "{help}"
+    );
+}
+
+#[test]
+fn list_params_prints_type_range_and_default_without_a_scene() {
+    let (code, out, err) = piano(&["plan", "--planner", "rrt-star", "--list-params"]);
+    assert_eq!(code, 0, "{out}{err}");
+    let range = out
+        .lines()
+        .find(|l| l.starts_with("range"))
+        .expect("rrt-star has a range parameter");
+    assert!(
+        range.contains("real") && range.contains("positive"),
+        "{range}"
+    );
+    let goal_bias = out.lines().find(|l| l.starts_with("goal_bias")).unwrap();
+    assert!(
+        goal_bias.contains("[0, 1]") && goal_bias.contains("0.05"),
+        "{goal_bias}"
+    );
+    let objective = out.lines().find(|l| l.starts_with("objective")).unwrap();
+    assert!(
+        objective.contains("choice") && objective.contains("length"),
+        "{objective}"
+    );
+    // OMPL's spelling finds the same planner.
+    let (code, ompl, _) = piano(&["plan", "--planner", "rrtstar", "--list-params"]);
+    assert_eq!(code, 0);
+    assert_eq!(ompl, out);
+    let (code, _, err) = piano(&["plan", "--planner", "nope", "--list-params"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("nope") && err.contains("--help"), "{err}");
+    // Without --list-params the scene is still required.
+    let (code, _, err) = piano(&["plan"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("SCENE"), "{err}");
+}
+
+#[test]
+fn completions_and_man_pages_come_from_the_same_definitions() {
+    let (code, bash, _) = piano(&["completions", "bash"]);
+    assert_eq!(code, 0);
+    assert!(
+        bash.contains("piano") && bash.contains("--list-params") && bash.contains("--time-limit")
+    );
+    let (code, zsh, _) = piano(&["completions", "zsh"]);
+    assert_eq!(code, 0);
+    assert!(
+        zsh.starts_with("#compdef piano"),
+        "{}",
+        &zsh[..40.min(zsh.len())]
+    );
+    let (code, man, _) = piano(&["man"]);
+    assert_eq!(code, 0);
+    assert!(man.contains(".TH piano"), "{}", &man[..200.min(man.len())]);
+    for sub in ["plan", "grid", "pddl", "pomdp"] {
+        assert!(man.contains(sub), "{sub}");
+    }
+    let (code, man, _) = piano(&["man", "plan"]);
+    assert_eq!(code, 0);
+    assert!(
+        man.contains(".TH piano-plan") && man.contains("list\\-params"),
+        "{man}"
+    );
+    let (code, _, err) = piano(&["man", "nope"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("nope"), "{err}");
+}
+
+#[test]
+fn no_progress_output_when_stderr_is_piped() {
+    // A run long enough for several progress ticks; stderr is a pipe here.
+    let (code, out, err) = piano(&["plan", SCENE, "--planner", "rrt-star", "--time", "0.4"]);
+    assert!(code == 0 || code == 1, "{out}{err}");
+    assert_eq!(err, "", "progress leaked onto a pipe");
+    let (_, _, err) = piano(&[
+        "pomdp",
+        TIGER,
+        "--solver",
+        "sarsop",
+        "--time",
+        "0.3",
+        "--simulate",
+        "200",
+    ]);
+    assert_eq!(err, "");
+    let (_, _, err) = piano(&["pddl", DOMAIN, PROBLEM, "--search", "sat"]);
+    assert_eq!(err, "");
+}
