@@ -14,6 +14,13 @@
 //! Static predicates (never in an effect) are evaluated during the join and do not appear
 //! in the task. Negative preconditions are ignored for reachability (the relaxation) and
 //! kept in the operators, except those on facts that are never reachable (always true).
+//!
+//! # Parallelism
+//! The fixpoint is sequential (each fact's joins read the facts processed before it). The
+//! operators are then built from the sorted reachable bindings in parallel on rayon's
+//! current pool (run `ground` inside `rayon::ThreadPool::install` to choose the threads;
+//! `piano --threads N` does), in chunks between looks at the clock, and kept in binding
+//! order: the task, its operators and their order are the same on any number of threads.
 
 use crate::TaskError;
 use crate::error::{ECHO_LIMIT, clip, clip_to};
@@ -71,6 +78,20 @@ impl Budget {
             }),
             _ => Ok(()),
         }
+    }
+
+    /// Counts `n` units of work at once; looks at the clock when they reach or pass a
+    /// multiple of [`CLOCK_EVERY`].
+    fn tick_many(&mut self, n: u64, operators: usize) -> Result<(), TaskError> {
+        let before = self.work / CLOCK_EVERY;
+        self.work += n;
+        if self.work / CLOCK_EVERY > before && self.term.out_of_time() {
+            return Err(TaskError::GroundingTimeLimit {
+                limit: self.limits.time.unwrap_or_default(),
+                operators,
+            });
+        }
+        Ok(())
     }
 
     /// Counts one unit of work; looks at the clock every [`CLOCK_EVERY`] units.
@@ -672,9 +693,11 @@ pub fn ground_with(domain: &Domain, problem: &Problem, limits: &Limits) -> Resul
     g.by_arg = Vec::new();
     let mut actions = std::mem::take(&mut g.actions);
     actions.sort();
-    let mut operators = Vec::with_capacity(actions.len());
-    for (si, binding) in actions {
-        g.budget.tick(operators.len())?;
+    // Each operator is built from its (schema, binding) alone, so the operators are built
+    // in parallel on rayon's current pool, a chunk of CLOCK_EVERY at a time (the clock is
+    // read between chunks), and kept in the sorted order of `actions`; an error is the
+    // first one in that order. The task is the same on any number of threads.
+    let build = |&(si, ref binding): &(usize, Vec<u32>)| -> Result<Option<Operator>, TaskError> {
         let s = &schemas[si];
         let a = &domain.actions[si];
         let inst = |atom: &CAtom| -> (u32, Vec<u32>) {
@@ -713,7 +736,7 @@ pub fn ground_with(domain: &Domain, problem: &Problem, limits: &Limits) -> Resul
         }
         del.retain(|f| add.binary_search(f).is_err());
         if pre_neg.iter().any(|f| pre.binary_search(f).is_ok()) {
-            continue; // contradictory precondition: never applicable
+            return Ok(None); // contradictory precondition: never applicable
         }
         let cost = if unit_cost {
             1
@@ -764,14 +787,30 @@ pub fn ground_with(domain: &Domain, problem: &Problem, limits: &Limits) -> Resul
         } else {
             format!("({} {})", a.name, names.join(" "))
         };
-        operators.push(Operator {
+        Ok(Some(Operator {
             name,
             pre,
             pre_neg,
             add,
             del,
             cost,
-        });
+        }))
+    };
+    let mut operators = Vec::with_capacity(actions.len());
+    for chunk in actions.chunks(CLOCK_EVERY as usize) {
+        g.budget.tick_many(chunk.len() as u64, operators.len())?;
+        let built: Vec<Result<Option<Operator>, TaskError>> =
+            if chunk.len() > 1 && rayon::current_num_threads() > 1 {
+                use rayon::prelude::*;
+                chunk.par_iter().map(build).collect()
+            } else {
+                chunk.iter().map(build).collect()
+            };
+        for op in built {
+            if let Some(op) = op? {
+                operators.push(op);
+            }
+        }
     }
 
     let mut init: Vec<u32> = problem

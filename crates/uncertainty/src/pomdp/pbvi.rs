@@ -10,6 +10,7 @@ use crate::pomdp::{
     AlphaPolicy, AlphaVector, Belief, BeliefUpdater, Pomdp, PomdpSolution, TracePoint,
 };
 use rand::{Rng, RngExt};
+use rayon::prelude::*;
 
 /// Parameters of [`pbvi`].
 #[derive(Clone, Copy, Debug)]
@@ -88,6 +89,13 @@ fn dedup(gamma: &mut Vec<AlphaVector>) {
 /// never decreases. The error at the beliefs of B shrinks with B's density (Pineau et al.,
 /// Theorem 1). No upper bound. Reproducible given `rng`.
 ///
+/// # Parallelism
+/// A round's backups are independent (each reads the previous Γ only) and run in parallel
+/// on rayon's current pool, in chunks of 64 beliefs between looks at the clock; the
+/// vectors are kept in belief order, so without a time limit the solution (vectors,
+/// bounds, trace values) is the same on any number of threads. Belief expansion (one
+/// generator) stays sequential.
+///
 /// # Complexity
 /// One round of backups costs `|B| · |A| · (successors + |Γ| · |Ω| · support)`; one
 /// expansion `O(|B|² · |A|)` distance computations.
@@ -120,10 +128,29 @@ pub fn pbvi<R: Rng + ?Sized>(
     let mut out_of_time = false;
     'outer: loop {
         for _ in 0..params.backups_per_expansion.max(1) {
+            // Every belief's backup reads the old Γ only, so a round's backups are
+            // independent: they run in parallel on rayon's current pool, a fixed chunk of
+            // beliefs at a time (the time limit is checked between chunks), each thread
+            // with its own scratch space, and the vectors are kept in belief order.
             let mut next = Vec::with_capacity(beliefs.len());
-            for b in &beliefs {
-                next.push(backup.backup(pomdp, b, &gamma));
-                if params.budget.time_limit_s.is_some() && clock.expired(0) {
+            for chunk in beliefs.chunks(BACKUP_CHUNK) {
+                if rayon::current_num_threads() > 1 && chunk.len() > 1 {
+                    let g = &gamma;
+                    next.par_extend(chunk.par_iter().with_max_len(1).map_init(
+                        || PointBackup::new(pomdp),
+                        |scratch, b| scratch.backup(pomdp, b, g),
+                    ));
+                } else {
+                    // One thread: the clock after every belief, as before.
+                    for b in chunk {
+                        next.push(backup.backup(pomdp, b, &gamma));
+                        if params.budget.time_limit_s.is_some() && clock.expired(0) {
+                            out_of_time = true;
+                            break;
+                        }
+                    }
+                }
+                if out_of_time || (params.budget.time_limit_s.is_some() && clock.expired(0)) {
                     out_of_time = true;
                     break;
                 }
@@ -195,6 +222,10 @@ pub fn pbvi<R: Rng + ?Sized>(
         time_s,
     })
 }
+
+/// Beliefs backed up between two looks at the clock in a PBVI round (a fixed number, so
+/// the chunks, and with them the result, do not depend on the thread count).
+const BACKUP_CHUNK: usize = 64;
 
 /// Parameters of [`perseus`].
 #[derive(Clone, Copy, Debug)]
