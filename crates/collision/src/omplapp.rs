@@ -7,17 +7,22 @@
 //!
 //! The semantics follow OMPL.app (see the benchmark folder's README):
 //! * the robot mesh is moved so that its reference point — the mean of its vertices as
-//!   OMPL.app's importer computes it — sits at its frame's origin: a robot vertex `v`
-//!   at state `(t, R)` is at `R·(v − c) + t`. That mean cannot be recomputed from a
-//!   deduplicated mesh, so it is read from `problems.json` (`robot_centre`) next to the
-//!   cfg's folder;
+//!   OMPL.app's importer (assimp) delivers them — sits at its frame's origin: a robot
+//!   vertex `v` at state `(t, R)` is at `R·(v − c) + t`. piano computes that mean from
+//!   the mesh file as OMPL.app does ([`crate::omplapp_mesh`]: OBJ, COLLADA, STL, OFF);
+//!   the cfg key `problem.robot_centre = x y z` (piano's own; OMPL.app ignores unknown
+//!   keys) gives it instead, and for a mesh whose mean piano cannot reproduce, a
+//!   `problems.json` with `robot_centre` next to the cfg's folder is used if there is one;
 //! * 2D problems move a 3D mesh in the plane z = 0, rotating about +z (SE(2)); 3D problems
 //!   are SE(3) with the rotation given as axis–angle;
 //! * states outside the `volume` bounds are invalid; validity is mesh against mesh.
 //!
-//! OMPL.app names COLLADA files (`.dae`); piano reads the Wavefront `.obj` of the same name
-//! next to it (the benchmark folder carries both).
+//! Meshes are read as OMPL.app reads them ([`crate::omplapp_mesh`]): `.obj`, `.dae`,
+//! `.stl` and `.off` directly; a mesh in another format is read from the Wavefront `.obj`
+//! of the same name next to it, if there is one (its reference point then needs
+//! `problem.robot_centre` or `problems.json`).
 
+use crate::omplapp_mesh::{MeshFormat, OmplAppMesh, ReferencePoint};
 use crate::robot::MeshRobot;
 use crate::{CollisionError, Shape3, TriangleMesh, World3};
 use piano_cspace::problem::{Goal, PlanningProblem};
@@ -205,6 +210,38 @@ fn find_mesh(cfg_dir: &Path, name: &str) -> Option<PathBuf> {
         .find(|p| p.exists())
 }
 
+/// The mesh file a cfg names, as OMPL.app finds it (the cfg's folder, then its parent),
+/// when piano reads its format.
+fn find_named_mesh(cfg_dir: &Path, name: &str) -> Option<PathBuf> {
+    MeshFormat::from_path(Path::new(name))?;
+    [cfg_dir.join(name), cfg_dir.join("..").join(name)]
+        .into_iter()
+        .find(|p| p.is_file())
+}
+
+/// `problem.robot_centre = x y z` (commas allowed), if the cfg sets it.
+fn centre_key(cfg: &CfgFile, file: &str) -> Result<Option<Vec3>, CfgError> {
+    let Some((v, line)) = cfg.values.get("problem.robot_centre") else {
+        return Ok(None);
+    };
+    let nums: Option<Vec<Real>> = v
+        .split(|c: char| c == ',' || c.is_whitespace())
+        .filter(|t| !t.is_empty())
+        .map(|t| t.parse::<Real>().ok().filter(|x| x.is_finite()))
+        .collect();
+    match nums.as_deref() {
+        Some([x, y, z]) => Ok(Some(Vec3::new(*x, *y, *z))),
+        _ => Err(CfgError {
+            file: file.into(),
+            line: Some(*line),
+            message: format!(
+                "problem.robot_centre: expected three finite numbers `x y z`, got {}",
+                quoted(v)
+            ),
+        }),
+    }
+}
+
 /// Looks up `robot_centre` for a cfg in `problems.json` (in the cfg's folder or its parent).
 fn robot_centre(cfg_path: &Path, name: &str, robot: &str) -> Result<Vec3, CfgError> {
     let file = cfg_path.display().to_string();
@@ -283,9 +320,17 @@ pub fn planner_params(
 }
 
 impl OmplAppProblem {
-    /// Loads a cfg and its meshes (the `.obj` next to each mesh the cfg names) and the
-    /// robot's reference point (`problems.json`); see [`OmplAppProblem::from_cfg`] for
+    /// Loads a cfg and its meshes (each read as OMPL.app reads it, or else the `.obj` of
+    /// the same name next to it) and the robot's reference point: `problem.robot_centre`
+    /// if the cfg sets it, else the mean OMPL.app takes of the robot mesh's vertices,
+    /// else (a mesh whose mean piano does not reproduce) `robot_centre` from a
+    /// `problems.json` next to the cfg's folder; see [`OmplAppProblem::from_cfg`] for
     /// what is checked.
+    ///
+    /// # Errors
+    /// Besides [`OmplAppProblem::from_cfg`]'s: a mesh that is missing or broken (the
+    /// mesh reader's message), and a reference point that none of the three gives (the
+    /// message says why the mean was not reproduced and names `problem.robot_centre`).
     pub fn load(path: &Path) -> Result<Self, CfgError> {
         let file = path.display().to_string();
         let text = crate::read_input_text(path).map_err(|e| CfgError {
@@ -303,17 +348,54 @@ impl OmplAppProblem {
         let robot_name = cfg.key("problem.robot", &file)?.to_string();
         let world_name = cfg.key("problem.world", &file)?.to_string();
         let dir = path.parent().unwrap_or(Path::new("."));
-        let mesh = |n: &str| -> Result<TriangleMesh, CfgError> {
+        let mesh = |n: &str| -> Result<(TriangleMesh, Option<ReferencePoint>), CfgError> {
+            let named = find_named_mesh(dir, n)
+                .map(|p| OmplAppMesh::load(&p).map_err(|e| err(e.to_string())))
+                .transpose()?;
+            // The triangles of an `.obj` conversion next to the mesh (the shared benchmark
+            // set's, written from assimp's own output) are preferred: piano's reading of
+            // a COLLADA scene whose nodes assimp joins can differ from it in the last bits.
+            let conversion = find_mesh(dir, n).filter(|p| !p.ends_with(n));
+            if let Some(m) = named {
+                let triangles = match conversion {
+                    Some(p) => TriangleMesh::load_obj(&p).map_err(|e| err(e.to_string()))?,
+                    None => m.triangles,
+                };
+                return Ok((triangles, Some(m.reference_point)));
+            }
             let p = find_mesh(dir, n).ok_or_else(|| {
                 err(format!(
-                    "mesh {}: its .obj conversion was not found next to the cfg",
+                    "mesh {}: not found next to the cfg (nor its .obj conversion); piano reads .obj, .dae, .stl and .off",
                     quoted(n)
                 ))
             })?;
-            TriangleMesh::load_obj(&p).map_err(|e| err(e.to_string()))
+            let m = TriangleMesh::load_obj(&p).map_err(|e| err(e.to_string()))?;
+            Ok((m, None))
         };
-        let centre = robot_centre(path, &name, &robot_name)?;
-        Self::from_cfg(&cfg, &file, mesh(&robot_name)?, mesh(&world_name)?, centre)
+        let (robot, point) = mesh(&robot_name)?;
+        let (world, _) = mesh(&world_name)?;
+        let centre = match (centre_key(&cfg, &file)?, point) {
+            (Some(c), _) => c,
+            (None, Some(ReferencePoint::Computed { point, .. })) => point,
+            (None, why) => {
+                let why = match why {
+                    Some(ReferencePoint::NotReproduced(w)) => w,
+                    _ => format!(
+                        "{}: piano reads this format only through its .obj conversion, whose vertex list is not assimp's",
+                        quoted(&robot_name)
+                    ),
+                };
+                robot_centre(path, &name, &robot_name).map_err(|e| CfgError {
+                    message: format!(
+                        "the robot's reference point (OMPL.app's mean of the mesh's vertices) cannot be computed: {why}; \
+                         give it as `problem.robot_centre = x y z` in [problem] ({})",
+                        e.message
+                    ),
+                    ..e
+                })?
+            }
+        };
+        Self::from_cfg(&cfg, &file, robot, world, centre)
     }
 
     /// Reads a cfg's text with the meshes and the reference point given (what
