@@ -195,11 +195,10 @@ pub fn params_table(params: &[ParamDef]) -> String {
     let mut s = String::new();
     let _ = writeln!(
         s,
-        "{:<a$}  {:<b$}  {:<c$}  {}",
+        "{:<a$}  {:<b$}  {:<c$}  meaning and default",
         "name",
         "type",
         "range",
-        "meaning and default",
         a = w[0],
         b = w[1],
         c = w[2]
