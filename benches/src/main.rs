@@ -48,8 +48,9 @@ pub struct BenchArgs {
     /// Only problems whose name contains one of these (comma-separated).
     #[arg(long, value_delimiter = ',')]
     pub problems: Vec<String>,
-    /// Parallel runs (1 = sequential, the default, for clean timings).
-    #[arg(long, default_value_t = 1)]
+    /// Parallel runs (default 0: the machine's cores; 1 = sequential). Each run has its
+    /// own seed (seed + run index), so the runs' answers are the same at any job count.
+    #[arg(long, default_value_t = 0)]
     pub jobs: usize,
     /// Base seed; run i of a configuration uses seed + i.
     #[arg(long, default_value_t = 1)]
@@ -60,6 +61,15 @@ pub struct BenchArgs {
 }
 
 impl BenchArgs {
+    /// The parallel runs: `--jobs`, or the machine's cores when it is 0.
+    pub fn jobs(&self) -> usize {
+        if self.jobs == 0 {
+            std::thread::available_parallelism().map_or(1, |n| n.get())
+        } else {
+            self.jobs
+        }
+    }
+
     /// The output folder for this suite.
     pub fn out_dir(&self) -> PathBuf {
         self.out

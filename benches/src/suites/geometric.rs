@@ -239,7 +239,7 @@ pub fn run_suite(
     let mut all: Vec<RunRecord> = Vec::new();
     let mut peers: Vec<(String, String, PeerResult)> = Vec::new();
     let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(args.jobs.max(1))
+        .num_threads(args.jobs())
         .build()
         .map_err(|e| e.to_string())?;
     for problem in problems {
@@ -521,7 +521,7 @@ fn summary(
 ) -> String {
     let mut s = String::new();
     writeln!(s, "# Benchmark `{suite}`\n").unwrap();
-    writeln!(s, "Machine: {}. {} runs per planner and problem, {} s limit, seeds {}..{}, {} parallel job(s).\n", machine_description(), args.runs, args.time_limit, args.seed, args.seed + args.runs as u64 - 1, args.jobs).unwrap();
+    writeln!(s, "Machine: {}. {} runs per planner and problem, {} s limit, seeds {}..{}, {} parallel job(s).\n", machine_description(), args.runs, args.time_limit, args.seed, args.seed + args.runs as u64 - 1, args.jobs()).unwrap();
     writeln!(s, "Times are medians [quartiles] in seconds over all runs, failures counted at the limit; CPU time is over solved runs. Lengths over solved runs.\n").unwrap();
     let mut rows = Vec::new();
     for p in problems {

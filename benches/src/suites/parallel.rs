@@ -3,8 +3,11 @@
 //! run gives the same answer on every thread count.
 //!
 //! Workloads: value iteration on a large random MDP (synchronous sweeps, states in
-//! parallel) and PRM to a first solution on scene fixtures (a milestone's motions checked in
-//! parallel). From each measured speed-up S on p threads the serial fraction
+//! parallel), PRM to a first solution on scene fixtures (a milestone's motions checked in
+//! parallel), FMT* and PRM* with an iteration budget (expansions / motion checks in
+//! parallel), a first-solved portfolio of RRT-Connect members, PBVI on hallway (a round's
+//! backups in parallel) and the runner's own loop (seeded runs as parallel tasks, as
+//! `--jobs` runs them). From each measured speed-up S on p threads the serial fraction
 //! f = (1/S − 1/p) / (1 − 1/p) follows (Amdahl), and with it the predicted speed-up
 //! 1 / (f + (1 − f)/q) at q = 16 and 64 cores; the table prints both.
 
@@ -13,8 +16,13 @@ use crate::report::{markdown_table, median, write_file};
 use piano_collision::scene::Scene;
 use piano_cspace::problem::PlanningProblem;
 use piano_cspace::{StateSpace, seeded_rng};
-use piano_sampling::{Planner, Prm, PrmParams, Stopwatch, Termination};
+use piano_optimal::{FmtStar, FmtStarParams, PrmStar, PrmStarParams};
+use piano_sampling::portfolio::{Portfolio, PortfolioParams};
+use piano_sampling::{
+    Planner, Prm, PrmParams, RrtConnect, RrtConnectParams, Stopwatch, Termination,
+};
 use piano_uncertainty::mdp::{ValueIterationParams, random_mdp, value_iteration};
+use rayon::prelude::*;
 use std::path::PathBuf;
 
 fn pool(threads: usize) -> rayon::ThreadPool {
@@ -67,6 +75,26 @@ fn prm_answer<S: StateSpace + 'static>(problem: &PlanningProblem<S>, seed: u64) 
         out.status,
         prm.milestone_count(),
         prm.edge_count(),
+        out.path.map(|p| problem.si.path_length(&p).to_bits())
+    )
+}
+
+/// A planner's answer (status, graph size, path length as bits) after `iterations`.
+fn planner_answer<S: StateSpace + 'static>(
+    problem: &PlanningProblem<S>,
+    planner: &mut dyn Planner<S>,
+    iterations: u64,
+    seed: u64,
+) -> String {
+    let out = planner.solve(
+        problem,
+        &mut Termination::iterations(iterations),
+        &mut seeded_rng(seed),
+    );
+    format!(
+        "{:?} {:?} {:?}",
+        out.status,
+        out.stats,
         out.path.map(|p| problem.si.path_length(&p).to_bits())
     )
 }
@@ -129,6 +157,88 @@ pub fn run(args: &BenchArgs) -> Result<(), String> {
     })?;
     row(
         "PRM to a first solution, window_se3 (SE(3) meshes)",
+        &medians,
+    );
+
+    let fmt = FmtStarParams {
+        anytime: false,
+        ..FmtStarParams::default()
+    };
+    let medians = measure(&threads, runs, &|run| {
+        planner_answer(
+            &window,
+            &mut FmtStar::new(fmt.clone()),
+            100_000,
+            args.seed + run as u64,
+        )
+    })?;
+    row(
+        "FMT* to its first solution (1000 samples), window_se3",
+        &medians,
+    );
+    let medians = measure(&threads, runs, &|run| {
+        planner_answer(
+            &window,
+            &mut PrmStar::new(PrmStarParams::default()),
+            1_000,
+            args.seed + run as u64,
+        )
+    })?;
+    row("PRM*, 1000 iterations, window_se3", &medians);
+    let portfolio = PortfolioParams {
+        members: 4,
+        member_iterations: 1_500,
+        ..PortfolioParams::default()
+    };
+    let medians = measure(&threads, runs, &|run| {
+        let mut p = Portfolio::new(portfolio.clone(), || {
+            Box::new(RrtConnect::new(RrtConnectParams::default())) as Box<dyn Planner<_>>
+        });
+        planner_answer(&piano, &mut p, 1_000_000, args.seed + run as u64)
+    })?;
+    row(
+        "portfolio: first of 4 RRT-Connect members (1 500 iterations each) to solve, piano_movers",
+        &medians,
+    );
+    let hallway = piano_uncertainty::pomdp::read_pomdp_file(
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../fixtures/pomdp/hallway.POMDP"),
+        &piano_uncertainty::pomdp::ModelOptions::default(),
+    )
+    .map_err(|e| e.to_string())?;
+    let pbvi_params = piano_uncertainty::pomdp::PbviParams {
+        budget: piano_uncertainty::Budget::iterations(5),
+        backups_per_expansion: 3,
+        max_beliefs: 300,
+        ..Default::default()
+    };
+    let medians = measure(&threads, runs, &|_| {
+        let s = piano_uncertainty::pomdp::pbvi(&hallway, &pbvi_params, &mut seeded_rng(args.seed))
+            .map(|s| (s.policy.vectors.len(), s.lower_bound.map(f64::to_bits)));
+        format!("{s:?}")
+    })?;
+    row(
+        "PBVI on hallway (5 expansions, up to 300 beliefs)",
+        &medians,
+    );
+    let medians = measure(&threads, runs, &|run| {
+        let seeds: Vec<u64> = (0..8).collect();
+        let answers: Vec<String> = seeds
+            .par_iter()
+            .with_max_len(1)
+            .copied()
+            .map(|i| {
+                planner_answer(
+                    &window,
+                    &mut RrtConnect::new(RrtConnectParams::default()),
+                    100_000,
+                    args.seed + 8 * run as u64 + i,
+                )
+            })
+            .collect();
+        answers.join(";")
+    })?;
+    row(
+        "runner loop: 8 seeded RRT-Connect runs as parallel tasks, window_se3",
         &medians,
     );
 

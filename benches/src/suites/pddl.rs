@@ -452,7 +452,7 @@ pub fn run(args: &BenchArgs) -> Result<(), String> {
                 .arg("--limit")
                 .arg(format!("{}", args.time_limit))
                 .arg("-j")
-                .arg(args.jobs.to_string())
+                .arg(args.jobs().to_string())
                 .status()
                 .map_err(|e| format!("{}: {e}", peer.display()))?;
             if !status.success() {
