@@ -7,15 +7,20 @@
 //!     [--peer ../shared/tools/vamp-bench/run.py] [--problems cage,box] [--time-limit 10]
 //! ```
 //!
-//! Settings are VAMP's run's (`run.py`'s defaults): RRT-Connect with range 1.0, dynamic
+//! Settings are VAMP's run's (`run.py`'s defaults): RRT-Connect with range 1.0
+//! ([`piano_arm::DEFAULT_RANGE`], `ArmRrtConnectParams::default()`), dynamic
 //! domain and tree balancing, collision resolution 32, one trial per problem, each
 //! problem replayed `--runs` times from the same seed (the same computation each time:
 //! piano's seed is derived from `--seed`, the set and the problem index) keeping the
 //! fastest planning time and, separately, the fastest simplification time (run.py's
 //! `--repeat-same`). Timed: the planner call alone (the scene is compiled into lanes
-//! before the clock starts, as VAMP builds its environment before planning), then
-//! piano-sampling's `simplify` (1 s budget) on the planner's path. Every planner path
-//! and every simplified path is re-checked in f64 at resolution 32 and 128.
+//! before the clock starts, as VAMP builds its environment before planning), then the
+//! simplification of the planner's path, twice from the same path: piano-sampling's
+//! [`Pipeline::vamp`] (VAMP's default: straight line, greedy shortcut, B-spline; the
+//! figures of the main table) and OMPL's sequence ([`simplify_with`], the second table),
+//! both with every motion checked by the arm's rake (1 s budget each). Every planner path
+//! and every simplified path is re-checked in f64 at resolution 32 and 128; path lengths
+//! are joint-space L2 after simplification, VAMP's `cost`.
 //! "lane checks/s" is the number of configurations that went through the 8-lane FK and
 //! collision check during planning, divided by the planning time.
 //!
@@ -35,6 +40,7 @@ use piano_arm::{
 };
 use piano_cspace::seeded_rng;
 use piano_sampling::Termination;
+use piano_sampling::simplify::{Pipeline, simplify_with};
 use serde_json::{Value, json};
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -48,12 +54,17 @@ struct Row {
     solved: bool,
     plan_us: f64,
     simplify_us: f64,
+    ompl_simplify_us: f64,
     iterations: u64,
     lane_configs: u64,
+    initial_length: f64,
     length: f64,
+    ompl_length: f64,
     bad32: bool,
     bad128: bool,
-    simplified_bad32: bool,
+    /// The simplified path fails the f64 check at 32 / at 128.
+    simplified_bad: (bool, bool),
+    ompl_simplified_bad: (bool, bool),
     deterministic: bool,
 }
 
@@ -85,6 +96,7 @@ pub fn run(args: &BenchArgs) -> Result<(), String> {
     let srdf = DisabledPairs::from_srdf_file(&raw.join("panda.srdf")).map_err(|e| e.to_string())?;
     let model = Arc::new(ArmModel::new(&robot, &spheres, Some(&srdf)).map_err(|e| e.to_string())?);
     let runs = args.runs.max(1);
+    let vamp_pipeline = Pipeline::vamp();
     let load_start = loadavg();
     let wall = Instant::now();
     let mut rows = Vec::new();
@@ -107,10 +119,7 @@ pub fn run(args: &BenchArgs) -> Result<(), String> {
             let seed = args.seed ^ ((si_set as u64) << 32) ^ p.index as u64;
             let mut best: Option<Row> = None;
             for _ in 0..runs {
-                let mut planner = ArmRrtConnect::new(ArmRrtConnectParams {
-                    range: 1.0,
-                    ..Default::default()
-                });
+                let mut planner = ArmRrtConnect::new(ArmRrtConnectParams::default());
                 let mut rng = seeded_rng(seed);
                 let mut termination = Termination::time(args.time_limit);
                 let before = checker.rake_counts().blocks;
@@ -125,34 +134,56 @@ pub fn run(args: &BenchArgs) -> Result<(), String> {
                     solved,
                     plan_us,
                     simplify_us: 0.0,
+                    ompl_simplify_us: 0.0,
                     iterations: outcome.stats.iterations,
                     lane_configs,
+                    initial_length: f64::NAN,
                     length: f64::NAN,
+                    ompl_length: f64::NAN,
                     bad32: false,
                     bad128: false,
-                    simplified_bad32: false,
+                    simplified_bad: (false, false),
+                    ompl_simplified_bad: (false, false),
                     deterministic: true,
                 };
-                if let (true, Some(mut path)) = (solved, outcome.path) {
-                    row.bad32 = !checker.check_path_f64(&path, PANDA_RESOLUTION);
-                    row.bad128 = !checker.check_path_f64(&path, 4.0 * PANDA_RESOLUTION);
+                if let (true, Some(planned)) = (solved, outcome.path) {
+                    let recheck = |path: &[[f64; 7]]| {
+                        (
+                            !checker.check_path_f64(path, PANDA_RESOLUTION),
+                            !checker.check_path_f64(path, 4.0 * PANDA_RESOLUTION),
+                        )
+                    };
+                    (row.bad32, row.bad128) = recheck(&planned);
+                    row.initial_length = si.path_length(&planned);
+                    let mut path = planned.clone();
                     let mut budget = Termination::time(1.0);
                     let mut srng = seeded_rng(seed ^ 0x5151);
                     let t0 = Instant::now();
-                    piano_sampling::simplify::simplify(&si, &mut path, &mut budget, &mut srng);
+                    vamp_pipeline.run(&*checker, &mut path, &mut budget, &mut srng);
                     row.simplify_us = t0.elapsed().as_secs_f64() * 1e6;
-                    row.simplified_bad32 = !checker.check_path_f64(&path, PANDA_RESOLUTION);
+                    row.simplified_bad = recheck(&path);
                     row.length = si.path_length(&path);
+                    let mut path = planned;
+                    let mut budget = Termination::time(1.0);
+                    let mut srng = seeded_rng(seed ^ 0x5151);
+                    let t0 = Instant::now();
+                    simplify_with(&*checker, &mut path, &mut budget, &mut srng);
+                    row.ompl_simplify_us = t0.elapsed().as_secs_f64() * 1e6;
+                    row.ompl_simplified_bad = recheck(&path);
+                    row.ompl_length = si.path_length(&path);
                 }
                 best = Some(match best {
                     None => row,
                     Some(b) => {
                         let same = b.iterations == row.iterations
                             && b.solved == row.solved
-                            && b.lane_configs == row.lane_configs;
+                            && b.lane_configs == row.lane_configs
+                            && b.length.total_cmp(&row.length).is_eq()
+                            && b.ompl_length.total_cmp(&row.ompl_length).is_eq();
                         Row {
                             plan_us: b.plan_us.min(row.plan_us),
                             simplify_us: b.simplify_us.min(row.simplify_us),
+                            ompl_simplify_us: b.ompl_simplify_us.min(row.ompl_simplify_us),
                             deterministic: b.deterministic && same,
                             ..b
                         }
@@ -169,9 +200,15 @@ pub fn run(args: &BenchArgs) -> Result<(), String> {
         .iter()
         .map(|r| {
             json!({"set": r.set, "problem": r.problem, "solved": r.solved, "plan_us": r.plan_us,
-                   "simplify_us": r.simplify_us, "iterations": r.iterations,
-                   "lane_configs": r.lane_configs, "length": r.length, "invalid_at_32": r.bad32,
-                   "invalid_at_128": r.bad128, "simplified_invalid_at_32": r.simplified_bad32,
+                   "simplify_us": r.simplify_us, "ompl_simplify_us": r.ompl_simplify_us,
+                   "iterations": r.iterations, "lane_configs": r.lane_configs,
+                   "initial_length": r.initial_length, "length": r.length,
+                   "ompl_length": r.ompl_length, "invalid_at_32": r.bad32,
+                   "invalid_at_128": r.bad128,
+                   "simplified_invalid_at_32": r.simplified_bad.0,
+                   "simplified_invalid_at_128": r.simplified_bad.1,
+                   "ompl_simplified_invalid_at_32": r.ompl_simplified_bad.0,
+                   "ompl_simplified_invalid_at_128": r.ompl_simplified_bad.1,
                    "deterministic": r.deterministic})
         })
         .collect();
@@ -191,6 +228,7 @@ pub fn run(args: &BenchArgs) -> Result<(), String> {
     };
 
     let mut table_rows = Vec::new();
+    let mut ompl_rows = Vec::new();
     let mut groups: Vec<(String, Vec<&Row>)> = sets
         .iter()
         .map(|s| (s.clone(), rows.iter().filter(|r| &r.set == s).collect()))
@@ -198,28 +236,47 @@ pub fn run(args: &BenchArgs) -> Result<(), String> {
     groups.push(("**all**".to_string(), rows.iter().collect()));
     for (name, rs) in &groups {
         let ok: Vec<&&Row> = rs.iter().filter(|r| r.solved).collect();
+        let med = |f: &dyn Fn(&Row) -> f64| pct(&ok.iter().map(|r| f(r)).collect::<Vec<_>>(), 0.5);
         let plan: Vec<f64> = ok.iter().map(|r| r.plan_us).collect();
-        let simp: Vec<f64> = ok.iter().map(|r| r.simplify_us).collect();
-        let iters: Vec<f64> = ok.iter().map(|r| r.iterations as f64).collect();
-        let lens: Vec<f64> = ok.iter().map(|r| r.length).collect();
         let configs: u64 = ok.iter().map(|r| r.lane_configs).sum();
         let rate = configs as f64 / (plan.iter().sum::<f64>() * 1e-6);
-        let bad = (
-            ok.iter().filter(|r| r.bad32).count(),
-            ok.iter().filter(|r| r.bad128).count(),
-            ok.iter().filter(|r| r.simplified_bad32).count(),
+        let count = |f: &dyn Fn(&Row) -> bool| ok.iter().filter(|r| f(r)).count();
+        let (pm, sm, om) = (
+            pct(&plan, 0.5),
+            med(&|r| r.simplify_us),
+            med(&|r| r.ompl_simplify_us),
         );
-        let (pm, sm) = (pct(&plan, 0.5), pct(&simp, 0.5));
         let mut row = vec![
             name.clone(),
             format!("{}/{}", ok.len(), rs.len()),
             f1(pm),
             f1(pct(&plan, 0.95)),
             f1(sm),
-            f1(pct(&iters, 0.5)),
+            f1(med(&|r| r.iterations as f64)),
             format!("{:.1} M", rate / 1e6),
-            format!("{:.2}", pct(&lens, 0.5).unwrap_or(f64::NAN)),
-            format!("{} / {} / {}", bad.0, bad.1, bad.2),
+            format!(
+                "{} → {}",
+                f2(med(&|r| r.initial_length)),
+                f2(med(&|r| r.length))
+            ),
+            format!(
+                "{} / {} / {} / {}",
+                count(&|r| r.bad32),
+                count(&|r| r.bad128),
+                count(&|r| r.simplified_bad.0),
+                count(&|r| r.simplified_bad.1)
+            ),
+        ];
+        let mut orow = vec![
+            name.clone(),
+            f1(om),
+            f2(med(&|r| r.ompl_length)),
+            format!(
+                "{} / {}",
+                count(&|r| r.ompl_simplified_bad.0),
+                count(&|r| r.ompl_simplified_bad.1)
+            ),
+            ratio(om, sm),
         ];
         if let Some(v) = &vamp {
             let key = if name.starts_with("**") {
@@ -243,11 +300,19 @@ pub fn run(args: &BenchArgs) -> Result<(), String> {
                 f1(st["plan_p95_us"].as_f64()),
                 f1(vs),
                 f1(st["iterations_median"].as_f64()),
+                f2(st["cost_median"].as_f64()),
+                format!(
+                    "{}/{}",
+                    st["path_valid_vamp"].as_u64().unwrap_or(0),
+                    st["solved"].as_u64().unwrap_or(0)
+                ),
                 ratio(pm, vp),
                 ratio(sm, vs),
             ]);
+            orow.push(ratio(om, vs));
         }
         table_rows.push(row);
+        ompl_rows.push(orow);
     }
     let mut header = vec![
         "set",
@@ -257,8 +322,15 @@ pub fn run(args: &BenchArgs) -> Result<(), String> {
         "simplify median µs",
         "iterations median",
         "lane checks/s",
+        "length median, planned → simplified",
+        "invalid @32 / @128: planned, simplified",
+    ];
+    let mut ompl_header = vec![
+        "set",
+        "OMPL-sequence simplify median µs",
         "length median",
-        "invalid @32 / @128 / simplified @32",
+        "invalid @32 / @128",
+        "time ÷ piano's VAMP pipeline",
     ];
     if vamp.is_some() {
         header.extend([
@@ -267,9 +339,12 @@ pub fn run(args: &BenchArgs) -> Result<(), String> {
             "VAMP plan p95 µs",
             "VAMP simplify median µs",
             "VAMP iterations median",
+            "VAMP length median",
+            "VAMP simplified valid (its check @32)",
             "plan ratio piano/VAMP",
             "simplify ratio piano/VAMP",
         ]);
+        ompl_header.push("time ÷ VAMP's simplify");
     }
     let mut md = String::new();
     md.push_str(&format!(
@@ -297,10 +372,19 @@ pub fn run(args: &BenchArgs) -> Result<(), String> {
             None => "; VAMP not run (no --peer or $PIANO_VAMP_RUN): piano only".to_string(),
         }
     ));
+    md.push_str(
+        "Simplification: piano-sampling's `Pipeline::vamp()` (straight line, then up to 5 rounds \
+         of greedy shortcut + one B-spline step), every motion through the arm's rake.\n\n",
+    );
     md.push_str(&markdown_table(&header, &table_rows));
+    md.push_str(
+        "\nThe same planner paths simplified by OMPL's sequence (`simplify_with`: reductions, \
+         collapse, random shortcuts, B-spline; through the rake):\n\n",
+    );
+    md.push_str(&markdown_table(&ompl_header, &ompl_rows));
     let nondet = rows.iter().filter(|r| !r.deterministic).count();
     md.push_str(&format!(
-        "\nReplays that differed from the first run of their problem (iterations, lane checks): {nondet}.\n"
+        "\nReplays that differed from the first run of their problem (iterations, lane checks, simplified lengths): {nondet}.\n"
     ));
     write_file(&out, "results.md", &md)?;
     println!("{md}");
@@ -394,6 +478,10 @@ fn pct(xs: &[f64], q: f64) -> Option<f64> {
     let f = k.floor() as usize;
     let c = (f + 1).min(v.len() - 1);
     Some(v[f] + (v[c] - v[f]) * (k - f as f64))
+}
+
+fn f2(x: Option<f64>) -> String {
+    x.map(|x| format!("{x:.2}")).unwrap_or_else(|| "n/a".into())
 }
 
 fn f1(x: Option<f64>) -> String {
