@@ -12,6 +12,9 @@ use piano_sampling::Termination;
 use piano_sampling::simplify::{Pipeline, simplify_with};
 use std::sync::Arc;
 
+/// A simplification routine applied to a Panda path in place.
+type Simplifier<'a> = dyn Fn(&mut Vec<[f64; 7]>) + 'a;
+
 fn length(path: &[[f64; 7]]) -> f64 {
     path.windows(2)
         .map(|w| {
@@ -50,7 +53,7 @@ fn check_set(
                 )
                 .path
                 .expect("solved");
-            let simplified: [(&str, &dyn Fn(&mut Vec<[f64; 7]>)); 2] = [
+            let simplified: [(&str, &Simplifier); 2] = [
                 ("vamp", &|path| {
                     Pipeline::vamp().run(
                         &checker,

@@ -196,7 +196,7 @@ fn the_bspline_step_checks_the_halves_that_subdivision_makes() {
         unchecked_bad += usize::from(bad(&naive));
         // Segments whose ends stayed are kept whole: every vertex of the result is an
         // original vertex, a moved one or a segment midpoint.
-        assert!(path.len() <= 2 * before.len() - 1);
+        assert!(path.len() < 2 * before.len());
     }
     assert_eq!(ours_bad, 0, "paths with a motion the checker refuses");
     assert!(moved > 150, "vertices moved in {moved} of 200 paths");
