@@ -341,3 +341,33 @@ pub fn learn_family(data: &[u8]) {
         let _ = piano_learn::plane::task(p, &family.family);
     }
 }
+
+/// An OMPL.app mesh read the way assimp delivers it (`piano_collision::omplapp_mesh`):
+/// the [`selector`] byte picks OBJ, COLLADA, STL or OFF (0–3); without one the format is
+/// told from the text's start, so the fixture meshes seed the corpus as they are.
+pub fn omplapp_mesh(data: &[u8]) {
+    use piano_collision::omplapp_mesh::{MeshFormat, OmplAppMesh};
+    let formats = [
+        MeshFormat::Obj,
+        MeshFormat::Collada,
+        MeshFormat::Stl,
+        MeshFormat::Off,
+    ];
+    let (pick, rest) = selector(data);
+    let format = if rest.len() == data.len() {
+        let head = String::from_utf8_lossy(&data[..data.len().min(16)]).to_ascii_lowercase();
+        let head = head.trim_start();
+        if head.starts_with('<') {
+            MeshFormat::Collada
+        } else if head.starts_with("solid") {
+            MeshFormat::Stl
+        } else if head.starts_with("off") {
+            MeshFormat::Off
+        } else {
+            MeshFormat::Obj
+        }
+    } else {
+        formats[usize::from(pick) % formats.len()]
+    };
+    let _ = OmplAppMesh::parse(rest, "fuzz-mesh", format);
+}

@@ -29,6 +29,11 @@ const TARGETS: &[(&str, &str, &[&str])] = &[
     ("pomdp", "pomdp", &[".pomdp", ".POMDP", ".pomdp.gz"]),
     ("mdp_json", "mdp", &[".mdp.json"]),
     ("obj_mesh", "meshes", &[".obj"]),
+    (
+        "omplapp_mesh",
+        "omplapp/meshes",
+        &[".obj", ".dae", ".stl", ".off"],
+    ),
     ("arm_urdf", "arm", &[".urdf"]),
     ("arm_srdf", "arm", &[".srdf"]),
     ("mbm_problems", "arm", &[".json"]),

@@ -469,11 +469,21 @@ impl AiScene {
             None if count == 0 => ReferencePoint::NotReproduced("the file has no vertices".into()),
             None => {
                 let inv = 1.0f32 / count as f32;
-                let point = Vec3::new(
-                    (sum[0] * inv).into(),
-                    (sum[1] * inv).into(),
-                    (sum[2] * inv).into(),
-                );
+                let mean = sum.map(|x| x * inv);
+                // OMPL.app sums in f32 too: vertices near f32's limit overflow the sum,
+                // and the point would be infinite there as here. Refuse such a file.
+                if !mean.iter().all(|x| x.is_finite()) {
+                    return Err(file_err(
+                        source,
+                        None,
+                        format!(
+                            "the mean of the {count} vertices (OMPL.app's robot reference point, \
+                             summed in f32 as OMPL.app does) is not finite: the coordinates are \
+                             too large"
+                        ),
+                    ));
+                }
+                let point = Vec3::new(mean[0].into(), mean[1].into(), mean[2].into());
                 ReferencePoint::Computed {
                     point,
                     vertices: count,

@@ -14,6 +14,7 @@
 
 use piano_collision::TriangleMesh;
 use piano_collision::omplapp::{CfgFile, OmplAppProblem};
+use piano_collision::omplapp_mesh::{MeshFormat, OmplAppMesh, ReferencePoint};
 use piano_collision::scene::{Scene, SpaceKind, Workspace};
 use piano_geom::Vec3;
 use proptest::prelude::*;
@@ -267,6 +268,33 @@ fn exercise_obj(bytes: &[u8]) {
     }
 }
 
+/// The OMPL.app mesh files of `fixtures/omplapp/meshes` (OBJ, COLLADA, ASCII and binary
+/// STL, OFF), read as assimp delivers them.
+const OMPLAPP_MESHES: &[&str] = &[
+    "fixtures/omplapp/meshes/blob.obj",
+    "fixtures/omplapp/meshes/multi.obj",
+    "fixtures/omplapp/meshes/instanced.dae",
+    "fixtures/omplapp/meshes/joined.dae",
+    "fixtures/omplapp/meshes/single.dae",
+    "fixtures/omplapp/meshes/blob_ascii.stl",
+    "fixtures/omplapp/meshes/blob_bin.stl",
+    "fixtures/omplapp/meshes/blob.off",
+];
+
+fn exercise_omplapp_mesh(bytes: &[u8], format: MeshFormat) {
+    match OmplAppMesh::parse(bytes, "fuzz-mesh", format) {
+        Ok(m) => {
+            assert!(m.triangles.vertices.iter().all(|v| v.is_finite()));
+            let n = m.triangles.vertices.len() as u32;
+            assert!(m.triangles.triangles.iter().flatten().all(|&k| k < n));
+            if let ReferencePoint::Computed { point, .. } = m.reference_point {
+                assert!(point.is_finite());
+            }
+        }
+        Err(e) => assert!(e.to_string().contains("fuzz-mesh"), "{e}"),
+    }
+}
+
 fn exercise_cfg(text: &str) {
     let Ok(cfg) = CfgFile::parse(text, "fuzz.cfg") else {
         return;
@@ -383,6 +411,16 @@ proptest! {
     }
 
     #[test]
+    fn omplapp_mesh_readers_survive_mutated_fixtures(
+        which in 0..OMPLAPP_MESHES.len(),
+        edits in prop::collection::vec(edit_strategy(), 1..8),
+    ) {
+        let path = root().join(OMPLAPP_MESHES[which]);
+        let format = MeshFormat::from_path(&path).unwrap();
+        exercise_omplapp_mesh(&mutate(&std::fs::read(&path).unwrap(), &edits), format);
+    }
+
+    #[test]
     fn cfg_reader_survives_mutated_fixtures(
         three_d in any::<bool>(),
         edits in prop::collection::vec(edit_strategy(), 1..6),
@@ -398,6 +436,9 @@ proptest! {
         exercise_scene(&text);
         exercise_obj(&bytes);
         exercise_cfg(&text);
+        for format in [MeshFormat::Obj, MeshFormat::Collada, MeshFormat::Stl, MeshFormat::Off] {
+            exercise_omplapp_mesh(&bytes, format);
+        }
     }
 }
 
@@ -684,4 +725,17 @@ fn single_edits_keep_some_inputs_loadable_and_break_others() {
             "{what}: {ok} of {n} loadable"
         );
     }
+}
+
+/// Found by `omplapp_mesh_readers_survive_mutated_fixtures`: vertices finite in f32 whose
+/// f32 sum overflows gave an infinite reference point; now the file is refused.
+#[test]
+fn omplapp_mesh_reference_point_overflow_is_refused() {
+    let obj = b"v 3e38 0 0\nv 3e38 0 0\nv 3e38 1 0\nf 1 2 3\n";
+    let e = OmplAppMesh::parse(obj, "huge.obj", MeshFormat::Obj)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("huge.obj") && e.contains("not finite"), "{e}");
+    let fine = b"v 1e30 0 0\nv 1e30 0 0\nv 1e30 1 0\nf 1 2 3\n";
+    assert!(OmplAppMesh::parse(fine, "fine.obj", MeshFormat::Obj).is_ok());
 }
