@@ -16,7 +16,7 @@ use crate::{CliError, Outcome};
 use piano_collision::scene::{Robot, Scene, SpaceKind, Workspace};
 use piano_geom::svg::{Style, Svg};
 use piano_geom::{Aabb2, Polygon, Vec2};
-use piano_search::visgraph::{Method, VisibilityGraph, grow_obstacles};
+use piano_search::visgraph::{Method, VisgraphFile, VisibilityGraph, grow_obstacles};
 use serde_json::json;
 use std::path::{Path, PathBuf};
 
@@ -133,70 +133,13 @@ pub fn load_planar(path: &Path, segments: usize) -> Result<PlanarInput, CliError
             notes,
         })
     } else {
-        let text = crate::error::read_text(path)?;
-        let value: serde_json::Value = serde_json::from_str(&text).map_err(|e| {
-            CliError::Input(format!(
-                "{}: line {} column {}: {e}",
-                path.display(),
-                e.line(),
-                e.column()
-            ))
-        })?;
-        let field = |k: &str| -> Result<&serde_json::Value, CliError> {
-            value
-                .get(k)
-                .ok_or_else(|| CliError::Input(format!("{}: missing field `{k}`", path.display())))
-        };
-        let point = |v: &serde_json::Value, what: &str| -> Result<Vec2, CliError> {
-            match (
-                v.get(0).and_then(|x| x.as_f64()),
-                v.get(1).and_then(|x| x.as_f64()),
-                v.as_array().map(|a| a.len()),
-            ) {
-                (Some(x), Some(y), Some(2)) => Ok(Vec2::new(x, y)),
-                _ => Err(CliError::Input(format!(
-                    "{}: {what}: expected [x, y]",
-                    path.display()
-                ))),
-            }
-        };
-        let mut obstacles = Vec::new();
-        let list = field("obstacles")?.as_array().ok_or_else(|| {
-            CliError::Input(format!(
-                "{}: obstacles: expected a list of polygons",
-                path.display()
-            ))
-        })?;
-        for (i, poly) in list.iter().enumerate() {
-            let pts = poly.as_array().ok_or_else(|| {
-                CliError::Input(format!(
-                    "{}: obstacles[{i}]: expected a list of [x, y]",
-                    path.display()
-                ))
-            })?;
-            let mut vs = Vec::new();
-            for (j, p) in pts.iter().enumerate() {
-                vs.push(point(p, &format!("obstacles[{i}][{j}]"))?);
-            }
-            obstacles.push(Polygon::new(vs));
-        }
+        let file = VisgraphFile::load(path).map_err(|e| CliError::Input(e.to_string()))?;
         Ok(PlanarInput {
-            obstacles,
-            start: point(field("start")?, "start")?,
-            goal: point(field("goal")?, "goal")?,
+            obstacles: file.obstacles,
+            start: file.start,
+            goal: file.goal,
             disc: None,
-            expected: match value.get("length") {
-                None | Some(serde_json::Value::Null) => None,
-                Some(l) => match l.as_f64() {
-                    Some(x) if x.is_finite() && x >= 0.0 => Some(x),
-                    _ => {
-                        return Err(CliError::Input(format!(
-                            "{}: length: expected a non-negative number (the reference length)",
-                            path.display()
-                        )));
-                    }
-                },
-            },
+            expected: file.length,
             bounds: None,
             notes: Vec::new(),
         })

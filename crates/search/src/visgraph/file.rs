@@ -33,11 +33,27 @@ pub struct VisgraphFile {
 /// The file's fields as serde reads them.
 #[derive(Deserialize)]
 struct Raw {
-    obstacles: Vec<Vec<[f64; 2]>>,
-    start: [f64; 2],
-    goal: [f64; 2],
+    obstacles: Vec<Vec<Xy>>,
+    start: Xy,
+    goal: Xy,
     #[serde(default)]
     length: Option<f64>,
+}
+
+/// A point `[x, y]`, read as a list so that a wrong count gets its own message.
+#[derive(Deserialize)]
+#[serde(try_from = "Vec<f64>")]
+struct Xy([f64; 2]);
+
+impl TryFrom<Vec<f64>> for Xy {
+    type Error = String;
+
+    fn try_from(v: Vec<f64>) -> Result<Self, String> {
+        match v[..] {
+            [x, y] => Ok(Xy([x, y])),
+            _ => Err(format!("expected a point [x, y], got {} numbers", v.len())),
+        }
+    }
 }
 
 /// The largest file [`VisgraphFile::load`] reads: 64 MiB, far above any world the
@@ -69,10 +85,17 @@ impl VisgraphFile {
         let raw: Raw = serde_path_to_error::deserialize(&mut de).map_err(|e| {
             let path = e.path().to_string();
             let inner = e.into_inner();
+            // serde_json ends its message with "at line L column C"; the line is the
+            // error's own field, the column is kept.
+            let text = inner.to_string();
+            let text = match text.rfind(" at line ") {
+                Some(i) => format!("{} (column {})", &text[..i], inner.column()),
+                None => text,
+            };
             let message = if path == "." || path.is_empty() {
-                inner.to_string()
+                text
             } else {
-                format!("{path}: {inner}")
+                format!("{path}: {text}")
             };
             SearchError::Parse {
                 file: file.to_path_buf(),
@@ -92,7 +115,7 @@ impl VisgraphFile {
             }
             other => other,
         };
-        let point = |p: [f64; 2]| Vec2::new(p[0], p[1]);
+        let point = |Xy(p): Xy| Vec2::new(p[0], p[1]);
         Ok(Self {
             obstacles: raw
                 .obstacles
@@ -161,7 +184,10 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.starts_with("bad.json:1:"), "{e}");
-        assert!(e.contains("obstacles[0][2]"), "{e}");
+        assert!(
+            e.contains("obstacles[0][2]: expected a point [x, y], got 3"),
+            "{e}"
+        );
         let e = VisgraphFile::parse("{\"obstacles\": [],\n\"start\": [0,0]}", "m.json")
             .unwrap_err()
             .to_string();
