@@ -23,6 +23,8 @@
 //!   the generic planners need no such thing to plan for arms.
 //! * [`check`]: [`check_problem_files`], one call that validates a robot's URDF,
 //!   spherised URDF and SRDF with a problem file (for `piano check`).
+//! * [`ik`]: [`Ik`], seeded inverse kinematics of a link (damped least squares with
+//!   joint limits and random restarts, optionally collision-free through the checker).
 //! * [`draw`]: pictures of a path — three orthographic views as SVG and a
 //!   self-contained HTML page that plays it in 3D; both returned as text.
 //!
@@ -96,6 +98,7 @@ pub mod checker;
 pub mod collision;
 pub mod draw;
 mod error;
+pub mod ik;
 mod jsonpos;
 pub mod lanes;
 pub mod mbm;
@@ -108,6 +111,7 @@ pub use check::{ProblemFilesReport, check_problem_files};
 pub use checker::{ArmChecker, PANDA_RESOLUTION, RakeCounts};
 pub use collision::{Environment, Obstacle, Verdict};
 pub use error::ArmError;
+pub use ik::{Ik, IkError, IkParams, IkSolution, IkTarget};
 pub use lanes::{LANES, LaneEnvironment, LaneRobot};
 pub use mbm::{CylinderRule, GoalSet, MbmProblem, ObstacleSpec, ProblemSet};
 pub use model::{ArmModel, Transform};
