@@ -15,10 +15,18 @@
 //! and the search is repeated. Checks are spent only on what a candidate path needs.
 //!
 //! # Parallelism
-//! PRM checks the motions from a new milestone to its neighbours in parallel on rayon's
-//! current pool (run `solve` inside `rayon::ThreadPool::install` to choose the threads);
-//! the roadmap, the path and the counts are the same on any number of threads. Sampling
-//! and the nearest-neighbour queries stay sequential. Lazy PRM checks the unchecked
+//! PRM grows its roadmap in rounds of iterations (an eighth of the roadmap's size, 16 to
+//! 1 024; two growth steps for every expansion step). Each iteration draws one seed from
+//! the planner's generator, in order, and its sample or bounce walk comes from that
+//! seed's own generator, so a round's new states depend on the seed and the roadmap
+//! only. Sampling and validity checks, the walks, the neighbour queries (among the
+//! roadmap before the round and the round's earlier states) and every motion check of
+//! the round run in parallel on rayon's current pool (run `solve` inside
+//! `rayon::ThreadPool::install` to choose the threads); the states and edges are then
+//! added in iteration order. Roadmap, path and check counts are the same on any number of
+//! threads; the serial part left is the nearest-neighbour insertion and the union-find.
+//! A round is finished before the start–goal connection is looked at, so a query may
+//! overshoot its first solution by up to one round. Lazy PRM checks the unchecked
 //! milestones of a candidate path in parallel (all of them are checked anyway, and the
 //! verdicts are applied in path order); its edge checks stay sequential, because they
 //! stop at the first invalid edge and checking the rest speculatively would change the
@@ -287,6 +295,35 @@ pub(crate) fn check_motions_from<S: StateSpace>(
     }
 }
 
+/// A bounce walk's result: the milestone it starts from and the states it reaches, each
+/// with its distance from the one before.
+struct Walk<T> {
+    from: usize,
+    chain: Vec<(T, Real)>,
+}
+
+/// What one iteration of a PRM round adds, by the ids its states take.
+enum RoundItem {
+    /// A sampled milestone.
+    Milestone(usize),
+    /// A walk from milestone `from` whose states take ids `first..first + steps.len()`.
+    Walk {
+        from: usize,
+        first: usize,
+        steps: Vec<Real>,
+    },
+}
+
+impl RoundItem {
+    /// The id of its last state: the one that connects to its neighbours.
+    fn last(&self) -> usize {
+        match self {
+            RoundItem::Milestone(id) => *id,
+            RoundItem::Walk { first, steps, .. } => first + steps.len() - 1,
+        }
+    }
+}
+
 /// The multi-query PRM planner.
 pub struct Prm<S: StateSpace> {
     /// The parameters.
@@ -415,23 +452,19 @@ impl<S: StateSpace + 'static> Prm<S> {
         id
     }
 
-    /// One bounce walk of up to five steps from a sparsely connected milestone.
-    fn expand(
-        &mut self,
-        si: &SpaceInformation<S>,
-        range: Real,
-        rng: &mut dyn Rng,
-        near: &mut Vec<(usize, Real)>,
-    ) {
-        if self.roadmap.states.is_empty() {
-            return;
-        }
+    /// One bounce walk of up to five steps from a sparsely connected milestone (chosen by
+    /// the expansion weights), drawn from `seed`'s own generator: the states it reaches,
+    /// each with its distance from the one before (the first from the milestone). It reads
+    /// the roadmap only, so the walks of a round run in parallel.
+    fn walk(&self, si: &SpaceInformation<S>, range: Real, seed: u64) -> Walk<S::State> {
         let space = si.space();
-        let mut current = self.expansion.select(uniform01(rng));
-        let mut last_added = None;
+        let mut rng = piano_cspace::seeded_rng(seed);
+        let from = self.expansion.select(uniform01(&mut rng));
+        let mut chain: Vec<(S::State, Real)> = Vec::new();
         for _ in 0..5 {
-            let target = space.sample_uniform_near(&self.roadmap.states[current], range, rng);
-            let reached = match si.check_motion_until(&self.roadmap.states[current], &target) {
+            let current = chain.last().map_or(&self.roadmap.states[from], |(s, _)| s);
+            let target = space.sample_uniform_near(current, range, &mut rng);
+            let reached = match si.check_motion_until(current, &target) {
                 MotionCheck::Valid => target,
                 MotionCheck::Invalid {
                     last_valid,
@@ -440,21 +473,159 @@ impl<S: StateSpace + 'static> Prm<S> {
                 } if last_valid_fraction > 0.0 => last_valid,
                 MotionCheck::Invalid { .. } => continue,
             };
-            let d = space.distance(&self.roadmap.states[current], &reached);
-            let id = self.add_vertex(space, reached);
-            self.connect(current, id, d);
-            current = id;
-            last_added = Some(id);
+            let d = space.distance(current, &reached);
+            chain.push((reached, d));
         }
-        if let Some(id) = last_added {
-            let s = self.roadmap.states[id].clone();
-            self.roadmap.neighbours(space, &s, &self.params, near);
-            for &(n, d) in near.iter() {
-                if n != id
-                    && self.components.find(n) != self.components.find(id)
-                    && si.check_motion(&self.roadmap.states[n], &s)
-                {
-                    self.connect(n, id, d);
+        Walk { from, chain }
+    }
+
+    /// One round of growth: the iterations `grow` (`true`: sample a milestone; `false`:
+    /// an expansion walk). Each iteration draws one seed from `rng`, in order; then
+    ///
+    /// 1. the milestones (sampled and validated) and the walks run in parallel, each from
+    ///    its own seed's generator;
+    /// 2. the new states take the next ids in iteration order, and each new milestone
+    ///    (and each walk's last state) queries its neighbours in parallel among the
+    ///    roadmap before the round and the round's states before it — the neighbours a
+    ///    one-at-a-time loop would find;
+    /// 3. every motion to a neighbour is checked in parallel (for a walk's end, those to
+    ///    milestones outside the walk's component at the round's start);
+    /// 4. the states and edges are added in iteration order (a walk's end connects only
+    ///    to what is still another component then, as in OMPL's expansion).
+    ///
+    /// Nothing depends on the order the threads finish in, so the roadmap is the same on
+    /// any number of threads.
+    fn grow_round(
+        &mut self,
+        si: &SpaceInformation<S>,
+        range: Real,
+        grow: &[bool],
+        rng: &mut dyn Rng,
+    ) {
+        use crate::parallel::map_in_order;
+        let space = si.space();
+        let seeds: Vec<u64> = grow.iter().map(|_| rng.next_u64()).collect();
+        let sample_seeds: Vec<u64> = seeds
+            .iter()
+            .zip(grow)
+            .filter(|(_, g)| **g)
+            .map(|(s, _)| *s)
+            .collect();
+        let walk_seeds: Vec<u64> = seeds
+            .iter()
+            .zip(grow)
+            .filter(|(_, g)| !**g)
+            .map(|(s, _)| *s)
+            .collect();
+        let mut samples = self.sampler.sample_seeded(si, &sample_seeds);
+        if !self.sampler.returns_valid_states() {
+            // A sampler that does not validate: the milestones are checked in parallel.
+            let ok = map_in_order(&samples, |s| s.as_ref().is_some_and(|s| si.is_valid(s)));
+            for (s, ok) in samples.iter_mut().zip(ok) {
+                if !ok {
+                    *s = None;
+                }
+            }
+        }
+        let mut samples = samples.into_iter();
+        let mut walks = if self.roadmap.states.is_empty() {
+            Vec::new()
+        } else {
+            map_in_order(&walk_seeds, |&seed| self.walk(si, range, seed))
+        }
+        .into_iter();
+        // The round's new states in iteration order, and what each iteration adds.
+        let base = self.roadmap.states.len();
+        let mut fresh: Vec<S::State> = Vec::new();
+        let mut items: Vec<RoundItem> = Vec::new();
+        for &g in grow {
+            if g {
+                if let Some(s) = samples.next().flatten() {
+                    items.push(RoundItem::Milestone(base + fresh.len()));
+                    fresh.push(s);
+                }
+            } else if let Some(w) = walks.next().filter(|w| !w.chain.is_empty()) {
+                items.push(RoundItem::Walk {
+                    from: w.from,
+                    first: base + fresh.len(),
+                    steps: w.chain.iter().map(|&(_, d)| d).collect(),
+                });
+                fresh.extend(w.chain.into_iter().map(|(s, _)| s));
+            }
+        }
+        let state = |i: usize| {
+            if i < base {
+                &self.roadmap.states[i]
+            } else {
+                &fresh[i - base]
+            }
+        };
+        // Neighbour queries, one per milestone and per walk end.
+        let queries: Vec<usize> = items.iter().map(RoundItem::last).collect();
+        let params = &self.params;
+        let roadmap = &self.roadmap;
+        let lists = map_in_order(&queries, |&q| {
+            let mut out = Vec::new();
+            roadmap.neighbours(space, &fresh[q - base], params, &mut out);
+            out.extend((base..q).map(|j| (j, space.distance(&fresh[j - base], &fresh[q - base]))));
+            if let Some(r) = params.connection_radius {
+                out.retain(|&(_, d)| d <= r);
+                out.sort_by(crate::nn::by_distance_then_id);
+            } else {
+                out.sort_by(crate::nn::by_distance_then_id);
+                out.truncate(params.max_nearest_neighbors);
+            }
+            out
+        });
+        // The motions worth checking, all of the round's at once.
+        let mut motions: Vec<(usize, usize, Real)> = Vec::new();
+        let mut spans = Vec::with_capacity(items.len());
+        for (item, list) in items.iter().zip(&lists) {
+            let begin = motions.len();
+            match *item {
+                RoundItem::Milestone(q) => motions.extend(list.iter().map(|&(n, d)| (n, q, d))),
+                RoundItem::Walk { from, first, .. } => {
+                    let q = item.last();
+                    let own = self.components.find(from);
+                    for &(n, d) in list {
+                        let outside = if n < base {
+                            self.components.find(n) != own
+                        } else {
+                            n < first
+                        };
+                        if outside {
+                            motions.push((n, q, d));
+                        }
+                    }
+                }
+            }
+            spans.push(begin..motions.len());
+        }
+        let valid = map_in_order(&motions, |&(n, q, _)| si.check_motion(state(n), state(q)));
+        // Apply in iteration order.
+        let mut fresh = fresh.into_iter();
+        for (item, span) in items.iter().zip(spans) {
+            match item {
+                RoundItem::Milestone(_) => {
+                    let id = self.add_vertex(space, fresh.next().expect("one state per milestone"));
+                    for (&(n, _, d), &ok) in motions[span.clone()].iter().zip(&valid[span]) {
+                        if ok {
+                            self.connect(n, id, d);
+                        }
+                    }
+                }
+                RoundItem::Walk { from, steps, .. } => {
+                    let mut current = *from;
+                    for &d in steps {
+                        let id = self.add_vertex(space, fresh.next().expect("one state per step"));
+                        self.connect(current, id, d);
+                        current = id;
+                    }
+                    for (&(n, _, d), &ok) in motions[span.clone()].iter().zip(&valid[span]) {
+                        if ok && self.components.find(n) != self.components.find(current) {
+                            self.connect(n, current, d);
+                        }
+                    }
                 }
             }
         }
@@ -509,18 +680,19 @@ impl<S: StateSpace + 'static> Planner<S> for Prm<S> {
                     .collect();
                 return PlannerOutcome::exact(path, self.stats());
             }
-            if termination.should_stop() {
+            // A round of iterations, two growth steps for every expansion step (OMPL's
+            // time split); its length grows with the roadmap (an eighth of it, 16 to
+            // 1 024) so that a round has enough independent work for many threads.
+            let round = (self.roadmap.states.len() / 8).clamp(16, 1024);
+            let mut grow = Vec::with_capacity(round);
+            while grow.len() < round && !termination.should_stop() {
+                self.iterations += 1;
+                grow.push(!self.iterations.is_multiple_of(3));
+            }
+            if grow.is_empty() {
                 break;
             }
-            self.iterations += 1;
-            // Two growth steps for every expansion step, as OMPL's time split.
-            if self.iterations.is_multiple_of(3) {
-                self.expand(si, range, rng, &mut near);
-            } else if let Some(s) = self.sampler.sample(si, rng)
-                && (self.sampler.returns_valid_states() || si.is_valid(&s))
-            {
-                self.add_milestone(si, s, &mut near);
-            }
+            self.grow_round(si, range, &grow, rng);
         }
         PlannerOutcome::failure(PlannerStatus::Timeout, self.stats())
     }

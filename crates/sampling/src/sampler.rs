@@ -43,6 +43,18 @@ pub trait Sampler<S: StateSpace>: Send + Sync {
         Some(si.space().sample_uniform_near(near, distance, rng))
     }
 
+    /// One [`Self::sample`] per seed, each from its own generator `seeded_rng(seed)`, in
+    /// the seeds' order: a batch whose states depend on the seeds only, so a planner can
+    /// draw it on any number of threads and get the same states. The default draws them
+    /// one after another; the built-in samplers (plain configuration, no state) draw them
+    /// in parallel on rayon's current pool ([`crate::parallel::map_in_order`]).
+    fn sample_seeded(&mut self, si: &SpaceInformation<S>, seeds: &[u64]) -> Vec<Option<S::State>> {
+        seeds
+            .iter()
+            .map(|&seed| self.sample(si, &mut piano_cspace::seeded_rng(seed)))
+            .collect()
+    }
+
     /// Whether every returned state has been checked valid already.
     fn returns_valid_states(&self) -> bool {
         false
@@ -52,11 +64,28 @@ pub trait Sampler<S: StateSpace>: Send + Sync {
     fn name(&self) -> &'static str;
 }
 
+/// [`Sampler::sample_seeded`] for a sampler that is plain configuration: a copy of it per
+/// seed, in parallel, results in the seeds' order.
+fn sample_seeded_copies<S: StateSpace, T: Sampler<S> + Copy>(
+    sampler: T,
+    si: &SpaceInformation<S>,
+    seeds: &[u64],
+) -> Vec<Option<S::State>> {
+    crate::parallel::map_in_order(seeds, |&seed| {
+        let mut copy = sampler;
+        copy.sample(si, &mut piano_cspace::seeded_rng(seed))
+    })
+}
+
 /// Uniform samples from the whole space, valid or not.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct UniformSampler;
 
 impl<S: StateSpace> Sampler<S> for UniformSampler {
+    fn sample_seeded(&mut self, si: &SpaceInformation<S>, seeds: &[u64]) -> Vec<Option<S::State>> {
+        sample_seeded_copies(*self, si, seeds)
+    }
+
     #[inline]
     fn sample(&mut self, si: &SpaceInformation<S>, rng: &mut dyn Rng) -> Option<S::State> {
         Some(si.space().sample_uniform(rng))
@@ -86,6 +115,10 @@ impl Default for UniformValidSampler {
 }
 
 impl<S: StateSpace> Sampler<S> for UniformValidSampler {
+    fn sample_seeded(&mut self, si: &SpaceInformation<S>, seeds: &[u64]) -> Vec<Option<S::State>> {
+        sample_seeded_copies(*self, si, seeds)
+    }
+
     fn sample(&mut self, si: &SpaceInformation<S>, rng: &mut dyn Rng) -> Option<S::State> {
         (0..self.attempts)
             .map(|_| si.space().sample_uniform(rng))
@@ -140,6 +173,10 @@ impl Default for GaussianSampler {
 }
 
 impl<S: StateSpace> Sampler<S> for GaussianSampler {
+    fn sample_seeded(&mut self, si: &SpaceInformation<S>, seeds: &[u64]) -> Vec<Option<S::State>> {
+        sample_seeded_copies(*self, si, seeds)
+    }
+
     fn sample(&mut self, si: &SpaceInformation<S>, rng: &mut dyn Rng) -> Option<S::State> {
         let sd = default_std_dev(si, self.std_dev);
         for _ in 0..self.attempts {
@@ -203,6 +240,10 @@ impl Default for BridgeTestSampler {
 }
 
 impl<S: StateSpace> Sampler<S> for BridgeTestSampler {
+    fn sample_seeded(&mut self, si: &SpaceInformation<S>, seeds: &[u64]) -> Vec<Option<S::State>> {
+        sample_seeded_copies(*self, si, seeds)
+    }
+
     fn sample(&mut self, si: &SpaceInformation<S>, rng: &mut dyn Rng) -> Option<S::State> {
         let sd = default_std_dev(si, self.std_dev);
         for _ in 0..self.attempts {
@@ -262,6 +303,10 @@ impl ObstacleBasedSampler {
 }
 
 impl<S: StateSpace> Sampler<S> for ObstacleBasedSampler {
+    fn sample_seeded(&mut self, si: &SpaceInformation<S>, seeds: &[u64]) -> Vec<Option<S::State>> {
+        sample_seeded_copies(*self, si, seeds)
+    }
+
     fn sample(&mut self, si: &SpaceInformation<S>, rng: &mut dyn Rng) -> Option<S::State> {
         let space = si.space();
         let mut valid = None;
@@ -333,6 +378,10 @@ impl Default for MaxClearanceSampler {
 }
 
 impl<S: StateSpace> Sampler<S> for MaxClearanceSampler {
+    fn sample_seeded(&mut self, si: &SpaceInformation<S>, seeds: &[u64]) -> Vec<Option<S::State>> {
+        sample_seeded_copies(*self, si, seeds)
+    }
+
     fn sample(&mut self, si: &SpaceInformation<S>, rng: &mut dyn Rng) -> Option<S::State> {
         let mut best: Option<(Real, S::State)> = None;
         let mut found = 0;
