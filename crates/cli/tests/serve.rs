@@ -41,6 +41,8 @@ fn page_assets_and_listing_are_served() {
         "view-bug",
         "view-cspace",
         "view-curves",
+        "view-mdp",
+        "view-pomdp",
     ] {
         assert!(page.body.contains(view), "{view} missing from the page");
     }
@@ -619,6 +621,8 @@ fn body() -> impl Strategy<Value = Vec<u8>> {
                     Just("iterations".to_string()),
                     Just("kind".to_string()),
                     Just("radius".to_string()),
+                    Just("model".to_string()),
+                    Just("solver".to_string()),
                     "[a-z]{1,6}",
                 ],
                 inner,
@@ -644,6 +648,8 @@ fn random_bodies_never_take_the_server_down() {
         "/api/curve",
         "/api/cspace",
         "/api/bug",
+        "/api/mdp",
+        "/api/pomdp",
     ];
     let mut runner = proptest::test_runner::TestRunner::new(ProptestConfig {
         cases: 96,

@@ -649,7 +649,224 @@ function curveInit() {
   curveRun();
 }
 
+// ---------- MDP: value iteration on a grid world ----------
+
+const mdpView = { rows: [], terminals: {}, worlds: [], result: null };
+
+function mdpModel() {
+  return {
+    discount: +$("mdp-discount").value,
+    grid: {
+      rows: mdpView.rows.map((r) => r.join("")),
+      terminals: { "+": 1.0, "-": -1.0, ...mdpView.terminals },
+      success_probability: +$("mdp-success").value,
+      step_reward: +$("mdp-step").value,
+    },
+  };
+}
+
+function mdpLoad(model) {
+  mdpView.rows = model.grid.rows.map((r) => [...r]);
+  mdpView.terminals = { ...(model.grid.terminals || {}) };
+  $("mdp-success").value = model.grid.success_probability ?? 1;
+  $("mdp-step").value = model.grid.step_reward ?? 0;
+  $("mdp-discount").value = model.discount;
+  mdpView.result = null; mdpPlayer.load(0, false);
+}
+
+function mdpCell(c) {
+  const h = mdpView.rows.length, w = mdpView.rows[0].length;
+  return Math.floor(Math.min(c.width / w, c.height / h));
+}
+
+function mdpDraw(frame) {
+  const c = $("mdp-canvas"), g = c.getContext("2d"), s = mdpCell(c);
+  g.clearRect(0, 0, c.width, c.height);
+  const r = mdpView.result;
+  const sweep = r && frame > 0 ? r.sweeps[Math.min(frame, r.sweeps.length) - 1] : null;
+  let lo = 0, hi = 0;
+  if (r) { for (const v of r.values) { lo = Math.min(lo, v); hi = Math.max(hi, v); } }
+  g.font = `${Math.max(8, Math.floor(s / 4.5))}px sans-serif`; g.textAlign = "center"; g.textBaseline = "middle";
+  mdpView.rows.forEach((row, y) => row.forEach((ch, x) => {
+    const X = x * s, Y = y * s;
+    const cell = r ? r.cells[y * r.width + x] : null;
+    if (ch === "#") { g.fillStyle = "#444"; g.fillRect(X, Y, s, s); return; }
+    const value = cell && cell.state !== undefined ? (sweep ? sweep.values[cell.state] : 0) : null;
+    const exit = !".S".includes(ch) ? ({ "+": 1, "-": -1, ...mdpView.terminals })[ch] : undefined;
+    if (exit !== undefined) g.fillStyle = exit > 0 ? "#1a9850" : exit < 0 ? "#d73027" : "#2166ac";
+    else if (value === null) g.fillStyle = "#fff";
+    else {
+      // White at 0, green for positive values, red for negative ones.
+      const t = value >= 0 ? (hi > 0 ? value / hi : 0) : (lo < 0 ? value / lo : 0);
+      const [R, G, B] = value >= 0 ? [26, 152, 80] : [215, 48, 39];
+      g.fillStyle = `rgb(${255 + (R - 255) * t * 0.6},${255 + (G - 255) * t * 0.6},${255 + (B - 255) * t * 0.6})`;
+    }
+    g.fillRect(X, Y, s, s);
+    g.strokeStyle = "#ccc"; g.strokeRect(X, Y, s, s);
+    g.fillStyle = "#222";
+    if (exit !== undefined) { g.fillStyle = "#fff"; g.fillText(String(exit), X + s / 2, Y + s / 2); }
+    else if (value !== null && s >= 28) g.fillText(value.toFixed(3), X + s / 2, Y + s * 0.78);
+    if (ch === "S") { g.strokeStyle = "#2166ac"; g.lineWidth = 3; g.strokeRect(X + 2, Y + 2, s - 4, s - 4); g.lineWidth = 1; }
+    const a = sweep && cell && cell.kind === "free" ? sweep.policy[cell.state] : null;
+    if (a !== null && a !== undefined) {
+      // Action order north, east, south, west (piano_uncertainty::mdp::MOVES).
+      const [dx, dy] = [[0, -1], [1, 0], [0, 1], [-1, 0]][a];
+      const cx = X + s / 2, cy = Y + s * 0.4, L = s * 0.28;
+      g.strokeStyle = "#222"; g.lineWidth = 2; g.beginPath();
+      g.moveTo(cx - dx * L, cy - dy * L); g.lineTo(cx + dx * L, cy + dy * L);
+      g.lineTo(cx + dx * L * 0.4 - dy * L * 0.5, cy + dy * L * 0.4 + dx * L * 0.5);
+      g.moveTo(cx + dx * L, cy + dy * L);
+      g.lineTo(cx + dx * L * 0.4 + dy * L * 0.5, cy + dy * L * 0.4 - dx * L * 0.5);
+      g.stroke(); g.lineWidth = 1;
+    }
+  }));
+  $("mdp-sweep").textContent = r ? `${Math.min(frame, r.sweeps.length)} of ${r.iterations}` : "–";
+  $("mdp-residual").textContent = sweep ? sweep.residual.toExponential(3) : "–";
+  const start = r && r.start ? r.cells[r.start[1] * r.width + r.start[0]].state : null;
+  $("mdp-start-value").textContent = sweep && start !== null ? fmt(sweep.values[start], 6) : "–";
+}
+
+const mdpPlayer = makePlayer("mdp", mdpDraw);
+
+async function mdpRun() {
+  $("mdp-error").textContent = "";
+  try {
+    const r = await api("/api/mdp", { model: mdpModel(), epsilon: +$("mdp-epsilon").value });
+    mdpView.result = r;
+    $("mdp-iterations").textContent = r.iterations;
+    $("mdp-converged").textContent = r.converged ? "yes" : "no";
+    $("mdp-bound").textContent = r.value_error_bound === null ? "none (discount 1)" : r.value_error_bound.toExponential(3);
+    $("mdp-time").textContent = `${(r.time_s * 1000).toFixed(2)} ms`;
+    mdpPlayer.load(r.sweeps.length);
+  } catch (e) { $("mdp-error").textContent = e.message; }
+}
+
+async function mdpInit() {
+  const c = $("mdp-canvas");
+  let painting = false;
+  const paint = (e) => {
+    const [px, py] = mousePos(c, e), s = mdpCell(c);
+    const x = Math.floor(px / s), y = Math.floor(py / s);
+    if (y < 0 || y >= mdpView.rows.length || x < 0 || x >= mdpView.rows[0].length) return;
+    const ch = $("mdp-paint").value;
+    if (ch === "S") mdpView.rows.forEach((row) => row.forEach((v, i) => { if (v === "S") row[i] = "."; }));
+    if (mdpView.rows[y][x] === ch) return;
+    mdpView.rows[y][x] = ch;
+    mdpView.result = null; mdpPlayer.load(0, false);
+  };
+  c.addEventListener("pointerdown", (e) => { painting = true; paint(e); });
+  c.addEventListener("pointermove", (e) => { if (painting) paint(e); });
+  window.addEventListener("pointerup", () => { painting = false; });
+  $("mdp-run").onclick = mdpRun;
+  $("mdp-world").onchange = () => mdpLoad(mdpView.worlds.find((w) => w.name === $("mdp-world").value).model);
+  try {
+    mdpView.worlds = await api("/api/mdp/worlds");
+    for (const w of mdpView.worlds) {
+      const o = document.createElement("option"); o.value = w.name; o.textContent = w.file; $("mdp-world").appendChild(o);
+    }
+    mdpLoad(mdpView.worlds[0].model);
+  } catch (e) { $("mdp-error").textContent = e.message; }
+}
+
+// ---------- POMDP: bounds, α-vectors and the belief of an episode ----------
+
+const pomdpView = { result: null };
+
+function pomdpDraw(frame) {
+  const r = pomdpView.result;
+  // The belief after `frame` steps of the first episode (0: the initial belief).
+  const c = $("pomdp-belief"), g = c.getContext("2d");
+  g.clearRect(0, 0, c.width, c.height);
+  if (!r) { g.fillStyle = "#888"; g.fillText("solve a model", 10, 20); }
+  let belief = null;
+  if (r) {
+    const step = frame > 0 ? r.episode[Math.min(frame, r.episode.length) - 1] : null;
+    belief = step ? step.belief : r.initial_belief;
+    // Every state in model order when there are at most 16, else the 16 most likely.
+    const all = belief.map((p, i) => [p, i]);
+    const order = all.length <= 16 ? all : all.sort((a, b) => b[0] - a[0] || a[1] - b[1]).slice(0, 16);
+    const bw = (c.width - 20) / order.length;
+    g.font = "11px sans-serif"; g.textAlign = "center";
+    order.forEach(([p, i], k) => {
+      const h = (c.height - 60) * p, x = 10 + k * bw;
+      g.fillStyle = "#4e79a7"; g.fillRect(x + 3, c.height - 40 - h, bw - 6, h);
+      g.fillStyle = "#222"; g.fillText(p.toFixed(3), x + bw / 2, c.height - 44 - h);
+      g.save(); g.translate(x + bw / 2, c.height - 30); g.fillText(r.states[i].slice(0, 14), 0, 0); g.restore();
+    });
+    $("pomdp-step-text").textContent = step
+      ? `step ${Math.min(frame, r.episode.length)}: did ${step.action}, observed ${step.observation}`
+      : "the initial belief";
+  }
+  // Bounds by iteration.
+  const b = $("pomdp-bounds"), h = b.getContext("2d");
+  h.clearRect(0, 0, b.width, b.height);
+  if (r && r.bound_history.length) {
+    const pts = r.bound_history, vals = [];
+    for (const p of pts) { if (p.lower !== null) vals.push(p.lower); if (p.upper !== null) vals.push(p.upper); }
+    const lo = Math.min(...vals), hi = Math.max(...vals), maxIt = Math.max(1, ...pts.map((p) => p.iterations));
+    const X = (it) => 40 + (b.width - 50) * it / maxIt, Y = (v) => b.height - 20 - (b.height - 40) * (hi === lo ? 0.5 : (v - lo) / (hi - lo));
+    for (const [key, col] of [["lower", "#1a9850"], ["upper", "#d73027"]]) {
+      h.strokeStyle = col; h.lineWidth = 2; h.beginPath();
+      let on = false;
+      for (const p of pts) { if (p[key] === null) continue; (on ? h.lineTo : h.moveTo).call(h, X(p.iterations), Y(p[key])); on = true; }
+      h.stroke();
+    }
+    h.fillStyle = "#333"; h.font = "11px sans-serif";
+    h.fillText(hi.toFixed(3), 0, 14); h.fillText(lo.toFixed(3), 0, b.height - 22); h.fillText(`iteration ${maxIt}`, b.width - 90, b.height - 5);
+  }
+  // α-vectors of a two-state model: lines over b(second state) in [0, 1].
+  const a = $("pomdp-alpha"), k = a.getContext("2d");
+  k.clearRect(0, 0, a.width, a.height);
+  if (r && r.states.length === 2 && r.alpha.length) {
+    const vals = r.alpha.flatMap((v) => v.values), lo = Math.min(...vals), hi = Math.max(...vals);
+    const X = (p) => 40 + (a.width - 50) * p, Y = (v) => a.height - 20 - (a.height - 40) * (hi === lo ? 0.5 : (v - lo) / (hi - lo));
+    const colours = ["#4e79a7", "#f28e2b", "#e15759", "#76b7b2", "#59a14f", "#edc948"];
+    for (const v of r.alpha) {
+      k.strokeStyle = colours[r.actions.indexOf(v.action) % colours.length]; k.lineWidth = 1.5; k.beginPath();
+      k.moveTo(X(0), Y(v.values[0])); k.lineTo(X(1), Y(v.values[1])); k.stroke();
+    }
+    if (belief) { k.strokeStyle = "#222"; k.setLineDash([4, 4]); k.beginPath(); k.moveTo(X(belief[1]), 10); k.lineTo(X(belief[1]), a.height - 20); k.stroke(); k.setLineDash([]); }
+    k.fillStyle = "#333"; k.font = "11px sans-serif";
+    k.fillText(`b(${r.states[1]})`, a.width - 110, a.height - 5); k.fillText("0", 36, a.height - 5);
+    r.actions.forEach((name, i) => { k.fillStyle = colours[i % colours.length]; k.fillText(name, 45 + 85 * i, 12); });
+  } else if (r) { k.fillStyle = "#888"; k.fillText(`${r.vectors} vectors over ${r.states.length} states`, 10, 20); }
+}
+
+const pomdpPlayer = makePlayer("pomdp", pomdpDraw);
+
+async function pomdpRun() {
+  $("pomdp-error").textContent = "";
+  try {
+    const r = await api("/api/pomdp", {
+      model: $("pomdp-model").value, solver: $("pomdp-solver").value, iterations: +$("pomdp-iterations").value,
+      seed: +$("pomdp-seed").value, runs: +$("pomdp-runs").value, steps: +$("pomdp-steps").value,
+    });
+    pomdpView.result = r;
+    $("pomdp-lower").textContent = fmt(r.lower_bound, 6);
+    $("pomdp-upper").textContent = fmt(r.upper_bound, 6);
+    $("pomdp-iters").textContent = r.iterations;
+    $("pomdp-vectors").textContent = r.vectors;
+    $("pomdp-mean").textContent = r.simulated ? fmt(r.simulated.mean, 6) : "none";
+    $("pomdp-ci").textContent = r.simulated ? fmt(r.simulated.ci95, 6) : "none";
+    $("pomdp-time").textContent = `${(r.time_s * 1000).toFixed(1)} ms`;
+    pomdpPlayer.load(r.episode.length, false);
+  } catch (e) { $("pomdp-error").textContent = e.message; }
+}
+
+async function pomdpInit() {
+  $("pomdp-run").onclick = pomdpRun;
+  try {
+    for (const m of await api("/api/pomdp/models")) {
+      const o = document.createElement("option"); o.value = m.name; o.textContent = `${m.name} (${m.states} states)`; $("pomdp-model").appendChild(o);
+    }
+  } catch (e) { $("pomdp-error").textContent = e.message; }
+  pomdpPlayer.load(0, false);
+}
+
 // ---------- start ----------
 
 showView(location.hash.slice(1) || "grid");
-window.playground = { grid, plane, bugs, arm, curve, ready: Promise.all([gridInit(), planInit(), bugInit(), armInit(), curveInit()]) };
+window.playground = {
+  grid, plane, bugs, arm, curve, mdp: mdpView, pomdp: pomdpView,
+  ready: Promise.all([gridInit(), planInit(), bugInit(), armInit(), curveInit(), mdpInit(), pomdpInit()]),
+};

@@ -29,6 +29,7 @@ mod assets;
 mod bug;
 mod curves;
 mod grid;
+mod mdp;
 mod plan;
 
 use axum::Router;
@@ -102,6 +103,10 @@ pub fn router(limits: Limits) -> Router {
         .route("/api/curve", post(curves::curve))
         .route("/api/cspace", post(plan::cspace))
         .route("/api/bug", post(bug::bug))
+        .route("/api/mdp", post(mdp::mdp))
+        .route("/api/mdp/worlds", get(mdp::worlds))
+        .route("/api/pomdp", post(mdp::pomdp))
+        .route("/api/pomdp/models", get(mdp::pomdp_models))
         .fallback(not_found)
         .layer(DefaultBodyLimit::max(limits.body_bytes))
         .with_state(app)
@@ -128,6 +133,7 @@ async fn limits_of(State(app): State<App>) -> Response {
         "running": l.running,
         "held": l.held,
         "grid_cells": grid::MAX_GRID_CELLS,
+        "mdp_cells": mdp::MAX_MDP_CELLS,
     }))
     .into_response()
 }

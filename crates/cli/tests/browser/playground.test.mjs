@@ -239,6 +239,56 @@ await check("curves: drag a pose, the shown length is the API's closed form", as
   await page.screenshot({ path: join(artefacts, "curves.png") });
 });
 
+await check("mdp: paint a wall, value iteration sweep by sweep equals piano mdp --json", async () => {
+  await open("mdp");
+  await page.waitForFunction(() => window.playground.mdp.rows.length === 3);
+  // The 4 x 3 world, 200 px cells: paint a wall on the top row's third cell (3,3).
+  const [x, y] = await at("mdp-canvas", 2 * 200 + 100, 100);
+  await page.mouse.click(x, y);
+  const model = await page.evaluate(() => mdpModel());
+  assert.deepEqual(model.grid.rows, ["..#+", ".#.-", "S..."]);
+  const file = join(scratch, "painted.mdp.json");
+  writeFileSync(file, JSON.stringify(model));
+  await runAndWait("mdp-run", "mdp-iterations");
+  const want = cli(["mdp", file, "--json"]);
+  assert.equal(await text("mdp-iterations"), String(want.iterations));
+  const start = want.states.indexOf("(1,1)");
+  await page.click('.player[data-for="mdp"] [data-act="pause"]');
+  await page.evaluate(() => { const p = document.querySelector('.player[data-for="mdp"]'); p.querySelector('[data-act="reset"]').click(); });
+  // Frame 3 shows the values after three sweeps: piano mdp --iterations 3.
+  for (let i = 0; i < 3; i++) await page.click('.player[data-for="mdp"] [data-act="step"]');
+  const three = cli(["mdp", file, "--iterations", "3", "--json"]);
+  assert.equal(await text("mdp-start-value"), three.values[start].toFixed(6), "after 3 sweeps");
+  assert.equal(await text("mdp-residual"), three.residual.toExponential(3), "residual of sweep 3");
+  await page.click('.player[data-for="mdp"] [data-act="play"]');
+  await page.waitForFunction(() => { const p = document.querySelector('.player[data-for="mdp"]'); return p.dataset.frame === p.dataset.frames; }, null, { timeout: 30000 });
+  assert.equal(await text("mdp-start-value"), want.values[start].toFixed(6), "converged value at the start");
+  await page.screenshot({ path: join(artefacts, "mdp.png") });
+});
+
+await check("pomdp: tiger with SARSOP, bounds and simulation equal piano pomdp --json", async () => {
+  await open("pomdp");
+  await page.waitForFunction(() => document.querySelectorAll("#pomdp-model option").length > 1);
+  await page.selectOption("#pomdp-model", "tiger");
+  for (const [solver, iterations, seed] of [["sarsop", 500, 3], ["pbvi", 30, 2]]) {
+    await page.selectOption("#pomdp-solver", solver);
+    await page.fill("#pomdp-iterations", String(iterations));
+    await page.fill("#pomdp-seed", String(seed));
+    await runAndWait("pomdp-run", "pomdp-vectors");
+    const want = cli(["pomdp", "fixtures/pomdp/tiger.95.POMDP", "--solver", solver, "--iterations", String(iterations),
+      "--seed", String(seed), "--simulate", "100", "--steps", "20", "--json"]);
+    const show = (v) => (v === null ? "none" : v.toFixed(6));
+    assert.equal(await text("pomdp-lower"), show(want.lower_bound), `${solver} lower bound`);
+    assert.equal(await text("pomdp-upper"), show(want.upper_bound), `${solver} upper bound`);
+    assert.equal(await text("pomdp-vectors"), String(want.vectors), `${solver} vectors`);
+    assert.equal(await text("pomdp-mean"), want.simulated.mean.toFixed(6), `${solver} simulated mean`);
+  }
+  // Step into the episode: the first step's text names a tiger action and observation.
+  await page.click('.player[data-for="pomdp"] [data-act="step"]');
+  assert.match(await text("pomdp-step-text"), /^step 1: did (listen|open-left|open-right), observed tiger-(left|right)$/);
+  await page.screenshot({ path: join(artefacts, "pomdp.png") });
+});
+
 await check("no script errors on the page", async () => {
   assert.deepEqual(pageErrors, []);
 });
