@@ -277,6 +277,33 @@ fn every_library_crate_opens_with_a_runnable_example() {
 }
 
 #[test]
+fn the_test_kit_is_only_a_dev_dependency() {
+    let mut problems = Vec::new();
+    for manifest in manifests() {
+        let mut section = String::new();
+        for (i, line) in read(&manifest).lines().enumerate() {
+            let line = line.trim();
+            if line.starts_with('[') {
+                section = line.trim_matches(|c| c == '[' || c == ']').to_string();
+            } else if line.starts_with("piano-testkit") && section != "dev-dependencies" {
+                problems.push(format!(
+                    "{}:{}: piano-testkit in [{section}] (it is test support: dev-dependencies only)",
+                    relative(&manifest),
+                    i + 1
+                ));
+            }
+        }
+    }
+    let (_, deps) = package(&root().join("crates/testkit/Cargo.toml"));
+    if !deps.is_empty() {
+        problems.push(format!(
+            "piano-testkit depends on {deps:?}: it takes no piano crate"
+        ));
+    }
+    assert!(problems.is_empty(), "{}", problems.join("\n"));
+}
+
+#[test]
 fn every_library_crate_has_the_metadata_crates_io_needs() {
     let mut problems = Vec::new();
     for manifest in manifests() {

@@ -17,6 +17,7 @@ use piano_collision::omplapp::{CfgFile, OmplAppProblem};
 use piano_collision::omplapp_mesh::{MeshFormat, OmplAppMesh, ReferencePoint};
 use piano_collision::scene::{Scene, SpaceKind, Workspace};
 use piano_geom::Vec3;
+use piano_testkit::mutate::{Edit, TokenMutator};
 use proptest::prelude::*;
 use std::path::{Path, PathBuf};
 
@@ -141,62 +142,8 @@ const TOKENS: &[&str] = &[
     "é",
 ];
 
-/// One edit of a text: replace, insert or delete a range, or duplicate a piece.
-#[derive(Clone, Debug)]
-enum Edit {
-    Insert(usize, usize),
-    Replace(usize, usize, usize),
-    Delete(usize, usize),
-    Duplicate(usize, usize),
-    Byte(usize, u8),
-}
-
-fn edit_strategy() -> impl Strategy<Value = Edit> {
-    prop_oneof![
-        (any::<usize>(), 0..TOKENS.len()).prop_map(|(a, t)| Edit::Insert(a, t)),
-        (any::<usize>(), 1usize..12, 0..TOKENS.len()).prop_map(|(a, n, t)| Edit::Replace(a, n, t)),
-        (any::<usize>(), 1usize..40).prop_map(|(a, n)| Edit::Delete(a, n)),
-        (any::<usize>(), 1usize..200).prop_map(|(a, n)| Edit::Duplicate(a, n)),
-        (any::<usize>(), any::<u8>()).prop_map(|(a, b)| Edit::Byte(a, b)),
-    ]
-}
-
-/// Applies edits to bytes (positions taken modulo the length).
-fn mutate(text: &[u8], edits: &[Edit]) -> Vec<u8> {
-    let mut v = text.to_vec();
-    for e in edits {
-        let at = |a: usize, v: &Vec<u8>| if v.is_empty() { 0 } else { a % (v.len() + 1) };
-        match *e {
-            Edit::Insert(a, t) => {
-                let i = at(a, &v);
-                v.splice(i..i, TOKENS[t].bytes());
-            }
-            Edit::Replace(a, n, t) => {
-                let i = at(a, &v);
-                let j = (i + n).min(v.len());
-                v.splice(i..j, TOKENS[t].bytes());
-            }
-            Edit::Delete(a, n) => {
-                let i = at(a, &v);
-                let j = (i + n).min(v.len());
-                v.drain(i..j);
-            }
-            Edit::Duplicate(a, n) => {
-                let i = at(a, &v);
-                let j = (i + n).min(v.len());
-                let piece = v[i..j].to_vec();
-                v.splice(j..j, piece);
-            }
-            Edit::Byte(a, b) => {
-                if !v.is_empty() {
-                    let i = a % v.len();
-                    v[i] = b;
-                }
-            }
-        }
-    }
-    v
-}
+/// Token edits over the scene, mesh and cfg vocabulary.
+const EDITS: TokenMutator = TokenMutator::new(TOKENS);
 
 /// Parses a scene and, if it loads, builds its problem and checks the start: must not
 /// panic, and the scene must be no larger than its text.
@@ -396,37 +343,37 @@ proptest! {
     #[test]
     fn scene_reader_survives_mutated_fixtures(
         which in 0..SCENES.len(),
-        edits in prop::collection::vec(edit_strategy(), 1..6),
+        edits in prop::collection::vec(EDITS.edit(), 1..6),
     ) {
-        let bytes = mutate(read(SCENES[which]).as_bytes(), &edits);
+        let bytes = EDITS.mutate(read(SCENES[which]).as_bytes(), &edits);
         exercise_scene(&String::from_utf8_lossy(&bytes));
     }
 
     #[test]
     fn obj_reader_survives_mutated_fixtures(
         which in 0..MESHES.len(),
-        edits in prop::collection::vec(edit_strategy(), 1..8),
+        edits in prop::collection::vec(EDITS.edit(), 1..8),
     ) {
-        exercise_obj(&mutate(read(MESHES[which]).as_bytes(), &edits));
+        exercise_obj(&EDITS.mutate(read(MESHES[which]).as_bytes(), &edits));
     }
 
     #[test]
     fn omplapp_mesh_readers_survive_mutated_fixtures(
         which in 0..OMPLAPP_MESHES.len(),
-        edits in prop::collection::vec(edit_strategy(), 1..8),
+        edits in prop::collection::vec(EDITS.edit(), 1..8),
     ) {
         let path = root().join(OMPLAPP_MESHES[which]);
         let format = MeshFormat::from_path(&path).unwrap();
-        exercise_omplapp_mesh(&mutate(&std::fs::read(&path).unwrap(), &edits), format);
+        exercise_omplapp_mesh(&EDITS.mutate(&std::fs::read(&path).unwrap(), &edits), format);
     }
 
     #[test]
     fn cfg_reader_survives_mutated_fixtures(
         three_d in any::<bool>(),
-        edits in prop::collection::vec(edit_strategy(), 1..6),
+        edits in prop::collection::vec(EDITS.edit(), 1..6),
     ) {
         let text = if three_d { CFG3 } else { CFG };
-        let bytes = mutate(text.as_bytes(), &edits);
+        let bytes = EDITS.mutate(text.as_bytes(), &edits);
         exercise_cfg(&String::from_utf8_lossy(&bytes));
     }
 
@@ -700,15 +647,15 @@ fn single_edits_keep_some_inputs_loadable_and_break_others() {
     let n = 400;
     for i in 0..n {
         let edit = [random_edit(&mut rng)];
-        let scene = mutate(read(SCENES[i % SCENES.len()]).as_bytes(), &edit);
+        let scene = EDITS.mutate(read(SCENES[i % SCENES.len()]).as_bytes(), &edit);
         let text = String::from_utf8_lossy(&scene);
         exercise_scene(&text);
         scenes_ok +=
             Scene::parse(&text, "x", Some(&root().join("fixtures/scenes"))).is_ok() as usize;
-        let obj = mutate(read(MESHES[i % MESHES.len()]).as_bytes(), &edit);
+        let obj = EDITS.mutate(read(MESHES[i % MESHES.len()]).as_bytes(), &edit);
         exercise_obj(&obj);
         objs_ok += TriangleMesh::parse_obj(&obj, "x").is_ok() as usize;
-        let cfg = String::from_utf8_lossy(&mutate(CFG.as_bytes(), &edit)).to_string();
+        let cfg = String::from_utf8_lossy(&EDITS.mutate(CFG.as_bytes(), &edit)).to_string();
         exercise_cfg(&cfg);
         cfgs_ok +=
             OmplAppProblem::from_text(&cfg, "x", mesh(MESHES[0]), mesh(MESHES[1]), Vec3::ZERO)

@@ -7,30 +7,11 @@
 use piano_learn::ExperienceDb;
 use piano_learn::plane::{PlaneFamily, task};
 use piano_learn::sampler::{experience_centres, local_centres};
+use piano_testkit::mutate::{byte_edits, mutate_text};
 use proptest::prelude::*;
 
 const DB: &str = include_str!("../../../fixtures/learn/three_passages.db.json");
 const FAMILY: &str = include_str!("../../../fixtures/learn/passages_test.json");
-
-/// Applies byte edits (position modulo the length, new byte) to `text`, keeping UTF-8.
-fn mutate(text: &str, edits: &[(usize, u8)]) -> String {
-    let mut bytes = text.as_bytes().to_vec();
-    for &(at, b) in edits {
-        if bytes.is_empty() {
-            break;
-        }
-        let i = at % bytes.len();
-        match b % 4 {
-            0 => bytes[i] = b"0123456789-.e,[]{}\" :"[usize::from(b / 4) % 21],
-            1 => {
-                bytes.remove(i);
-            }
-            2 => bytes.insert(i, b"9e9-0.,]"[usize::from(b / 4) % 8]),
-            _ => bytes.truncate(i),
-        }
-    }
-    String::from_utf8_lossy(&bytes).into_owned()
-}
 
 fn exercise_db(text: &str) {
     match ExperienceDb::parse(text, "mut.db.json") {
@@ -73,13 +54,13 @@ proptest! {
     #![proptest_config(ProptestConfig { cases: 256, ..ProptestConfig::default() })]
 
     #[test]
-    fn mutated_databases_never_panic(edits in prop::collection::vec((any::<usize>(), any::<u8>()), 1..8)) {
-        exercise_db(&mutate(DB, &edits));
+    fn mutated_databases_never_panic(edits in byte_edits()) {
+        exercise_db(&mutate_text(DB, &edits));
     }
 
     #[test]
-    fn mutated_families_never_panic(edits in prop::collection::vec((any::<usize>(), any::<u8>()), 1..8)) {
-        exercise_family(&mutate(FAMILY, &edits));
+    fn mutated_families_never_panic(edits in byte_edits()) {
+        exercise_family(&mutate_text(FAMILY, &edits));
     }
 
     #[test]

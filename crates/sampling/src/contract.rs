@@ -24,10 +24,13 @@
 //!    solved;
 //! 5. the same seed gives the same result, from a fresh planner and after `clear`;
 //! 6. an invalid start is reported as [`PlannerStatus::InvalidStart`].
+//!
+//! [`record_run`] keeps everything one seeded run reports as exact values, for checks that
+//! two runs agree bit for bit (the same answer on any number of threads, for instance).
 
-use crate::{Planner, PlannerOutcome, PlannerStatus, Termination};
+use crate::{Planner, PlannerOutcome, PlannerStats, PlannerStatus, Termination};
 use piano_cspace::problem::PlanningProblem;
-use piano_cspace::validity::SpaceInformation;
+use piano_cspace::validity::{SpaceInformation, ValidityCounts};
 use piano_cspace::{Real, RealVectorSpace, SE2Space, SE3Space, Se2, Se3, StateSpace, seeded_rng};
 use piano_geom::{Quat, Vec3};
 use std::sync::Arc;
@@ -80,6 +83,62 @@ pub struct ContractViolation {
     pub rule: &'static str,
     /// What happened.
     pub detail: String,
+}
+
+/// Everything one seeded run of a planner reports, as exact values (coordinates and costs
+/// as their bits), so that two records are equal exactly when the runs agree bit for bit.
+/// Times are left out: they are the one thing two runs never share.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct RunRecord {
+    /// The run's status.
+    pub status: PlannerStatus,
+    /// The path's states, each as the bits of its coordinates.
+    pub path: Option<Vec<Vec<u64>>>,
+    /// The anytime progress: (iterations, bits of the best cost) per improvement.
+    pub costs: Vec<(u64, u64)>,
+    /// The planner's counters.
+    pub stats: PlannerStats,
+    /// The planner's graph afterwards: (states, edges).
+    pub graph: (usize, usize),
+    /// The validity checks the run made (the problem's counters are reset first).
+    pub checks: ValidityCounts,
+}
+
+/// Runs `planner` on `problem` for `iterations` iterations from `seed` and records what it
+/// reports (see [`RunRecord`]). The problem's check counters are reset before the run.
+pub fn record_run<S: StateSpace>(
+    problem: &PlanningProblem<S>,
+    planner: &mut dyn Planner<S>,
+    iterations: u64,
+    seed: u64,
+) -> RunRecord {
+    problem.si.reset_counts();
+    let out = planner.solve(
+        problem,
+        &mut Termination::iterations(iterations),
+        &mut seeded_rng(seed),
+    );
+    let checks = problem.si.counts();
+    let space = problem.si.space();
+    let path = out.path.map(|p| {
+        p.iter()
+            .map(|s| space.coordinates(s).iter().map(|x| x.to_bits()).collect())
+            .collect()
+    });
+    let costs = planner
+        .progress()
+        .iter()
+        .map(|p| (p.iterations, p.best_cost.to_bits()))
+        .collect();
+    let g = planner.graph();
+    RunRecord {
+        status: out.status,
+        path,
+        costs,
+        stats: out.stats,
+        graph: (g.states.len(), g.edges.len()),
+        checks,
+    }
 }
 
 /// Whether two paths are the same state for state (distance 0 between each pair).

@@ -5,6 +5,7 @@
 use piano_collision::scene::Scene;
 use piano_cspace::problem::PlanningProblem;
 use piano_cspace::{StateSpace, seeded_rng};
+use piano_sampling::contract::record_run;
 use piano_sampling::portfolio::{Portfolio, PortfolioParams, Winner};
 use piano_sampling::{LazyPrm, Planner, Prm, PrmParams, RrtConnect, RrtConnectParams, Termination};
 use std::path::Path;
@@ -18,53 +19,8 @@ fn scene(name: &str) -> Scene {
     .unwrap()
 }
 
-/// Everything a run reports, as bits: status, path coordinates, counts.
-fn run<S: StateSpace + 'static>(
-    problem: &PlanningProblem<S>,
-    make: &(dyn Fn() -> Box<dyn Planner<S>> + Sync),
-    iterations: u64,
-    seed: u64,
-    threads: usize,
-) -> String {
-    rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .unwrap()
-        .install(|| {
-            problem.si.reset_counts();
-            let mut planner = make();
-            let out = planner.solve(
-                problem,
-                &mut Termination::iterations(iterations),
-                &mut seeded_rng(seed),
-            );
-            let checks = problem.si.counts();
-            let path: Vec<Vec<u64>> = out
-                .path
-                .expect("the planner solves the fixture")
-                .iter()
-                .map(|s| {
-                    problem
-                        .si
-                        .space()
-                        .coordinates(s)
-                        .iter()
-                        .map(|x| x.to_bits())
-                        .collect()
-                })
-                .collect();
-            let g = planner.graph();
-            format!(
-                "{:?} {path:?} stats {:?} graph {} {} checks {:?}",
-                out.status,
-                out.stats,
-                g.states.len(),
-                g.edges.len(),
-                checks
-            )
-        })
-}
-
+/// Runs the planners `make` builds on `problem` from each seed on 1, 2, 3 and 8 threads
+/// and asserts that every run solves it and that all of them report the same.
 fn same_on_any_threads<S: StateSpace + 'static>(
     what: &str,
     problem: &PlanningProblem<S>,
@@ -72,16 +28,14 @@ fn same_on_any_threads<S: StateSpace + 'static>(
     iterations: u64,
     seeds: &[u64],
 ) {
-    for &seed in seeds {
-        let reference = run(problem, make, iterations, seed, 1);
-        for threads in [2, 3, 8] {
-            assert_eq!(
-                reference,
-                run(problem, make, iterations, seed, threads),
-                "{what}, seed {seed}, {threads} threads"
-            );
-        }
-    }
+    piano_testkit::threads::same_on_any_threads(what, seeds, |seed| {
+        let record = record_run(problem, make().as_mut(), iterations, seed);
+        assert!(
+            record.path.is_some(),
+            "{what}: the planner solves the fixture"
+        );
+        record
+    });
 }
 
 #[test]

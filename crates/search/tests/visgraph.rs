@@ -100,6 +100,7 @@ proptest! {
 /// coordinate out of range, a polygon that is not simple, an endpoint inside an obstacle).
 mod file_reader {
     use piano_search::visgraph::{Method, VisgraphFile, VisibilityGraph};
+    use piano_testkit::mutate::{byte_edits, mutate_text};
     use proptest::prelude::*;
 
     const FILES: [&str; 3] = [
@@ -108,34 +109,15 @@ mod file_reader {
         include_str!("../../../fixtures/visgraph/two_blocks.json"),
     ];
 
-    fn mutate(text: &str, edits: &[(usize, u8)]) -> String {
-        let mut bytes = text.as_bytes().to_vec();
-        for &(at, b) in edits {
-            if bytes.is_empty() {
-                break;
-            }
-            let i = at % bytes.len();
-            match b % 4 {
-                0 => bytes[i] = b"0123456789-.e,[]{}\" :"[usize::from(b / 4) % 21],
-                1 => {
-                    bytes.remove(i);
-                }
-                2 => bytes.insert(i, b"9e9-0.,]"[usize::from(b / 4) % 8]),
-                _ => bytes.truncate(i),
-            }
-        }
-        String::from_utf8_lossy(&bytes).into_owned()
-    }
-
     proptest! {
         #![proptest_config(ProptestConfig { cases: 256, ..ProptestConfig::default() })]
 
         #[test]
         fn mutated_files_never_panic(
             which in 0usize..3,
-            edits in prop::collection::vec((any::<usize>(), any::<u8>()), 1..8),
+            edits in byte_edits(),
         ) {
-            match VisgraphFile::parse(&mutate(FILES[which], &edits), "mut.json") {
+            match VisgraphFile::parse(&mutate_text(FILES[which], &edits), "mut.json") {
                 Ok(p) => {
                     if let Ok(g) = VisibilityGraph::build(&p.obstacles, p.start, p.goal, Method::Auto)
                         && let Some((_, length)) = g.shortest_path()
