@@ -53,12 +53,42 @@ def free_pose(x: float, y: float, yaw: float) -> bool:
     return all(free_point(x + c * u - s * v, y + s * u + c * v) for u, v in CORNERS)
 
 
-def piano_run(space, planner, seed):
+# The same geometry on NumPy arrays, for piano's batched form (every interior state of a
+# motion in one call): ray casting over all points and edges at once.
+EDGES = [(np.array(p), np.roll(np.array(p), -1, axis=0)) for p in POLYGONS]
+
+
+def free_points(xs, ys) -> bool:
+    """Whether all points (xs[i], ys[i]) are outside every polygon."""
+    for a, b in EDGES:
+        x1, y1, x2, y2 = a[:, 0, None], a[:, 1, None], b[:, 0, None], b[:, 1, None]
+        crosses = (y1 > ys) != (y2 > ys)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            left = xs < (x2 - x1) * (ys - y1) / (y2 - y1) + x1
+        if (np.count_nonzero(crosses & left, axis=0) % 2).any():
+            return False
+    return True
+
+
+CORNER_U = np.array([u for u, _ in CORNERS])
+CORNER_V = np.array([v for _, v in CORNERS])
+
+
+def free_poses(q) -> bool:
+    """Whether all poses (rows x, y, yaw) are free: their corners as one point set."""
+    x, y, yaw = q[:, 0, None], q[:, 1, None], q[:, 2, None]
+    c, s = np.cos(yaw), np.sin(yaw)
+    return free_points((x + c * CORNER_U - s * CORNER_V).ravel(), (y + s * CORNER_U + c * CORNER_V).ravel())
+
+
+def piano_run(space, planner, seed, batched=False):
     if space == "R2":
-        p = piano.Problem("rn", [0, 0], [10, 10], START2, GOAL2, is_valid=lambda q: free_point(q[0], q[1]))
+        p = piano.Problem("rn", [0, 0], [10, 10], START2, GOAL2, is_valid=lambda q: free_point(q[0], q[1]),
+                          is_valid_batch=(lambda q: free_points(q[:, 0], q[:, 1])) if batched else None)
     else:
         p = piano.Problem("se2", [0, 0], [10, 10], (*START2, 0.0), (*GOAL2, 0.0),
-                          is_valid=lambda q: free_pose(q[0], q[1], q[2]))
+                          is_valid=lambda q: free_pose(q[0], q[1], q[2]),
+                          is_valid_batch=free_poses if batched else None)
     t = time.perf_counter()
     r = p.plan(planner, seed=seed, time=30.0)
     return time.perf_counter() - t, r.solved, r.collision_checks
@@ -69,6 +99,9 @@ def ompl_run(space, planner, seed):
     from ompl import geometric as og
     from ompl import util as ou
 
+    # OMPL takes a seed only before its first random draw in a process, so only the first
+    # run is seeded (it says so at LOG_ERROR, silenced here); medians do not need seeds.
+    ou.setLogLevel(ou.LOG_NONE)
     ou.RNG.setSeed(seed)
     ou.setLogLevel(ou.LOG_WARN)
     if space == "R2":
@@ -108,37 +141,52 @@ def ompl_run(space, planner, seed):
 
 
 def callbacks(seeds: int, skip_ompl: bool):
-    print("| space | planner | piano median s | OMPL median s | OMPL / piano | piano checks | OMPL checks | solved piano/OMPL |")
-    print("|---|---|---|---|---|---|---|---|")
+    print("| space | planner | piano's function | piano median s | OMPL median s | OMPL / piano | piano checks | OMPL checks | solved piano/OMPL |")
+    print("|---|---|---|---|---|---|---|---|---|")
     for space in ["R2", "SE2"]:
         for planner in ["rrt-connect", "prm"]:
-            pr = [piano_run(space, planner, s) for s in range(1, seeds + 1)]
-            orr = [] if skip_ompl else [ompl_run(space, planner, s) for s in range(1, seeds + 1)]
-            pm = statistics.median(t for t, _, _ in pr)
-            pc = statistics.median(c for _, _, c in pr)
-            if orr:
-                om = statistics.median(t for t, _, _ in orr)
-                oc = statistics.median(c for _, _, c in orr)
-                print(f"| {space} | {planner} | {pm:.4f} | {om:.4f} | {om / pm:.2f} | {pc:.0f} | {oc:.0f} | "
-                      f"{sum(s for _, s, _ in pr)}/{sum(s for _, s, _ in orr)} |")
-            else:
-                print(f"| {space} | {planner} | {pm:.4f} | – | – | {pc:.0f} | – | {sum(s for _, s, _ in pr)}/– |")
+            # Interleaved per seed, so that a change of the machine's load hits all sides.
+            pr, pb, orr = [], [], []
+            for s in range(1, seeds + 1):
+                pr.append(piano_run(space, planner, s))
+                pb.append(piano_run(space, planner, s, batched=True))
+                if not skip_ompl:
+                    orr.append(ompl_run(space, planner, s))
+            om = statistics.median(t for t, _, _ in orr) if orr else None
+            oc = statistics.median(c for _, _, c in orr) if orr else None
+            for how, runs in [("per state", pr), ("batched", pb)]:
+                pm = statistics.median(t for t, _, _ in runs)
+                pc = statistics.median(c for _, _, c in runs)
+                if orr:
+                    print(f"| {space} | {planner} | {how} | {pm:.4f} | {om:.4f} | {om / pm:.2f} | {pc:.0f} | {oc:.0f} | "
+                          f"{sum(s for _, s, _ in runs)}/{sum(s for _, s, _ in orr)} |")
+                else:
+                    print(f"| {space} | {planner} | {how} | {pm:.4f} | – | – | {pc:.0f} | – | {sum(s for _, s, _ in runs)}/– |")
 
 
-def overhead(n: int = 200_000):
-    """Per-call cost of a trivial validity function, through piano and in a Python loop."""
+def overhead(runs: int = 9):
+    """Per-call cost of a Python validity function while piano plans: RRT without goal
+    bias in an empty box (it runs all its iterations: an exact goal is never sampled) with
+    `lambda q: True` against the same run without a function (the same seed makes the same
+    checks), and the same call in a plain Python loop."""
     f = lambda q: True  # noqa: E731
-    p = piano.Problem("rn", [0, 0], [1, 1], [0, 0], [1, 1], is_valid=f)
-    qs = np.random.default_rng(1).random((n, 2))
+    args = ("rn", [0, 0], [1, 1], [0.1, 0.1], [0.9, 0.9])
+    opts = dict(seed=1, iterations=20_000, params={"goal_bias": 0.0})
+    with_f, without = [], []
+    for _ in range(runs):
+        r = piano.Problem(*args, is_valid=f).plan("rrt", **opts)
+        with_f.append(r.time_s / r.collision_checks)
+        r0 = piano.Problem(*args).plan("rrt", **opts)
+        assert r0.collision_checks == r.collision_checks
+        without.append(r0.time_s / r0.collision_checks)
+    through = statistics.median(with_f) - statistics.median(without)
+    qs = [tuple(q) for q in np.random.default_rng(1).random((200_000, 2))]
     t = time.perf_counter()
-    p.check(qs)
-    through = (time.perf_counter() - t) / n
-    rows = [q for q in qs]
-    t = time.perf_counter()
-    for q in rows:
+    for q in qs:
         f(q)
-    loop = (time.perf_counter() - t) / n
-    print(f"\nper call: piano -> Python {through * 1e6:.2f} us, plain Python loop {loop * 1e6:.2f} us")
+    loop = (time.perf_counter() - t) / len(qs)
+    print(f"\nper call while planning ({r.collision_checks} checks a run, medians of {runs}): "
+          f"piano -> Python {through * 1e6:.2f} us, plain Python loop {loop * 1e6:.2f} us")
 
 
 def grids():

@@ -14,7 +14,7 @@ use piano_cspace::validity::{SpaceInformation, StateValidityChecker};
 use piano_cspace::{Real, RealVectorSpace, SE2Space, SE3Space, StateSpace, TorusSpace, seeded_rng};
 use piano_geom::svg::{Style, Svg};
 use piano_geom::{Aabb2, Vec2};
-use piano_sampling::{PlannerStatus, Termination};
+use piano_sampling::{PlannerStatus, StopReason, Termination};
 use pyo3::exceptions::PyFileNotFoundError;
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyTuple};
@@ -36,9 +36,14 @@ pub struct PlanResult {
     /// Whether the path reaches the goal (an exact solution).
     #[pyo3(get)]
     solved: bool,
-    /// How the run ended (`"ExactSolution"`, `"Timeout"`, …, as in the CLI's JSON).
+    /// How the run ended, as in the CLI's JSON: `"exact_solution"`,
+    /// `"approximate_solution"`, or the limit that stopped a run without one
+    /// (`"time_limit"`, `"iteration_limit"`, `"cancelled"`, …).
     #[pyo3(get)]
     status: String,
+    /// The limit that stopped the run (`None` when the planner finished on its own).
+    #[pyo3(get)]
+    stopped_by: Option<&'static str>,
     /// The planner's name.
     #[pyo3(get)]
     planner: String,
@@ -114,6 +119,7 @@ impl PlanResult {
         let path = self.path.bind(py);
         d.set_item("solved", self.solved)?;
         d.set_item("status", &self.status)?;
+        d.set_item("stopped_by", self.stopped_by)?;
         d.set_item("planner", &self.planner)?;
         d.set_item("problem", &self.problem)?;
         d.set_item("space", &self.space)?;
@@ -346,21 +352,33 @@ fn run<S: StateSpace + Clone + 'static>(
             _ => None,
         };
         let progress = planner.progress();
-        ((outcome, problem), time_s, simplified, progress, planner)
+        let stop = termination.stop_reason();
+        (
+            (outcome, problem, stop),
+            time_s,
+            simplified,
+            progress,
+            planner,
+        )
     };
     // A Python validity function needs the GIL: on several threads the parallel parts
     // (PRM's neighbour checks, ...) would only queue for it, so such runs get one thread
-    // (the same answer on any number, piano's invariant).
+    // (the same answer on any number, piano's invariant). That thread is the pool's, not
+    // Python's: it attaches once for the whole run and detaches again, so it keeps one
+    // Python thread state and each call of the function only takes the GIL back (without
+    // this, every call made and destroyed a thread state: about 25 us, five times the
+    // cost of the test benchmark's pure-Python point-in-polygons check).
     let one_thread = failure.is_some();
     let ran = py.detach(move || {
         if one_thread {
-            piano_sampling::parallel::with_threads(1, work).map_err(|e| e.to_string())
+            piano_sampling::parallel::with_threads(1, || Python::attach(|py| py.detach(work)))
+                .map_err(|e| e.to_string())
         } else {
             Ok(work())
         }
     });
     let (outcome, time_s, simplified, progress, planner) = ran.map_err(value_error)?;
-    let (outcome, problem) = outcome;
+    let (outcome, problem, stop) = outcome;
     if let Some(f) = failure {
         f.raise()?;
     }
@@ -385,10 +403,7 @@ fn run<S: StateSpace + Clone + 'static>(
         .expect("two numbers per improvement")
         .into_pyarray(py)
         .unbind();
-    let status = serde_json::to_value(outcome.status)
-        .ok()
-        .and_then(|v| v.as_str().map(str::to_string))
-        .unwrap_or_else(|| format!("{:?}", outcome.status));
+    let status = status_name(outcome.status, stop).to_string();
     let path_states = outcome.path.clone().unwrap_or_default();
     let drawing: Option<Drawing> = view.map(|view| {
         let graph = planner.graph();
@@ -399,7 +414,7 @@ fn run<S: StateSpace + Clone + 'static>(
             if solved {
                 format!("path length {:.3}", length.unwrap_or(0.0))
             } else {
-                format!("no solution: {}", status_text(outcome.status))
+                format!("no solution: {}", status_text(outcome.status, stop))
             },
             graph.states.len()
         );
@@ -428,6 +443,7 @@ fn run<S: StateSpace + Clone + 'static>(
     Ok(PlanResult {
         solved,
         status,
+        stopped_by: stop.map(StopReason::as_str),
         planner: planner.name().to_string(),
         problem: label.name.clone(),
         space: space.name(),
@@ -447,13 +463,27 @@ fn run<S: StateSpace + Clone + 'static>(
     })
 }
 
-fn status_text(status: PlannerStatus) -> &'static str {
+/// The `status` of `piano plan --json`: the planner's status, a run stopped without a
+/// solution named by the limit that stopped it (`"time_limit"`, `"iteration_limit"`, …).
+fn status_name(status: PlannerStatus, stop: Option<StopReason>) -> &'static str {
     match status {
-        PlannerStatus::ExactSolution => "exact solution",
-        PlannerStatus::ApproximateSolution => "approximate solution only",
-        PlannerStatus::Timeout => "no solution within the budget",
-        PlannerStatus::InvalidStart => "the start state is invalid",
-        PlannerStatus::InvalidGoal => "the goal state is invalid",
+        PlannerStatus::ExactSolution => "exact_solution",
+        PlannerStatus::ApproximateSolution => "approximate_solution",
+        PlannerStatus::Timeout => stop.map_or("no_solution", StopReason::as_str),
+        PlannerStatus::InvalidStart => "invalid_start",
+        PlannerStatus::InvalidGoal => "invalid_goal",
+    }
+}
+
+/// The status in words, for a picture's title.
+fn status_text(status: PlannerStatus, stop: Option<StopReason>) -> String {
+    match (status, stop) {
+        (PlannerStatus::Timeout, Some(r)) => format!("the {r} was reached"),
+        (PlannerStatus::Timeout, None) => "the planner stopped".into(),
+        (PlannerStatus::ExactSolution, _) => "exact solution".into(),
+        (PlannerStatus::ApproximateSolution, _) => "approximate solution only".into(),
+        (PlannerStatus::InvalidStart, _) => "the start state is invalid".into(),
+        (PlannerStatus::InvalidGoal, _) => "the goal state is invalid".into(),
     }
 }
 
@@ -803,7 +833,11 @@ impl<S: StateSpace> PyChecker<S> {
             .into_pyarray(py);
         let answer = f.call1(py, (array,)).and_then(|v| {
             let v = v.bind(py);
-            // A boolean array (or any sequence) of m answers: all must be true.
+            // One boolean for all states, or a boolean array (or any sequence) of m
+            // answers: all must be true.
+            if let Ok(b) = v.cast::<PyBool>() {
+                return Ok(b.is_true());
+            }
             let all = py
                 .import("numpy")?
                 .call_method1("asarray", (v,))?
@@ -825,6 +859,10 @@ impl<S: StateSpace> StateValidityChecker<S::State> for PyChecker<S> {
     fn is_valid(&self, state: &S::State) -> bool {
         if self.failure.failed() {
             return false;
+        }
+        if self.is_valid.is_none() && self.is_valid_batch.is_none() {
+            // No function: every state in the bounds is free (no GIL needed).
+            return true;
         }
         Python::attach(|py| match (&self.is_valid, &self.is_valid_batch) {
             (Some(f), _) => {

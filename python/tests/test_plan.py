@@ -60,8 +60,8 @@ def test_the_same_seed_gives_the_cli_s_answer(cli, scene, planner, extra):
     )
     r = piano.plan(SCENES / scene, planner, seed=7, iterations=3000, params=params)
     got = r.to_dict()
-    for key in ["solved", "status", "planner", "problem", "space", "length", "collision_checks",
-                "motion_checks", "iterations", "graph_states", "seed", "path"]:
+    for key in ["solved", "status", "stopped_by", "planner", "problem", "space", "length",
+                "collision_checks", "motion_checks", "iterations", "graph_states", "seed", "path"]:
         assert got[key] == expected[key], key
     # Costs are the same numbers; the times of the improvements are not.
     assert [c for _, c in got["cost_history"]] == [c for _, c in expected["cost_history"]]
@@ -116,6 +116,9 @@ def test_a_problem_without_a_path_is_not_solved():
     assert not r.solved and not r
     assert r.length is None or r.status != "exact_solution"
     assert r.path.shape[0] == 0 or r.status == "approximate_solution"
+    # The CLI's vocabulary: the status names the limit that stopped the run.
+    if r.status != "approximate_solution":
+        assert r.status == r.stopped_by == "iteration_limit"
 
 
 @pytest.mark.parametrize(
