@@ -51,6 +51,7 @@
 //! # Ok::<(), piano_tamp::TampError>(())
 //! ```
 
+pub mod arm;
 pub mod draw;
 mod error;
 pub mod scene;
@@ -60,6 +61,6 @@ pub mod world;
 pub use error::TampError;
 pub use scene::Scene;
 pub use solve::{
-    ConstraintKind, Event, Params, Problem, RefinedStep, Status, TampResult, TaskPlanner, Times,
-    final_world, solve,
+    ConstraintKind, Event, Params, Problem, RefinedStep, Refiner, Status, TampResult, TaskPlanner,
+    Times, final_world, solve, solve_with,
 };

@@ -299,15 +299,16 @@ impl Problem {
     }
 }
 
-/// One refined action.
+/// One refined action; `C` is the robot's configuration (the planar gripper's by
+/// default, a joint vector for the arm).
 #[derive(Clone, Debug, PartialEq)]
-pub struct RefinedStep {
+pub struct RefinedStep<C = Conf> {
     /// The ground action, as in PDDL.
     pub action: String,
     /// Its operator index.
     pub op: usize,
-    /// The gripper's path (empty for a symbolic action).
-    pub trajectory: Vec<Conf>,
+    /// The robot's path (empty for a symbolic action).
+    pub trajectory: Vec<C>,
     /// The block carried along the path.
     pub held: Option<String>,
 }
@@ -358,13 +359,13 @@ pub struct Times {
     pub integration: f64,
 }
 
-/// The result of [`solve`].
+/// The result of [`solve`] (and of [`solve_with`], whose robot configurations are `C`).
 #[derive(Clone, Debug)]
-pub struct TampResult {
+pub struct TampResult<C = Conf> {
     /// How it ended.
     pub status: Status,
     /// The refined plan, when solved.
-    pub steps: Vec<RefinedStep>,
+    pub steps: Vec<RefinedStep<C>>,
     /// Task plans proposed.
     pub task_plans: usize,
     /// Motion-planning failures.
@@ -385,6 +386,101 @@ struct Rule {
     op: usize,
     holds: Vec<u32>,
     absent: Vec<u32>,
+}
+
+/// What the loop needs of a world: the robot's starting configuration and the
+/// refinement of one ground action. [`Problem`] (the planar blocks) and
+/// [`ArmProblem`](crate::arm::ArmProblem) (the Panda on a table grid) are the two.
+pub trait Refiner {
+    /// What the loop carries from one action to the next (the robot's configuration,
+    /// with whatever the next action needs to know of how it got there).
+    type Conf: Clone;
+    /// A waypoint of a trajectory.
+    type Waypoint: Clone;
+    /// The ground task the plans are over.
+    fn task(&self) -> &Task;
+    /// The configuration before the first action.
+    fn home(&self) -> Self::Conf;
+    /// The scene's seed (mixed with each plan prefix for its motions).
+    fn seed(&self) -> u64;
+    /// Refines operator `op`, applied in symbolic state `before` (giving `after`), from
+    /// configuration `from`: `None` for a symbolic action (no motion), else the path
+    /// (`from` first), the configuration it ends in and the object carried along.
+    /// `seed` is the motion planner's seed for this plan prefix.
+    #[allow(clippy::type_complexity)]
+    fn refine(
+        &self,
+        op: usize,
+        before: &[u64],
+        after: &[u64],
+        from: &Self::Conf,
+        seed: u64,
+    ) -> Option<Result<(Vec<Self::Waypoint>, Self::Conf, Option<String>), MotionFailure>>;
+    /// The name of movable object `i` (the indices of [`MotionFailure::colliding`]).
+    fn object_name(&self, i: usize) -> String;
+    /// The movable object whose place fact `fact` is (for the `objects` constraint).
+    fn fact_object(&self, fact: usize) -> Option<usize>;
+}
+
+impl Refiner for Problem {
+    type Conf = Conf;
+    type Waypoint = Conf;
+
+    fn task(&self) -> &Task {
+        &self.task
+    }
+
+    fn home(&self) -> Conf {
+        self.scene.gripper.home
+    }
+
+    fn seed(&self) -> u64 {
+        self.scene.motion.seed
+    }
+
+    fn refine(
+        &self,
+        op: usize,
+        before: &[u64],
+        _after: &[u64],
+        from: &Conf,
+        seed: u64,
+    ) -> Option<Result<(Vec<Conf>, Conf, Option<String>), MotionFailure>> {
+        let world = self.world(before);
+        let (is_place, block, x) = match self.kind[op] {
+            OpKind::Symbolic => return None,
+            OpKind::Pick { block, x } => (false, block, x),
+            OpKind::Place { block, x } => (true, block, x),
+        };
+        let goal = [x, self.sizes[block][1] + GRASP_GAP];
+        let r = if is_place && world.held != Some(block) {
+            Err(MotionFailure {
+                reason: format!("{} is not in the gripper", self.blocks[block]),
+                colliding: Vec::new(),
+                colliding_fixed: Vec::new(),
+            })
+        } else if !is_place && (world.held.is_some() || world.resting[block].is_none()) {
+            Err(MotionFailure {
+                reason: format!(
+                    "{} cannot be grasped: the gripper is not empty or it is not on the table",
+                    self.blocks[block]
+                ),
+                colliding: Vec::new(),
+                colliding_fixed: Vec::new(),
+            })
+        } else {
+            plan_motion(&self.scene, &self.sizes, &world, *from, goal, seed)
+        };
+        Some(r.map(|path| (path, goal, world.held.map(|b| self.blocks[b].clone()))))
+    }
+
+    fn object_name(&self, i: usize) -> String {
+        self.blocks[i].clone()
+    }
+
+    fn fact_object(&self, fact: usize) -> Option<usize> {
+        self.at_fact[fact].map(|(b, _)| b)
+    }
 }
 
 fn fnv(prefix: &[usize], seed: u64) -> u64 {
@@ -409,13 +505,25 @@ fn fnv(prefix: &[usize], seed: u64) -> u64 {
 /// # Errors
 /// [`TampError::Options`] when the constraint kind is `Plan` with the search planner.
 pub fn solve(p: &Problem, params: &Params) -> Result<TampResult, TampError> {
+    solve_with(p, params)
+}
+
+/// The loop of [`solve`] over any [`Refiner`]: the same task planners, constraints,
+/// cache and report, with the world's own refinement of each action.
+///
+/// # Errors
+/// [`TampError::Options`] when the constraint kind is `Plan` with the search planner.
+pub fn solve_with<R: Refiner>(
+    p: &R,
+    params: &Params,
+) -> Result<TampResult<R::Waypoint>, TampError> {
     if params.planner == TaskPlanner::Search && params.constraint == ConstraintKind::Plan {
         return Err(TampError::Options(
             "the plan constraint (forbid this plan) needs the SAT planner; heuristic search prunes actions in states (--constraint state or objects)".into(),
         ));
     }
     let total = Stopwatch::start();
-    let task = &p.task;
+    let task = p.task();
     let mut out = TampResult {
         status: Status::GaveUp(String::new()),
         steps: Vec::new(),
@@ -438,7 +546,8 @@ pub fn solve(p: &Problem, params: &Params) -> Result<TampResult, TampError> {
     };
     let mut rules: Vec<Rule> = Vec::new();
     // prefix of operators → the steps refining it and the gripper's configuration after
-    let mut cache: HashMap<Vec<usize>, (Vec<RefinedStep>, Conf)> = HashMap::new();
+    #[allow(clippy::type_complexity)]
+    let mut cache: HashMap<Vec<usize>, (Vec<RefinedStep<R::Waypoint>>, R::Conf)> = HashMap::new();
     let names = |plan: &[usize]| -> Vec<String> {
         plan.iter()
             .map(|&o| task.operators[o].name.clone())
@@ -511,8 +620,12 @@ pub fn solve(p: &Problem, params: &Params) -> Result<TampResult, TampError> {
         // the longest refined prefix
         let (mut steps, mut conf, from) = (0..=plan.len())
             .rev()
-            .find_map(|k| cache.get(&plan[..k]).map(|(s, c)| (s.clone(), *c, k)))
-            .unwrap_or((Vec::new(), p.scene.gripper.home, 0));
+            .find_map(|k| {
+                cache
+                    .get(&plan[..k])
+                    .map(|(s, c)| (s.clone(), c.clone(), k))
+            })
+            .unwrap_or((Vec::new(), p.home(), 0));
         if from > 0 {
             out.cache_hits += from;
             out.events.push(Event::Cached(from));
@@ -520,58 +633,34 @@ pub fn solve(p: &Problem, params: &Params) -> Result<TampResult, TampError> {
         let mut failed = None;
         for i in from..plan.len() {
             let o = plan[i];
-            let world = p.world(&states[i]);
             let action = task.operators[o].name.clone();
-            let (goal, block) = match p.kind[o] {
-                OpKind::Symbolic => {
+            let clock = Stopwatch::start();
+            let seed = fnv(&plan[..=i], p.seed());
+            let r = p.refine(o, &states[i], &states[i + 1], &conf, seed);
+            match r {
+                None => {
                     steps.push(RefinedStep {
                         action,
                         op: o,
                         trajectory: Vec::new(),
                         held: None,
                     });
-                    cache.insert(plan[..=i].to_vec(), (steps.clone(), conf));
-                    continue;
+                    cache.insert(plan[..=i].to_vec(), (steps.clone(), conf.clone()));
                 }
-                OpKind::Pick { block, x } | OpKind::Place { block, x } => {
-                    ([x, p.sizes[block][1] + GRASP_GAP], block)
-                }
-            };
-            let is_place = matches!(p.kind[o], OpKind::Place { .. });
-            let clock = Stopwatch::start();
-            let seed = fnv(&plan[..=i], p.scene.motion.seed);
-            let r = if is_place && world.held != Some(block) {
-                Err(MotionFailure {
-                    reason: format!("{} is not in the gripper", p.blocks[block]),
-                    colliding: Vec::new(),
-                    colliding_fixed: Vec::new(),
-                })
-            } else if !is_place && (world.held.is_some() || world.resting[block].is_none()) {
-                Err(MotionFailure {
-                    reason: format!(
-                        "{} cannot be grasped: the gripper is not empty or it is not on the table",
-                        p.blocks[block]
-                    ),
-                    colliding: Vec::new(),
-                    colliding_fixed: Vec::new(),
-                })
-            } else {
-                plan_motion(&p.scene, &p.sizes, &world, conf, goal, seed)
-            };
-            out.times.motion += clock.elapsed_s();
-            match r {
-                Ok(path) => {
+                Some(Ok((path, end, held))) => {
+                    out.times.motion += clock.elapsed_s();
                     steps.push(RefinedStep {
                         action: action.clone(),
                         op: o,
                         trajectory: path,
-                        held: world.held.map(|b| p.blocks[b].clone()),
+                        held,
                     });
-                    conf = goal;
-                    cache.insert(plan[..=i].to_vec(), (steps.clone(), conf));
+                    conf = end;
+                    cache.insert(plan[..=i].to_vec(), (steps.clone(), conf.clone()));
                     out.events.push(Event::Refined(action));
                 }
-                Err(f) => {
+                Some(Err(f)) => {
+                    out.times.motion += clock.elapsed_s();
                     failed = Some((i, f));
                     break;
                 }
@@ -584,7 +673,7 @@ pub fn solve(p: &Problem, params: &Params) -> Result<TampResult, TampError> {
         };
         out.motion_failures += 1;
         let o = plan[i];
-        let mut colliding: Vec<String> = f.colliding.iter().map(|&b| p.blocks[b].clone()).collect();
+        let mut colliding: Vec<String> = f.colliding.iter().map(|&b| p.object_name(b)).collect();
         colliding.extend(f.colliding_fixed.iter().cloned());
         out.events.push(Event::MotionFailed {
             action: task.operators[o].name.clone(),
@@ -629,7 +718,8 @@ pub fn solve(p: &Problem, params: &Params) -> Result<TampResult, TampError> {
                     .iter()
                     .copied()
                     .filter(|&fct| {
-                        p.at_fact[fct as usize].is_some_and(|(b, _)| f.colliding.contains(&b))
+                        p.fact_object(fct as usize)
+                            .is_some_and(|b| f.colliding.contains(&b))
                     })
                     .collect();
                 let shown: Vec<&str> = holds
@@ -666,7 +756,7 @@ pub fn solve(p: &Problem, params: &Params) -> Result<TampResult, TampError> {
     Ok(out)
 }
 
-impl TampResult {
+impl<C> TampResult<C> {
     /// The story as the course tells it, one line per event.
     pub fn story(&self) -> String {
         let mut s = String::new();
