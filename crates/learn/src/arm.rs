@@ -1,14 +1,22 @@
 //! Arm problems (piano-arm's checker and MotionBenchMaker problems) as [`Task`]s.
 
 use crate::task::Task;
-use crate::workspace::arm_workspace;
+use crate::workspace::{PrimitiveFrame, arm_workspace};
 use piano_arm::{ArmChecker, LANES};
 use std::sync::Arc;
+
+/// The primitive frame of piano-arm's arms: the base at the world origin (piano-arm
+/// places the model's root link there) and joint 0 turning the arm about the world's
+/// vertical axis (the Panda's first joint: axis z, origin on the base's axis).
+pub const ARM_FRAME: PrimitiveFrame = PrimitiveFrame::BaseYaw {
+    base: [0.0, 0.0],
+    joint: 0,
+};
 
 /// The task of planning with `checker` (its scene is the problem's) from `start` to any
 /// of `goals`. The robot's distance to an obstacle is the smallest separation of any of
 /// its collision spheres (f64). [`Task::checks`] counts f64 state checks plus 8 per
-/// block of the rake.
+/// block of the rake. Local primitives are described in [`ARM_FRAME`].
 pub fn arm_task<const N: usize>(
     name: String,
     checker: Arc<ArmChecker<N>>,
@@ -32,6 +40,7 @@ pub fn arm_task<const N: usize>(
         start,
         goals,
         workspace,
+        frame: ARM_FRAME,
         separations: Arc::new(move |q: &[f64; N]| {
             let spheres = c.model().world_spheres(q);
             c.environment()

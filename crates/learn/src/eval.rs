@@ -2,7 +2,8 @@
 //! seeds, side by side.
 
 use crate::db::ExperienceDb;
-use crate::sampler::{MixtureSampler, experience_centres, local_centres};
+use crate::lightning::race;
+use crate::sampler::{LocalIndex, MixtureSampler, experience_centres};
 use crate::task::Task;
 use piano_cspace::{RealVectorSpace, seeded_rng};
 use piano_sampling::nn::default_nearest;
@@ -16,10 +17,13 @@ use serde::Serialize;
 pub enum SamplerKind {
     /// Uniform sampling (the baseline).
     Uniform,
-    /// Local-primitive retrieval ([`local_centres`]).
+    /// Local-primitive retrieval ([`LocalIndex`]).
     Local,
     /// Whole-path experience retrieval ([`experience_centres`]).
     Experience,
+    /// Lightning: the retrieved path repaired by RRT-Connect, racing RRT-Connect from
+    /// scratch ([`crate::lightning::race`]; RRT-Connect whatever the planner).
+    Lightning,
 }
 
 impl SamplerKind {
@@ -29,14 +33,20 @@ impl SamplerKind {
             SamplerKind::Uniform => "uniform",
             SamplerKind::Local => "local",
             SamplerKind::Experience => "experience",
+            SamplerKind::Lightning => "lightning",
         }
     }
 
     /// The kind by name.
     pub fn from_name(name: &str) -> Option<Self> {
-        [Self::Uniform, Self::Local, Self::Experience]
-            .into_iter()
-            .find(|k| k.name() == name)
+        [
+            Self::Uniform,
+            Self::Local,
+            Self::Experience,
+            Self::Lightning,
+        ]
+        .into_iter()
+        .find(|k| k.name() == name)
     }
 }
 
@@ -51,10 +61,13 @@ pub enum PlannerKind {
 }
 
 /// The sampler of `kind` for `task` with bias `bias`; for planners that want valid
-/// states when `valid_only`. Returns it with the number of retrieved configurations.
+/// states when `valid_only`. `local` is `db`'s index in the task's frame (built once
+/// per database with [`LocalIndex::build`]; only [`SamplerKind::Local`] reads it).
+/// Returns the sampler with the number of retrieved configurations.
 pub fn sampler_for<const N: usize>(
     kind: SamplerKind,
     db: &ExperienceDb,
+    local: &LocalIndex<N>,
     task: &Task<N>,
     bias: f64,
     valid_only: bool,
@@ -67,8 +80,8 @@ pub fn sampler_for<const N: usize>(
                 (Box::new(UniformSampler), 0)
             };
         }
-        SamplerKind::Local => local_centres::<N>(db, &task.workspace),
-        SamplerKind::Experience => {
+        SamplerKind::Local => local.retrieve(&task.workspace, Some(task.si.space())),
+        SamplerKind::Experience | SamplerKind::Lightning => {
             experience_centres::<N>(db, &task.start, &task.goals, &task.workspace).0
         }
     };
@@ -124,7 +137,9 @@ pub struct EvalParams {
 
 /// Runs every (task, seed, sampler) combination, tasks outermost, then seeds, then
 /// samplers in the order given; runs are independent (a fresh planner and generator
-/// `seeded_rng(seed)` each), so the counts do not depend on the order.
+/// `seeded_rng(seed)` each), so the counts do not depend on the order. The database's
+/// [`LocalIndex`] is built once per primitive frame, outside the timed runs (like
+/// loading the file).
 pub fn evaluate<const N: usize>(
     tasks: &[Task<N>],
     db: &ExperienceDb,
@@ -132,14 +147,36 @@ pub fn evaluate<const N: usize>(
     params: &EvalParams,
 ) -> Vec<Run> {
     let mut runs = Vec::new();
+    let mut index: Option<LocalIndex<N>> = None;
     for task in tasks {
+        if index.as_ref().is_none_or(|i| i.frame() != task.frame) {
+            index = Some(LocalIndex::build(db, task.frame));
+        }
+        let local = index.as_ref().expect("just built");
         let problem = task.planning_problem();
         for &seed in &params.seeds {
             for &kind in kinds {
+                if kind == SamplerKind::Lightning {
+                    let r = race(task, db, params.iterations, seed);
+                    runs.push(Run {
+                        task: task.name.clone(),
+                        sampler: kind,
+                        seed,
+                        solved: r.path.is_some(),
+                        checks: r.checks,
+                        iterations: r.iterations,
+                        time_s: r.time_s,
+                        inference_s: 0.0,
+                        length: r.path.as_deref().map(|p| task.si.path_length(p)),
+                        retrieved: r.entry.map_or(0, |i| db.entries[i].path.len()),
+                    });
+                    continue;
+                }
                 let before = (task.checks)();
                 let clock = Stopwatch::start();
                 let valid_only = params.planner == PlannerKind::Prm;
-                let (sampler, retrieved) = sampler_for(kind, db, task, params.bias, valid_only);
+                let (sampler, retrieved) =
+                    sampler_for(kind, db, local, task, params.bias, valid_only);
                 let inference_s = clock.elapsed_s();
                 let mut planner: Box<dyn Planner<RealVectorSpace<N>>> = match params.planner {
                     PlannerKind::RrtConnect => Box::new(RrtConnect::with_parts(

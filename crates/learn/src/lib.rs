@@ -75,6 +75,7 @@ pub mod collect;
 pub mod db;
 mod error;
 pub mod eval;
+pub mod lightning;
 pub mod plane;
 pub mod sampler;
 pub mod task;

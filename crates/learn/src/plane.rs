@@ -17,7 +17,7 @@
 use crate::LearnError;
 use crate::db::DbParams;
 use crate::task::Task;
-use crate::workspace::WorkspaceBox;
+use crate::workspace::{PrimitiveFrame, WorkspaceBox};
 use piano_cspace::validity::SpaceInformation;
 use piano_cspace::{RealVectorSpace, seeded_rng};
 use rand::RngExt;
@@ -239,6 +239,8 @@ pub fn task(problem: &PlaneProblem, family_name: &str) -> Task<2> {
         start: problem.start,
         goals: vec![problem.goal],
         workspace,
+        // The square does not move between problems.
+        frame: PrimitiveFrame::World,
         separations: Arc::new(move |q: &[f64; 2]| {
             r.iter().map(|rect| rect.separation(q)).collect()
         }),

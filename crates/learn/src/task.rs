@@ -1,7 +1,7 @@
 //! A planning task as the learning code sees it: the planner's space information, the
 //! start and goals, the workspace description, and the robot's distance to each obstacle.
 
-use crate::workspace::WorkspaceBox;
+use crate::workspace::{PrimitiveFrame, WorkspaceBox};
 use piano_arm::GoalSet;
 use piano_cspace::RealVectorSpace;
 use piano_cspace::problem::{Goal, PlanningProblem};
@@ -29,6 +29,9 @@ pub struct Task<const N: usize> {
     pub goals: Vec<[f64; N]>,
     /// One box per obstacle.
     pub workspace: Vec<WorkspaceBox>,
+    /// The frame local primitives are described in, and how configurations relate to
+    /// it.
+    pub frame: PrimitiveFrame,
     /// Distances from the robot to each obstacle.
     pub separations: Separations<N>,
     /// Configurations checked so far: the space information's state checks, or, for

@@ -209,3 +209,51 @@ fn experience_retrieval_pays_on_a_repeated_scene() {
         "experience sampling: median {e} checks, uniform {u}"
     );
 }
+
+#[test]
+fn lightning_repairs_a_stored_path_and_races_fairly() {
+    use piano_learn::lightning::{Winner, race};
+    let db = trained();
+    let train = tasks(&family("passages_train.json"), "train");
+    let test = tasks(&family("passages_test.json"), "test");
+    // A problem already solved: its stored path is valid as it is, so the repair needs
+    // no iteration and wins every race.
+    for task in train.iter().take(5) {
+        for seed in [1, 2] {
+            let r = race(task, &db, 200_000, seed);
+            assert_eq!(r.winner, Some(Winner::Repair), "{}", task.name);
+            assert_eq!((r.replanned, r.iterations), (0, 0), "{}", task.name);
+        }
+    }
+    // New scenes: the gap has moved, so the old path crosses the wall and is repaired.
+    let mut repaired = 0;
+    for task in &test {
+        let problem = task.planning_problem();
+        for seed in 1..=5 {
+            let r = race(task, &db, 200_000, seed);
+            let again = race(task, &db, 200_000, seed);
+            let key = |r: &piano_learn::lightning::RaceOutcome<2>| {
+                (r.path.clone(), r.winner, r.iterations, r.checks, r.replanned)
+            };
+            assert_eq!(key(&r), key(&again), "same seed, same race (but the time)");
+            let path = r.path.as_ref().expect("solved within the budget");
+            assert_eq!(path[0], task.start);
+            assert_eq!(path.last(), task.goals.last());
+            assert!(problem.si.check_path(path), "{}: a valid path", task.name);
+            // The scratch side is the uniform baseline of the same seed: when it wins,
+            // it won in as many iterations as uniform RRT-Connect alone needs.
+            if r.winner == Some(Winner::Scratch) {
+                let mut alone = RrtConnect::<RealVectorSpace<2>>::new(Default::default());
+                let o = alone.solve(
+                    &problem,
+                    &mut Termination::iterations(200_000),
+                    &mut seeded_rng(seed),
+                );
+                assert_eq!(o.path.as_ref(), Some(path));
+            } else {
+                repaired += usize::from(r.replanned > 0);
+            }
+        }
+    }
+    assert!(repaired > 0, "some races are won by a repaired path");
+}

@@ -4,7 +4,7 @@
 //!
 //! ```text
 //! piano learn collect SET.json --out DB.json [--problems 1-80] [--seed 1] [--iterations N]
-//! piano learn eval SET.json --db DB.json [--problems 81-100] [--samplers uniform,local,experience]
+//! piano learn eval SET.json --db DB.json [--problems 81-100] [--samplers uniform,local,experience,lightning]
 //!                  [--bias 0.5] [--seeds 10] [--iterations N] [--planner rrt-connect|prm] [--json]
 //! ```
 //!
@@ -96,7 +96,8 @@ struct EvalArgs {
     /// The problems' indices: `81-100`, `1,3,5-9` (default: all).
     #[arg(long)]
     problems: Option<String>,
-    /// The samplers to compare, comma-separated: uniform, local, experience.
+    /// The samplers to compare, comma-separated: uniform, local, experience, lightning
+    /// (the retrieved path repaired, racing planning from scratch; always RRT-Connect).
     #[arg(long, default_value = "uniform,local,experience")]
     samplers: String,
     /// λ: the probability of drawing from the learned distribution.
@@ -338,7 +339,7 @@ fn run_eval(a: EvalArgs) -> Result<Outcome, CliError> {
         .map(|s| {
             SamplerKind::from_name(s.trim()).ok_or_else(|| {
                 CliError::Input(format!(
-                    "--samplers: {} is not a sampler; choose from uniform, local, experience",
+                    "--samplers: {} is not a sampler; choose from uniform, local, experience, lightning",
                     quoted(s.trim())
                 ))
             })
@@ -453,7 +454,8 @@ pub fn learned_arm_planner<const N: usize>(
     let Some(task) = task()? else {
         return Ok(None);
     };
-    let (sampler, _) = sampler_for(kind, &db, &task, bias, !rrt_connect);
+    let local = piano_learn::sampler::LocalIndex::build(&db, task.frame);
+    let (sampler, _) = sampler_for(kind, &db, &local, &task, bias, !rrt_connect);
     if rrt_connect {
         let mut params = RrtConnectParams::default();
         for (k, v) in &args.params {
