@@ -38,6 +38,7 @@
 pub mod mesh;
 pub mod mesh_bvh;
 pub mod omplapp;
+pub mod omplapp_gen;
 pub mod omplapp_mesh;
 pub mod robot;
 pub mod scene;

@@ -332,6 +332,19 @@ impl OmplAppProblem {
     /// mesh reader's message), and a reference point that none of the three gives (the
     /// message says why the mean was not reproduced and names `problem.robot_centre`).
     pub fn load(path: &Path) -> Result<Self, CfgError> {
+        Self::load_with_centre(path, None)
+    }
+
+    /// [`OmplAppProblem::load`] with the robot's reference point given by the caller
+    /// (`piano plan --robot-centre`), which then overrides the cfg's key, the computed
+    /// mean and `problems.json`: for a robot mesh piano reads only through its `.obj`
+    /// conversion (PLY and the other formats assimp reads) or one using a feature whose
+    /// effect on assimp's vertex list piano does not reproduce. In 2D problems the
+    /// point's z is ignored, as OMPL.app ignores it.
+    ///
+    /// # Errors
+    /// As [`OmplAppProblem::load`]'s (a given point never fails for want of a mean).
+    pub fn load_with_centre(path: &Path, given: Option<Vec3>) -> Result<Self, CfgError> {
         let file = path.display().to_string();
         let text = crate::read_input_text(path).map_err(|e| CfgError {
             file: file.clone(),
@@ -374,7 +387,8 @@ impl OmplAppProblem {
         };
         let (robot, point) = mesh(&robot_name)?;
         let (world, _) = mesh(&world_name)?;
-        let centre = match (centre_key(&cfg, &file)?, point) {
+        let key = centre_key(&cfg, &file)?;
+        let centre = match (given.or(key), point) {
             (Some(c), _) => c,
             (None, Some(ReferencePoint::Computed { point, .. })) => point,
             (None, why) => {
@@ -388,7 +402,7 @@ impl OmplAppProblem {
                 robot_centre(path, &name, &robot_name).map_err(|e| CfgError {
                     message: format!(
                         "the robot's reference point (OMPL.app's mean of the mesh's vertices) cannot be computed: {why}; \
-                         give it as `problem.robot_centre = x y z` in [problem] ({})",
+                         give it as `problem.robot_centre = x y z` in [problem] or, with `piano plan`, as `--robot-centre x,y,z` ({})",
                         e.message
                     ),
                     ..e
@@ -600,6 +614,33 @@ impl OmplAppProblem {
             planners: cfg.planners.clone(),
             robot_centre: centre,
         })
+    }
+
+    /// Whether a state, in OMPL.app's coordinates (`x y yaw` in SE(2), `x y z qx qy qz
+    /// qw` in SE(3)), is valid as OMPL.app judges it: its position inside the `volume`
+    /// bounds (closed) and the placed robot mesh clear of the environment. `None` when
+    /// `coords` has the wrong length for the space.
+    pub fn is_valid_state(&self, coords: &[Real]) -> Option<bool> {
+        use piano_cspace::validity::StateValidityChecker;
+        let dims = self.bounds_min.len();
+        let inside = |p: &[Real]| {
+            p.iter()
+                .zip(self.bounds_min.iter().zip(&self.bounds_max))
+                .all(|(x, (lo, hi))| x >= lo && x <= hi)
+        };
+        match (self.space, coords) {
+            (OmplSpace::SE2, [x, y, yaw]) => {
+                Some(inside(&coords[..dims]) && self.robot.is_valid(&Se2::new(*x, *y, *yaw)))
+            }
+            (OmplSpace::SE3, [x, y, z, qx, qy, qz, qw]) => Some(
+                inside(&coords[..dims])
+                    && self.robot.is_valid(&Se3::new(
+                        Vec3::new(*x, *y, *z),
+                        Quat::from_xyzw(*qx, *qy, *qz, *qw),
+                    )),
+            ),
+            _ => None,
+        }
     }
 
     /// A planner parameter set in the cfg (`rrt.range=10` gives `param("rrt", "range")`).
