@@ -4,6 +4,7 @@
 //! the same entry points (`Scene::parse`, `Problem::parse`).
 
 use piano_tamp::{Problem, Scene};
+use piano_testkit::mutate::{byte_edits, mutate_text};
 use proptest::prelude::*;
 
 const DOMAIN: &str = include_str!("../../../fixtures/tamp/blocked/domain.pddl");
@@ -12,26 +13,6 @@ const SCENES: [&str; 2] = [
     include_str!("../../../fixtures/tamp/blocked/blocked-2.tamp.json"),
     include_str!("../../../fixtures/tamp/blocked/lidded-2.tamp.json"),
 ];
-
-/// Applies byte edits (position modulo the length, new byte) to `text`, keeping UTF-8.
-fn mutate(text: &str, edits: &[(usize, u8)]) -> String {
-    let mut bytes = text.as_bytes().to_vec();
-    for &(at, b) in edits {
-        if bytes.is_empty() {
-            break;
-        }
-        let i = at % bytes.len();
-        match b % 4 {
-            0 => bytes[i] = b"0123456789-.e,[]{}\" :"[usize::from(b / 4) % 21],
-            1 => {
-                bytes.remove(i);
-            }
-            2 => bytes.insert(i, b"9e9-0.,]"[usize::from(b / 4) % 8]),
-            _ => bytes.truncate(i),
-        }
-    }
-    String::from_utf8_lossy(&bytes).into_owned()
-}
 
 fn exercise(text: &str) {
     match Scene::parse(text, "mut.tamp.json") {
@@ -77,9 +58,9 @@ proptest! {
     #[test]
     fn mutated_scenes_never_panic(
         which in 0usize..2,
-        edits in prop::collection::vec((any::<usize>(), any::<u8>()), 1..8),
+        edits in byte_edits(),
     ) {
-        exercise(&mutate(SCENES[which], &edits));
+        exercise(&mutate_text(SCENES[which], &edits));
     }
 
     #[test]
