@@ -135,7 +135,7 @@ fn run_solver(
         budget: Budget {
             time_limit_s: Some(args.time_limit),
             max_iterations: None,
-            clock: Some(thread_cpu),
+            clock: Some(|| std::time::Duration::from_secs_f64(thread_cpu())),
         },
         seed,
         ..SolverSettings::default()

@@ -67,5 +67,5 @@ pub mod mdp;
 pub mod pomdp;
 pub mod sparse;
 
-pub use budget::{Budget, thread_cpu_s};
+pub use budget::{Budget, thread_cpu_time};
 pub use error::{Position, Result, UncertaintyError};

@@ -146,7 +146,7 @@ fn budget(args: &Args) -> Budget {
         max_iterations: args.iterations,
         clock: args
             .cpu_time
-            .then_some(piano_uncertainty::thread_cpu_s as fn() -> f64),
+            .then_some(piano_uncertainty::thread_cpu_time as fn() -> std::time::Duration),
     }
 }
 
