@@ -24,6 +24,7 @@ from ._native import (
     GridPath,
     MdpResult,
     PlanResult,
+    Plannable,
     Problem,
     Scene,
     TaskPlan,
@@ -42,6 +43,7 @@ __all__ = [
     "GridPath",
     "MdpResult",
     "PlanResult",
+    "Plannable",
     "Problem",
     "Scene",
     "TaskPlan",
@@ -70,7 +72,7 @@ def plan(path: Union[str, PathLike], planner: str = "rrt-connect", **kwargs: Any
 
     Keyword arguments: ``seed`` (default 1), ``time`` (seconds), ``iterations``,
     ``params`` (dict of the planner's parameters by OMPL name), ``goal_tolerance``,
-    ``simplify``, ``sampler``. See ``Scene.plan``.
+    ``simplify``, ``sampler``. See ``Plannable.plan`` (Scene's and Problem's).
     """
     return Scene(path).plan(planner, **kwargs)
 

@@ -64,16 +64,9 @@ class PlanResult:
     def to_dict(self) -> Dict[str, Any]: ...
     def __bool__(self) -> bool: ...
 
-class Scene:
-    """A scene file or an OMPL.app .cfg, ready to plan."""
+class Plannable:
+    """The base class of Scene and Problem: planning with any planner by name."""
 
-    def __init__(self, path: _Path) -> None: ...
-    @property
-    def name(self) -> str: ...
-    @property
-    def path(self) -> str: ...
-    @property
-    def space(self) -> str: ...
     def plan(
         self,
         planner: str = "rrt-connect",
@@ -85,9 +78,22 @@ class Scene:
         goal_tolerance: Optional[float] = None,
         simplify: bool = False,
         sampler: Optional[str] = None,
-    ) -> PlanResult: ...
+    ) -> PlanResult:
+        """Plans from the start to the goal (seed as `piano plan --seed`); raises what
+        a Python validity function raised."""
 
-class Problem:
+class Scene(Plannable):
+    """A scene file or an OMPL.app .cfg, ready to plan."""
+
+    def __init__(self, path: _Path) -> None: ...
+    @property
+    def name(self) -> str: ...
+    @property
+    def path(self) -> str: ...
+    @property
+    def space(self) -> str: ...
+
+class Problem(Plannable):
     """The user's own problem: space "rn" (1..8 dimensions), "se2" or "se3", bounds,
     start, goal and a Python validity function."""
 
@@ -107,17 +113,6 @@ class Problem:
     @property
     def dimension(self) -> int: ...
     def check(self, states: npt.ArrayLike) -> npt.NDArray[np.bool_]: ...
-    def plan(
-        self,
-        planner: str = "rrt-connect",
-        *,
-        seed: int = 1,
-        time: Optional[float] = None,
-        iterations: Optional[int] = None,
-        params: Optional[_Params] = None,
-        simplify: bool = False,
-        sampler: Optional[str] = None,
-    ) -> PlanResult: ...
 
 class GridPath:
     """A grid search's answer."""

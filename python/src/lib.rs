@@ -49,6 +49,7 @@ fn planners() -> Vec<(&'static str, &'static str)> {
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add_function(wrap_pyfunction!(planners, m)?)?;
+    m.add_class::<plan::Plannable>()?;
     m.add_class::<plan::Scene>()?;
     m.add_class::<plan::Problem>()?;
     m.add_class::<plan::PlanResult>()?;

@@ -493,86 +493,37 @@ enum Loaded {
     Cfg(Box<OmplAppProblem>),
 }
 
-/// A planning problem read from a file: a piano scene (`*.scene.json`) or an OMPL.app
-/// `.cfg`. `plan()` runs any registered geometric planner on it.
-#[pyclass(module = "piano._native", frozen)]
-pub struct Scene {
-    loaded: Loaded,
-    path: PathBuf,
+impl PlanTarget for Loaded {
+    fn plan(&self, py: Python<'_>, opts: Options) -> PyResult<PlanResult> {
+        match self {
+            Loaded::Scene(s) => plan_scene(py, s, opts),
+            Loaded::Cfg(c) => plan_cfg(py, c, opts),
+        }
+    }
 }
 
-fn existing(path: &Path) -> PyResult<()> {
-    if path.exists() {
-        Ok(())
-    } else {
-        Err(PyFileNotFoundError::new_err(format!(
-            "{}: no such file",
-            path.display()
-        )))
-    }
+/// What can be planned: a problem file's problem or the user's own.
+trait PlanTarget: Send + Sync {
+    /// Plans it with the options.
+    fn plan(&self, py: Python<'_>, opts: Options) -> PyResult<PlanResult>;
+}
+
+/// The base class of [`Scene`] and [`Problem`]: their one `plan` method.
+#[pyclass(module = "piano._native", subclass, frozen)]
+pub struct Plannable {
+    target: Arc<dyn PlanTarget>,
 }
 
 #[pymethods]
-impl Scene {
-    /// Reads a scene file (`*.scene.json`) or an OMPL.app `.cfg`.
-    ///
-    /// Raises FileNotFoundError when there is no such file, ValueError (naming the file,
-    /// line and field) when it is not a valid problem.
-    #[new]
-    fn new(py: Python<'_>, path: PathBuf) -> PyResult<Self> {
-        existing(&path)?;
-        let p = path.clone();
-        let loaded = py.detach(move || -> Result<Loaded, String> {
-            if p.extension().is_some_and(|e| e == "cfg") {
-                let problem = OmplAppProblem::load(&p).map_err(|e| e.to_string())?;
-                if let Some(control) = &problem.control {
-                    return Err(format!(
-                        "{}: a control problem ({control}); plan it with piano.plan_car",
-                        problem.source
-                    ));
-                }
-                Ok(Loaded::Cfg(Box::new(problem)))
-            } else {
-                let scene = piano_collision::scene::Scene::load(&p).map_err(|e| e.to_string())?;
-                Ok(Loaded::Scene(Box::new(scene)))
-            }
-        });
-        Ok(Self {
-            loaded: loaded.map_err(value_error)?,
-            path,
-        })
-    }
-
-    /// The problem's name.
-    #[getter]
-    fn name(&self) -> String {
-        match &self.loaded {
-            Loaded::Scene(s) => s.name().to_string(),
-            Loaded::Cfg(c) => c.name.clone(),
-        }
-    }
-
-    /// The file it was read from.
-    #[getter]
-    fn path(&self) -> PathBuf {
-        self.path.clone()
-    }
-
-    /// The configuration space (`"R2"`, `"SE2"`, `"SE3"`, …).
-    #[getter]
-    fn space(&self) -> String {
-        match &self.loaded {
-            Loaded::Scene(s) => format!("{:?}", s.kind()),
-            Loaded::Cfg(c) => format!("{:?}", c.space),
-        }
-    }
-
+impl Plannable {
     /// Plans from the start to the goal.
     ///
     /// `planner` is any name of `piano.planners()`; `params` a dict of its parameters by
     /// OMPL name (`{"range": 10}`); `time` (seconds) and `iterations` bound the run
     /// (10 s when neither is given); `seed` fixes every random draw, so a seed gives the
-    /// path `piano plan --seed` gives. The GIL is released while the planner runs.
+    /// path `piano plan --seed` gives; `goal_tolerance` replaces the problem's own. The
+    /// GIL is released while piano runs; a Python validity function takes it back for
+    /// each call, and an exception it raises stops the run and is raised here.
     #[pyo3(signature = (planner="rrt-connect", *, seed=1, time=None, iterations=None, params=None, goal_tolerance=None, simplify=false, sampler=None))]
     #[allow(clippy::too_many_arguments)]
     fn plan(
@@ -597,9 +548,82 @@ impl Scene {
             simplify,
             sampler,
         )?;
-        match &self.loaded {
-            Loaded::Scene(s) => plan_scene(py, s, opts),
-            Loaded::Cfg(c) => plan_cfg(py, c, opts),
+        self.target.plan(py, opts)
+    }
+}
+
+/// A planning problem read from a file: a piano scene (`*.scene.json`) or an OMPL.app
+/// `.cfg`. `plan()` runs any registered geometric planner on it.
+#[pyclass(module = "piano._native", extends = Plannable, frozen)]
+pub struct Scene {
+    loaded: Arc<Loaded>,
+    path: PathBuf,
+}
+
+fn existing(path: &Path) -> PyResult<()> {
+    if path.exists() {
+        Ok(())
+    } else {
+        Err(PyFileNotFoundError::new_err(format!(
+            "{}: no such file",
+            path.display()
+        )))
+    }
+}
+
+#[pymethods]
+impl Scene {
+    /// Reads a scene file (`*.scene.json`) or an OMPL.app `.cfg`.
+    ///
+    /// Raises FileNotFoundError when there is no such file, ValueError (naming the file,
+    /// line and field) when it is not a valid problem.
+    #[new]
+    fn new(py: Python<'_>, path: PathBuf) -> PyResult<PyClassInitializer<Self>> {
+        existing(&path)?;
+        let p = path.clone();
+        let loaded = py.detach(move || -> Result<Loaded, String> {
+            if p.extension().is_some_and(|e| e == "cfg") {
+                let problem = OmplAppProblem::load(&p).map_err(|e| e.to_string())?;
+                if let Some(control) = &problem.control {
+                    return Err(format!(
+                        "{}: a control problem ({control}); plan it with piano.plan_car",
+                        problem.source
+                    ));
+                }
+                Ok(Loaded::Cfg(Box::new(problem)))
+            } else {
+                let scene = piano_collision::scene::Scene::load(&p).map_err(|e| e.to_string())?;
+                Ok(Loaded::Scene(Box::new(scene)))
+            }
+        });
+        let loaded = Arc::new(loaded.map_err(value_error)?);
+        let target = Plannable {
+            target: loaded.clone(),
+        };
+        Ok(PyClassInitializer::from(target).add_subclass(Self { loaded, path }))
+    }
+
+    /// The problem's name.
+    #[getter]
+    fn name(&self) -> String {
+        match &*self.loaded {
+            Loaded::Scene(s) => s.name().to_string(),
+            Loaded::Cfg(c) => c.name.clone(),
+        }
+    }
+
+    /// The file it was read from.
+    #[getter]
+    fn path(&self) -> PathBuf {
+        self.path.clone()
+    }
+
+    /// The configuration space (`"R2"`, `"SE2"`, `"SE3"`, …).
+    #[getter]
+    fn space(&self) -> String {
+        match &*self.loaded {
+            Loaded::Scene(s) => format!("{:?}", s.kind()),
+            Loaded::Cfg(c) => format!("{:?}", c.space),
         }
     }
 
@@ -939,8 +963,13 @@ enum Kind {
 /// The user's own planning problem: a state space (`"rn"`: R^n with bounds, n = 1..8;
 /// `"se2"`: positions in bounds and a heading; `"se3"`: positions in bounds and a unit
 /// quaternion `qx, qy, qz, qw`) and a Python validity function.
-#[pyclass(module = "piano._native", frozen)]
+#[pyclass(module = "piano._native", extends = Plannable, frozen)]
 pub struct Problem {
+    inner: Arc<UserProblem>,
+}
+
+/// The data of a [`Problem`].
+struct UserProblem {
     kind: Kind,
     low: Vec<Real>,
     high: Vec<Real>,
@@ -985,7 +1014,7 @@ impl Problem {
         is_valid_batch: Option<Py<PyAny>>,
         goal_tolerance: Real,
         resolution: Real,
-    ) -> PyResult<Self> {
+    ) -> PyResult<PyClassInitializer<Self>> {
         let kind = match space.to_ascii_lowercase().as_str() {
             "rn" | "r^n" | "realvector" | "real_vector" => Kind::Rn,
             "se2" | "se(2)" => Kind::SE2,
@@ -1055,7 +1084,7 @@ impl Problem {
             }
             Ok(())
         })?;
-        Ok(Self {
+        let inner = Arc::new(UserProblem {
             kind,
             low,
             high,
@@ -1065,13 +1094,17 @@ impl Problem {
             is_valid_batch,
             goal_tolerance,
             resolution,
-        })
+        });
+        let target = Plannable {
+            target: inner.clone(),
+        };
+        Ok(PyClassInitializer::from(target).add_subclass(Self { inner }))
     }
 
     /// The number of coordinates of a state.
     #[getter]
     fn dimension(&self) -> usize {
-        coordinate_count(self.kind, self.low.len())
+        self.inner.dimension()
     }
 
     /// Checks states with the problem's validity function and bounds: `(m, d)` array in,
@@ -1090,52 +1123,23 @@ impl Problem {
             )));
         }
         let rows: Vec<Vec<Real>> = view.rows().into_iter().map(|r| r.to_vec()).collect();
-        let out = self.visit(py, CheckStates { rows })?;
+        let out = self.inner.visit(py, CheckStates { rows })?;
         Ok(PyArray1::from_vec(py, out))
     }
 
-    /// Plans from the start to the goal with any planner of `piano.planners()`; the
-    /// keyword arguments are those of `Scene.plan`. The GIL is released while piano runs
-    /// and taken back for each call of the validity function; an exception raised by it
-    /// stops the run and is raised here.
-    #[pyo3(signature = (planner="rrt-connect", *, seed=1, time=None, iterations=None, params=None, simplify=false, sampler=None))]
-    #[allow(clippy::too_many_arguments)]
-    fn plan(
-        &self,
-        py: Python<'_>,
-        planner: &str,
-        seed: u64,
-        time: Option<Real>,
-        iterations: Option<u64>,
-        params: Option<&Bound<'_, PyDict>>,
-        simplify: bool,
-        sampler: Option<String>,
-    ) -> PyResult<PlanResult> {
-        let opts = Options::new(
-            planner.to_string(),
-            seed,
-            time,
-            iterations,
-            params,
-            None,
-            simplify,
-            sampler,
-        )?;
-        self.visit(py, PlanWith { opts })
-    }
-
     fn __repr__(&self) -> String {
+        let p = &self.inner;
         format!(
             "Problem({:?}, low={:?}, high={:?}, start={:?}, goal={:?})",
-            match self.kind {
+            match p.kind {
                 Kind::Rn => "rn",
                 Kind::SE2 => "se2",
                 Kind::SE3 => "se3",
             },
-            self.low,
-            self.high,
-            self.start,
-            self.goal
+            p.low,
+            p.high,
+            p.start,
+            p.goal
         )
     }
 }
@@ -1152,7 +1156,17 @@ trait UserVisitor {
     ) -> PyResult<Self::Output>;
 }
 
-impl Problem {
+impl PlanTarget for UserProblem {
+    fn plan(&self, py: Python<'_>, opts: Options) -> PyResult<PlanResult> {
+        self.visit(py, PlanWith { opts })
+    }
+}
+
+impl UserProblem {
+    fn dimension(&self) -> usize {
+        coordinate_count(self.kind, self.low.len())
+    }
+
     fn typed<S: StateSpace + Clone + 'static, V: UserVisitor>(
         &self,
         py: Python<'_>,
@@ -1241,6 +1255,10 @@ impl UserVisitor for PlanWith {
         let label = Label {
             name: "problem".into(),
             source: "piano.Problem".into(),
+        };
+        let problem = match self.opts.goal_tolerance {
+            Some(t) => problem.with_goal_tolerance(t),
+            None => problem,
         };
         run(py, problem, view, &label, &self.opts, Some(failure))
     }

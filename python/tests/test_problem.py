@@ -153,3 +153,16 @@ def test_endpoints_in_collision_or_out_of_bounds_are_bad_input():
         piano.Problem("rn", [0, 0], [10, 10], [5, 5], [9, 1], is_valid=free).plan(iterations=10)
     with pytest.raises(ValueError, match="goal.*outside"):
         piano.Problem("rn", [0, 0], [10, 10], [1, 1], [11, 1], is_valid=free).plan(iterations=10)
+
+
+def test_plan_s_goal_tolerance_replaces_the_problem_s():
+    # The goal (9, 1) itself is free; a tolerance of 3 lets a path stop at the goal
+    # region's edge, which (from the start's side) lies left of the goal.
+    p = r2(is_valid=free)
+    exact = p.plan("rrt-connect", seed=2, iterations=5000)
+    loose = p.plan("rrt", seed=2, iterations=5000, goal_tolerance=3.0)
+    assert exact.solved and np.allclose(exact.path[-1], [9, 1])
+    assert loose.solved and np.linalg.norm(loose.path[-1] - [9, 1]) <= 3.0 + 1e-9
+    assert not np.allclose(loose.path[-1], [9, 1])
+    with pytest.raises(ValueError, match="goal_tolerance"):
+        p.plan(goal_tolerance=-1.0)

@@ -51,7 +51,13 @@ def members(cls: type) -> set[str]:
 
 
 def stub_members(node: ast.ClassDef) -> dict[str, ast.FunctionDef]:
-    return {f.name: f for f in node.body if isinstance(f, ast.FunctionDef)}
+    """A stub class's methods and properties, with those of its bases in the stubs."""
+    out: dict[str, ast.FunctionDef] = {}
+    for base in node.bases:
+        if isinstance(base, ast.Name) and base.id in stub_names():
+            out.update(stub_members(stub_names()[base.id]))
+    out.update({f.name: f for f in node.body if isinstance(f, ast.FunctionDef)})
+    return out
 
 
 CLASSES = [n for n, node in stub_names().items() if isinstance(node, ast.ClassDef)]
@@ -103,7 +109,7 @@ def signatures():
         elif isinstance(node, ast.ClassDef):
             cls = getattr(_native, name)
             for m, f in stub_members(node).items():
-                target = cls if m == "__init__" else cls.__dict__.get(m)
+                target = cls if m == "__init__" else inspect.getattr_static(cls, m, None)
                 if m.startswith("__") and m != "__init__":
                     continue  # slots (__bool__, __len__) have the fixed signatures of Python
                 if any(isinstance(d, ast.Name) and d.id == "property" for d in f.decorator_list):
@@ -119,6 +125,13 @@ SIGNATURES = list(signatures())
 @pytest.mark.parametrize("name,obj,stub", SIGNATURES, ids=[s[0] for s in SIGNATURES])
 def test_signatures_agree_where_the_module_has_them(name, obj, stub):
     assert module_parameters(obj) == stub_parameters(stub), name
+
+
+def test_the_stubs_bases_are_the_module_s():
+    for name, node in stub_names().items():
+        if isinstance(node, ast.ClassDef):
+            bases = [b.id for b in node.bases if isinstance(b, ast.Name)]
+            assert [c.__name__ for c in getattr(_native, name).__bases__ if c is not object] == bases, name
 
 
 def test_the_check_finds_a_difference():
