@@ -8,7 +8,8 @@
 //!   "entries": [{
 //!     "source": "bookshelf_small#1", "seed": 1,
 //!     "start": [...], "goal": [...],               // the goal the path reached
-//!     "workspace": [{"center": [x,y,z], "half": [hx,hy,hz]}, ...],
+//!     "workspace": [{"center": [x,y,z], "half": [hx,hy,hz],
+//!                    "oriented": {"axes": [[...], [...], [...]], "half": [...]}}, ...],
 //!     "path": [[...], ...],                         // the shortcut solution
 //!     "critical": [{"q": [...], "obstacles": [i, j]}, ...]  // indices into workspace
 //!   }, ...]
@@ -221,6 +222,20 @@ impl ExperienceDb {
                         "needs finite numbers and non-negative half sizes".into(),
                     ));
                 }
+                if let Some(o) = &b.oriented
+                    && (o
+                        .axes
+                        .iter()
+                        .flatten()
+                        .chain(&o.half)
+                        .any(|x| !x.is_finite())
+                        || o.half.iter().any(|h| *h < 0.0))
+                {
+                    return Err(bad(
+                        format!("entries[{i}].workspace[{k}].oriented"),
+                        "needs finite axes and non-negative half sizes".into(),
+                    ));
+                }
             }
             for (k, c) in e.critical.iter().enumerate() {
                 config(format!("entries[{i}].critical[{k}].q"), &c.q)?;
@@ -264,6 +279,22 @@ mod tests {
     fn round_trips_through_json() {
         let db = small();
         assert_eq!(ExperienceDb::parse(&db.to_json(), "x.json").unwrap(), db);
+    }
+
+    #[test]
+    fn an_oriented_box_with_a_negative_half_size_is_refused() {
+        let mut db = small();
+        db.entries[0].workspace[0].oriented = Some(crate::workspace::OrientedBox {
+            axes: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+            half: [0.1, -0.2, 0.0],
+        });
+        let e = ExperienceDb::parse(&db.to_json(), "db.json")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.starts_with("db.json: entries[0].workspace[0].oriented: needs finite axes"),
+            "{e}"
+        );
     }
 
     #[test]
