@@ -3,7 +3,8 @@
 //! ```text
 //! cargo xtask test        the whole test suite (what the README and .ci/run run)
 //! cargo xtask ci          tests, then `lint`
-//! cargo xtask lint        fmt check, clippy -D warnings, docs, exercises, fixtures
+//! cargo xtask lint        fmt check, clippy -D warnings (also piano-kinodynamic without
+//!                         its collision feature), docs, exercises, fixtures
 //! cargo xtask exercises   every exercise: solution passes, unsolved fails, tests identical
 //! cargo xtask fixtures    parse every fixture and check that start and goal are valid
 //! cargo xtask bench ...   the benchmark runner (release build); see `cargo xtask bench --help`
@@ -103,6 +104,22 @@ fn lint() -> Result<(), String> {
         "warnings",
     ]);
     run(clippy, "cargo clippy -D warnings")?;
+    // The kinodynamic planners build without parry (the `collision` feature is off):
+    // nothing may creep back that needs the collision crate.
+    let mut kino = cargo();
+    kino.args([
+        "clippy",
+        "-p",
+        "piano-kinodynamic",
+        "--no-default-features",
+        "--",
+        "-D",
+        "warnings",
+    ]);
+    run(
+        kino,
+        "cargo clippy -p piano-kinodynamic --no-default-features",
+    )?;
     let mut doc = cargo();
     doc.args(["doc", "--workspace", "--no-deps"])
         .env("RUSTDOCFLAGS", "-D warnings");
