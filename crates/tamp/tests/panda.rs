@@ -19,10 +19,14 @@ fn dir() -> PathBuf {
 }
 
 fn load(problem: &str) -> ArmProblem {
+    load_on(problem, "table.arm-tamp.json")
+}
+
+fn load_on(problem: &str, scene: &str) -> ArmProblem {
     ArmProblem::load(
         &dir().join("domain.pddl"),
         &dir().join(problem),
-        &dir().join("table.arm-tamp.json"),
+        &dir().join(scene),
     )
     .unwrap()
 }
@@ -186,4 +190,51 @@ fn four_block_tower_reversed_with_the_panda() {
         r.steps.iter().map(|s| &s.trajectory).collect::<Vec<_>>(),
         "same files, same seed: same trajectories"
     );
+}
+
+#[test]
+fn stacking_3_5_and_10_blocks() {
+    for n in [3, 5, 10] {
+        let p = load_on(&format!("stack-{n}.pddl"), "stack.arm-tamp.json");
+        let params = Params {
+            planner: TaskPlanner::Search,
+            ..Params::default()
+        };
+        let r = solve_with(&p, &params).unwrap();
+        check(&p, &r);
+        // b_n can stay; every other block must be picked and stacked at least once
+        // (GBFS does not promise the shortest plan), picks and places alternate.
+        assert!(r.steps.len() >= 2 * (n - 1), "{}", r.story());
+        assert_eq!(r.steps.len() % 2, 0);
+    }
+}
+
+#[test]
+fn a_scene_that_disagrees_with_the_pddl_names_the_field() {
+    let scene = dir().join("table.arm-tamp.json");
+    let text = std::fs::read_to_string(&scene)
+        .unwrap()
+        .replace("\"c1\": [0.45, 0.0], ", "");
+    let s = piano_tamp::arm::ArmScene::parse(&text, "t.arm-tamp.json").unwrap();
+    let urdf = PathBuf::from(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../fixtures/arm/panda/panda_spherized.urdf"
+    ));
+    let model = piano_arm::ArmModel::from_files(&urdf, &urdf, None).unwrap();
+    let read = |f: &str| std::fs::read_to_string(dir().join(f)).unwrap();
+    let e = ArmProblem::parse(
+        (&read("domain.pddl"), "domain.pddl"),
+        (&read("sussman.pddl"), "sussman.pddl"),
+        s,
+        model,
+    )
+    .err()
+    .unwrap()
+    .to_string();
+    assert!(e.starts_with("t.arm-tamp.json: line "), "{e}");
+    assert!(e.contains("cells") && e.contains("c1"), "{e}");
+    let e = piano_tamp::arm::ArmScene::parse(&text.replace("0.05", "-1"), "t.json")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("block_size"), "{e}");
 }
