@@ -5,13 +5,18 @@
 //!            [--max-steps K] [--max-plans N] [--json] [--verbose] [--svg FILE]
 //! ```
 //!
-//! The scene binds the PDDL to geometry (format: `crates/tamp/src/scene.rs`). Exit status
+//! The scene binds the PDDL to geometry: the planar blocks (format:
+//! `crates/tamp/src/scene.rs`) or, when it names a `robot`, the arm on a table grid
+//! (format: `crates/tamp/src/arm.rs`; trajectories are joint vectors). Exit status
 //! 0 when a plan was refined, 1 when none exists within the horizon or the budget of task
 //! plans, 2 for bad input.
 
 use crate::error::{read_text, write_text};
 use crate::{CliError, Outcome};
-use piano_tamp::{ConstraintKind, Params, Problem, Status, TaskPlanner, draw, solve};
+use piano_tamp::arm::ArmProblem;
+use piano_tamp::{
+    ConstraintKind, Params, Problem, Status, TampResult, TaskPlanner, draw, solve, solve_with,
+};
 use std::path::PathBuf;
 
 /// Arguments of `piano tamp`.
@@ -65,6 +70,26 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
             args.constraint
         )));
     };
+    let params = Params {
+        planner,
+        constraint,
+        max_steps: args.max_steps as usize,
+        max_plans: args.max_plans as usize,
+    };
+    let scene_text = read_text(&args.scene)?;
+    let is_arm = serde_json::from_str::<serde_json::Value>(&scene_text)
+        .is_ok_and(|v| v.get("robot").is_some());
+    if is_arm {
+        if args.svg.is_some() {
+            return Err(CliError::Input(
+                "--svg draws the planar storyboard; an arm scene's trajectories are joint vectors (use --json)".into(),
+            ));
+        }
+        let problem = ArmProblem::load(&args.domain, &args.problem, &args.scene)
+            .map_err(|e| CliError::Input(e.to_string()))?;
+        let r = solve_with(&problem, &params).map_err(|e| CliError::Input(e.to_string()))?;
+        return finish(&args, &r);
+    }
     let text = |p: &PathBuf| read_text(p);
     let name = |p: &PathBuf| p.display().to_string();
     let problem = Problem::parse(
@@ -72,26 +97,25 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
         &name(&args.domain),
         &text(&args.problem)?,
         &name(&args.problem),
-        &text(&args.scene)?,
+        &scene_text,
         &name(&args.scene),
     )
     .map_err(|e| CliError::Input(e.to_string()))?;
-    let params = Params {
-        planner,
-        constraint,
-        max_steps: args.max_steps as usize,
-        max_plans: args.max_plans as usize,
-    };
     let r = solve(&problem, &params).map_err(|e| CliError::Input(e.to_string()))?;
+    if let Some(path) = &args.svg {
+        write_text(path, &draw::storyboard(&problem, &r.steps))?;
+        crate::error::say_written("storyboard", path, args.json);
+    }
+    finish(&args, &r)
+}
+
+/// Prints the story (with `--verbose`) and the report; the exit outcome.
+fn finish<W: serde::Serialize>(args: &Args, r: &TampResult<W>) -> Result<Outcome, CliError> {
     if args.verbose {
         eprint!("{}", r.story());
     }
     let solved = r.status == Status::Solved;
     let mut report = String::new();
-    if let Some(path) = &args.svg {
-        write_text(path, &draw::storyboard(&problem, &r.steps))?;
-        crate::error::say_written("storyboard", path, args.json);
-    }
     if args.json {
         let steps: Vec<serde_json::Value> = r
             .steps
