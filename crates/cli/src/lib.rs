@@ -5,6 +5,7 @@
 //! ([`draw`]). Only this crate and `xtask` write files; the library crates it glues do
 //! no output IO.
 
+pub mod animate;
 pub mod choices;
 pub mod draw;
 pub mod planners;

@@ -350,3 +350,185 @@ fn no_progress_output_when_stderr_is_piped() {
     let (_, _, err) = piano(&["pddl", DOMAIN, PROBLEM, "--search", "sat"]);
     assert_eq!(err, "");
 }
+
+/// The `<set>` changes of each element of an animation that has any: (the element, its
+/// changes as (attribute, value)).
+fn animated<'a>(
+    doc: &'a roxmltree::Document<'a>,
+) -> Vec<(roxmltree::Node<'a, 'a>, Vec<(String, String)>)> {
+    doc.descendants()
+        .filter(|n| n.is_element() && n.tag_name().name() != "set")
+        .filter_map(|n| {
+            let sets: Vec<(String, String)> = n
+                .children()
+                .filter(|c| c.tag_name().name() == "set")
+                .map(|c| {
+                    (
+                        c.attribute("attributeName").unwrap().to_string(),
+                        c.attribute("to").unwrap().to_string(),
+                    )
+                })
+                .collect();
+            (!sets.is_empty()).then_some((n, sets))
+        })
+        .collect()
+}
+
+/// Runs `piano ARGS --json --svg S --animate A` twice: (JSON, static SVG, animation).
+fn animate_twice(name: &str, args: &[&str]) -> (Value, String, String) {
+    let dir = scratch(name);
+    let (s, a, b) = (dir.join("s.svg"), dir.join("a.svg"), dir.join("b.svg"));
+    let mut json = Value::Null;
+    for file in [&a, &b] {
+        let mut full: Vec<&str> = args.to_vec();
+        full.extend([
+            "--json",
+            "--svg",
+            s.to_str().unwrap(),
+            "--animate",
+            file.to_str().unwrap(),
+        ]);
+        let (code, out, err) = piano(&full);
+        assert_eq!(code, 0, "{full:?}: {out}{err}");
+        json = serde_json::from_str(&out).expect("one JSON object");
+    }
+    let (anim, again) = (
+        std::fs::read_to_string(&a).unwrap(),
+        std::fs::read_to_string(&b).unwrap(),
+    );
+    assert_eq!(anim, again, "the same seed gives the same animation");
+    (json, std::fs::read_to_string(&s).unwrap(), anim)
+}
+
+/// The points of the static picture's path: its only polyline in the path colour.
+fn static_path(svg: &str) -> String {
+    let doc = roxmltree::Document::parse(svg).expect("the picture is XML");
+    let lines: Vec<_> = doc
+        .descendants()
+        .filter(|n| n.tag_name().name() == "polyline" && n.attribute("stroke") == Some("#2166ac"))
+        .collect();
+    assert_eq!(lines.len(), 1, "one path polyline");
+    lines[0].attribute("points").unwrap().to_string()
+}
+
+#[test]
+fn plan_animate_shows_each_added_state_and_ends_on_the_path() {
+    let (json, picture, anim) = animate_twice(
+        "anim-rrtc",
+        &[
+            "plan",
+            SCENE,
+            "--planner",
+            "rrt-connect",
+            "--seed",
+            "3",
+            "--iterations",
+            "20000",
+        ],
+    );
+    let doc = roxmltree::Document::parse(&anim).expect("the animation is XML");
+    let elements = animated(&doc);
+    // One element per state of the two trees (an edge, or a root's dot), shown once.
+    let vertices = elements
+        .iter()
+        .filter(|(n, _)| n.tag_name().name() != "polyline")
+        .filter(|(_, sets)| sets == &[("visibility".to_string(), "visible".to_string())])
+        .count();
+    assert_eq!(vertices as u64, json["graph_states"].as_u64().unwrap());
+    let best: Vec<_> = elements
+        .iter()
+        .filter(|(n, _)| n.tag_name().name() == "polyline")
+        .collect();
+    assert_eq!(best.len(), 1);
+    let last = &best[0].1.last().unwrap().1;
+    assert_eq!(
+        last,
+        &static_path(&picture),
+        "the last frame's path is the picture's"
+    );
+}
+
+#[test]
+fn rrt_star_animation_rewires_and_improves_once_per_recorded_improvement() {
+    let (json, picture, anim) = animate_twice(
+        "anim-rrts",
+        &[
+            "plan",
+            "fixtures/scenes/point_maze.scene.json",
+            "--planner",
+            "rrt-star",
+            "--seed",
+            "1",
+            "--iterations",
+            "1500",
+        ],
+    );
+    let doc = roxmltree::Document::parse(&anim).expect("the animation is XML");
+    let elements = animated(&doc);
+    let best = elements
+        .iter()
+        .find(|(n, _)| n.tag_name().name() == "polyline")
+        .expect("a best path");
+    // One path change per improvement of the best cost the planner reports.
+    let improvements = json["cost_history"].as_array().unwrap().len();
+    assert!(improvements > 1, "{json}");
+    assert_eq!(best.1.len(), improvements);
+    assert_eq!(best.1.last().unwrap().1, static_path(&picture));
+    let rewires: usize = elements
+        .iter()
+        .map(|(_, sets)| sets.iter().filter(|(a, _)| a == "d").count())
+        .sum();
+    assert!(rewires > 0, "RRT* rewires some edges");
+    // The states still in the tree at the end: shown and not hidden by pruning.
+    let alive = elements
+        .iter()
+        .filter(|(n, _)| n.tag_name().name() != "polyline")
+        .filter(|(_, sets)| {
+            sets.iter()
+                .rev()
+                .find(|(a, _)| a == "visibility")
+                .map(|(_, v)| v.as_str())
+                == Some("visible")
+        })
+        .count();
+    assert_eq!(alive as u64, json["graph_states"].as_u64().unwrap());
+}
+
+#[test]
+fn grid_animate_closes_one_cell_per_expansion_and_ends_on_the_path() {
+    let (json, picture, anim) = animate_twice(
+        "anim-grid",
+        &[
+            "grid",
+            "fixtures/movingai/arena.map",
+            "--start",
+            "3,3",
+            "--goal",
+            "40,40",
+        ],
+    );
+    let doc = roxmltree::Document::parse(&anim).expect("the animation is XML");
+    let elements = animated(&doc);
+    let closed = elements
+        .iter()
+        .filter(|(n, _)| n.attribute("class") == Some("closed"))
+        .count();
+    assert_eq!(
+        closed as u64,
+        json["results"][0]["expansions"].as_u64().unwrap(),
+        "{json}"
+    );
+    let open = elements
+        .iter()
+        .filter(|(n, _)| n.attribute("class") == Some("open"))
+        .count();
+    assert!(
+        open >= closed,
+        "every closed cell was open first (except the start)"
+    );
+    let path = elements
+        .iter()
+        .find(|(n, _)| n.attribute("class") == Some("path"))
+        .expect("the path");
+    assert_eq!(path.0.attribute("points").unwrap(), static_path(&picture));
+}

@@ -67,7 +67,8 @@ impl Style {
         self
     }
 
-    fn attributes(&self) -> String {
+    /// The style as SVG attributes (`fill="..." stroke="..."` and so on).
+    pub fn attributes(&self) -> String {
         let mut s = format!("fill=\"{}\" stroke=\"{}\"", self.fill, self.stroke);
         if self.stroke != "none" {
             write!(
@@ -84,8 +85,9 @@ impl Style {
     }
 }
 
-/// Formats a number with at most two decimals, without trailing zeros.
-fn num(x: Real) -> String {
+/// Formats a number with at most two decimals, without trailing zeros (how every
+/// coordinate of the writer is printed).
+pub fn num(x: Real) -> String {
     let s = format!("{:.2}", x);
     let s = s.trim_end_matches('0').trim_end_matches('.');
     if s == "-0" { "0".into() } else { s.to_string() }
@@ -168,7 +170,9 @@ impl Svg {
         )
     }
 
-    fn points(&self, pts: &[Vec2]) -> String {
+    /// The `points` attribute of a polyline through these world points, in pixels, as
+    /// [`Svg::polyline`] writes it (for animations that set it later).
+    pub fn points(&self, pts: &[Vec2]) -> String {
         let mut s = String::with_capacity(pts.len() * 12);
         for (i, &p) in pts.iter().enumerate() {
             let q = self.to_px(p);

@@ -57,6 +57,7 @@ use piano_cspace::problem::PlanningProblem;
 use piano_cspace::{Real, Rng, StateSpace};
 use piano_sampling::nn::{NearestNeighbors, default_nearest};
 use piano_sampling::planner::check_start_and_goal;
+use piano_sampling::record::Recorder;
 use piano_sampling::{
     Planner, PlannerGraph, PlannerOutcome, PlannerStats, PlannerStatus, ProgressPoint, Termination,
 };
@@ -238,6 +239,8 @@ pub struct RrtStar<S: StateSpace> {
     best_goal: Option<u32>,
     progress: Progress,
     name: &'static str,
+    /// Where the growth, rewiring, pruning and best paths are recorded (off: `None`).
+    recorder: Option<Recorder<S::State>>,
 }
 
 impl<S: StateSpace + 'static> RrtStar<S> {
@@ -269,6 +272,7 @@ impl<S: StateSpace + 'static> RrtStar<S> {
             best_goal: None,
             progress: Progress::default(),
             name: "rrt-star",
+            recorder: None,
         }
     }
 }
@@ -333,6 +337,9 @@ impl<S: StateSpace> RrtStar<S> {
         let removed = keep.iter().filter(|k| !**k).count();
         if removed == 0 {
             return 0;
+        }
+        if let Some(r) = &self.recorder {
+            r.retain(0, &keep);
         }
         let mut new_id = vec![NONE; n];
         let mut next = 0u32;
@@ -424,6 +431,9 @@ impl<S: StateSpace + 'static> Planner<S> for RrtStar<S> {
             obj.identity(),
             obj.identity(),
         );
+        if let Some(r) = &self.recorder {
+            r.add(0, 0, None, problem.start.clone());
+        }
         if problem.goal.is_satisfied(space, &problem.start) {
             self.goal_nodes.push(0);
             self.best_goal = Some(0);
@@ -577,6 +587,10 @@ impl<S: StateSpace + 'static> Planner<S> for RrtStar<S> {
             let new_id = self
                 .tree
                 .add(space, x_new, nbh[parent].0 as u32, new_cost, incs[parent]);
+            if let Some(r) = &self.recorder {
+                let state = self.tree.states[new_id as usize].clone();
+                r.add(0, new_id as usize, Some(nbh[parent].0), state);
+            }
 
             // 4. Rewire the near states through the new one.
             let mut changed = false;
@@ -610,6 +624,9 @@ impl<S: StateSpace + 'static> Planner<S> for RrtStar<S> {
                 };
                 if ok {
                     self.tree.reparent(id as u32, new_id, inc, c);
+                    if let Some(r) = &self.recorder {
+                        r.rewire(0, id, new_id as usize);
+                    }
                     self.tree.update_subtree(obj, id as u32, &mut stack);
                     changed = true;
                 }
@@ -634,6 +651,9 @@ impl<S: StateSpace + 'static> Planner<S> for RrtStar<S> {
                 }
                 if improved {
                     self.progress.improve(obj, termination, best_cost);
+                    if let (Some(r), Some(g)) = (&self.recorder, self.best_goal) {
+                        r.best(self.tree.path_to(g), best_cost);
+                    }
                     if p.tree_pruning {
                         let frac = if pruned_cost.is_finite() && pruned_cost != 0.0 {
                             ((best_cost - pruned_cost) / pruned_cost).abs()
@@ -677,6 +697,9 @@ impl<S: StateSpace + 'static> Planner<S> for RrtStar<S> {
     }
 
     fn clear(&mut self) {
+        if let Some(r) = &self.recorder {
+            r.clear_tree(0);
+        }
         self.tree.clear();
         self.goal_nodes.clear();
         self.best_goal = None;
@@ -698,6 +721,11 @@ impl<S: StateSpace + 'static> Planner<S> for RrtStar<S> {
 
     fn progress(&self) -> Vec<ProgressPoint> {
         self.progress.points.clone()
+    }
+
+    fn set_recorder(&mut self, recorder: Option<Recorder<S::State>>) -> bool {
+        self.recorder = recorder;
+        true
     }
 }
 
@@ -773,5 +801,9 @@ impl<S: StateSpace + 'static> Planner<S> for InformedRrtStar<S> {
 
     fn progress(&self) -> Vec<ProgressPoint> {
         self.0.progress()
+    }
+
+    fn set_recorder(&mut self, recorder: Option<Recorder<S::State>>) -> bool {
+        self.0.set_recorder(recorder)
     }
 }

@@ -279,6 +279,10 @@ impl<S: StateSpace + 'static> Planner<S> for Est<S> {
         self.tree.tree.append_to(&mut g, 0);
         g
     }
+    fn set_recorder(&mut self, recorder: Option<crate::record::Recorder<S::State>>) -> bool {
+        self.tree.tree.recorder = recorder.map(|r| (r, 0));
+        true
+    }
 }
 
 /// The bidirectional EST planner.
@@ -406,5 +410,11 @@ impl<S: StateSpace + 'static> Planner<S> for BiEst<S> {
             t.tree.append_to(&mut g, label as u32);
         }
         g
+    }
+    fn set_recorder(&mut self, recorder: Option<crate::record::Recorder<S::State>>) -> bool {
+        for (label, t) in self.trees.iter_mut().enumerate() {
+            t.tree.recorder = recorder.clone().map(|r| (r, label as u32));
+        }
+        true
     }
 }

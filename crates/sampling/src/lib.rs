@@ -44,6 +44,7 @@ pub mod pdf;
 pub mod planner;
 pub mod portfolio;
 pub mod prm;
+pub mod record;
 pub mod registry;
 mod rrt;
 mod rrt_connect;

@@ -144,6 +144,14 @@ pub trait Planner<S: StateSpace>: Send {
     fn progress(&self) -> Vec<ProgressPoint> {
         Vec::new()
     }
+
+    /// Records every change of the graph into `recorder` from now on (`None` stops);
+    /// returns whether this planner records (false: it ignores the recorder). See
+    /// [`crate::record`].
+    fn set_recorder(&mut self, recorder: Option<crate::record::Recorder<S::State>>) -> bool {
+        let _ = recorder;
+        false
+    }
 }
 
 /// Checks the start and goal of a problem; `Some(status)` when one is invalid.

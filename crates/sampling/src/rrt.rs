@@ -168,4 +168,8 @@ impl<S: StateSpace + 'static> Planner<S> for Rrt<S> {
         self.tree.append_to(&mut g, 0);
         g
     }
+    fn set_recorder(&mut self, recorder: Option<crate::record::Recorder<S::State>>) -> bool {
+        self.tree.recorder = recorder.map(|r| (r, 0));
+        true
+    }
 }

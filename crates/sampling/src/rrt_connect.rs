@@ -231,4 +231,10 @@ impl<S: StateSpace + 'static> Planner<S> for RrtConnect<S> {
         }
         g
     }
+    fn set_recorder(&mut self, recorder: Option<crate::record::Recorder<S::State>>) -> bool {
+        for (label, t) in self.trees.iter_mut().enumerate() {
+            t.recorder = recorder.clone().map(|r| (r, label as u32));
+        }
+        true
+    }
 }

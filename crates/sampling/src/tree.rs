@@ -3,6 +3,7 @@
 
 use crate::nn::NearestNeighbors;
 use crate::planner::PlannerGraph;
+use crate::record::Recorder;
 use piano_cspace::StateSpace;
 
 /// A tree of states rooted at its first state.
@@ -13,6 +14,9 @@ pub struct Tree<S: StateSpace> {
     pub parents: Vec<Option<usize>>,
     /// The nearest-neighbour index over `states` (ids are indices into `states`).
     pub nn: Box<dyn NearestNeighbors<S>>,
+    /// Where additions are recorded, and this tree's label in the log (`None`: not
+    /// recording, the default).
+    pub recorder: Option<(Recorder<S::State>, u32)>,
 }
 
 impl<S: StateSpace> Tree<S> {
@@ -22,12 +26,16 @@ impl<S: StateSpace> Tree<S> {
             states: Vec::new(),
             parents: Vec::new(),
             nn,
+            recorder: None,
         }
     }
 
     /// Adds a state under `parent` (or as a root) and returns its index.
     pub fn add(&mut self, space: &S, state: S::State, parent: Option<usize>) -> usize {
         let id = self.states.len();
+        if let Some((r, tree)) = &self.recorder {
+            r.add(*tree, id, parent, state.clone());
+        }
         self.nn.add(space, state.clone(), id);
         self.states.push(state);
         self.parents.push(parent);
@@ -57,6 +65,9 @@ impl<S: StateSpace> Tree<S> {
 
     /// Removes every state.
     pub fn clear(&mut self) {
+        if let Some((r, tree)) = &self.recorder {
+            r.clear_tree(*tree);
+        }
         self.states.clear();
         self.parents.clear();
         self.nn.clear();

@@ -37,6 +37,7 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
         json: args.json,
         svg: Some(args.svg.clone()),
         html: None,
+        animate: None,
         goal_tolerance: None,
         params: vec![],
         sampler: None,

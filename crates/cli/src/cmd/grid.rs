@@ -19,6 +19,7 @@
 //! `table_time_s` in the JSON object and not part of `search_time_s`.
 
 use crate::{CliError, Outcome};
+use piano_cli::animate::GridSearchPicture;
 use piano_geom::svg::{Style, Svg};
 use piano_geom::{Aabb2, Vec2};
 use piano_search::dstar_lite::navigate;
@@ -71,6 +72,12 @@ pub struct Args {
     /// Write a picture of the expanded cells and the path.
     #[arg(long)]
     pub svg: Option<PathBuf>,
+    /// Write an animated SVG of the search (the same scenario as --svg): the closed set
+    /// growing expansion by expansion, the open set around it, the path last; JPS and
+    /// JPS+ show their expanded jump points. The first 6000 expansions are animated (over
+    /// 8 s, at most 400 frames), the rest appear whole at the end. Not for dstar-lite.
+    #[arg(long, value_name = "FILE")]
+    pub animate: Option<PathBuf>,
     /// Print one JSON object instead of text.
     #[arg(long)]
     pub json: bool,
@@ -194,9 +201,9 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
         }
     }
     if let Some(p) = args.picture {
-        if args.svg.is_none() {
+        if args.svg.is_none() && args.animate.is_none() {
             return Err(CliError::Input(
-                "piano grid: --picture chooses the scenario of the --svg picture; give --svg FILE too"
+                "piano grid: --picture chooses the scenario of the --svg picture (and --animate); give --svg FILE too"
                     .into(),
             ));
         }
@@ -242,6 +249,12 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
             "piano grid: {algo} needs 8-connected moves (drop --four)"
         )));
     }
+    if algo == "dstar-lite" && args.animate.is_some() {
+        return Err(CliError::Input(
+            "piano grid: --animate shows a search's expansions; dstar-lite navigates (use --svg)"
+                .into(),
+        ));
+    }
     if algo == "dstar-lite" && args.four {
         return Err(CliError::Input(
             "piano grid: dstar-lite uses 8-connected moves (drop --four)".into(),
@@ -259,7 +272,7 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
     let mut rows = Vec::with_capacity(scenarios.len());
     let mut search_time = 0.0;
     for (k, s) in scenarios.iter().enumerate() {
-        searcher.record_order = args.svg.is_some() && k == picture;
+        searcher.record_order = (args.svg.is_some() || args.animate.is_some()) && k == picture;
         let t0 = Instant::now();
         let (length, expansions, path, order) = if algo == "dstar-lite" {
             let nav = navigate(&grid, s.start, s.goal, args.sensor).map_err(input)?;
@@ -316,6 +329,24 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
     {
         crate::error::write_text(svg_path, &picture_of(&grid, row, algo))?;
         crate::error::say_written("picture", svg_path, args.json);
+    }
+    if let Some(path) = &args.animate
+        && let Some(row) = rows.get(picture)
+    {
+        let (svg, stats) = piano_cli::animate::animate_grid(&GridSearchPicture {
+            grid: &grid,
+            conn,
+            expanded: &row.order,
+            path: &row.path,
+            start: row.start,
+            goal: row.goal,
+            jump_points: algo.starts_with("jps"),
+            title: caption(row, algo),
+        });
+        crate::error::write_text(path, &svg)?;
+        if !args.json {
+            println!("animation written to {} ({stats})", path.display());
+        }
     }
     if args.json {
         let results: Vec<_> = rows
@@ -395,24 +426,26 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
     Ok(Outcome::from_found(found_all))
 }
 
+/// The caption of a query's pictures.
+fn caption(row: &Row, algo: &str) -> String {
+    format!(
+        "{algo}: ({}, {}) -> ({}, {}), length {}, {} expansions",
+        row.start.0,
+        row.start.1,
+        row.goal.0,
+        row.goal.1,
+        row.length.map_or("none".into(), |l| format!("{l:.3}")),
+        row.expansions
+    )
+}
+
 /// Expanded cells coloured by expansion rank (early: yellow, late: purple), blocked cells
 /// grey, the path in blue. Cells are merged into horizontal runs per colour.
 fn picture_of(grid: &Grid, row: &Row, algo: &str) -> String {
     let (w, h) = (grid.width(), grid.height());
     let view = Aabb2::new(Vec2::ZERO, Vec2::new(w as f64, h as f64));
     let mut svg = Svg::with_header(view, 900.0_f64.min(40.0 + 8.0 * w as f64).max(300.0), 26.0);
-    svg.caption(
-        &format!(
-            "{algo}: ({}, {}) -> ({}, {}), length {}, {} expansions",
-            row.start.0,
-            row.start.1,
-            row.goal.0,
-            row.goal.1,
-            row.length.map_or("none".into(), |l| format!("{l:.3}")),
-            row.expansions
-        ),
-        14.0,
-    );
+    svg.caption(&caption(row, algo), 14.0);
     svg.rect(view, &Style::fill("#ffffff"));
     // Heat: rank bucket of each cell (16 colours, viridis-like ramp).
     const RAMP: [&str; 16] = [

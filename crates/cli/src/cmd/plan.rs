@@ -49,6 +49,13 @@ pub struct Args {
     /// Write a picture of the scene, the planner's graph and the path.
     #[arg(long)]
     pub svg: Option<PathBuf>,
+    /// Write an animated SVG of the planner's growth (tree edges appearing, RRT*'s
+    /// rewiring and pruning, each better path; SE(2)/SE(3): positions), playable in a
+    /// browser; rrt, rrt-connect, est, biest, rrt-star and informed-rrt-star record it.
+    /// The first 6000 events are animated one by one (over 8 s, at most 400 frames), the
+    /// rest of the graph appears whole in the last frame.
+    #[arg(long, value_name = "FILE")]
+    pub animate: Option<PathBuf>,
     /// Arm problem sets: write a self-contained HTML page that plays the path in 3D.
     #[arg(long)]
     pub html: Option<PathBuf>,
@@ -136,6 +143,15 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
         return list_params(&args.planner);
     }
     check_flags(&args)?;
+    if args.animate.is_some()
+        && (super::kino::is_kino_planner(&args.planner)
+            || args.planner == super::arm::ARM_RRT_CONNECT)
+    {
+        return Err(CliError::Input(format!(
+            "--animate: planner {} does not record its growth; the geometric tree planners do (see --help)",
+            quoted(&args.planner)
+        )));
+    }
     // MotionBenchMaker problem files: robot arms.
     if let Some(outcome) = super::arm::dispatch(&args)? {
         return Ok(outcome);
@@ -411,6 +427,8 @@ fn run_planner<S: StateSpace + 'static>(
     let mut termination = termination_of(args.time, args.iterations)?;
     endpoints_valid(&problem, &scene.source)?;
     let mut rng = seeded_rng(args.seed);
+    let recorder = piano_cli::animate::recorder_for(&mut *planner, args.animate.as_deref())
+        .map_err(CliError::Input)?;
     let clock = Instant::now();
     let progress = piano_cli::progress::Progress::start(
         &format!("{} on {}", planner.name(), scene.name),
@@ -564,6 +582,28 @@ fn run_planner<S: StateSpace + 'static>(
         write_text(svg_path, &svg)?;
         if !args.json {
             println!("picture written to {}", svg_path.display());
+        }
+    }
+    if let (Some(path), Some(recorder)) = (&args.animate, recorder) {
+        let graph = planner.graph();
+        let picture = PlanPicture {
+            space,
+            graph: &graph,
+            path: outcome.path.as_deref(),
+            simplified: None,
+            start: &problem.start,
+            goal: problem.goal.state(),
+            title: format!(
+                "{} — {} growing (seed {})",
+                scene.name,
+                planner.name(),
+                args.seed
+            ),
+        };
+        let (svg, stats) = piano_cli::animate::animate_plan(view, &picture, &recorder.take());
+        write_text(path, &svg)?;
+        if !args.json {
+            println!("animation written to {} ({stats})", path.display());
         }
     }
     Ok(Outcome::from_found(solved))
