@@ -4,8 +4,8 @@
 //!
 //! Workloads: value iteration on a large random MDP (synchronous sweeps, states in
 //! parallel), PRM to a first solution on scene fixtures (a milestone's motions checked in
-//! parallel), FMT* and PRM* with an iteration budget (expansions / motion checks in
-//! parallel), a first-solved portfolio of RRT-Connect members, PBVI on hallway (a round's
+//! parallel), FMT*, PRM* and BIT* with an iteration budget (expansions / motion checks /
+//! a batch's samples in parallel), a first-solved portfolio of RRT-Connect members, PBVI on hallway (a round's
 //! backups in parallel) and the runner's own loop (seeded runs as parallel tasks, as
 //! `--jobs` runs them). From each measured speed-up S on p threads the serial fraction
 //! f = (1/S − 1/p) / (1 − 1/p) follows (Amdahl), and with it the predicted speed-up
@@ -16,7 +16,7 @@ use crate::report::{markdown_table, median, write_file};
 use piano_collision::scene::Scene;
 use piano_cspace::problem::PlanningProblem;
 use piano_cspace::{StateSpace, seeded_rng};
-use piano_optimal::{FmtStar, FmtStarParams, PrmStar, PrmStarParams};
+use piano_optimal::{BitStar, BitStarParams, FmtStar, FmtStarParams, PrmStar, PrmStarParams};
 use piano_sampling::portfolio::{Portfolio, PortfolioParams};
 use piano_sampling::{
     Planner, Prm, PrmParams, RrtConnect, RrtConnectParams, Stopwatch, Termination,
@@ -185,6 +185,18 @@ pub fn run(args: &BenchArgs) -> Result<(), String> {
         )
     })?;
     row("PRM*, 1000 iterations, window_se3", &medians);
+    let medians = measure(&threads, runs, &|run| {
+        planner_answer(
+            &window,
+            &mut BitStar::new(BitStarParams::default()),
+            3_000,
+            args.seed + run as u64,
+        )
+    })?;
+    row(
+        "BIT*, 3000 iterations (batches of 100 samples), window_se3",
+        &medians,
+    );
     let portfolio = PortfolioParams {
         members: 4,
         member_iterations: 1_500,

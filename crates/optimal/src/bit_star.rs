@@ -27,11 +27,14 @@
 //! processing one edge; the termination condition is polled before each.
 //!
 //! # Parallelism
-//! None: BIT* runs on one thread whatever rayon's pool. Its search is one ordered edge
-//! queue whose every step depends on the previous one, and a batch's samples are drawn
-//! one per iteration from one generator, with a validity check that decides whether the
-//! next draw is still needed; drawing ahead to check in parallel would consume the
-//! generator differently and change the answer. For threads, run several seeds in a
+//! A batch's samples are drawn in parallel on rayon's current pool (run `solve` inside
+//! `rayon::ThreadPool::install` to choose the threads): the batch's remaining draws get
+//! one seed each, drawn in order from the planner's generator, and each draw (informed
+//! sample and validity check) comes from its own seed's generator, so the batch is the same
+//! on any number of threads; one iteration still takes one draw. Goal-region samples are
+//! drawn one at a time. The search is sequential: one ordered edge queue whose every step
+//! depends on the previous one (each processed edge can change the tree costs that order
+//! the queue). For more threads on the search, run several seeds in a
 //! [`piano_sampling::portfolio`].
 //!
 //! # Guarantees
@@ -418,6 +421,7 @@ impl<S: StateSpace + 'static> Planner<S> for BitStar<S> {
         let mut nbh: Vec<(usize, Real)> = Vec::new();
         let mut stack: Vec<u32> = Vec::new();
         let mut phase = Phase::Sampling(p.samples_per_batch);
+        let mut drawn: std::collections::VecDeque<Option<S::State>> = Default::default();
         let mut pruned_cost = obj.infinite();
         let mut near_k = 1usize;
         let mut near_r = unbounded;
@@ -474,13 +478,29 @@ impl<S: StateSpace + 'static> Planner<S> for BitStar<S> {
                     let goal_draw =
                         problem.goal.state().is_none() && left <= p.goal_samples_per_batch;
                     let s = if goal_draw {
-                        Some(problem.goal.sample(space, rng))
+                        Some(problem.goal.sample(space, rng)).filter(|s| si.is_valid(s))
                     } else {
-                        self.informed.sample(&set, p.number_sampling_attempts, rng)
+                        if drawn.is_empty() {
+                            // The batch's remaining non-goal draws at once, one seed each
+                            // (drawn in order), sampled and checked in parallel; the best
+                            // cost, and so the informed set, is fixed while sampling.
+                            let goals = if problem.goal.state().is_none() {
+                                p.goal_samples_per_batch
+                            } else {
+                                0
+                            };
+                            let seeds: Vec<u64> = (0..left.saturating_sub(goals).max(1))
+                                .map(|_| rng.next_u64())
+                                .collect();
+                            drawn.extend(self.informed.sample_valid_seeded(
+                                &set,
+                                p.number_sampling_attempts,
+                                &seeds,
+                            ));
+                        }
+                        drawn.pop_front().flatten()
                     };
-                    if let Some(s) = s
-                        && si.is_valid(&s)
-                    {
+                    if let Some(s) = s {
                         let id = self.new_node(problem, s);
                         self.add_sample(space, id);
                         phase = Phase::Sampling(left - 1);

@@ -84,6 +84,26 @@ pub trait InformedSampler<S: StateSpace>: Send + Sync {
         rng: &mut dyn Rng,
     ) -> Option<S::State>;
 
+    /// One valid state of the informed set per seed, each from its own generator
+    /// `seeded_rng(seed)` ([`Self::sample`], then the validity check; `None` when either
+    /// fails), in the seeds' order: a batch that depends on the seeds only. The default
+    /// draws one after another; the built-in samplers (no state) in parallel on rayon's
+    /// current pool.
+    fn sample_valid_seeded(
+        &mut self,
+        set: &InformedSet<'_, S>,
+        attempts: usize,
+        seeds: &[u64],
+    ) -> Vec<Option<S::State>> {
+        seeds
+            .iter()
+            .map(|&seed| {
+                self.sample(set, attempts, &mut piano_cspace::seeded_rng(seed))
+                    .filter(|s| set.si.is_valid(s))
+            })
+            .collect()
+    }
+
     /// An upper bound on the measure of the informed set (at most the space's measure).
     fn measure(&self, set: &InformedSet<'_, S>) -> Real;
 
@@ -91,11 +111,35 @@ pub trait InformedSampler<S: StateSpace>: Send + Sync {
     fn name(&self) -> &'static str;
 }
 
+/// [`InformedSampler::sample_valid_seeded`] for a sampler without state: a copy per seed,
+/// in parallel, in the seeds' order.
+fn sample_valid_copies<S: StateSpace, T: InformedSampler<S> + Copy>(
+    sampler: T,
+    set: &InformedSet<'_, S>,
+    attempts: usize,
+    seeds: &[u64],
+) -> Vec<Option<S::State>> {
+    piano_sampling::parallel::map_in_order(seeds, |&seed| {
+        let mut copy = sampler;
+        copy.sample(set, attempts, &mut piano_cspace::seeded_rng(seed))
+            .filter(|s| set.si.is_valid(s))
+    })
+}
+
 /// Uniform proposals, rejected outside the informed set (any space, any objective).
 #[derive(Clone, Copy, Debug, Default)]
 pub struct RejectionSampler;
 
 impl<S: StateSpace> InformedSampler<S> for RejectionSampler {
+    fn sample_valid_seeded(
+        &mut self,
+        set: &InformedSet<'_, S>,
+        attempts: usize,
+        seeds: &[u64],
+    ) -> Vec<Option<S::State>> {
+        sample_valid_copies(*self, set, attempts, seeds)
+    }
+
     fn sample(
         &mut self,
         set: &InformedSet<'_, S>,
@@ -309,6 +353,15 @@ impl<const K: usize> PhsSampler<K> {
 }
 
 impl<S: PositionPart<K>, const K: usize> InformedSampler<S> for PhsSampler<K> {
+    fn sample_valid_seeded(
+        &mut self,
+        set: &InformedSet<'_, S>,
+        attempts: usize,
+        seeds: &[u64],
+    ) -> Vec<Option<S::State>> {
+        sample_valid_copies(*self, set, attempts, seeds)
+    }
+
     fn sample(
         &mut self,
         set: &InformedSet<'_, S>,

@@ -17,9 +17,12 @@
 //! # Parallelism
 //! A new milestone's motions to its neighbours are checked in parallel on rayon's
 //! current pool (run `solve` inside `rayon::ThreadPool::install` to choose the threads)
-//! and applied in neighbour order ([`piano_sampling::parallel`]); roadmap, costs, path
-//! and check counts are the same on any number of threads. Sampling, the neighbour query
-//! and the cost propagation stay sequential.
+//! and applied in neighbour order ([`piano_sampling::parallel`]). Samples are drawn 32
+//! at a time ahead of the iterations that use them, each from its own seed (drawn in
+//! order from the planner's generator), sampled and validated in parallel
+//! ([`piano_sampling::parallel::Prefetch`]). Roadmap, costs, path and check counts are
+//! the same on any number of threads. The neighbour query and the cost propagation stay
+//! sequential (each milestone's depend on the one before).
 //!
 //! # Guarantees
 //! Asymptotically optimal; probabilistically complete. Every roadmap edge has passed the
@@ -40,7 +43,11 @@ use crate::objective::{Cost, Objective, default_objective};
 use piano_cspace::problem::PlanningProblem;
 use piano_cspace::{Real, Rng, StateSpace};
 use piano_sampling::nn::{NearestNeighbors, default_nearest};
-use piano_sampling::parallel::map_in_order;
+use piano_sampling::parallel::{Prefetch, map_in_order};
+
+/// Samples drawn ahead at a time (in parallel): fixed, so the run is the same on any
+/// number of threads.
+const SAMPLE_BATCH: usize = 32;
 use piano_sampling::planner::check_start_and_goal;
 use piano_sampling::sampler::{Sampler, UniformValidSampler};
 use piano_sampling::{
@@ -95,6 +102,8 @@ pub struct PrmStar<S: StateSpace> {
     pub params: PrmStarParams,
     objective: Arc<dyn Objective<S>>,
     sampler: Box<dyn Sampler<S>>,
+    /// Valid samples drawn ahead in parallel, 32 at a time.
+    prefetch: Prefetch<S::State>,
     nn: Box<dyn NearestNeighbors<S>>,
     states: Vec<S::State>,
     adjacency: Vec<Vec<(u32, Cost)>>,
@@ -133,6 +142,7 @@ impl<S: StateSpace + 'static> PrmStar<S> {
             params,
             objective,
             sampler,
+            prefetch: Prefetch::new(SAMPLE_BATCH),
             nn,
             states: Vec::new(),
             adjacency: Vec::new(),
@@ -357,7 +367,6 @@ impl<S: StateSpace + 'static> Planner<S> for PrmStar<S> {
         if let Some(g) = goal_pending {
             self.goals.push(g);
         }
-        let returns_valid = self.sampler.returns_valid_states();
         let mut best: Option<(u32, Cost)> = None;
         while !termination.should_stop() {
             if let Some((_, c)) = best
@@ -381,9 +390,9 @@ impl<S: StateSpace + 'static> Planner<S> for PrmStar<S> {
                 }
                 g
             } else {
-                match self.sampler.sample(si, rng) {
-                    Some(s) if returns_valid || si.is_valid(&s) => s,
-                    _ => continue,
+                match self.prefetch.next(&mut *self.sampler, si, rng) {
+                    Some(s) => s,
+                    None => continue,
                 }
             };
             let reached = is_goal || problem.goal.is_satisfied(space, &s);
@@ -408,6 +417,7 @@ impl<S: StateSpace + 'static> Planner<S> for PrmStar<S> {
     }
 
     fn clear(&mut self) {
+        self.prefetch.clear();
         self.nn.clear();
         self.states.clear();
         self.adjacency.clear();

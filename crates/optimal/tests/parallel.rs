@@ -6,7 +6,7 @@
 use piano_collision::scene::Scene;
 use piano_cspace::StateSpace;
 use piano_cspace::problem::PlanningProblem;
-use piano_optimal::{FmtStar, FmtStarParams, PrmStar, PrmStarParams};
+use piano_optimal::{BitStar, BitStarParams, FmtStar, FmtStarParams, PrmStar, PrmStarParams};
 use piano_sampling::Planner;
 use piano_sampling::contract::record_run;
 use std::path::Path;
@@ -68,4 +68,16 @@ fn prm_star_gives_the_same_roadmap_path_and_costs_on_any_number_of_threads() {
     same_on_any_threads("PRM*, R2", &r2, &make, 1_500, &[1, 2]);
     let make = || Box::new(PrmStar::new(PrmStarParams::default())) as Box<dyn Planner<_>>;
     same_on_any_threads("PRM*, SE2", &se2, &make, 1_500, &[1, 2]);
+}
+
+#[test]
+fn bit_star_gives_the_same_tree_path_and_costs_on_any_number_of_threads() {
+    // Its batches are drawn in parallel (one seed per draw); several batches and a
+    // pruning happen within the budget.
+    let r2 = scene("point_maze.scene.json").r2_problem().unwrap();
+    let se2 = scene("piano_movers.scene.json").se2_problem().unwrap();
+    let make = || Box::new(BitStar::new(BitStarParams::default())) as Box<dyn Planner<_>>;
+    same_on_any_threads("BIT*, R2", &r2, &make, 3_000, &[1, 2]);
+    let make = || Box::new(BitStar::new(BitStarParams::default())) as Box<dyn Planner<_>>;
+    same_on_any_threads("BIT*, SE2", &se2, &make, 15_000, &[1, 2]);
 }

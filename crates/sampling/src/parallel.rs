@@ -15,6 +15,9 @@
 //! assert_eq!(squares, vec![1, 4, 9, 16]);
 //! ```
 
+use crate::sampler::Sampler;
+use piano_cspace::validity::SpaceInformation;
+use piano_cspace::{Rng, StateSpace};
 use rayon::prelude::*;
 
 /// `items.iter().map(f).collect()`, run in parallel on rayon's current pool when it has
@@ -52,6 +55,68 @@ pub fn with_threads<R: Send>(
         .num_threads(threads.max(1))
         .build()?;
     Ok(pool.install(f))
+}
+
+/// The states `sampler` gives for `seeds` ([`Sampler::sample_seeded`]: one per seed, from
+/// its own generator), each checked valid — in parallel — unless the sampler validates
+/// its states itself; an invalid or missing state is `None`. In the seeds' order, and the
+/// same on any number of threads.
+pub fn draw_valid<S: StateSpace>(
+    sampler: &mut dyn Sampler<S>,
+    si: &SpaceInformation<S>,
+    seeds: &[u64],
+) -> Vec<Option<S::State>> {
+    let mut states = sampler.sample_seeded(si, seeds);
+    if !sampler.returns_valid_states() {
+        let ok = map_in_order(&states, |s| s.as_ref().is_some_and(|s| si.is_valid(s)));
+        for (s, ok) in states.iter_mut().zip(ok) {
+            if !ok {
+                *s = None;
+            }
+        }
+    }
+    states
+}
+
+/// A sampler's valid states drawn ahead, `batch` at a time, for a planner whose
+/// iterations each take one sample that does not depend on the planner's data (PRM*,
+/// FMT*): a refill draws `batch` seeds from the planner's generator, in order, and then
+/// the states for them in parallel ([`draw_valid`]). The states a run gets therefore
+/// depend on the seed and `batch` only, never on the threads.
+#[derive(Clone, Debug)]
+pub struct Prefetch<T> {
+    batch: usize,
+    queue: std::collections::VecDeque<Option<T>>,
+}
+
+impl<T> Prefetch<T> {
+    /// An empty queue refilled `batch` (at least 1) states at a time.
+    pub fn new(batch: usize) -> Self {
+        Self {
+            batch: batch.max(1),
+            queue: Default::default(),
+        }
+    }
+
+    /// The next drawn state (`None`: that draw gave no valid state), refilling first
+    /// when the queue is empty.
+    pub fn next<S: StateSpace<State = T>>(
+        &mut self,
+        sampler: &mut dyn Sampler<S>,
+        si: &SpaceInformation<S>,
+        rng: &mut dyn Rng,
+    ) -> Option<T> {
+        if self.queue.is_empty() {
+            let seeds: Vec<u64> = (0..self.batch).map(|_| rng.next_u64()).collect();
+            self.queue.extend(draw_valid(sampler, si, &seeds));
+        }
+        self.queue.pop_front().flatten()
+    }
+
+    /// Forgets the states drawn ahead.
+    pub fn clear(&mut self) {
+        self.queue.clear();
+    }
 }
 
 #[cfg(test)]

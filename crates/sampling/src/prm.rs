@@ -517,16 +517,7 @@ impl<S: StateSpace + 'static> Prm<S> {
             .filter(|(_, g)| !**g)
             .map(|(s, _)| *s)
             .collect();
-        let mut samples = self.sampler.sample_seeded(si, &sample_seeds);
-        if !self.sampler.returns_valid_states() {
-            // A sampler that does not validate: the milestones are checked in parallel.
-            let ok = map_in_order(&samples, |s| s.as_ref().is_some_and(|s| si.is_valid(s)));
-            for (s, ok) in samples.iter_mut().zip(ok) {
-                if !ok {
-                    *s = None;
-                }
-            }
-        }
+        let samples = crate::parallel::draw_valid(&mut *self.sampler, si, &sample_seeds);
         let mut samples = samples.into_iter();
         let mut walks = if self.roadmap.states.is_empty() {
             Vec::new()
