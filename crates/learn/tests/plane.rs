@@ -233,7 +233,13 @@ fn lightning_repairs_a_stored_path_and_races_fairly() {
             let r = race(task, &db, 200_000, seed);
             let again = race(task, &db, 200_000, seed);
             let key = |r: &piano_learn::lightning::RaceOutcome<2>| {
-                (r.path.clone(), r.winner, r.iterations, r.checks, r.replanned)
+                (
+                    r.path.clone(),
+                    r.winner,
+                    r.iterations,
+                    r.checks,
+                    r.replanned,
+                )
             };
             assert_eq!(key(&r), key(&again), "same seed, same race (but the time)");
             let path = r.path.as_ref().expect("solved within the budget");
