@@ -189,20 +189,7 @@ impl ArmScene {
     /// # Errors
     /// [`TampError::Scene`] with the file, line and field.
     pub fn parse(text: &str, file: &str) -> Result<ArmScene, TampError> {
-        let de = &mut serde_json::Deserializer::from_str(text);
-        let mut s: ArmScene = serde_path_to_error::deserialize(de).map_err(|e| {
-            let message = e.inner().to_string();
-            let message = match message.rfind(" at line ") {
-                Some(i) => message[..i].to_string(),
-                None => message,
-            };
-            TampError::Scene {
-                file: file.to_string(),
-                line: e.inner().line(),
-                field: e.path().to_string(),
-                message,
-            }
-        })?;
+        let mut s: ArmScene = crate::scene::parse_json(text, file)?;
         s.file = file.to_string();
         s.text = text.to_string();
         let positive = |v: f64| v.is_finite() && v > 0.0;
@@ -249,18 +236,7 @@ impl ArmScene {
 
     /// An error at the first line where `key` appears as a JSON key (else line 1).
     fn error(&self, key: &str, field: &str, message: String) -> TampError {
-        let quoted = format!("\"{key}\"");
-        let line = self
-            .text
-            .lines()
-            .position(|l| l.contains(&quoted))
-            .map_or(1, |i| i + 1);
-        TampError::Scene {
-            file: self.file.clone(),
-            line,
-            field: field.to_string(),
-            message,
-        }
+        crate::scene::error_at(&self.text, &self.file, key, field, message)
     }
 
     /// The height of the table's top face.

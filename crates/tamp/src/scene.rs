@@ -234,20 +234,7 @@ impl Scene {
     /// format, a size that is not positive and finite, an interval or box with its ends
     /// swapped, a home configuration outside the bounds, a parameter index of 0.
     pub fn parse(text: &str, file: &str) -> Result<Scene, TampError> {
-        let de = &mut serde_json::Deserializer::from_str(text);
-        let mut scene: Scene = serde_path_to_error::deserialize(de).map_err(|e| {
-            let message = e.inner().to_string();
-            let message = match message.rfind(" at line ") {
-                Some(i) => message[..i].to_string(),
-                None => message,
-            };
-            TampError::Scene {
-                file: file.to_string(),
-                line: e.inner().line(),
-                field: e.path().to_string(),
-                message,
-            }
-        })?;
+        let mut scene: Scene = parse_json(text, file)?;
         scene.file = file.to_string();
         scene.text = text.to_string();
         scene.check()?;
@@ -256,18 +243,7 @@ impl Scene {
 
     /// An error at the first line where `key` appears as a JSON key (else line 1).
     pub(crate) fn error(&self, key: &str, field: &str, message: String) -> TampError {
-        let quoted = format!("\"{key}\"");
-        let line = self
-            .text
-            .lines()
-            .position(|l| l.contains(&quoted))
-            .map_or(1, |i| i + 1);
-        TampError::Scene {
-            file: self.file.clone(),
-            line,
-            field: field.to_string(),
-            message,
-        }
+        error_at(&self.text, &self.file, key, field, message)
     }
 
     fn check(&self) -> Result<(), TampError> {
@@ -365,5 +341,48 @@ impl Scene {
             )
         }));
         out
+    }
+}
+
+/// Reads a scene file's JSON into `T`; errors name the file, the line and the field.
+pub(crate) fn parse_json<T: serde::de::DeserializeOwned>(
+    text: &str,
+    file: &str,
+) -> Result<T, TampError> {
+    let de = &mut serde_json::Deserializer::from_str(text);
+    serde_path_to_error::deserialize(de).map_err(|e| {
+        let message = e.inner().to_string();
+        let message = match message.rfind(" at line ") {
+            Some(i) => message[..i].to_string(),
+            None => message,
+        };
+        TampError::Scene {
+            file: file.to_string(),
+            line: e.inner().line(),
+            field: e.path().to_string(),
+            message,
+        }
+    })
+}
+
+/// An error of scene file `file` (text `text`) at the first line where `key` appears as
+/// a JSON key (else line 1).
+pub(crate) fn error_at(
+    text: &str,
+    file: &str,
+    key: &str,
+    field: &str,
+    message: String,
+) -> TampError {
+    let quoted = format!("\"{key}\"");
+    let line = text
+        .lines()
+        .position(|l| l.contains(&quoted))
+        .map_or(1, |i| i + 1);
+    TampError::Scene {
+        file: file.to_string(),
+        line,
+        field: field.to_string(),
+        message,
     }
 }
