@@ -7,7 +7,7 @@ mod serve_common;
 
 use proptest::prelude::*;
 use serde_json::{Value, json};
-use serve_common::{Server, fixture, get, piano_json, post, request};
+use serve_common::{Server, fixture, get, piano_json, post, request, walled};
 
 /// The first and last scenario of a `.scen` file: `(start, goal)` cells.
 fn scenario_cells(scen: &str) -> Vec<([usize; 2], [usize; 2])> {
@@ -512,18 +512,6 @@ fn bad_requests_get_a_4xx_with_a_clear_message() {
     assert!(msg.contains("too large"), "{msg}");
     // And after all that, the server still answers.
     assert_eq!(get(server.addr, "/api/health").body, "ok");
-}
-
-/// An R2 problem without a solution: a wall across the whole box.
-fn walled() -> Value {
-    json!({
-        "space": "R2",
-        "bounds": { "min": [0, 0], "max": [10, 10] },
-        "robot": { "type": "point" },
-        "obstacles": [ { "type": "box", "center": [5, 5], "size": [0.5, 10] } ],
-        "start": [1, 5],
-        "goal": [9, 5],
-    })
 }
 
 #[test]

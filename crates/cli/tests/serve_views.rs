@@ -6,7 +6,7 @@
 mod serve_common;
 
 use serde_json::{Value, json};
-use serve_common::{Server, fixture, piano_json, post};
+use serve_common::{Server, fixture, piano_json, post, walled};
 
 /// Writes `text` under the test's scratch directory and returns the path.
 fn scratch(name: &str, text: &str) -> String {
@@ -331,5 +331,117 @@ fn bad_uncertainty_requests_get_a_4xx_naming_the_field() {
         let msg = a.json()["error"].as_str().unwrap_or("").to_string();
         assert_eq!(a.status, 400, "{path} {body}: {} {}", a.status, a.body);
         assert!(msg.contains(want), "{path} {body}: {msg:?} lacks {want:?}");
+    }
+}
+
+/// The events of a server-sent event stream: `(name, data as JSON)`.
+fn events(body: &str) -> Vec<(String, Value)> {
+    body.split("\n\n")
+        .filter_map(|block| {
+            let mut name = None;
+            let mut data = String::new();
+            for line in block.lines() {
+                if let Some(n) = line.strip_prefix("event:") {
+                    name = Some(n.trim().to_string());
+                } else if let Some(d) = line.strip_prefix("data:") {
+                    data.push_str(d.trim_start());
+                }
+            }
+            Some((name?, serde_json::from_str(&data).unwrap_or(Value::Null)))
+        })
+        .collect()
+}
+
+#[test]
+fn streamed_plans_report_progress_then_the_plan_answer() {
+    let server = Server::start(&[]);
+    let scene: Value =
+        serde_json::from_str(&fixture("fixtures/scenes/narrow_passage.scene.json")).unwrap();
+    // The same request through both endpoints: the stream's result is /api/plan's answer.
+    let req = json!({ "scene": scene, "planner": "rrt-star", "seed": 4, "iterations": 3000 });
+    let streamed = post(server.addr, "/api/plan/stream", &req);
+    assert_eq!(streamed.status, 200, "{}", streamed.body);
+    assert!(
+        streamed
+            .header("content-type")
+            .unwrap()
+            .starts_with("text/event-stream")
+    );
+    let evs = events(&streamed.body);
+    let (last, result) = evs.last().expect("at least the result event");
+    assert_eq!(last, "result");
+    let plain = post(server.addr, "/api/plan", &req).json();
+    for key in [
+        "solved",
+        "length",
+        "collision_checks",
+        "iterations",
+        "graph_states",
+        "best_cost",
+        "path",
+    ] {
+        assert_eq!(result[key], plain[key], "{key}");
+    }
+    // A run of a second: progress events before the result, their check counts never
+    // falling and never above the final count.
+    let req = json!({ "scene": walled(), "planner": "rrt", "time": 1.0 });
+    let evs = events(&post(server.addr, "/api/plan/stream", &req).body);
+    let (last, result) = evs.last().unwrap();
+    assert_eq!(last, "result");
+    assert_eq!(result["solved"], false);
+    let progress: Vec<u64> = evs
+        .iter()
+        .filter(|(n, _)| n == "progress")
+        .map(|(_, d)| d["collision_checks"].as_u64().unwrap())
+        .collect();
+    assert!(!progress.is_empty(), "no progress event in a 1 s run");
+    assert!(progress.windows(2).all(|w| w[0] <= w[1]), "{progress:?}");
+    assert!(*progress.last().unwrap() <= result["collision_checks"].as_u64().unwrap());
+    // A bad request is refused before any stream starts.
+    let bad = post(server.addr, "/api/plan/stream", &json!({ "scene": 3 }));
+    assert_eq!(bad.status, 400);
+}
+
+#[test]
+fn a_stream_whose_client_leaves_is_cancelled() {
+    use std::io::{BufRead, BufReader, Write};
+    // One job at a time, up to 10 s each: a new job gets in only once the first ends.
+    let server = Server::start(&["--max-jobs", "1", "--max-time", "10"]);
+    let body = json!({ "scene": walled(), "planner": "rrt", "time": 10.0 }).to_string();
+    let mut s = std::net::TcpStream::connect(server.addr).unwrap();
+    write!(
+        s,
+        "POST /api/plan/stream HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\nContent-Length: {}\r\n\r\n{body}",
+        body.len()
+    )
+    .unwrap();
+    let mut reader = BufReader::new(s.try_clone().unwrap());
+    let mut line = String::new();
+    while !line.starts_with("event: progress") {
+        line.clear();
+        assert!(
+            reader.read_line(&mut line).unwrap() > 0,
+            "stream ended early"
+        );
+    }
+    // Held: a second job is refused.
+    let small = json!({ "scene": walled(), "iterations": 10 });
+    assert_eq!(post(server.addr, "/api/plan", &small).status, 503);
+    drop(reader);
+    drop(s);
+    // Gone: the planner is cancelled and the server takes jobs again well before the
+    // first job's 10 s would have run out.
+    let t0 = std::time::Instant::now();
+    loop {
+        let a = post(server.addr, "/api/plan", &small);
+        if a.status == 200 {
+            break;
+        }
+        assert_eq!(a.status, 503);
+        assert!(
+            t0.elapsed().as_secs_f64() < 8.0,
+            "the abandoned stream's job still holds the server"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(50));
     }
 }

@@ -21,6 +21,42 @@ async function api(path, body) {
   return data;
 }
 
+// POSTs `body` to a streaming endpoint: `progress` events go to `onProgress`, the
+// `result` event's JSON is returned, an `error` event is thrown. Aborting `signal` closes
+// the stream, and the server cancels the job.
+async function apiStream(path, body, onProgress, signal) {
+  const res = await fetch(path, {
+    method: "POST", headers: { "content-type": "application/json" }, body: JSON.stringify(body), signal,
+  });
+  if (!res.ok) {
+    const text = await res.text();
+    let data = null;
+    try { data = JSON.parse(text); } catch (_) { /* not JSON */ }
+    throw new Error((data && data.error) || `HTTP ${res.status}`);
+  }
+  const reader = res.body.getReader(), decoder = new TextDecoder();
+  let buf = "";
+  for (;;) {
+    const { value, done } = await reader.read();
+    if (done) break;
+    buf += decoder.decode(value, { stream: true });
+    let end;
+    while ((end = buf.indexOf("\n\n")) >= 0) {
+      const block = buf.slice(0, end);
+      buf = buf.slice(end + 2);
+      let name = "", data = "";
+      for (const line of block.split("\n")) {
+        if (line.startsWith("event:")) name = line.slice(6).trim();
+        else if (line.startsWith("data:")) data += line.slice(5).trim();
+      }
+      if (name === "progress") onProgress(JSON.parse(data));
+      else if (name === "result") { reader.cancel(); return JSON.parse(data); }
+      else if (name === "error") throw new Error(JSON.parse(data).error);
+    }
+  }
+  throw new Error("the stream ended without a result");
+}
+
 const fmt = (v, d = 4) => (v === null || v === undefined) ? "none" : Number(v).toFixed(d);
 
 // A player: play, pause, step, speed and reset over `total()` frames; `draw(frame)`
@@ -343,8 +379,15 @@ async function planRun() {
     iterations: +$("plan-iterations").value, params,
   };
   if ($("plan-sampler").value) body.sampler = $("plan-sampler").value;
+  if (plane.running) plane.running.abort();
+  const running = new AbortController();
+  plane.running = running;
+  $("plan-live").textContent = "starting";
   try {
-    const r = await api("/api/plan", body);
+    const r = await apiStream("/api/plan/stream", body, (p) => {
+      $("plan-live").textContent = `${p.elapsed_s.toFixed(1)} s, ${p.collision_checks} collision checks`;
+    }, running.signal);
+    $("plan-live").textContent = "done";
     plane.result = r;
     $("plan-solved").textContent = r.solved ? "yes" : `no (${r.status})`;
     $("plan-length").textContent = fmt(r.length, 6);
@@ -355,7 +398,10 @@ async function planRun() {
     $("plan-time").textContent = `${(r.time_s * 1000).toFixed(1)} ms`;
     planPlayer.load(r.graph.states.length);
   } catch (e) {
-    $("plan-error").textContent = e.message;
+    $("plan-error").textContent = running.signal.aborted ? "cancelled (the server stopped the planner)" : e.message;
+    $("plan-live").textContent = running.signal.aborted ? "cancelled" : "failed";
+  } finally {
+    if (plane.running === running) plane.running = null;
   }
 }
 
@@ -402,6 +448,7 @@ async function fillPlanners(select, preferred) {
 async function planInit() {
   planMouse();
   $("plan-run").onclick = planRun;
+  $("plan-cancel").onclick = () => { if (plane.running) plane.running.abort(); };
   $("plan-close").onclick = planClose;
   $("plan-clear").onclick = () => { plane.polygons = []; plane.draft = []; plane.result = null; planPlayer.load(0, false); };
   $("plan-radius").onchange = () => planPlayer.redraw();

@@ -31,6 +31,7 @@ mod curves;
 mod grid;
 mod mdp;
 mod plan;
+mod stream;
 
 use axum::Router;
 use axum::body::Bytes;
@@ -100,6 +101,7 @@ pub fn router(limits: Limits) -> Router {
         .route("/api/planners", get(plan::planners))
         .route("/api/grid", post(grid::search))
         .route("/api/plan", post(plan::plan))
+        .route("/api/plan/stream", post(plan::plan_stream))
         .route("/api/curve", post(curves::curve))
         .route("/api/cspace", post(plan::cspace))
         .route("/api/bug", post(bug::bug))
@@ -146,7 +148,7 @@ async fn not_found() -> ApiError {
 #[derive(Debug)]
 pub(crate) struct ApiError {
     status: StatusCode,
-    message: String,
+    pub(crate) message: String,
 }
 
 impl ApiError {
@@ -205,9 +207,10 @@ pub(crate) fn parse_body<T: DeserializeOwned>(
 
 /// Releases a held job and cancels its work when the request ends (answered, or dropped
 /// because the client went away).
-struct Held {
+pub(crate) struct Held {
     held: Arc<AtomicUsize>,
-    cancel: Arc<AtomicBool>,
+    /// Set when the request ends; the job's termination condition watches it.
+    pub(crate) cancel: Arc<AtomicBool>,
 }
 
 impl Drop for Held {
@@ -218,18 +221,13 @@ impl Drop for Held {
 }
 
 impl App {
-    /// Runs `work` on the blocking pool once a worker is free, with a cancel flag that is
-    /// set when the request goes away. 503 when the server holds its most jobs already or
-    /// no worker frees up in time.
-    async fn job<T: Send + 'static>(
-        &self,
-        work: impl FnOnce(Arc<AtomicBool>) -> Result<T, ApiError> + Send + 'static,
-    ) -> Result<T, ApiError> {
+    /// Counts a new job in, or 503 when the server holds its most jobs already. The job
+    /// stays held (and uncancelled) until the returned guard is dropped.
+    pub(crate) fn admit(&self) -> Result<Held, ApiError> {
         let before = self.held.fetch_add(1, Ordering::AcqRel);
-        let cancel = Arc::new(AtomicBool::new(false));
-        let _held = Held {
+        let held = Held {
             held: self.held.clone(),
-            cancel: cancel.clone(),
+            cancel: Arc::new(AtomicBool::new(false)),
         };
         if before >= self.limits.held {
             return Err(ApiError::new(
@@ -240,6 +238,16 @@ impl App {
                 ),
             ));
         }
+        Ok(held)
+    }
+
+    /// Runs `work` on the blocking pool once a worker is free, handing it `cancel`. 503
+    /// when no worker frees up in time.
+    pub(crate) async fn run_blocking<T: Send + 'static>(
+        &self,
+        cancel: Arc<AtomicBool>,
+        work: impl FnOnce(Arc<AtomicBool>) -> Result<T, ApiError> + Send + 'static,
+    ) -> Result<T, ApiError> {
         let wait = Duration::from_secs_f64(self.limits.queue_wait_s);
         let permit = match tokio::time::timeout(wait, self.workers.clone().acquire_owned()).await {
             Ok(Ok(p)) => p,
@@ -250,10 +258,9 @@ impl App {
                 ));
             }
         };
-        let flag = cancel.clone();
         let handle = tokio::task::spawn_blocking(move || {
             let _permit = permit;
-            work(flag)
+            work(cancel)
         });
         match handle.await {
             Ok(r) => r,
@@ -262,5 +269,16 @@ impl App {
                 format!("the job failed: {e}"),
             )),
         }
+    }
+
+    /// Runs `work` on the blocking pool once a worker is free, with a cancel flag that is
+    /// set when the request goes away. 503 when the server holds its most jobs already or
+    /// no worker frees up in time.
+    async fn job<T: Send + 'static>(
+        &self,
+        work: impl FnOnce(Arc<AtomicBool>) -> Result<T, ApiError> + Send + 'static,
+    ) -> Result<T, ApiError> {
+        let held = self.admit()?;
+        self.run_blocking(held.cancel.clone(), work).await
     }
 }

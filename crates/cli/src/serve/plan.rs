@@ -5,10 +5,12 @@
 //! The numbers equal `piano plan SCENE --planner P --seed S --iterations N --json` on the
 //! same scene: the same registry, the same seeded generator, the same termination.
 
+use super::stream::{Events, PROGRESS_EVERY, Reporter, event};
 use super::{ApiError, App, parse_body};
 use axum::body::Bytes;
 use axum::extract::State;
 use axum::extract::rejection::BytesRejection;
+use axum::response::sse::{KeepAlive, Sse};
 use axum::response::{IntoResponse, Response};
 use piano_collision::scene::{ChainVisitor, Robot, Scene, SceneProblem, SpaceKind};
 use piano_cspace::problem::PlanningProblem;
@@ -18,6 +20,7 @@ use piano_sampling::Termination;
 use serde::Deserialize;
 use serde_json::{Value, json};
 use std::collections::BTreeMap;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
 /// The most graph vertices sent back (the count is always exact).
@@ -70,9 +73,43 @@ pub(crate) async fn plan(
     let limits = app.limits;
     let termination = budget(&req, limits.time_s, limits.iterations)?;
     let out = app
-        .job(move |cancel| run(&req, termination.with_cancel(cancel)))
+        .job(move |cancel| run(&req, termination.with_cancel(cancel), None))
         .await?;
     Ok(axum::Json(out).into_response())
+}
+
+/// `POST /api/plan/stream`: the same request as `/api/plan`, answered as server-sent
+/// events (see [`super::stream`]): `progress` while the planner runs, then `result`
+/// (the `/api/plan` JSON) or `error` (`{"error": message}`). A refused request (bad
+/// body, full server) is answered before the stream starts, with its 4xx or 503.
+pub(crate) async fn plan_stream(
+    State(app): State<App>,
+    body: Result<Bytes, BytesRejection>,
+) -> Result<Response, ApiError> {
+    let req: PlanRequest = parse_body(body)?;
+    let limits = app.limits;
+    let termination = budget(&req, limits.time_s, limits.iterations)?;
+    // A scene that does not read is refused with its 400 before the stream starts.
+    scene_of(&req.scene)?;
+    let held = app.admit()?;
+    let cancel = held.cancel.clone();
+    let (tx, rx) = tokio::sync::mpsc::channel(64);
+    let reporter = Reporter(tx.clone());
+    tokio::spawn(async move {
+        let out = app
+            .run_blocking(cancel, move |cancel| {
+                run(&req, termination.with_cancel(cancel), Some(reporter))
+            })
+            .await;
+        let last = match out {
+            Ok(v) => event("result", &v),
+            Err(e) => event("error", &json!({ "error": e.message })),
+        };
+        let _ = tx.send(last).await;
+    });
+    Ok(Sse::new(Events::new(rx, held))
+        .keep_alive(KeepAlive::default())
+        .into_response())
 }
 
 /// The termination the request asks for, within the server's limits: a time budget of at
@@ -128,7 +165,11 @@ pub(crate) fn scene_of(value: &Value) -> Result<Scene, ApiError> {
     Ok(scene)
 }
 
-fn run(req: &PlanRequest, termination: Termination) -> Result<Value, ApiError> {
+fn run(
+    req: &PlanRequest,
+    termination: Termination,
+    progress: Option<Reporter>,
+) -> Result<Value, ApiError> {
     let scene = scene_of(&req.scene)?;
     let params = req
         .params
@@ -155,6 +196,7 @@ fn run(req: &PlanRequest, termination: Termination) -> Result<Value, ApiError> {
         },
         seed: req.seed,
         termination,
+        progress,
     };
     let problem = scene
         .problem()
@@ -174,6 +216,8 @@ struct Job<'a> {
     setup: PlannerSetup,
     seed: u64,
     termination: Termination,
+    /// Where to report progress while the planner runs (the streaming endpoint).
+    progress: Option<Reporter>,
 }
 
 impl ChainVisitor for Job<'_> {
@@ -211,7 +255,34 @@ impl Job<'_> {
         }
         let mut rng = seeded_rng(self.seed);
         let clock = Instant::now();
-        let outcome = planner.solve(&problem, &mut self.termination, &mut rng);
+        let outcome = match &self.progress {
+            None => planner.solve(&problem, &mut self.termination, &mut rng),
+            // A second thread reads the problem's check counters while the planner runs.
+            Some(reporter) => {
+                let done = AtomicBool::new(false);
+                let (done, si) = (&done, &problem.si);
+                std::thread::scope(|scope| {
+                    let watcher = scope.spawn(move || {
+                        loop {
+                            std::thread::park_timeout(PROGRESS_EVERY);
+                            if done.load(Ordering::Acquire) {
+                                break;
+                            }
+                            let c = si.counts();
+                            reporter.progress(&json!({
+                                "elapsed_s": clock.elapsed().as_secs_f64(),
+                                "collision_checks": c.state_checks,
+                                "motion_checks": c.motion_checks,
+                            }));
+                        }
+                    });
+                    let out = planner.solve(&problem, &mut self.termination, &mut rng);
+                    done.store(true, Ordering::Release);
+                    watcher.thread().unpark();
+                    out
+                })
+            }
+        };
         let time_s = clock.elapsed().as_secs_f64();
         let cancelled = self.termination.stop_reason().map(|r| r.as_str()) == Some("cancelled");
         let counts = problem.si.counts();

@@ -239,6 +239,27 @@ await check("curves: drag a pose, the shown length is the API's closed form", as
   await page.screenshot({ path: join(artefacts, "curves.png") });
 });
 
+await check("sampling: a long run streams its progress and Cancel stops it", async () => {
+  await open("sampling");
+  // A wall across the whole square: no planner can solve it, so RRT runs until stopped.
+  await page.evaluate(() => { window.playground.plane.polygons = [[[4.8, -1], [5.2, -1], [5.2, 11], [4.8, 11]]]; });
+  await page.selectOption("#plan-planner", "rrt");
+  await page.fill("#plan-iterations", "1000000");
+  await page.click("#plan-run");
+  await page.waitForFunction(() => /collision checks/.test(document.getElementById("plan-live").textContent), null, { timeout: 20000 });
+  const live = await text("plan-live");
+  assert.ok(+live.split(", ")[1].split(" ")[0] > 0, live);
+  await page.screenshot({ path: join(artefacts, "sampling-streaming.png") });
+  await page.click("#plan-cancel");
+  await page.waitForFunction(() => document.getElementById("plan-live").textContent === "cancelled", null, { timeout: 5000 });
+  assert.match(await text("plan-error"), /cancelled/);
+  // The server is free again: a short run answers.
+  await page.evaluate(() => { window.playground.plane.polygons = []; });
+  await page.fill("#plan-iterations", "200");
+  await runAndWait("plan-run", "plan-checks");
+  assert.equal(await text("plan-solved"), "yes");
+});
+
 await check("mdp: paint a wall, value iteration sweep by sweep equals piano mdp --json", async () => {
   await open("mdp");
   await page.waitForFunction(() => window.playground.mdp.rows.length === 3);

@@ -177,3 +177,15 @@ pub fn piano_json(args: &[&str]) -> Value {
 pub fn fixture(rel: &str) -> String {
     std::fs::read_to_string(root().join(rel)).expect("read fixture")
 }
+
+/// A scene no planner can solve: a wall across the whole square between start and goal.
+pub fn walled() -> Value {
+    serde_json::json!({
+        "space": "R2",
+        "bounds": { "min": [0, 0], "max": [10, 10] },
+        "robot": { "type": "point" },
+        "obstacles": [ { "type": "box", "center": [5, 5], "size": [0.5, 10] } ],
+        "start": [1, 5],
+        "goal": [9, 5],
+    })
+}
