@@ -18,7 +18,7 @@ pub mod visgraph;
 pub const SUITES: &[(&str, &str)] = &[
     (
         "omplapp",
-        "OMPL.app rigid-body problems (--data DIR), optionally side by side with OMPL (--peer ompl_bench)",
+        "OMPL.app rigid-body problems (--data DIR; without it piano's generated ones), optionally side by side with OMPL (--peer ompl_bench)",
     ),
     (
         "convergence",

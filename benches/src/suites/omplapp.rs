@@ -7,6 +7,13 @@
 //! cargo xtask bench --suite omplapp --data ../shared/benchmarks/omplapp \
 //!     --planners rrt-connect,rrt,prm,est --runs 20 --time-limit 30 --peer /tmp/ompl-bench/ompl_bench
 //! ```
+//!
+//! `--data` may be any folder of OMPL.app cfgs (a user's own: the robot's reference
+//! point is computed from its mesh, no `problems.json` needed); the shared set's nine
+//! problems run in the table's order, any other folder's `.cfg` files in name order.
+//! Without `--data` the suite writes piano's generated problems
+//! (`piano_collision::omplapp_gen::standard_set`: walls with gaps and clutter, SE(2) and
+//! SE(3)) into `<out>/generated/` and runs those, with the peer when given.
 
 use super::geometric::{BenchProblem, PeerResult, RunRecord, parse_ompl_log, run_suite};
 use crate::BenchArgs;
@@ -28,11 +35,33 @@ pub const PROBLEMS: &[&str] = &[
     "3D/alpha-1.5.cfg",
 ];
 
-/// Loads the suite's problems from the data folder.
+/// The cfgs of a data folder: the shared set's [`PROBLEMS`] in order when they are
+/// there, else every `.cfg` directly in the folder, by name.
+fn cfgs(data: &Path) -> Result<Vec<String>, String> {
+    if PROBLEMS.iter().all(|rel| data.join(rel).is_file()) {
+        return Ok(PROBLEMS.iter().map(|s| s.to_string()).collect());
+    }
+    let entries = std::fs::read_dir(data).map_err(|e| format!("{}: {e}", data.display()))?;
+    let mut out: Vec<String> = entries
+        .filter_map(|e| e.ok())
+        .map(|e| e.file_name().to_string_lossy().to_string())
+        .filter(|n| n.ends_with(".cfg"))
+        .collect();
+    out.sort();
+    if out.is_empty() {
+        return Err(format!(
+            "{}: no OMPL.app problems here (neither the shared set's 2D/ and 3D/ cfgs nor .cfg files)",
+            data.display()
+        ));
+    }
+    Ok(out)
+}
+
+/// Loads the suite's problems from the data folder ([`cfgs`]).
 pub fn load(data: &Path, filter: &[String]) -> Result<Vec<BenchProblem>, String> {
     let mut out = Vec::new();
-    for rel in PROBLEMS {
-        let path = data.join(rel);
+    for rel in cfgs(data)? {
+        let path = data.join(&rel);
         if !filter.is_empty() && !filter.iter().any(|f| rel.contains(f.as_str())) {
             continue;
         }
@@ -146,18 +175,18 @@ pub fn run(args: &BenchArgs) -> Result<(), String> {
 /// Runs the OMPL.app problems under another suite's name (its outputs and summary
 /// title), as `--suite convergence --data ...` does.
 pub fn run_as(suite: &str, args: &BenchArgs) -> Result<(), String> {
-    let data: PathBuf = args
-        .data
-        .clone()
-        .ok_or("--suite omplapp needs --data DIR (the folder of OMPL.app's problems, e.g. ../shared/benchmarks/omplapp)")?;
-    if !data.join("problems.json").exists() {
-        return Err(format!(
-            "{}: no problems.json here; point --data at the OMPL.app problem folder",
-            data.display()
-        ));
-    }
-    let problems = load(&data, &args.problems)?;
     let out = args.out_dir();
+    let data: PathBuf = match &args.data {
+        Some(d) => d.clone(),
+        None => {
+            let dir = out.join("generated");
+            for spec in piano_collision::omplapp_gen::standard_set() {
+                spec.generate().write(&dir).map_err(|e| e.to_string())?;
+            }
+            dir
+        }
+    };
+    let problems = load(&data, &args.problems)?;
     let peer_bin = args.peer.clone();
     let peer = |p: &BenchProblem, planner: &str| {
         peer_bin
