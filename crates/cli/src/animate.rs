@@ -320,18 +320,7 @@ pub fn animate_plan<S: StateSpace>(
     }
     body.push_str(&best.to_string());
     svg.raw(&body);
-    view.draw_robot(
-        picture.start,
-        &mut svg,
-        &Style::fill_stroke(START, "#0b4f2a", 1.0).with_opacity(0.85),
-    );
-    if let Some(goal) = picture.goal {
-        view.draw_robot(
-            goal,
-            &mut svg,
-            &Style::fill_stroke(GOAL, "#7f1010", 1.0).with_opacity(0.85),
-        );
-    }
+    crate::draw::draw_start_and_goal(view, picture, &mut svg);
     let changes = elements
         .iter()
         .chain(&tail)

@@ -589,17 +589,26 @@ pub fn draw_plan<S: StateSpace>(view: &dyn SceneView<S>, picture: &PlanPicture<'
             svg.polyline(&line, &Style::stroke(SIMPLIFIED, 2.5));
         }
     }
+    draw_start_and_goal(view, picture, &mut svg);
+    svg
+}
+
+/// Draws the robot at the picture's start (green) and goal (red), on top.
+pub fn draw_start_and_goal<S: StateSpace>(
+    view: &dyn SceneView<S>,
+    picture: &PlanPicture<'_, S>,
+    svg: &mut Svg,
+) {
     view.draw_robot(
         picture.start,
-        &mut svg,
+        svg,
         &Style::fill_stroke(START, "#0b4f2a", 1.0).with_opacity(0.85),
     );
     if let Some(goal) = picture.goal {
         view.draw_robot(
             goal,
-            &mut svg,
+            svg,
             &Style::fill_stroke(GOAL, "#7f1010", 1.0).with_opacity(0.85),
         );
     }
-    svg
 }
