@@ -23,8 +23,9 @@
 //! ```
 //!
 //! * `robot` — the URDF (kinematics and spheres), optional SRDF, paths relative to the
-//!   scene file; the link that grasps (its origin goes to a block's centre) and the
-//!   configuration before the first action;
+//!   scene file; the link that grasps (its origin goes to a block's centre), the
+//!   configuration before the first action and, optionally, `touch_links`: the links
+//!   allowed to touch the held block (default: the end effector);
 //! * `table` — a fixed box (centre and full size); blocks rest on its top face;
 //! * `block_size` — the cubes' edge;
 //! * `cells` — every PDDL location symbol of the table, as the (x, y) of a block's
@@ -43,7 +44,10 @@
 //! centre, turned about the vertical by 0 or a quarter turn (a cube looks the same after
 //! a quarter turn, so a placed block stays axis-aligned). The held block is a box fixed
 //! in the grasping link's frame; it is checked against the table and the resting blocks
-//! (exactly, boxes against boxes) but not against the arm that holds it.
+//! (exactly, boxes against boxes) and against the arm's own spheres, except those of
+//! the touch links (the hand and fingers holding it; `robot.touch_links`, by default
+//! the links rigid with the grasping link, from the last moving joint down), so a
+//! transfer cannot swing the block into the forearm.
 //!
 //! ## One action's motion
 //!
@@ -96,6 +100,11 @@ pub struct RobotSpec {
     pub link: String,
     /// The configuration before the first action.
     pub home: Vec<f64>,
+    /// The links allowed to touch the held block (the hand and fingers that hold it);
+    /// every other link's spheres are checked against it. Default: the end effector
+    /// ([`end_effector`]), the links rigid with the grasping link.
+    #[serde(default)]
+    pub touch_links: Option<Vec<String>>,
 }
 
 /// A fixed box.
@@ -212,9 +221,31 @@ impl ArmScene {
                 "lift must be positive and iterations at least 1".into(),
             ));
         }
+        let (t, half) = (s.table.center, s.table.size.map(|v| v / 2.0));
         for (name, c) in &s.cells {
             if !c.iter().all(|v| v.is_finite()) {
                 return Err(s.error(name, &format!("cells.{name}"), "must be finite".into()));
+            }
+            if (0..2).any(|i| (c[i] - t[i]).abs() > half[i]) {
+                return Err(s.error(
+                    name,
+                    &format!("cells.{name}"),
+                    format!(
+                        "({}, {}) lies off the table (x {} to {}, y {} to {})",
+                        c[0],
+                        c[1],
+                        t[0] - half[0],
+                        t[0] + half[0],
+                        t[1] - half[1],
+                        t[1] + half[1]
+                    ),
+                ));
+            }
+        }
+        let mut seen = std::collections::BTreeSet::new();
+        for b in &s.blocks {
+            if !seen.insert(b.to_lowercase()) {
+                return Err(s.error("blocks", "blocks", format!("the block {b} is named twice")));
             }
         }
         for (key, list) in [("pick", &s.binding.pick), ("place", &s.binding.place)] {
@@ -243,6 +274,146 @@ impl ArmScene {
     pub fn table_top(&self) -> f64 {
         self.table.center[2] + self.table.size[2] / 2.0
     }
+
+    /// Reads the robot the scene names (URDF and SRDF, relative to `base`, the scene
+    /// file's folder).
+    ///
+    /// # Errors
+    /// [`TampError::Scene`] naming `robot.urdf` or `robot.srdf` when a file cannot be
+    /// read or parsed.
+    pub fn load_model(&self, base: &Path) -> Result<ArmModel, TampError> {
+        let urdf = base.join(&self.robot.urdf);
+        let srdf = self.robot.srdf.as_ref().map(|f| base.join(f));
+        let srdf_text = match &srdf {
+            Some(f) => Some(std::fs::read_to_string(f).map_err(|e| {
+                self.error(
+                    "srdf",
+                    "robot.srdf",
+                    format!("{}: cannot read: {e}", f.display()),
+                )
+            })?),
+            None => None,
+        };
+        let urdf_text = std::fs::read_to_string(&urdf).map_err(|e| {
+            self.error(
+                "urdf",
+                "robot.urdf",
+                format!("{}: cannot read: {e}", urdf.display()),
+            )
+        })?;
+        let (urdf_name, srdf_name) = (
+            urdf.display().to_string(),
+            srdf.as_ref().map(|f| f.display().to_string()),
+        );
+        ArmModel::from_texts(
+            (&urdf_text, &urdf_name),
+            (&urdf_text, &urdf_name),
+            srdf_text.as_deref().zip(srdf_name.as_deref()),
+        )
+        .map_err(|e| {
+            let in_srdf = srdf_name
+                .as_deref()
+                .is_some_and(|n| e.to_string().contains(n));
+            let (key, field) = match in_srdf {
+                true => ("srdf", "robot.srdf"),
+                false => ("urdf", "robot.urdf"),
+            };
+            self.error(key, field, e.to_string())
+        })
+    }
+
+    /// Binds the scene's robot fields to `model`: the grasping link, the home
+    /// configuration and the touch links.
+    ///
+    /// # Errors
+    /// [`TampError::Scene`] naming the field: a robot without [`DOF`] joints, a grasping
+    /// link or touch link the robot does not have, a home configuration of the wrong
+    /// length or outside the joint limits.
+    pub fn arm(&self, model: ArmModel) -> Result<SceneArm, TampError> {
+        if model.dof() != DOF {
+            return Err(self.error(
+                "robot",
+                "robot.urdf",
+                format!(
+                    "the robot has {} joints; the arm world plans for {DOF}",
+                    model.dof()
+                ),
+            ));
+        }
+        let links = model.links();
+        let touch: Vec<usize> = match &self.robot.touch_links {
+            Some(names) => names
+                .iter()
+                .map(|n| {
+                    links.iter().position(|l| l.name == *n).ok_or_else(|| {
+                        self.error(
+                            "touch_links",
+                            "robot.touch_links",
+                            format!("the robot {} has no link {n:?}", model.name()),
+                        )
+                    })
+                })
+                .collect::<Result<_, _>>()?,
+            None => match links.iter().position(|l| l.name == self.robot.link) {
+                Some(grasp) => end_effector(links, grasp),
+                None => Vec::new(), // Ik::new below names the missing link
+            },
+        };
+        let held_spheres: Arc<[usize]> = model
+            .sphere_links()
+            .iter()
+            .filter(|sl| !touch.contains(&sl.link))
+            .flat_map(|sl| sl.spheres.clone())
+            .collect();
+        let ik = Ik::new(model, &self.robot.link)
+            .map_err(|e| self.error("link", "robot.link", e.to_string()))?;
+        if self.robot.home.len() != DOF || !ik.model().within_limits(&self.robot.home) {
+            return Err(self.error(
+                "home",
+                "robot.home",
+                format!("expected {DOF} joint values within the limits"),
+            ));
+        }
+        let home: Q = std::array::from_fn(|i| self.robot.home[i]);
+        Ok(SceneArm {
+            ik,
+            home,
+            held_spheres,
+        })
+    }
+}
+
+/// The robot of a scene bound to its model (see [`ArmScene::arm`]).
+pub struct SceneArm {
+    /// Inverse kinematics of the grasping link (and through it the model).
+    pub ik: Ik,
+    /// The configuration before the first action.
+    pub home: Q,
+    /// The spheres (indices into the model's) checked against the held block.
+    pub held_spheres: Arc<[usize]>,
+}
+
+/// The end effector of the link `grasp`: the highest link reached from it through
+/// joints that do not move, and every link below that one (for the Panda: link 7, the
+/// flange link 8, the hand, both fingers and the grasp target). They are rigid with the
+/// held block, so their distance to it never changes: checking them could only refuse
+/// every configuration of a grasp at once.
+pub fn end_effector(links: &[piano_arm::model::Link], grasp: usize) -> Vec<usize> {
+    let mut top = grasp;
+    while let (Some(parent), piano_arm::model::Motion::Fixed) =
+        (links[top].parent, links[top].motion)
+    {
+        top = parent;
+    }
+    // Links come in tree order: a parent before its children.
+    let mut inside = vec![false; links.len()];
+    inside[top] = true;
+    for (i, l) in links.iter().enumerate().skip(top + 1) {
+        if l.parent.is_some_and(|p| inside[p]) {
+            inside[i] = true;
+        }
+    }
+    (0..links.len()).filter(|&i| inside[i]).collect()
 }
 
 /// An oriented box: centre, axes (columns), half sizes.
@@ -343,6 +514,9 @@ pub struct ArmProblem {
     pub ik: Ik,
     /// The home configuration.
     pub home: Q,
+    /// The spheres (indices into the model's) checked against the held block: those of
+    /// every link but the touch links.
+    pub held_spheres: Arc<[usize]>,
     /// Block names, in the scene's order.
     pub blocks: Vec<String>,
     /// Per fact: `(block, cell xy)` of an on-table fact.
@@ -375,11 +549,7 @@ impl ArmProblem {
         };
         let scene_text = read(scene)?;
         let s = ArmScene::parse(&scene_text, &scene.display().to_string())?;
-        let base = scene.parent().unwrap_or(Path::new("."));
-        let urdf = base.join(&s.robot.urdf);
-        let srdf = s.robot.srdf.as_ref().map(|f| base.join(f));
-        let model = ArmModel::from_files(&urdf, &urdf, srdf.as_deref())
-            .map_err(|e| TampError::Options(e.to_string()))?;
+        let model = s.load_model(scene.parent().unwrap_or(Path::new(".")))?;
         Self::parse(
             (&read(domain)?, &domain.display().to_string()),
             (&read(problem)?, &problem.display().to_string()),
@@ -402,26 +572,11 @@ impl ArmProblem {
         let domain = pddl::parse_domain(domain_text, domain_file)?;
         let problem = pddl::parse_problem(problem_text, problem_file, &domain)?;
         let task = ground(&domain, &problem)?;
-        if model.dof() != DOF {
-            return Err(scene.error(
-                "robot",
-                "robot.urdf",
-                format!(
-                    "the robot has {} joints; the arm world plans for {DOF}",
-                    model.dof()
-                ),
-            ));
-        }
-        let ik = Ik::new(model, &scene.robot.link)
-            .map_err(|e| scene.error("link", "robot.link", e.to_string()))?;
-        if scene.robot.home.len() != DOF || !ik.model().within_limits(&scene.robot.home) {
-            return Err(scene.error(
-                "home",
-                "robot.home",
-                format!("expected {DOF} joint values within the limits"),
-            ));
-        }
-        let home: Q = std::array::from_fn(|i| scene.robot.home[i]);
+        let SceneArm {
+            ik,
+            home,
+            held_spheres,
+        } = scene.arm(model)?;
         // The scene may describe more blocks than a problem uses (one table for several
         // problems): the blocks are those that are objects of the problem.
         let blocks: Vec<String> = scene
@@ -522,6 +677,7 @@ impl ArmProblem {
             scene,
             ik,
             home,
+            held_spheres,
             blocks,
             on_table,
             on,
@@ -614,12 +770,7 @@ impl ArmProblem {
     /// The held block's box at configuration `q` (its centre at the grasping link's
     /// origin, its axes the link's).
     pub fn held_box(&self, q: &[f64]) -> Obb {
-        let pose = self.ik.pose(q);
-        Obb {
-            center: pose.translation,
-            rotation: pose.rotation,
-            half: DVec3::splat(self.scene.block_size / 2.0),
-        }
+        held_box_at(&self.ik, q, self.scene.block_size / 2.0)
     }
 
     /// The checker of `world`: the arm against the table and the resting blocks, and
@@ -633,6 +784,7 @@ impl ArmProblem {
             .expect("a DOF-joint model and a positive resolution");
         WorldChecker {
             ik: self.ik.clone(),
+            held_spheres: self.held_spheres.clone(),
             half: self.scene.block_size / 2.0,
             arm,
             boxes,
@@ -669,6 +821,9 @@ impl ArmProblem {
         let mut blocks = Vec::new();
         let mut fixed = Vec::new();
         let held = world.held.map(|_| self.held_box(q));
+        if held.is_some_and(|h| held_hits_arm(&self.ik, &self.held_spheres, &h, q)) {
+            fixed.push("the arm".to_string());
+        }
         for (name, b) in self.obstacles(world) {
             let env = Environment::new(vec![b.obstacle()]);
             let hit = !model.is_valid_scalar(q, &env)
@@ -689,6 +844,7 @@ impl ArmProblem {
 /// arm, the held block at the same configurations.
 pub struct WorldChecker {
     ik: Ik,
+    held_spheres: Arc<[usize]>,
     half: f64,
     arm: ArmChecker<DOF>,
     boxes: Vec<Obb>,
@@ -696,18 +852,15 @@ pub struct WorldChecker {
 }
 
 impl WorldChecker {
-    /// Whether the held block (if any) at `q` is clear of every box.
+    /// Whether the held block (if any) at `q` is clear of every box and of the arm's
+    /// links other than the touch links.
     pub fn held_clear(&self, q: &Q) -> bool {
         if !self.holding {
             return true;
         }
-        let pose = self.ik.pose(q);
-        let h = Obb {
-            center: pose.translation,
-            rotation: pose.rotation,
-            half: DVec3::splat(self.half),
-        };
+        let h = held_box_at(&self.ik, q, self.half);
         self.boxes.iter().all(|b| !h.overlaps(b, CONTACT_TOLERANCE))
+            && !held_hits_arm(&self.ik, &self.held_spheres, &h, q)
     }
 
     /// The motion from `a` to `b` checked configuration by configuration in f64 at
@@ -720,6 +873,31 @@ impl WorldChecker {
             self.is_valid(&q)
         })
     }
+}
+
+/// The box of half size `half` held by `ik`'s link at `q`: its centre at the link's
+/// origin, its axes the link's.
+fn held_box_at(ik: &Ik, q: &[f64], half: f64) -> Obb {
+    let pose = ik.pose(q);
+    Obb {
+        center: pose.translation,
+        rotation: pose.rotation,
+        half: DVec3::splat(half),
+    }
+}
+
+/// Whether the held box `h` overlaps one of the arm's spheres `spheres` (indices into
+/// the model's) at `q`.
+fn held_hits_arm(ik: &Ik, spheres: &[usize], h: &Obb, q: &[f64]) -> bool {
+    if spheres.is_empty() {
+        return false;
+    }
+    let centres = ik.model().sphere_centers(q);
+    let obstacle = h.obstacle();
+    spheres.iter().any(|&i| {
+        let [x, y, z, r] = centres[i];
+        obstacle.collides(DVec3::new(x, y, z), r)
+    })
 }
 
 fn dist(a: &Q, b: &Q) -> f64 {

@@ -13,6 +13,8 @@ fn dir() -> PathBuf {
     ))
 }
 
+/// Loads `problem` and `scene` (paths relative to `fixtures/tamp/blocked`, the folder of
+/// the planar domain) with the planar domain.
 fn load(problem: &str, scene: &str) -> Problem {
     let read = |f: &str| std::fs::read_to_string(dir().join(f)).unwrap();
     Problem::parse(
@@ -156,17 +158,27 @@ fn check(p: &Problem, r: &piano_tamp::TampResult) -> usize {
             );
         }
     }
-    let red = &scene["regions"]["red"];
-    let (lo, hi) = (red[0].as_f64().unwrap(), red[1].as_f64().unwrap());
-    let a = boxes
-        .iter()
-        .find(|(b, _)| b == "a")
-        .expect("a rests at the end")
-        .1;
-    assert!(
-        lo <= a[0] && a[1] <= hi,
-        "a is inside the red region at the end"
-    );
+    // every (inside BLOCK REGION) of the goal: the block's whole width in the region
+    let mut inside = 0;
+    for &g in &p.task.goal {
+        let (pred, args) = &p.task.fact_atoms[g as usize];
+        assert_eq!(pred, "inside", "a goal fact the test does not check");
+        let region = &scene["regions"][&args[1]];
+        let (lo, hi) = (region[0].as_f64().unwrap(), region[1].as_f64().unwrap());
+        let b = boxes
+            .iter()
+            .find(|(b, _)| *b == args[0])
+            .unwrap_or_else(|| panic!("{} rests at the end", args[0]))
+            .1;
+        assert!(
+            lo <= b[0] && b[1] <= hi,
+            "{} is inside {} at the end",
+            args[0],
+            args[1]
+        );
+        inside += 1;
+    }
+    assert!(inside >= 1);
     r.steps.len()
 }
 
@@ -310,4 +322,75 @@ fn scene_errors_name_the_file_the_line_and_the_field() {
         e.to_string().contains("binding.pick.action") && e.to_string().contains("grab"),
         "{e}"
     );
+}
+
+#[test]
+fn the_table_setting_recovers_when_the_cup_set_down_first_leaves_no_room_for_the_plate() {
+    // The robot starts holding the cup; the shortest plan (3 actions) sets it on the
+    // saucer, then the plate: the gripper, wider than the plate, strikes the cup. The
+    // loop forbids that placement and sets the plate first (5 actions: the cup goes to
+    // the counter and back).
+    let p = load("../table/setting-1.pddl", "../table/table.tamp.json");
+    for (planner, kind) in [
+        (TaskPlanner::Sat, ConstraintKind::State),
+        (TaskPlanner::Sat, ConstraintKind::Objects),
+        (TaskPlanner::Search, ConstraintKind::State),
+    ] {
+        let params = Params {
+            planner,
+            constraint: kind,
+            ..Default::default()
+        };
+        let r = solve(&p, &params).unwrap();
+        let n = check(&p, &r);
+        let story = r.story();
+        assert!(
+            story.starts_with("Task plan 1 (3 actions): (place cup saucer saucer-1)"),
+            "{story}"
+        );
+        let failed = story
+            .lines()
+            .find(|l| l.contains("Motion Planning Failed!"))
+            .unwrap_or_else(|| panic!("{story}"));
+        assert!(
+            failed.contains("(place plate mat mat-1)") && failed.contains("cup"),
+            "{story}"
+        );
+        if planner == TaskPlanner::Sat {
+            assert_eq!(n, 5, "{kind:?}: {story}");
+        }
+        // the plate is set down before the cup's last placement
+        let last = |a: &str| {
+            r.steps
+                .iter()
+                .rposition(|s| s.action.starts_with(a))
+                .unwrap()
+        };
+        assert!(
+            last("(place plate mat") < last("(place cup saucer"),
+            "{story}"
+        );
+    }
+}
+
+#[test]
+fn tight_packs_two_blocks_into_a_region_two_and_a_half_wide() {
+    // With the red slots a quarter block apart, most pairs of red slots overlap: the
+    // loop must find a pair at least a block apart.
+    for n in [2, 4, 8] {
+        let p = load(
+            &format!("../tight/tight-{n}.pddl"),
+            &format!("../tight/tight-{n}.tamp.json"),
+        );
+        let r = solve(
+            &p,
+            &Params {
+                constraint: ConstraintKind::Objects,
+                ..Default::default()
+            },
+        )
+        .unwrap();
+        let len = check(&p, &r);
+        assert_eq!(len, 4, "{}", r.story());
+    }
 }
