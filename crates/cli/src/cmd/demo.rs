@@ -46,6 +46,7 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
         problem: None,
         robot_urdf: None,
         robot_srdf: None,
+        robot_centre: None,
     };
     super::plan::plan_scene(&scene, &plan)
 }

@@ -53,7 +53,7 @@ pub fn dispatch(args: &Args) -> Result<Option<Outcome>, CliError> {
         )));
     }
     if args.scene.extension().is_some_and(|e| e == "cfg") {
-        let cfg = OmplAppProblem::load(&args.scene).map_err(|e| input(e.to_string()))?;
+        let cfg = super::plan::load_cfg(args)?;
         if cfg.control.is_none() {
             if kino {
                 return Err(input(format!(

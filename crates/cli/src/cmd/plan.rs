@@ -9,7 +9,7 @@ use piano_collision::scene::{ChainVisitor, Robot, Scene, SceneProblem, SpaceKind
 use piano_cspace::problem::PlanningProblem;
 use piano_cspace::text::{Fixed, Num, nums, quoted};
 use piano_cspace::{Real, RealVectorSpace, StateSpace, TorusSpace, seeded_rng};
-use piano_geom::Aabb2;
+use piano_geom::{Aabb2, Vec3};
 use piano_sampling::{PlannerStatus, StopReason, Termination};
 use serde::Serialize;
 use std::path::{Path, PathBuf};
@@ -90,6 +90,45 @@ pub struct Args {
     /// --robot-urdf.
     #[arg(long = "robot-srdf")]
     pub robot_srdf: Option<PathBuf>,
+    /// For an OMPL.app `.cfg`: the robot mesh's reference point `X,Y[,Z]` (the point
+    /// OMPL.app moves to the robot frame's origin), for a mesh whose point piano cannot
+    /// compute the way OMPL.app does (a format read only through its `.obj` conversion,
+    /// such as PLY; the error then names this flag). Overrides the cfg's
+    /// `problem.robot_centre` and the computed mean. Z is required for SE(3) problems
+    /// and ignored for SE(2), as OMPL.app ignores it.
+    #[arg(long = "robot-centre", value_name = "X,Y[,Z]", value_parser = parse_robot_centre, allow_hyphen_values = true)]
+    pub robot_centre: Option<RobotCentre>,
+}
+
+/// The value of `--robot-centre`: a point, and whether its z was given (an SE(3)
+/// problem needs it; a planar one ignores it).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RobotCentre {
+    /// The point (z = 0 when only `X,Y` was given).
+    pub point: Vec3,
+    /// Whether the flag gave a z.
+    pub has_z: bool,
+}
+
+/// Parses `X,Y` or `X,Y,Z` (finite numbers) for `--robot-centre`.
+fn parse_robot_centre(s: &str) -> Result<RobotCentre, String> {
+    let numbers: Option<Vec<Real>> = s
+        .split(',')
+        .map(|t| t.trim().parse::<Real>().ok().filter(|x| x.is_finite()))
+        .collect();
+    match numbers.as_deref() {
+        Some(&[x, y]) => Ok(RobotCentre {
+            point: Vec3::new(x, y, 0.0),
+            has_z: false,
+        }),
+        Some(&[x, y, z]) => Ok(RobotCentre {
+            point: Vec3::new(x, y, z),
+            has_z: true,
+        }),
+        _ => Err(format!(
+            "expected two or three finite numbers separated by commas (X,Y or X,Y,Z), got {s:?}"
+        )),
+    }
 }
 
 fn parse_param(s: &str) -> Result<(String, String), String> {
@@ -181,6 +220,12 @@ fn check_flags(args: &Args) -> Result<(), CliError> {
         return Err(CliError::Input(format!(
             "--goal-tolerance must be a non-negative number, got {}",
             Num(t)
+        )));
+    }
+    if args.robot_centre.is_some() && args.scene.extension().is_none_or(|e| e != "cfg") {
+        return Err(CliError::Input(format!(
+            "--robot-centre: applies only to OMPL.app .cfg problems, and {} is not one",
+            args.scene.display()
         )));
     }
     if args.iterations == Some(0) {
@@ -284,7 +329,7 @@ impl ChainVisitor for PlanChain<'_> {
 
 /// Plans on an OMPL.app `.cfg` problem.
 fn plan_cfg(args: &Args) -> Result<Outcome, CliError> {
-    let problem = OmplAppProblem::load(&args.scene).map_err(|e| CliError::Input(e.to_string()))?;
+    let problem = load_cfg(args)?;
     if let Some(control) = &problem.control {
         return Err(CliError::Input(format!(
             "{}: a control problem ({control}); geometric planners cannot drive a car",
@@ -328,6 +373,21 @@ fn plan_cfg(args: &Args) -> Result<Outcome, CliError> {
             run_planner(p, &view, &label, &args)
         }
     }
+}
+
+/// Loads `piano plan`'s cfg with `--robot-centre` if given; an SE(3) problem needs the
+/// flag's z.
+pub(crate) fn load_cfg(args: &Args) -> Result<OmplAppProblem, CliError> {
+    let given = args.robot_centre;
+    let problem = OmplAppProblem::load_with_centre(&args.scene, given.map(|c| c.point))
+        .map_err(|e| CliError::Input(e.to_string()))?;
+    if given.is_some_and(|c| !c.has_z) && problem.space == OmplSpace::SE3 {
+        return Err(CliError::Input(format!(
+            "--robot-centre: {} is an SE(3) problem; give the point as X,Y,Z",
+            problem.source
+        )));
+    }
+    Ok(problem)
 }
 
 /// `--list-params`: the planner's parameters from its registry.
