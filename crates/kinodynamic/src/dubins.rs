@@ -10,7 +10,7 @@
 //! them all.
 //!
 //! [`DubinsSpace`] is the SE(2) state space whose distance is the Dubins length and whose
-//! interpolation follows the Dubins path, so the geometric planners of piano-sampling
+//! interpolation follows the Dubins path (the [`CurvatureSpace`] of the [`Dubins`] family), so the geometric planners of piano-sampling
 //! (RRT, PRM, …) plan for a forward-only car unchanged. The Dubins length is a
 //! *quasi-metric*: `d(a, b) ≠ d(b, a)` in general (driving into a parking space and out of
 //! it are different manoeuvres), so bidirectional planners, which traverse the goal
@@ -21,7 +21,8 @@
 //! American Journal of Mathematics 79, 1957. A. M. Shkel and V. Lumelsky, "Classification
 //! of the Dubins set", Robotics and Autonomous Systems 34, 2001.
 
-use piano_cspace::{CspaceError, Real, Rng, SE2Space, Se2, StateSpace};
+use crate::curvature::{CurvaturePath, CurvatureSpace, Dubins};
+use piano_cspace::{Real, Se2};
 use std::f64::consts::TAU;
 
 /// The kind of one piece of a path.
@@ -264,7 +265,8 @@ pub fn shortest(from: &Se2, to: &Se2, rho: Real) -> DubinsPath {
     }
 }
 
-/// SE(2) with the Dubins length as its distance and Dubins paths as its motions.
+/// SE(2) with the Dubins length as its distance and Dubins paths as its motions: the
+/// curvature-constrained space over the [`Dubins`] family.
 ///
 /// # Example
 /// ```
@@ -275,124 +277,14 @@ pub fn shortest(from: &Se2, to: &Se2, rho: Real) -> DubinsPath {
 /// let d = space.distance(&Se2::new(0.0, 0.0, 0.0), &Se2::new(0.0, 2.0, std::f64::consts::PI));
 /// assert!((d - std::f64::consts::PI).abs() < 1e-9);
 /// ```
-#[derive(Clone, Debug, PartialEq)]
-pub struct DubinsSpace {
-    se2: SE2Space,
-    rho: Real,
-}
+pub type DubinsSpace = CurvatureSpace<Dubins>;
 
-impl DubinsSpace {
-    /// The space over positions in `[low, high]` with turning radius `rho`.
-    pub fn new(low: [Real; 2], high: [Real; 2], rho: Real) -> Result<Self, CspaceError> {
-        if !(rho.is_finite() && rho > 0.0) {
-            return Err(CspaceError::InvalidWeight(rho));
-        }
-        Ok(Self {
-            se2: SE2Space::try_new(low, high, 1.0)?,
-            rho,
-        })
+impl CurvaturePath for DubinsPath {
+    fn length(&self) -> Real {
+        DubinsPath::length(self)
     }
-
-    /// The turning radius.
-    pub fn turning_radius(&self) -> Real {
-        self.rho
-    }
-
-    /// The shortest path from `a` to `b`.
-    pub fn path(&self, a: &Se2, b: &Se2) -> DubinsPath {
-        shortest(a, b, self.rho)
-    }
-}
-
-/// A state reachable from `near` by one arc of curvature in `[−1/ρ, 1/ρ]` and length at
-/// most `r` (forward only, or in both directions), inside the bounds; `near` itself when
-/// the draws keep leaving the bounds.
-pub(crate) fn sample_by_arc<R: Rng + ?Sized>(
-    se2: &SE2Space,
-    near: &Se2,
-    r: Real,
-    rho: Real,
-    reverse: bool,
-    rng: &mut R,
-) -> Se2 {
-    use rand::RngExt;
-    for _ in 0..16 {
-        let mut s: Real = rng.random_range(0.0..=1.0) * r / rho;
-        if reverse && rng.random::<bool>() {
-            s = -s;
-        }
-        let k: Real = rng.random_range(-1.0..=1.0);
-        // Arc of normalised curvature k (|k| ≤ 1) and normalised length s.
-        let q = if k.abs() < 1e-9 {
-            advance(near, Piece::S, s, rho)
-        } else {
-            let radius = rho / k.abs();
-            let piece = if k > 0.0 { Piece::L } else { Piece::R };
-            advance(near, piece, s * rho / radius, radius)
-        };
-        if se2.satisfies_bounds(&q) {
-            return q;
-        }
-    }
-    *near
-}
-
-impl StateSpace for DubinsSpace {
-    type State = Se2;
-
-    fn name(&self) -> String {
-        format!("Dubins(ρ = {})", self.rho)
-    }
-    fn dimension(&self) -> usize {
-        3
-    }
-    fn distance(&self, a: &Se2, b: &Se2) -> Real {
-        shortest(a, b, self.rho).length()
-    }
-    fn interpolate(&self, from: &Se2, to: &Se2, t: Real) -> Se2 {
-        if t <= 0.0 {
-            return *from;
-        }
-        if t >= 1.0 {
-            return *to;
-        }
-        let p = shortest(from, to, self.rho);
-        let mut q = p.sample(t * p.length());
-        self.se2.enforce_bounds(&mut q);
-        q
-    }
-    fn sample_uniform<R: Rng + ?Sized>(&self, rng: &mut R) -> Se2 {
-        self.se2.sample_uniform(rng)
-    }
-    fn sample_uniform_near<R: Rng + ?Sized>(&self, near: &Se2, distance: Real, rng: &mut R) -> Se2 {
-        sample_by_arc(&self.se2, near, distance, self.rho, false, rng)
-    }
-    fn sample_gaussian<R: Rng + ?Sized>(&self, mean: &Se2, std_dev: Real, rng: &mut R) -> Se2 {
-        self.se2.sample_gaussian(mean, std_dev, rng)
-    }
-    fn enforce_bounds(&self, state: &mut Se2) {
-        self.se2.enforce_bounds(state);
-    }
-    fn satisfies_bounds(&self, state: &Se2) -> bool {
-        self.se2.satisfies_bounds(state)
-    }
-    /// An upper bound of every Dubins length between two states: an LSL path is never
-    /// longer than the distance of its circle centres (at most `‖high − low‖ + 2ρ`) plus
-    /// two full turns.
-    fn maximum_extent(&self) -> Real {
-        self.se2.position_space().maximum_extent() + (2.0 + 2.0 * TAU) * self.rho
-    }
-    fn measure(&self) -> Real {
-        self.se2.position_space().measure() * TAU
-    }
-    fn coordinate_count(&self) -> usize {
-        3
-    }
-    fn write_coordinates(&self, s: &Se2, out: &mut Vec<Real>) {
-        self.se2.write_coordinates(s, out);
-    }
-    fn state_from_coordinates(&self, c: &[Real]) -> Result<Se2, CspaceError> {
-        self.se2.state_from_coordinates(c)
+    fn sample(&self, s: Real) -> Se2 {
+        DubinsPath::sample(self, s)
     }
 }
 

@@ -12,7 +12,8 @@
 //!   end.
 //! * **Steering** ([`dubins`], [`reeds_shepp`], [`shooting`]): the shortest paths of a car
 //!   with a minimum turning radius, forward only (Dubins) and with reverse
-//!   (Reeds–Shepp), as [`StateSpace`](piano_cspace::StateSpace)s that the geometric
+//!   (Reeds–Shepp), as one curvature-constrained space over a path family
+//!   ([`curvature`]), a [`StateSpace`](piano_cspace::StateSpace) that the geometric
 //!   planners of piano-sampling use unchanged; and a shooting method for the two-point
 //!   boundary-value problem.
 //! * **Planners** ([`KinoRrt`] with one random control or the best of `m`, [`Kpiece`]
@@ -62,6 +63,7 @@
 //! ```
 
 pub mod contract;
+pub mod curvature;
 pub mod dubins;
 pub mod kpiece;
 pub mod nn;
@@ -78,6 +80,7 @@ pub mod sst;
 pub mod system;
 pub mod systems;
 
+pub use curvature::{CurvaturePath, CurvatureSpace, PathFamily};
 pub use dubins::{DubinsPath, DubinsSpace, DubinsWord};
 pub use kpiece::{Kpiece, KpieceParams};
 pub use planner::{ControlTree, KinoOutcome, KinoPlanner};

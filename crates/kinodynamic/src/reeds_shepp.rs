@@ -26,14 +26,16 @@
 //! two families); [`shortest`] evaluates them all.
 //!
 //! [`ReedsSheppSpace`] is SE(2) with the Reeds–Shepp length as distance — a true metric
-//! (symmetric: any path can be driven in reverse) — and Reeds–Shepp paths as motions.
+//! (symmetric: any path can be driven in reverse) — and Reeds–Shepp paths as motions (the
+//! [`CurvatureSpace`] of the [`ReedsShepp`] family).
 //!
 //! # References
 //! J. A. Reeds and L. A. Shepp, "Optimal paths for a car that goes both forwards and
 //! backwards", Pacific Journal of Mathematics 145(2), 1990.
 
-use crate::dubins::{Piece, advance, sample_by_arc};
-use piano_cspace::{CspaceError, Real, Rng, SE2Space, Se2, StateSpace};
+use crate::curvature::{CurvaturePath, CurvatureSpace, ReedsShepp};
+use crate::dubins::{Piece, advance};
+use piano_cspace::{Real, Se2};
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
 const ZERO: Real = 1e-10;
@@ -338,7 +340,8 @@ pub fn shortest(from: &Se2, to: &Se2, rho: Real) -> ReedsSheppPath {
     }
 }
 
-/// SE(2) with the Reeds–Shepp length as its distance and Reeds–Shepp paths as motions.
+/// SE(2) with the Reeds–Shepp length as its distance and Reeds–Shepp paths as motions:
+/// the curvature-constrained space over the [`ReedsShepp`] family.
 ///
 /// # Example
 /// ```
@@ -349,89 +352,14 @@ pub fn shortest(from: &Se2, to: &Se2, rho: Real) -> ReedsSheppPath {
 /// let d = space.distance(&Se2::new(0.0, 0.0, 0.0), &Se2::new(-3.0, 0.0, 0.0));
 /// assert!((d - 3.0).abs() < 1e-9);
 /// ```
-#[derive(Clone, Debug, PartialEq)]
-pub struct ReedsSheppSpace {
-    se2: SE2Space,
-    rho: Real,
-}
+pub type ReedsSheppSpace = CurvatureSpace<ReedsShepp>;
 
-impl ReedsSheppSpace {
-    /// The space over positions in `[low, high]` with turning radius `rho`.
-    pub fn new(low: [Real; 2], high: [Real; 2], rho: Real) -> Result<Self, CspaceError> {
-        if !(rho.is_finite() && rho > 0.0) {
-            return Err(CspaceError::InvalidWeight(rho));
-        }
-        Ok(Self {
-            se2: SE2Space::try_new(low, high, 1.0)?,
-            rho,
-        })
+impl CurvaturePath for ReedsSheppPath {
+    fn length(&self) -> Real {
+        ReedsSheppPath::length(self)
     }
-
-    /// The turning radius.
-    pub fn turning_radius(&self) -> Real {
-        self.rho
-    }
-
-    /// The shortest path from `a` to `b`.
-    pub fn path(&self, a: &Se2, b: &Se2) -> ReedsSheppPath {
-        shortest(a, b, self.rho)
-    }
-}
-
-impl StateSpace for ReedsSheppSpace {
-    type State = Se2;
-
-    fn name(&self) -> String {
-        format!("Reeds-Shepp(ρ = {})", self.rho)
-    }
-    fn dimension(&self) -> usize {
-        3
-    }
-    fn distance(&self, a: &Se2, b: &Se2) -> Real {
-        shortest(a, b, self.rho).length()
-    }
-    fn interpolate(&self, from: &Se2, to: &Se2, t: Real) -> Se2 {
-        if t <= 0.0 {
-            return *from;
-        }
-        if t >= 1.0 {
-            return *to;
-        }
-        let p = shortest(from, to, self.rho);
-        let mut q = p.sample(t * p.length());
-        self.se2.enforce_bounds(&mut q);
-        q
-    }
-    fn sample_uniform<R: Rng + ?Sized>(&self, rng: &mut R) -> Se2 {
-        self.se2.sample_uniform(rng)
-    }
-    fn sample_uniform_near<R: Rng + ?Sized>(&self, near: &Se2, distance: Real, rng: &mut R) -> Se2 {
-        sample_by_arc(&self.se2, near, distance, self.rho, true, rng)
-    }
-    fn sample_gaussian<R: Rng + ?Sized>(&self, mean: &Se2, std_dev: Real, rng: &mut R) -> Se2 {
-        self.se2.sample_gaussian(mean, std_dev, rng)
-    }
-    fn enforce_bounds(&self, state: &mut Se2) {
-        self.se2.enforce_bounds(state);
-    }
-    fn satisfies_bounds(&self, state: &Se2) -> bool {
-        self.se2.satisfies_bounds(state)
-    }
-    /// The Dubins bound (a Dubins path is a Reeds–Shepp path).
-    fn maximum_extent(&self) -> Real {
-        self.se2.position_space().maximum_extent() + (2.0 + 2.0 * TAU) * self.rho
-    }
-    fn measure(&self) -> Real {
-        self.se2.position_space().measure() * TAU
-    }
-    fn coordinate_count(&self) -> usize {
-        3
-    }
-    fn write_coordinates(&self, s: &Se2, out: &mut Vec<Real>) {
-        self.se2.write_coordinates(s, out);
-    }
-    fn state_from_coordinates(&self, c: &[Real]) -> Result<Se2, CspaceError> {
-        self.se2.state_from_coordinates(c)
+    fn sample(&self, s: Real) -> Se2 {
+        ReedsSheppPath::sample(self, s)
     }
 }
 
