@@ -611,6 +611,11 @@ fn body() -> impl Strategy<Value = Vec<u8>> {
                     Just("radius".to_string()),
                     Just("model".to_string()),
                     Just("solver".to_string()),
+                    Just("sampler".to_string()),
+                    Just("edits".to_string()),
+                    Just("probe".to_string()),
+                    Just("theta".to_string()),
+                    Just("system".to_string()),
                     "[a-z]{1,6}",
                 ],
                 inner,
@@ -638,6 +643,9 @@ fn random_bodies_never_take_the_server_down() {
         "/api/bug",
         "/api/mdp",
         "/api/pomdp",
+        "/api/samples",
+        "/api/cobstacles",
+        "/api/kino",
     ];
     let mut runner = proptest::test_runner::TestRunner::new(ProptestConfig {
         cases: 96,

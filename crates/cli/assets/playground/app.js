@@ -126,10 +126,18 @@ window.addEventListener("hashchange", () => showView(location.hash.slice(1) || "
 
 // ---------- grid search ----------
 
-const grid = { w: 40, h: 30, blocked: null, start: [3, 15], goal: [36, 15], result: null };
+const grid = { w: 40, h: 30, blocked: null, start: [3, 15], goal: [36, 15], result: null, edits: [] };
 
 function gridNew(w, h) {
-  grid.w = w; grid.h = h; grid.blocked = new Uint8Array(w * h); grid.result = null;
+  grid.w = w; grid.h = h; grid.blocked = new Uint8Array(w * h); grid.result = null; grid.edits = [];
+}
+
+// Whether cell (x, y) is blocked on the true map at D* Lite's step `frame`: the painted
+// map, then the edits made while driving, in order, up to that step.
+function gridBlockedAt(x, y, frame) {
+  let b = grid.blocked[y * grid.w + x] === 1;
+  for (const e of grid.edits) if (e.step <= frame && e.cell[0] === x && e.cell[1] === y) b = e.blocked;
+  return b;
 }
 
 function gridFromMovingAi(text) {
@@ -176,6 +184,30 @@ function gridDraw(frame) {
   for (let y = 0; y < grid.h; y++) for (let x = 0; x < grid.w; x++) {
     if (grid.blocked[y * grid.w + x]) g.fillRect(x * s, y * s, s, s);
   }
+  const drivingEdits = r && r.algorithm === "dstar-lite" ? grid.edits : [];
+  for (const e of drivingEdits) {
+    if (e.step > frame) continue;
+    const [x, y] = e.cell, b = gridBlockedAt(x, y, frame);
+    g.fillStyle = b ? "#8c2d04" : "#fff"; g.fillRect(x * s, y * s, s, s);
+  }
+  if (r && r.algorithm === "dstar-lite") {
+    // The plan the robot holds at this step: the last repair at or before it.
+    let k = -1;
+    r.replans.forEach((p, i) => { if (p.step <= frame) k = i; });
+    if (k >= 0 && r.replans[k].plan.length > 1) {
+      const at = Math.min(frame, r.path.length - 1) - r.replans[k].step;
+      const rest = r.replans[k].plan.slice(Math.max(0, at));
+      g.strokeStyle = "#7b3294"; g.setLineDash([s / 2, s / 3]); g.lineWidth = Math.max(1.5, s / 5); g.beginPath();
+      rest.forEach(([x, y], i) => (i ? g.lineTo : g.moveTo).call(g, (x + 0.5) * s, (y + 0.5) * s));
+      g.stroke(); g.setLineDash([]);
+    }
+    const done = r.replans.filter((p) => p.step <= frame);
+    $("grid-repairs").textContent = `${done.length} of ${r.replans.length} (${done.reduce((a, p) => a + p.expansions, 0)} expansions)`;
+    const sensor = +$("grid-sensor").value, here = r.path[Math.min(frame, r.path.length - 1)];
+    g.strokeStyle = "#7b329466"; g.lineWidth = 1;
+    g.strokeRect((here[0] - sensor) * s, (here[1] - sensor) * s, (2 * sensor + 1) * s, (2 * sensor + 1) * s);
+  } else $("grid-repairs").textContent = "–";
+  $("grid-edits").textContent = drivingEdits.length ? `${drivingEdits.length} (${r.edits_applied} changed the map)` : "–";
   if (r && r.path.length > 1) {
     // A*-like searches: the path once every expansion is shown; D* Lite: the robot drives.
     const drive = r.algorithm === "dstar-lite";
@@ -199,19 +231,55 @@ function gridDraw(frame) {
 
 const gridPlayer = makePlayer("grid", gridDraw);
 
-async function gridRun() {
-  $("grid-error").textContent = "";
+// The grid request of the page's world; D* Lite's carries the edits made while driving.
+function gridRequest() {
   const body = {
     map: gridToMovingAi(), start: grid.start, goal: grid.goal, algo: $("grid-algo").value,
     weight: +$("grid-weight").value, four: $("grid-four").checked, sensor: +$("grid-sensor").value,
   };
+  if (body.algo === "dstar-lite" && grid.edits.length) body.edits = grid.edits;
+  return body;
+}
+
+// The map changed under D* Lite's robot at the frame shown: plan again with the edits
+// and go on from the same step (the robot's moves up to it are the same).
+let gridReplanning = null;
+async function gridEditWhileDriving() {
+  // Edits made while a request is out are sent with the next one.
+  if (gridReplanning) { gridReplanning.again = true; return; }
+  const frame = gridPlayer.frame, playing = gridPlayer.timer !== null;
+  gridPlayer.pause();
+  gridReplanning = { again: true };
+  try {
+    while (gridReplanning.again) {
+      gridReplanning.again = false;
+      const r = await api("/api/grid", gridRequest());
+      gridShow(r);
+      gridPlayer.total = r.path.length;
+      gridPlayer.frame = Math.min(frame, r.path.length);
+      gridPlayer.redraw();
+    }
+  } catch (e) { $("grid-error").textContent = e.message; }
+  gridReplanning = null;
+  if (playing) gridPlayer.play();
+}
+
+function gridShow(r) {
+  grid.result = r;
+  $("grid-length").textContent = fmt(r.length, 6);
+  $("grid-expansions").textContent = r.expansions;
+  $("grid-time").textContent = `${(r.search_time_s * 1000).toFixed(2)} ms`;
+  $("grid-shown").textContent = r.algorithm === "dstar-lite" ? `robot path (${r.replans.length} replans)` : "expansion order";
+}
+
+async function gridRun() {
+  $("grid-error").textContent = "";
+  // A new run drives on the painted map: edits belong to the drive they were made in.
+  grid.edits = [];
+  const body = gridRequest();
   try {
     const r = await api("/api/grid", body);
-    grid.result = r;
-    $("grid-length").textContent = fmt(r.length, 6);
-    $("grid-expansions").textContent = r.expansions;
-    $("grid-time").textContent = `${(r.search_time_s * 1000).toFixed(2)} ms`;
-    $("grid-shown").textContent = r.algorithm === "dstar-lite" ? `robot path (${r.replans.length} replans)` : "expansion order";
+    gridShow(r);
     gridPlayer.load(r.algorithm === "dstar-lite" ? r.path.length : r.order.length);
   } catch (e) {
     $("grid-error").textContent = e.message;
@@ -229,13 +297,24 @@ function gridMouse() {
   const apply = (e) => {
     const cell = cellAt(e);
     if (!cell) return;
+    const r = grid.result;
+    if (r && r.algorithm === "dstar-lite" && (mode === "paint" || mode === "erase") && gridPlayer.frame > 0 && gridPlayer.frame < gridPlayer.total) {
+      // Driving: the true map changes now, at the robot's current step.
+      const step = gridPlayer.frame, blocked = mode === "paint";
+      const robot = r.path[Math.min(step, r.path.length - 1)];
+      const same = (a) => a[0] === cell[0] && a[1] === cell[1];
+      if (same(robot) || same(grid.goal) || gridBlockedAt(cell[0], cell[1], step) === blocked) return;
+      grid.edits.push({ step, cell, blocked });
+      gridEditWhileDriving();
+      return;
+    }
     if (mode === "start" || mode === "goal") {
       if (!grid.blocked[cell[1] * grid.w + cell[0]]) grid[mode] = cell;
     } else {
       const same = (a) => a[0] === cell[0] && a[1] === cell[1];
       if (!same(grid.start) && !same(grid.goal)) grid.blocked[cell[1] * grid.w + cell[0]] = mode === "erase" ? 0 : 1;
     }
-    grid.result = null; gridPlayer.load(0, false);
+    grid.result = null; grid.edits = []; gridPlayer.load(0, false);
   };
   c.addEventListener("pointerdown", (e) => {
     const cell = cellAt(e);
@@ -253,7 +332,7 @@ async function gridInit() {
   for (let y = 5; y < 25; y++) grid.blocked[y * grid.w + 20] = 1;
   gridMouse();
   $("grid-run").onclick = gridRun;
-  $("grid-clear").onclick = () => { grid.blocked.fill(0); grid.result = null; gridPlayer.load(0, false); };
+  $("grid-clear").onclick = () => { grid.blocked.fill(0); grid.result = null; grid.edits = []; gridPlayer.load(0, false); };
   $("grid-map").onchange = async () => {
     const name = $("grid-map").value;
     if (!name) { gridNew(40, 30); grid.start = [3, 15]; grid.goal = [36, 15]; }
@@ -290,6 +369,9 @@ const plane = {
   start: [1, 1],
   goal: [9, 9],
   result: null,
+  samples: null,
+  live: [],
+  liveTime: 0,
 };
 
 function planScene() {
@@ -340,31 +422,39 @@ function planDraw(frame) {
   for (const [q, col] of [[plane.start, "#1a9850"], [plane.goal, "#d73027"]]) {
     g.fillStyle = col; g.beginPath(); g.arc(...v.px(...q), rad, 0, 7); g.fill();
   }
-  planCostPlot(frame);
+  if (plane.samples) {
+    const col = { uniform: "#1f77b4", gaussian: "#d62728", bridge_test: "#9467bd", obstacle_based: "#8c564b", max_clearance: "#17becf" };
+    g.fillStyle = col[plane.samples.sampler] || "#000";
+    for (const [x, y] of plane.samples.points) { const [px, py] = v.px(x, y); g.beginPath(); g.arc(px, py, 2.2, 0, 7); g.fill(); }
+  }
+  planCostPlot();
 }
 
-function planCostPlot(frame) {
+// The best cost over time: the live reports while the planner runs (each at the time
+// it was read), then the finished run's exact history.
+function planCostPlot() {
   const c = $("plan-cost"), g = c.getContext("2d");
   g.clearRect(0, 0, c.width, c.height);
   const r = plane.result;
-  if (!r || !r.cost_by_iteration.length) {
-    g.fillStyle = "#888"; g.fillText(r ? "one solution (no anytime improvements)" : "run a planner", 10, 20); return;
+  const pts = r ? r.cost_history : plane.live;
+  const until = r ? r.time_s : plane.liveTime;
+  g.font = "11px sans-serif";
+  if (!pts || !pts.length) {
+    g.fillStyle = "#888";
+    g.fillText(r ? "no cost improvements recorded (one solution, or none)" : plane.running ? "waiting for a first solution" : "run a planner", 10, 20);
+    return;
   }
-  const pts = r.cost_by_iteration, maxIt = Math.max(r.iterations, 1);
   const costs = pts.map((p) => p[1]), hi = Math.max(...costs), lo = Math.min(...costs);
-  const X = (it) => 30 + (c.width - 40) * it / maxIt, Y = (v) => c.height - 20 - (c.height - 40) * (hi === lo ? 0.5 : (v - lo) / (hi - lo));
-  const shownIt = maxIt * Math.min(1, frame / Math.max(1, r.graph.states.length));
+  const maxT = Math.max(until || 0, pts[pts.length - 1][0], 1e-6);
+  const X = (t) => 40 + (c.width - 50) * t / maxT, Y = (v) => c.height - 20 - (c.height - 40) * (hi === lo ? 0.5 : (v - lo) / (hi - lo));
   g.strokeStyle = "#4e79a7"; g.lineWidth = 2; g.beginPath();
-  let started = false;
-  pts.forEach(([it, v], i) => {
-    if (it > shownIt) return;
-    const next = i + 1 < pts.length ? Math.min(pts[i + 1][0], shownIt) : shownIt;
-    if (!started) { g.moveTo(X(it), Y(v)); started = true; } else g.lineTo(X(it), Y(v));
-    g.lineTo(X(next), Y(v));
+  pts.forEach(([t, v], i) => {
+    if (i === 0) g.moveTo(X(t), Y(v)); else g.lineTo(X(t), Y(pts[i - 1][1])), g.lineTo(X(t), Y(v));
   });
+  g.lineTo(X(maxT), Y(pts[pts.length - 1][1]));
   g.stroke();
   g.fillStyle = "#333";
-  g.fillText(hi.toFixed(3), 0, 14); g.fillText(lo.toFixed(3), 0, c.height - 22); g.fillText(`iteration ${maxIt}`, c.width - 90, c.height - 5);
+  g.fillText(hi.toFixed(3), 0, 14); g.fillText(lo.toFixed(3), 0, c.height - 22); g.fillText(`${maxT.toFixed(2)} s`, c.width - 50, c.height - 5);
 }
 
 const planPlayer = makePlayer("sampling", planDraw);
@@ -383,9 +473,14 @@ async function planRun() {
   const running = new AbortController();
   plane.running = running;
   $("plan-live").textContent = "starting";
+  plane.result = null; plane.live = []; plane.liveTime = 0;
   try {
     const r = await apiStream("/api/plan/stream", body, (p) => {
-      $("plan-live").textContent = `${p.elapsed_s.toFixed(1)} s, ${p.collision_checks} collision checks`;
+      plane.live.push(...p.best); plane.liveTime = p.elapsed_s;
+      const states = p.graph_states === null ? "" : `, ${p.graph_states} graph states`;
+      const best = plane.live.length ? `, best ${plane.live[plane.live.length - 1][1].toFixed(4)}` : "";
+      $("plan-live").textContent = `${p.elapsed_s.toFixed(1)} s, ${p.collision_checks} collision checks${states}${best}`;
+      planCostPlot();
     }, running.signal);
     $("plan-live").textContent = "done";
     plane.result = r;
@@ -407,7 +502,20 @@ async function planRun() {
 
 function planClose() {
   if (plane.draft.length >= 3) plane.polygons.push(plane.draft);
-  plane.draft = []; plane.result = null; planPlayer.load(0, false);
+  plane.draft = []; plane.result = null; plane.samples = null; planPlayer.load(0, false);
+}
+
+// The chosen valid-state sampler's draws on this world, as dots.
+async function planSamples() {
+  $("plan-error").textContent = "";
+  if (plane.draft.length >= 3) planClose();
+  const sampler = $("plan-sampler").value || "uniform";
+  try {
+    const r = await api("/api/samples", { scene: planScene(), sampler, count: +$("plan-dot-count").value, seed: +$("plan-seed").value });
+    plane.samples = r;
+    $("plan-dots").textContent = `${r.sampler}: ${r.returned} of ${r.calls} calls, ${r.collision_checks} checks`;
+    planPlayer.redraw();
+  } catch (e) { $("plan-error").textContent = e.message; }
 }
 
 function planMouse() {
@@ -450,7 +558,8 @@ async function planInit() {
   $("plan-run").onclick = planRun;
   $("plan-cancel").onclick = () => { if (plane.running) plane.running.abort(); };
   $("plan-close").onclick = planClose;
-  $("plan-clear").onclick = () => { plane.polygons = []; plane.draft = []; plane.result = null; planPlayer.load(0, false); };
+  $("plan-samples").onclick = planSamples;
+  $("plan-clear").onclick = () => { plane.polygons = []; plane.draft = []; plane.result = null; plane.samples = null; planPlayer.load(0, false); };
   $("plan-radius").onchange = () => planPlayer.redraw();
   await fillPlanners($("plan-planner"), "rrt-connect");
   planPlayer.load(0, false);
@@ -631,25 +740,148 @@ async function armInit() {
   await armRaster();
 }
 
+// ---------- C-space: a translating polygon and its Minkowski C-obstacles ----------
+
+const tpoly = {
+  // An L-shaped robot in its own frame (reference point at the origin).
+  robot: [[-0.4, -0.3], [0.6, -0.3], [0.6, 0.0], [0.0, 0.0], [0.0, 0.5], [-0.4, 0.5]],
+  probe: [5, 8],
+  result: null,
+};
+
+function tpScene() {
+  const theta = +$("tp-theta").value;
+  return {
+    name: "playground translating polygon", space: "SE2",
+    bounds: { min: plane.bounds.slice(0, 2), max: plane.bounds.slice(2) },
+    robot: { type: "polygon", vertices: tpoly.robot },
+    obstacles: plane.polygons.map((p) => ({ type: "polygon", vertices: p })),
+    start: [5, 5, theta], goal: [5, 5, theta],
+  };
+}
+
+function tpDraw() {
+  const r = tpoly.result;
+  const poly = (g, v, pts, fill) => { g.fillStyle = fill; g.beginPath(); pts.forEach(([x, y], i) => (i ? g.lineTo : g.moveTo).call(g, ...v.px(x, y))); g.closePath(); g.fill(); };
+  for (const id of ["tp-work", "tp-cspace"]) {
+    const c = $(id), g = c.getContext("2d"), v = view(c, ...plane.bounds);
+    g.clearRect(0, 0, c.width, c.height);
+    if (id === "tp-cspace" && r) for (const pieces of r.cobstacles) for (const p of pieces) poly(g, v, p, "#8c96a3");
+    for (const p of plane.polygons) poly(g, v, p, id === "tp-work" ? "#555" : "#55555588");
+    const [qx, qy] = tpoly.probe;
+    const hit = r && r.probe && r.probe.collides;
+    if (id === "tp-work" && r) poly(g, v, r.robot.map(([x, y]) => [x + qx, y + qy]), hit ? "#d73027cc" : "#1a9850cc");
+    g.fillStyle = hit ? "#d73027" : "#1a9850"; g.beginPath(); g.arc(...v.px(qx, qy), 4, 0, 7); g.fill();
+  }
+}
+
+let tpPending = null;
+async function tpRun() {
+  // One request at a time; a drag's later positions replace the waiting one.
+  if (tpPending) { tpPending.again = true; return; }
+  tpPending = { again: true };
+  $("tp-error").textContent = "";
+  try {
+    while (tpPending.again) {
+      tpPending.again = false;
+      const r = await api("/api/cobstacles", { scene: tpScene(), theta: +$("tp-theta").value, probe: tpoly.probe });
+      tpoly.result = r;
+      $("tp-probe").textContent = tpoly.probe.map((a) => a.toFixed(3)).join(", ");
+      $("tp-inside").textContent = r.probe.in_cobstacle ? "yes" : "no";
+      $("tp-collides").textContent = r.probe.collides ? "collision" : "free";
+      $("tp-pieces").textContent = r.cobstacles.reduce((a, p) => a + p.length, 0);
+      $("tp-theta-text").textContent = `${r.theta.toFixed(2)} rad`;
+      tpDraw();
+    }
+  } catch (e) { $("tp-error").textContent = e.message; }
+  tpPending = null;
+}
+
+function tpInit() {
+  const c = $("tp-cspace");
+  let drag = false;
+  const set = (e) => {
+    const [x, y] = view(c, ...plane.bounds).world(...mousePos(c, e));
+    tpoly.probe = [+x.toFixed(3), +y.toFixed(3)]; tpDraw(); tpRun();
+  };
+  c.addEventListener("pointerdown", (e) => { drag = true; set(e); });
+  c.addEventListener("pointermove", (e) => { if (drag) set(e); });
+  window.addEventListener("pointerup", () => { drag = false; });
+  $("tp-theta").oninput = tpRun;
+  window.addEventListener("hashchange", () => { if (location.hash === "#cspace") tpRun(); });
+  return tpRun();
+}
+
 // ---------- Dubins and Reeds–Shepp ----------
 
-const curve = { from: [2, 2, 0], to: [7, 6, Math.PI / 2], result: null };
+const curve = { from: [2, 2, 0], to: [8.5, 2, Math.PI / 2], result: null, frame: 0 };
 
-function curveDraw(frame) {
-  const c = $("curve-canvas"), g = c.getContext("2d"), v = view(c, 0, 0, 10, 10);
+// The car: its outline in its own frame (reference point on the rear axle) and the
+// systems it can be planned with, in the scene format's `system` field.
+const kinoView = {
+  car: [[-0.1, -0.15], [0.5, -0.15], [0.5, 0.15], [-0.1, 0.15]],
+  systems: {
+    kinematic_car: { type: "kinematic_car", wheelbase: 0.4, controls: { min: [-1, -0.6], max: [1, 0.6] }, propagation: { step: 0.1, duration: [1, 10] } },
+    unicycle: { type: "unicycle", controls: { min: [-1, -1.5], max: [1, 1.5] }, propagation: { step: 0.1, duration: [1, 10] } },
+  },
+  result: null,
+  frame: 0,
+};
+
+function kinoScene() {
+  return {
+    name: "playground car", space: "SE2",
+    bounds: { min: plane.bounds.slice(0, 2), max: plane.bounds.slice(2) },
+    robot: { type: "polygon", vertices: kinoView.car },
+    obstacles: plane.polygons.map((p) => ({ type: "polygon", vertices: p })),
+    start: curve.from, goal: curve.to, goal_tolerance: 0.5,
+    system: kinoView.systems[$("kino-system").value],
+  };
+}
+
+function carAt(g, v, [x, y, th], fill) {
+  g.fillStyle = fill; g.beginPath();
+  kinoView.car.forEach(([a, b], i) => {
+    const px = x + a * Math.cos(th) - b * Math.sin(th), py = y + a * Math.sin(th) + b * Math.cos(th);
+    (i ? g.lineTo : g.moveTo).call(g, ...v.px(px, py));
+  });
+  g.closePath(); g.fill();
+}
+
+function curveDraw() {
+  const c = $("curve-canvas"), g = c.getContext("2d"), v = view(c, ...plane.bounds);
   g.clearRect(0, 0, c.width, c.height);
+  g.fillStyle = "#555";
+  for (const p of plane.polygons) {
+    g.beginPath(); p.forEach(([x, y], i) => (i ? g.lineTo : g.moveTo).call(g, ...v.px(x, y))); g.closePath(); g.fill();
+  }
+  const k = kinoView.result;
+  if (k) {
+    // The tree of propagated motions, then the trajectory with the car along it.
+    g.strokeStyle = "#4e79a766"; g.lineWidth = 1;
+    for (const line of k.tree.edges) {
+      g.beginPath(); line.forEach(([x, y], i) => (i ? g.lineTo : g.moveTo).call(g, ...v.px(x, y))); g.stroke();
+    }
+    if (k.trajectory) {
+      g.strokeStyle = "#ff7f0e"; g.lineWidth = 2.5; g.beginPath();
+      k.trajectory.forEach(([x, y], i) => (i ? g.lineTo : g.moveTo).call(g, ...v.px(x, y))); g.stroke();
+      const i = Math.min(kinoView.frame, k.trajectory.length - 1);
+      carAt(g, v, k.trajectory[i], "#ff7f0ecc");
+      // The control held at this point: segments of `steps` steps, 2 traced points each.
+      let at = i, seg = null;
+      for (const s of k.controls) { if (at <= s.steps * 2) { seg = s; break; } at -= s.steps * 2; }
+      $("kino-now").textContent = seg ? `[${seg.control.map((u) => u.toFixed(3)).join(", ")}] for ${seg.duration.toFixed(2)} s` : "–";
+    }
+  }
   const r = curve.result;
-  if (r) {
+  if (r && $("curve-show").checked) {
     g.strokeStyle = "#2166ac"; g.lineWidth = 2; g.beginPath();
     r.poses.forEach(([x, y], i) => (i ? g.lineTo : g.moveTo).call(g, ...v.px(x, y))); g.stroke();
-    if (frame > 0) {
-      const [x, y, th] = r.poses[Math.min(r.poses.length - 1, frame)];
-      const [cx, cy] = v.px(x, y);
-      g.save(); g.translate(cx, cy); g.rotate(-th); g.fillStyle = "#7b3294"; g.fillRect(-18, -9, 36, 18); g.restore();
-    }
+    if (curve.frame > 0) carAt(g, v, r.poses[Math.min(r.poses.length - 1, curve.frame)], "#7b3294cc");
   }
   for (const [p, col] of [[curve.from, "#1a9850"], [curve.to, "#d73027"]]) {
     const [cx, cy] = v.px(p[0], p[1]), [tx, ty] = v.px(p[0] + Math.cos(p[2]), p[1] + Math.sin(p[2]));
+    carAt(g, v, p, col + "55");
     g.strokeStyle = col; g.fillStyle = col; g.lineWidth = 3;
     g.beginPath(); g.arc(cx, cy, 8, 0, 7); g.fill();
     g.beginPath(); g.moveTo(cx, cy); g.lineTo(tx, ty); g.stroke();
@@ -659,7 +891,33 @@ function curveDraw(frame) {
   $("curve-to").textContent = curve.to.map((a) => a.toFixed(3)).join(", ");
 }
 
-const curvePlayer = makePlayer("curves", curveDraw);
+const kinoPlayer = makePlayer("kino", (f) => { kinoView.frame = f; curveDraw(); });
+
+async function kinoRun() {
+  $("kino-error").textContent = "";
+  try {
+    const r = await api("/api/kino", {
+      scene: kinoScene(), planner: $("kino-planner").value, seed: +$("kino-seed").value, iterations: +$("kino-iterations").value,
+    });
+    kinoView.result = r;
+    $("kino-solved").textContent = r.solved ? "yes" : `no (${r.status})`;
+    $("kino-duration").textContent = fmt(r.duration, 3);
+    $("kino-length").textContent = fmt(r.length, 6);
+    $("kino-goal").textContent = fmt(r.goal_distance, 4);
+    $("kino-controls").textContent = r.controls ? r.controls.length : "none";
+    $("kino-states").textContent = r.graph_states;
+    $("kino-checks").textContent = r.collision_checks;
+    $("kino-replay").textContent = r.replay ? (r.replay.valid ? "valid" : "INVALID") : "–";
+    kinoPlayer.load(r.trajectory ? r.trajectory.length - 1 : 0);
+  } catch (e) { $("kino-error").textContent = e.message; }
+}
+
+function kinoInit() {
+  $("kino-run").onclick = kinoRun;
+  kinoPlayer.load(0, false);
+}
+
+const curvePlayer = makePlayer("curves", (f) => { curve.frame = f; curveDraw(); });
 
 async function curveRun() {
   $("curve-error").textContent = "";
@@ -675,7 +933,7 @@ async function curveRun() {
 function curveInit() {
   const c = $("curve-canvas");
   let drag = null;
-  const at = (e) => view(c, 0, 0, 10, 10).world(...mousePos(c, e));
+  const at = (e) => view(c, ...plane.bounds).world(...mousePos(c, e));
   c.addEventListener("pointerdown", (e) => {
     const p = at(e);
     for (const key of ["from", "to"]) {
@@ -687,11 +945,14 @@ function curveInit() {
   c.addEventListener("pointermove", (e) => {
     if (!drag) return;
     const p = at(e), q = curve[drag[0]];
-    if (drag[1] === "move") { q[0] = p[0]; q[1] = p[1]; } else q[2] = Math.atan2(p[1] - q[1], p[0] - q[0]);
+    if (drag[1] === "move") { q[0] = +p[0].toFixed(3); q[1] = +p[1].toFixed(3); } else q[2] = +Math.atan2(p[1] - q[1], p[0] - q[0]).toFixed(4);
+    kinoView.result = null; kinoPlayer.load(0, false);
     curveRun();
   });
   window.addEventListener("pointerup", () => { drag = null; });
   $("curve-kind").onchange = curveRun;
+  $("curve-show").onchange = () => curveDraw();
+  window.addEventListener("hashchange", () => { if (location.hash === "#curves") curveDraw(); });
   $("curve-radius").onchange = curveRun;
   curveRun();
 }
@@ -914,6 +1175,6 @@ async function pomdpInit() {
 
 showView(location.hash.slice(1) || "grid");
 window.playground = {
-  grid, plane, bugs, arm, curve, mdp: mdpView, pomdp: pomdpView,
-  ready: Promise.all([gridInit(), planInit(), bugInit(), armInit(), curveInit(), mdpInit(), pomdpInit()]),
+  grid, plane, bugs, arm, tpoly, curve, kino: kinoView, mdp: mdpView, pomdp: pomdpView,
+  ready: Promise.all([gridInit(), planInit(), bugInit(), armInit(), tpInit(), curveInit(), kinoInit(), mdpInit(), pomdpInit()]),
 };

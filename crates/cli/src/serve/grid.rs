@@ -7,8 +7,8 @@ use axum::extract::rejection::BytesRejection;
 use axum::extract::{Path as UrlPath, State};
 use axum::http::{StatusCode, header};
 use axum::response::{IntoResponse, Response};
-use piano_search::dstar_lite::navigate;
-use piano_search::grid::{Connectivity, Grid, GridResult, GridSearcher, Heuristic};
+use piano_search::dstar_lite::DStarLite;
+use piano_search::grid::{Connectivity, Grid, GridResult, GridSearcher, Heuristic, SQRT2};
 use serde::Deserialize;
 use serde_json::{Value, json};
 use std::path::Path;
@@ -71,7 +71,31 @@ struct GridRequest {
     /// D* Lite's sensor range in cells.
     #[serde(default = "two_cells")]
     sensor: usize,
+    /// D* Lite: changes of the true map while the robot drives.
+    #[serde(default)]
+    edits: Vec<MapEdit>,
 }
+
+/// A change of the true map while D* Lite's robot drives: once the robot has made `step`
+/// moves, before it senses there, `cell` becomes blocked (or free).
+#[derive(Clone, Copy, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct MapEdit {
+    /// The robot's moves so far when the change happens (0: before it starts).
+    step: usize,
+    /// The cell `[x, y]`.
+    cell: [usize; 2],
+    /// Blocked (true) or free (false).
+    #[serde(default = "yes")]
+    blocked: bool,
+}
+
+fn yes() -> bool {
+    true
+}
+
+/// The most map edits one request may carry.
+const MAX_EDITS: usize = 10_000;
 
 fn astar() -> String {
     "astar".into()
@@ -170,6 +194,27 @@ fn run(req: &GridRequest) -> Result<Value, ApiError> {
             "field four: {algo} uses 8-connected moves"
         )));
     }
+    if !req.edits.is_empty() && algo != "dstar-lite" {
+        return Err(ApiError::bad(format!(
+            "field edits: only dstar-lite drives while the map changes, not {algo}"
+        )));
+    }
+    if req.edits.len() > MAX_EDITS {
+        return Err(ApiError::bad(format!(
+            "field edits: {} edits is more than the playground's {MAX_EDITS}",
+            req.edits.len()
+        )));
+    }
+    for (i, e) in req.edits.iter().enumerate() {
+        let [x, y] = e.cell;
+        if !grid.in_bounds(x, y) {
+            return Err(ApiError::bad(format!(
+                "field edits[{i}].cell: {x},{y} is outside the {} x {} grid",
+                grid.width(),
+                grid.height()
+            )));
+        }
+    }
     if algo == "dstar-lite" && req.sensor == 0 {
         return Err(ApiError::bad(
             "field sensor: 0 is outside 1.. (the robot must sense its neighbours)",
@@ -187,15 +232,19 @@ fn run(req: &GridRequest) -> Result<Value, ApiError> {
     let mut extra = json!({});
     let (length, expansions, path, order) = match algo {
         "dstar-lite" => {
-            let nav = navigate(&grid, start, goal, req.sensor)
-                .map_err(|e| ApiError::bad(e.to_string()))?;
+            let nav = drive(&grid, start, goal, req.sensor, &req.edits)?;
             let exp = nav.replans.iter().map(|r| r.expansions).sum();
             extra = json!({
                 "replans": nav.replans.iter().map(|r| json!({
+                    "step": r.step,
                     "position": [r.position.0, r.position.1],
                     "cost": finite(r.cost),
                     "expansions": r.expansions,
+                    "plan": cells(&r.plan),
                 })).collect::<Vec<_>>(),
+                "edits_applied": nav.applied,
+                "edits_ignored": nav.ignored,
+                "reached": nav.reached,
             });
             (nav.reached.then_some(nav.length), exp, nav.path, Vec::new())
         }
@@ -268,4 +317,126 @@ fn run(req: &GridRequest) -> Result<Value, ApiError> {
 /// A number for JSON: infinities and NaN become `null`.
 fn finite(v: f64) -> Option<f64> {
     v.is_finite().then_some(v)
+}
+
+/// One (re)planning of [`drive`]'s robot.
+struct Repair {
+    /// The robot's moves so far.
+    step: usize,
+    /// Where it was.
+    position: (usize, usize),
+    /// The optimal cost to the goal on the map it knew then (∞: unreachable).
+    cost: f64,
+    /// Expansions of the repair.
+    expansions: usize,
+    /// The path it planned then, from its cell to the goal.
+    plan: Vec<(usize, usize)>,
+}
+
+/// What [`drive`]'s robot did.
+struct Drive {
+    path: Vec<(usize, usize)>,
+    length: f64,
+    reached: bool,
+    replans: Vec<Repair>,
+    /// Edits that changed the true map.
+    applied: usize,
+    /// Edits that were not made: blocking the robot's own cell (it stands there) or the
+    /// goal, or cells already as asked.
+    ignored: usize,
+}
+
+/// A robot on the true map `truth` that knows nothing at first (every cell assumed
+/// free), senses the cells within Chebyshev distance `sensor` after each move, and
+/// replans with D* Lite (piano-search's `DStarLite`, repaired, not searched afresh),
+/// while `edits` change the true map under it. Without edits this is
+/// `piano_search::dstar_lite::navigate` (the same moves, replans and expansions), and
+/// each repair also keeps the path planned then, for the page to show.
+fn drive(
+    truth: &Grid,
+    start: (usize, usize),
+    goal: (usize, usize),
+    sensor: usize,
+    edits: &[MapEdit],
+) -> Result<Drive, ApiError> {
+    let err = |e: piano_search::SearchError| ApiError::bad(e.to_string());
+    let mut truth = truth.clone();
+    let (w, h) = (truth.width(), truth.height());
+    let r = sensor.min(w.max(h));
+    let mut by_step: Vec<&MapEdit> = edits.iter().collect();
+    by_step.sort_by_key(|e| e.step);
+    let mut next_edit = 0;
+    let (mut applied, mut ignored) = (0, 0);
+    let mut apply = |truth: &mut Grid, step: usize, robot: (usize, usize)| {
+        while next_edit < by_step.len() && by_step[next_edit].step <= step {
+            let e = by_step[next_edit];
+            next_edit += 1;
+            let cell = (e.cell[0], e.cell[1]);
+            let blocks_robot = e.blocked && (cell == robot || cell == goal);
+            if blocks_robot || truth.is_free(cell.0, cell.1) != e.blocked {
+                ignored += 1;
+            } else {
+                truth.set_free(cell.0, cell.1, !e.blocked);
+                applied += 1;
+            }
+        }
+    };
+    let sense = |d: &mut DStarLite, truth: &Grid| -> Result<bool, ApiError> {
+        let (x, y) = d.position();
+        let mut changed = false;
+        for yy in y.saturating_sub(r)..=(y + r).min(h - 1) {
+            for xx in x.saturating_sub(r)..=(x + r).min(w - 1) {
+                changed |= d.set_cell((xx, yy), truth.is_free(xx, yy)).map_err(err)?;
+            }
+        }
+        Ok(changed)
+    };
+    apply(&mut truth, 0, start);
+    let mut d = DStarLite::new(Grid::new(w, h), start, goal).map_err(err)?;
+    sense(&mut d, &truth)?;
+    let e = d.compute();
+    let mut replans = vec![Repair {
+        step: 0,
+        position: start,
+        cost: d.cost_to_goal(),
+        expansions: e,
+        plan: d.planned_path(),
+    }];
+    let mut path = vec![start];
+    let mut length = 0.0;
+    // navigate's guard (two moves per cell between map changes, one change per blocked
+    // cell), with each edit able to cause one more change.
+    let cells = w * h;
+    let changes = cells - truth.free_count() + by_step.len() + 1;
+    let limit = changes.saturating_mul(2 * cells + 2).min(MAX_TRACE);
+    while d.position() != goal && path.len() < limit {
+        let Some(next) = d.next_step() else { break };
+        let here = d.position();
+        length += if next.0 != here.0 && next.1 != here.1 {
+            SQRT2
+        } else {
+            1.0
+        };
+        d.move_to(next).map_err(err)?;
+        path.push(next);
+        apply(&mut truth, path.len() - 1, next);
+        if sense(&mut d, &truth)? {
+            let e = d.compute();
+            replans.push(Repair {
+                step: path.len() - 1,
+                position: next,
+                cost: d.cost_to_goal(),
+                expansions: e,
+                plan: d.planned_path(),
+            });
+        }
+    }
+    Ok(Drive {
+        reached: d.position() == goal,
+        path,
+        length,
+        replans,
+        applied,
+        ignored,
+    })
 }

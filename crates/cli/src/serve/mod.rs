@@ -3,8 +3,9 @@
 //!
 //! The page's assets (`crates/cli/assets/playground/`) are compiled into the binary, so
 //! the server needs nothing but itself. The API calls the library crates directly
-//! (piano-search's grid searches, the planner registries of piano-sampling and
-//! piano-optimal, piano-kinodynamic's Dubins and Reeds–Shepp curves) and answers with the
+//! (piano-search's grid searches and D* Lite, the planner registries and samplers of
+//! piano-sampling and piano-optimal, piano-cspace's Minkowski C-obstacles,
+//! piano-kinodynamic's planners and its Dubins and Reeds–Shepp curves) and answers with the
 //! same numbers `piano … --json` prints for the same world and seed, plus the traces the
 //! page animates (expansion order, the planner's graph).
 //!
@@ -27,10 +28,13 @@
 
 mod assets;
 mod bug;
+mod cobstacles;
 mod curves;
 mod grid;
+mod kino;
 mod mdp;
 mod plan;
+mod samples;
 mod stream;
 
 use axum::Router;
@@ -104,6 +108,9 @@ pub fn router(limits: Limits) -> Router {
         .route("/api/plan/stream", post(plan::plan_stream))
         .route("/api/curve", post(curves::curve))
         .route("/api/cspace", post(plan::cspace))
+        .route("/api/cobstacles", post(cobstacles::cobstacles))
+        .route("/api/samples", post(samples::samples))
+        .route("/api/kino", post(kino::kino))
         .route("/api/bug", post(bug::bug))
         .route("/api/mdp", post(mdp::mdp))
         .route("/api/mdp/worlds", get(mdp::worlds))
@@ -136,6 +143,7 @@ async fn limits_of(State(app): State<App>) -> Response {
         "held": l.held,
         "grid_cells": grid::MAX_GRID_CELLS,
         "mdp_cells": mdp::MAX_MDP_CELLS,
+        "samples": samples::MAX_SAMPLES,
     }))
     .into_response()
 }

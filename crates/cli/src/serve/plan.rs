@@ -17,6 +17,7 @@ use piano_cspace::problem::PlanningProblem;
 use piano_cspace::{RealVectorSpace, StateSpace, TorusSpace, seeded_rng};
 use piano_optimal::registry::{PlannerSetup, geometric_planners, make_geometric_planner};
 use piano_sampling::Termination;
+use piano_sampling::record::{GraphEvent, Recorder};
 use serde::Deserialize;
 use serde_json::{Value, json};
 use std::collections::BTreeMap;
@@ -69,9 +70,7 @@ pub(crate) async fn plan(
     State(app): State<App>,
     body: Result<Bytes, BytesRejection>,
 ) -> Result<Response, ApiError> {
-    let req: PlanRequest = parse_body(body)?;
-    let limits = app.limits;
-    let termination = budget(&req, limits.time_s, limits.iterations)?;
+    let (req, termination) = planning_request(&app, body)?;
     let out = app
         .job(move |cancel| run(&req, termination.with_cancel(cancel), None))
         .await?;
@@ -86,11 +85,7 @@ pub(crate) async fn plan_stream(
     State(app): State<App>,
     body: Result<Bytes, BytesRejection>,
 ) -> Result<Response, ApiError> {
-    let req: PlanRequest = parse_body(body)?;
-    let limits = app.limits;
-    let termination = budget(&req, limits.time_s, limits.iterations)?;
-    // A scene that does not read is refused with its 400 before the stream starts.
-    scene_of(&req.scene)?;
+    let (req, termination) = planning_request(&app, body)?;
     let held = app.admit()?;
     let cancel = held.cancel.clone();
     let (tx, rx) = tokio::sync::mpsc::channel(64);
@@ -112,33 +107,92 @@ pub(crate) async fn plan_stream(
         .into_response())
 }
 
-/// The termination the request asks for, within the server's limits: a time budget of at
-/// most `max_time` s (the default when none is given), at most `max_iterations`.
-fn budget(req: &PlanRequest, max_time: f64, max_iterations: u64) -> Result<Termination, ApiError> {
-    if let Some(t) = req.time
+/// The request of `/api/plan` and `/api/plan/stream`, read and checked before any work
+/// starts: its body, its budget within the server's limits, and its scene (a scene that
+/// does not read is a 400 here, before a stream would have begun).
+fn planning_request(
+    app: &App,
+    body: Result<Bytes, BytesRejection>,
+) -> Result<(PlanRequest, Termination), ApiError> {
+    let req: PlanRequest = parse_body(body)?;
+    let termination = budget(
+        req.time,
+        req.iterations,
+        app.limits.time_s,
+        app.limits.iterations,
+    )?;
+    scene_of(&req.scene)?;
+    Ok((req, termination))
+}
+
+/// The termination a request asks for (`time` in seconds, `iterations`), within the
+/// server's limits: a time budget of at most `max_time` s (the default when none is
+/// given), at most `max_iterations`.
+pub(crate) fn budget(
+    time: Option<f64>,
+    iterations: Option<u64>,
+    max_time: f64,
+    max_iterations: u64,
+) -> Result<Termination, ApiError> {
+    if let Some(t) = time
         && !(t > 0.0 && t <= max_time)
     {
         return Err(ApiError::bad(format!(
             "field time: {t} s is outside (0, {max_time}] (the server's time budget)"
         )));
     }
-    if let Some(n) = req.iterations
+    if let Some(n) = iterations
         && !(1..=max_iterations).contains(&n)
     {
         return Err(ApiError::bad(format!(
             "field iterations: {n} is outside 1..={max_iterations} (the server's budget)"
         )));
     }
-    let t = Termination::time(req.time.unwrap_or(max_time));
-    Ok(match req.iterations {
+    let t = Termination::time(time.unwrap_or(max_time));
+    Ok(match iterations {
         Some(n) => t.with_iterations(n),
         None => t,
     })
 }
 
+/// Planner parameters sent as JSON values, as the registries read them (text).
+pub(crate) fn param_texts(
+    params: &BTreeMap<String, Value>,
+) -> Result<Vec<(String, String)>, ApiError> {
+    params
+        .iter()
+        .map(|(k, v)| {
+            let v = match v {
+                Value::String(s) => s.clone(),
+                Value::Number(n) => n.to_string(),
+                Value::Bool(b) => b.to_string(),
+                _ => {
+                    return Err(ApiError::bad(format!(
+                        "field params.{k}: expected a number, string or boolean"
+                    )));
+                }
+            };
+            Ok((k.clone(), v))
+        })
+        .collect()
+}
+
 /// Refuses what the playground does not plan: files (meshes), spaces other than R2 and
 /// chains in Rn/Tn.
 pub(crate) fn scene_of(value: &Value) -> Result<Scene, ApiError> {
+    let scene = read_scene(value)?;
+    if !matches!(scene.kind(), SpaceKind::R2 | SpaceKind::Rn | SpaceKind::Tn) {
+        return Err(ApiError::bad(format!(
+            "field scene.space: the playground plans in R2 (a point or disc) and in a chain's Rn/Tn, not {:?}",
+            scene.kind()
+        )));
+    }
+    Ok(scene)
+}
+
+/// The request's `scene` as a scene file's JSON, refusing files (meshes): the server
+/// reads nothing from its disk for a request.
+pub(crate) fn read_scene(value: &Value) -> Result<Scene, ApiError> {
     fn has_file(v: &Value) -> bool {
         match v {
             Value::Object(m) => m.contains_key("file") || m.values().any(has_file),
@@ -154,15 +208,7 @@ pub(crate) fn scene_of(value: &Value) -> Result<Scene, ApiError> {
             "field scene: the playground takes no files (meshes); use boxes, circles and polygons",
         ));
     }
-    let scene = Scene::parse(&value.to_string(), "scene", None)
-        .map_err(|e| ApiError::bad(format!("field {e}")))?;
-    if !matches!(scene.kind(), SpaceKind::R2 | SpaceKind::Rn | SpaceKind::Tn) {
-        return Err(ApiError::bad(format!(
-            "field scene.space: the playground plans in R2 (a point or disc) and in a chain's Rn/Tn, not {:?}",
-            scene.kind()
-        )));
-    }
-    Ok(scene)
+    Scene::parse(&value.to_string(), "scene", None).map_err(|e| ApiError::bad(format!("field {e}")))
 }
 
 fn run(
@@ -171,23 +217,7 @@ fn run(
     progress: Option<Reporter>,
 ) -> Result<Value, ApiError> {
     let scene = scene_of(&req.scene)?;
-    let params = req
-        .params
-        .iter()
-        .map(|(k, v)| {
-            let v = match v {
-                Value::String(s) => s.clone(),
-                Value::Number(n) => n.to_string(),
-                Value::Bool(b) => b.to_string(),
-                _ => {
-                    return Err(ApiError::bad(format!(
-                        "field params.{k}: expected a number, string or boolean"
-                    )));
-                }
-            };
-            Ok((k.clone(), v))
-        })
-        .collect::<Result<Vec<_>, _>>()?;
+    let params = param_texts(&req.params)?;
     let job = Job {
         planner: &req.planner,
         setup: PlannerSetup {
@@ -231,7 +261,7 @@ impl ChainVisitor for Job<'_> {
 }
 
 impl Job<'_> {
-    fn run<S: StateSpace + 'static>(
+    fn run<S: StateSpace + Clone + 'static>(
         mut self,
         problem: PlanningProblem<S>,
     ) -> Result<Value, ApiError> {
@@ -257,22 +287,32 @@ impl Job<'_> {
         let clock = Instant::now();
         let outcome = match &self.progress {
             None => planner.solve(&problem, &mut self.termination, &mut rng),
-            // A second thread reads the problem's check counters while the planner runs.
+            // A second thread reads the problem's check counters while the planner runs,
+            // and, from planners that record their growth, the graph's size and each new
+            // best cost (the event log is emptied at every report, so it stays small).
             Some(reporter) => {
+                let recorder = Recorder::new();
+                let recording = planner.set_recorder(Some(recorder.clone()));
                 let done = AtomicBool::new(false);
                 let (done, si) = (&done, &problem.si);
                 std::thread::scope(|scope| {
                     let watcher = scope.spawn(move || {
+                        let mut live = LiveGraph::default();
                         loop {
                             std::thread::park_timeout(PROGRESS_EVERY);
                             if done.load(Ordering::Acquire) {
                                 break;
                             }
+                            let elapsed = clock.elapsed().as_secs_f64();
+                            let best = live.absorb(recorder.take(), elapsed);
                             let c = si.counts();
                             reporter.progress(&json!({
-                                "elapsed_s": clock.elapsed().as_secs_f64(),
+                                "elapsed_s": elapsed,
                                 "collision_checks": c.state_checks,
                                 "motion_checks": c.motion_checks,
+                                "recording": recording,
+                                "graph_states": recording.then_some(live.states),
+                                "best": best,
                             }));
                         }
                     });
@@ -330,6 +370,31 @@ impl Job<'_> {
                 "truncated": graph.states.len() > n,
             },
         }))
+    }
+}
+
+/// What a streamed run knows of its planner's graph from the recorded events.
+#[derive(Default)]
+struct LiveGraph {
+    /// States in the graph now (added minus removed).
+    states: usize,
+}
+
+impl LiveGraph {
+    /// Takes in the events since the last report; returns the new best costs, each as
+    /// `[elapsed_s, cost]` with the time of this report (the exact times come with the
+    /// result's `cost_history`).
+    fn absorb<State>(&mut self, events: Vec<GraphEvent<State>>, elapsed_s: f64) -> Vec<[f64; 2]> {
+        let mut best = Vec::new();
+        for e in events {
+            match e {
+                GraphEvent::Add { .. } => self.states += 1,
+                GraphEvent::Remove { .. } => self.states = self.states.saturating_sub(1),
+                GraphEvent::Rewire { .. } => {}
+                GraphEvent::Best { cost, .. } => best.push([elapsed_s, cost]),
+            }
+        }
+        best
     }
 }
 

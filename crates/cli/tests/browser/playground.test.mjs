@@ -10,7 +10,7 @@
 
 import { chromium } from "playwright-core";
 import { spawn, spawnSync } from "node:child_process";
-import { mkdtempSync, mkdirSync, writeFileSync, rmSync } from "node:fs";
+import { mkdtempSync, mkdirSync, writeFileSync, readFileSync, rmSync } from "node:fs";
 import { tmpdir } from "node:os";
 import { join, dirname, resolve } from "node:path";
 import { fileURLToPath } from "node:url";
@@ -98,6 +98,10 @@ async function runAndWait(button, numberId) {
 }
 
 const text = (id) => page.locator(`#${id}`).textContent();
+
+// The sampling view's two walls as the page starts with them (the page keeps its state
+// between views, and some steps change the world).
+const WALLS = [[[3, 0], [4, 0], [4, 6.5], [3, 6.5]], [[6, 3.5], [7, 3.5], [7, 10], [6, 10]]];
 
 await check("grid: paint a wall, drag the goal, every search equals piano grid --json", async () => {
   await open("grid");
@@ -218,10 +222,10 @@ await check("cspace: set the goal on the torus, plan, numbers equal piano plan -
 await check("curves: drag a pose, the shown length is the API's closed form", async () => {
   await open("curves");
   await page.waitForFunction(() => window.playground.curve.result !== null);
-  // Drag the goal pose from (7, 6) to (8, 2).
-  let [x, y] = await at("curve-canvas", 7 * 60, 600 - 6 * 60);
+  // Drag the goal pose from (8.5, 2) to (8, 1.5).
+  let [x, y] = await at("curve-canvas", 8.5 * 60, 600 - 2 * 60);
   await page.mouse.move(x, y); await page.mouse.down();
-  [x, y] = await at("curve-canvas", 8 * 60, 600 - 2 * 60);
+  [x, y] = await at("curve-canvas", 8 * 60, 600 - 1.5 * 60);
   await page.mouse.move(x, y, { steps: 4 }); await page.mouse.up();
   await page.waitForTimeout(300);
   for (const kind of ["dubins", "reeds-shepp"]) {
@@ -237,6 +241,122 @@ await check("curves: drag a pose, the shown length is the API's closed form", as
   await page.click('.player[data-for="curves"] [data-act="play"]');
   await page.waitForTimeout(500);
   await page.screenshot({ path: join(artefacts, "curves.png") });
+});
+
+await check("grid: D* Lite repairs its plan when a wall is painted while it drives", async () => {
+  await open("grid");
+  // The empty 40 x 30 grid (the page keeps its state between views): start (3, 15), goal (36, 15).
+  await page.evaluate(async () => { const m = document.getElementById("grid-map"); m.value = ""; await m.onchange(); });
+  await page.selectOption("#grid-algo", "dstar-lite");
+  await runAndWait("grid-run", "grid-expansions");
+  const before = await page.evaluate(() => window.playground.grid.result.path.length);
+  // Stop the robot at its fifth move and paint a wall across its way: column 12, rows 8 to 22.
+  await page.click('.player[data-for="grid"] [data-act="reset"]');
+  for (let i = 0; i < 5; i++) await page.click('.player[data-for="grid"] [data-act="step"]');
+  let [x, y] = await at("grid-canvas", 12 * 20 + 10, 8 * 20 + 10);
+  await page.mouse.move(x, y); await page.mouse.down();
+  for (let row = 8; row <= 22; row++) { [x, y] = await at("grid-canvas", 12 * 20 + 10, row * 20 + 10); await page.mouse.move(x, y, { steps: 2 }); }
+  await page.mouse.up();
+  await page.waitForFunction(() => {
+    const g = window.playground.grid;
+    return g.edits.length === 15 && g.result && g.result.edits_applied === 15;
+  }, null, { timeout: 20000 });
+  const edits = await page.evaluate(() => window.playground.grid.edits);
+  assert.ok(edits.every((e) => e.step === 5 && e.blocked), JSON.stringify(edits));
+  assert.equal(await page.locator('.player[data-for="grid"]').getAttribute("data-frame"), "5", "the robot stays where the map changed");
+  // The page shows the server's answer to the request with the edits.
+  const body = await page.evaluate(() => gridRequest());
+  const want = await (await fetch(`${url}api/grid`, { method: "POST", headers: { "content-type": "application/json" }, body: JSON.stringify(body) })).json();
+  assert.equal(await text("grid-length"), want.length.toFixed(6));
+  assert.equal(await text("grid-expansions"), String(want.expansions));
+  // The robot's moves after the change keep off the new wall, and it still arrives.
+  const path = await page.evaluate(() => window.playground.grid.result.path);
+  assert.ok(path.slice(5).every(([cx, cy]) => !(cx === 12 && cy >= 8 && cy <= 22)), "drove through the painted wall");
+  assert.deepEqual(path[path.length - 1], [36, 15]);
+  assert.ok(path.length >= before, `a detour is no shorter: ${path.length} < ${before}`);
+  await page.click('.player[data-for="grid"] [data-act="step"]');
+  await page.click('.player[data-for="grid"] [data-act="step"]');
+  assert.match(await text("grid-repairs"), /^\d+ of \d+ \(\d+ expansions\)$/);
+  await page.screenshot({ path: join(artefacts, "grid-dstar-edit.png") });
+});
+
+await check("sampling: RRT*'s best cost streams live; the sampler's dots are the API's", async () => {
+  await open("sampling");
+  await page.evaluate(() => { window.playground.plane.polygons = [[[4, 4], [6, 4], [6, 6], [4, 6]]]; });
+  await page.selectOption("#plan-planner", "rrt-star");
+  await page.fill("#plan-iterations", "1000000");
+  await page.click("#plan-run");
+  await page.waitForFunction(() => /best \d/.test(document.getElementById("plan-live").textContent), null, { timeout: 20000 });
+  const live = await page.evaluate(() => window.playground.plane.live);
+  assert.ok(live.length > 0 && live.every((p, i) => i === 0 || p[1] < live[i - 1][1]), JSON.stringify(live));
+  assert.ok(live.every((p) => p[1] >= Math.hypot(8, 8) - 1e-9), "no cost below the straight line");
+  await page.screenshot({ path: join(artefacts, "sampling-live-cost.png") });
+  await page.click("#plan-cancel");
+  await page.waitForFunction(() => document.getElementById("plan-live").textContent === "cancelled", null, { timeout: 5000 });
+  for (const sampler of ["uniform", "gaussian", "bridge_test"]) {
+    await page.selectOption("#plan-sampler", sampler);
+    await runAndWait("plan-samples", "plan-dots");
+    const body = { scene: await page.evaluate(() => planScene()), sampler, count: 500, seed: 1 };
+    const want = await (await fetch(`${url}api/samples`, { method: "POST", headers: { "content-type": "application/json" }, body: JSON.stringify(body) })).json();
+    assert.equal(await text("plan-dots"), `${sampler}: ${want.returned} of 500 calls, ${want.collision_checks} checks`);
+    assert.deepEqual(await page.evaluate(() => window.playground.plane.samples.points), want.points);
+    await page.screenshot({ path: join(artefacts, `sampling-dots-${sampler}.png`) });
+  }
+});
+
+await check("cspace: a translating polygon's C-obstacles hold the colliding translations", async () => {
+  await open("cspace");
+  await page.evaluate(async (w) => { window.playground.plane.polygons = w; await tpRun(); }, WALLS);
+  await page.waitForFunction(() => window.playground.tpoly.result !== null);
+  // 40 px per unit, y up. Onto the first wall (x 3..4, y 0..6.5): a collision.
+  let [x, y] = await at("tp-cspace", 3.5 * 40, 400 - 3 * 40);
+  await page.mouse.click(x, y);
+  await page.waitForFunction(() => document.getElementById("tp-collides").textContent === "collision", null, { timeout: 10000 });
+  assert.equal(await text("tp-inside"), "yes");
+  // Into the gap between the walls: free.
+  [x, y] = await at("tp-cspace", 5 * 40, 400 - 8 * 40);
+  await page.mouse.click(x, y);
+  await page.waitForFunction(() => document.getElementById("tp-collides").textContent === "free", null, { timeout: 10000 });
+  assert.equal(await text("tp-inside"), "no");
+  // The pieces are piano cspace's for the same scene and heading.
+  const scene = await page.evaluate(() => tpScene());
+  const want = await (await fetch(`${url}api/cobstacles`, { method: "POST", headers: { "content-type": "application/json" }, body: JSON.stringify({ scene, theta: scene.start[2] }) })).json();
+  assert.equal(await text("tp-pieces"), String(want.cobstacles.reduce((a, p) => a + p.length, 0)));
+  const file = join(scratch, "tpoly.scene.json");
+  writeFileSync(file, JSON.stringify(scene));
+  const svg = join(scratch, "tpoly.svg");
+  const r = spawnSync(piano, ["cspace", file, "--theta", String(scene.start[2]), "--svg", svg], { cwd: repo, encoding: "utf8" });
+  assert.equal(r.status, 0, r.stderr);
+  const drawn = (readFileSync(svg, "utf8").match(/<polygon[^>]*fill="#8c96a3"/g) || []).length;
+  assert.equal(drawn, want.cobstacles.reduce((a, p) => a + p.length, 0), "as many pieces as piano cspace draws");
+  await page.screenshot({ path: join(artefacts, "cspace-translating.png") });
+});
+
+await check("kinodynamic: the car's plan between the two poses equals piano plan --json", async () => {
+  await open("curves");
+  await page.evaluate((w) => { window.playground.plane.polygons = w; }, WALLS);
+  await page.waitForFunction(() => window.playground.curve.result !== null);
+  await page.selectOption("#kino-planner", "kino-rrt");
+  await page.fill("#kino-seed", "1");
+  await page.fill("#kino-iterations", "3000");
+  await runAndWait("kino-run", "kino-checks");
+  const scene = await page.evaluate(() => kinoScene());
+  const file = join(scratch, "car.scene.json");
+  writeFileSync(file, JSON.stringify(scene));
+  const want = cli(["plan", file, "--planner", "kino-rrt", "--seed", "1", "--iterations", "3000", "--json"]);
+  assert.equal(await text("kino-checks"), String(want.collision_checks));
+  assert.equal(await text("kino-states"), String(want.graph_states));
+  assert.equal(await text("kino-length"), want.length === null ? "none" : want.length.toFixed(6));
+  assert.equal(await text("kino-controls"), want.controls ? String(want.controls.length) : "none");
+  if (want.controls) {
+    await page.click('.player[data-for="kino"] [data-act="reset"]');
+    await page.click('.player[data-for="kino"] [data-act="step"]');
+    const u = want.controls[0].control.map((v) => v.toFixed(3)).join(", ");
+    assert.equal(await text("kino-now"), `[${u}] for ${want.controls[0].duration.toFixed(2)} s`);
+    await page.click('.player[data-for="kino"] [data-act="play"]');
+    await page.waitForTimeout(500);
+  }
+  await page.screenshot({ path: join(artefacts, "kinodynamic.png") });
 });
 
 await check("sampling: a long run streams its progress and Cancel stops it", async () => {
