@@ -51,6 +51,12 @@ pub struct GridWorld {
     pub start: Option<(usize, usize)>,
 }
 
+/// Side of a cell in [`GridWorld::policy_svg`], in pixels.
+pub const SVG_CELL: f64 = 80.0;
+/// Margin around the grid of [`GridWorld::policy_svg`], in pixels (the caption and the
+/// row and column numbers sit in it).
+pub const SVG_MARGIN: f64 = 30.0;
+
 /// The MDP of a [`GridWorld`], with the map between its states and the cells.
 #[derive(Clone, Debug)]
 pub struct GridMdp {
@@ -254,6 +260,58 @@ impl GridWorld {
         }
     }
 
+    /// The top-left corner of cell `i` (`row * width + column`) in
+    /// [`GridWorld::policy_svg`], in pixels; cells are [`SVG_CELL`] pixels wide.
+    pub fn svg_cell_origin(&self, i: usize) -> (f64, f64) {
+        let (col, row) = (i % self.width, i / self.width);
+        (
+            SVG_MARGIN + col as f64 * SVG_CELL,
+            SVG_MARGIN + 10.0 + row as f64 * SVG_CELL,
+        )
+    }
+
+    /// The lowest and highest value of the free cells (NaN values left out): the span of
+    /// [`GridWorld::policy_svg`]'s colour scale.
+    pub fn value_range(&self, grid_mdp: &GridMdp, values: &[f64]) -> (f64, f64) {
+        (0..self.cells.len())
+            .filter(|&i| self.cells[i] == Cell::Free)
+            .filter_map(|i| grid_mdp.state_of_cell[i].map(|s| values[s]))
+            .filter(|v| !v.is_nan())
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+                (lo.min(v), hi.max(v))
+            })
+    }
+
+    /// The fill [`GridWorld::policy_svg`] gives cell `i`: walls dark, terminal cells
+    /// green (reward ≥ 0) or red, free cells from pale yellow (the value `range.0`) to
+    /// pale blue (`range.1`), values outside the range at its ends, grey for NaN.
+    pub fn cell_fill(
+        &self,
+        grid_mdp: &GridMdp,
+        values: &[f64],
+        i: usize,
+        (lo, hi): (f64, f64),
+    ) -> String {
+        let s = grid_mdp.state_of_cell[i];
+        match self.cells[i] {
+            Cell::Wall => "#444444".to_string(),
+            Cell::Terminal(r) if r >= 0.0 => "#7fc97f".to_string(),
+            Cell::Terminal(_) => "#f0027f".to_string(),
+            Cell::Free if s.is_some_and(|s| values[s].is_nan()) => "#eeeeee".to_string(),
+            Cell::Free => {
+                let v = s.map_or(0.0, |s| values[s]);
+                let t = if hi > lo {
+                    ((v - lo) / (hi - lo)).clamp(0.0, 1.0)
+                } else {
+                    1.0
+                };
+                let g = (200.0 + 55.0 * t) as u8;
+                let b = (255.0 - 90.0 * t) as u8;
+                format!("#{:02x}{:02x}{:02x}", 255 - (40.0 * t) as u8, g, b)
+            }
+        }
+    }
+
     /// An SVG picture: walls dark, terminal cells green or red with their reward, every
     /// free cell shaded by its value with the value printed and the policy's move as an
     /// arrow. `values` and `policy` are indexed by the states of [`GridWorld::to_mdp`]; a
@@ -265,21 +323,11 @@ impl GridWorld {
         policy: &[Option<usize>],
         title: &str,
     ) -> String {
-        let cell = 80.0;
-        let margin = 30.0;
+        let (cell, margin) = (SVG_CELL, SVG_MARGIN);
         let w = (self.width as f64 * cell + 2.0 * margin)
             .max(2.0 * margin + 7.5 * title.chars().count() as f64);
         let h = self.height as f64 * cell + 2.0 * margin + 20.0;
-        let free_values: Vec<f64> = (0..self.cells.len())
-            .filter(|&i| self.cells[i] == Cell::Free)
-            .filter_map(|i| grid_mdp.state_of_cell[i].map(|s| values[s]))
-            .filter(|v| !v.is_nan())
-            .collect();
-        let lo = free_values.iter().copied().fold(f64::INFINITY, f64::min);
-        let hi = free_values
-            .iter()
-            .copied()
-            .fold(f64::NEG_INFINITY, f64::max);
+        let range = self.value_range(grid_mdp, values);
         let mut out = String::new();
         let _ = writeln!(
             out,
@@ -293,24 +341,9 @@ impl GridWorld {
         );
         for (i, c) in self.cells.iter().enumerate() {
             let (col, row) = (i % self.width, i / self.width);
-            let (x, y) = (
-                margin + col as f64 * cell,
-                margin + 10.0 + row as f64 * cell,
-            );
+            let (x, y) = self.svg_cell_origin(i);
             let s = grid_mdp.state_of_cell[i];
-            let fill = match *c {
-                Cell::Wall => "#444444".to_string(),
-                Cell::Terminal(r) if r >= 0.0 => "#7fc97f".to_string(),
-                Cell::Terminal(_) => "#f0027f".to_string(),
-                Cell::Free if s.is_some_and(|s| values[s].is_nan()) => "#eeeeee".to_string(),
-                Cell::Free => {
-                    let v = s.map_or(0.0, |s| values[s]);
-                    let t = if hi > lo { (v - lo) / (hi - lo) } else { 1.0 };
-                    let g = (200.0 + 55.0 * t) as u8;
-                    let b = (255.0 - 90.0 * t) as u8;
-                    format!("#{:02x}{:02x}{:02x}", 255 - (40.0 * t) as u8, g, b)
-                }
-            };
+            let fill = self.cell_fill(grid_mdp, values, i, range);
             let _ = writeln!(
                 out,
                 r##"<rect x="{x}" y="{y}" width="{cell}" height="{cell}" fill="{fill}" stroke="#222" stroke-width="1"/>"##

@@ -10,7 +10,7 @@ mod random;
 mod value_iteration;
 
 pub use format::{MdpModel, parse_mdp, parse_mdp_bytes, parse_mdp_json, read_mdp_file};
-pub use grid_world::{Cell, GridMdp, GridWorld, MOVES};
+pub use grid_world::{Cell, GridMdp, GridWorld, MOVES, SVG_CELL, SVG_MARGIN};
 pub use lrtdp::{LrtdpParams, LrtdpSolution, ShortestPathProblem, lrtdp};
 pub use model::{Mdp, ROW_TOLERANCE, Transition};
 pub use policy_iteration::{
@@ -18,4 +18,6 @@ pub use policy_iteration::{
     modified_policy_iteration, policy_iteration, proper_policy,
 };
 pub use random::random_mdp;
-pub use value_iteration::{MdpSolution, ValueIterationParams, residual_bounds, value_iteration};
+pub use value_iteration::{
+    MdpSolution, ValueIterationParams, residual_bounds, value_iteration, value_iteration_observed,
+};

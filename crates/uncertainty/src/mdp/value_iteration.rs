@@ -89,6 +89,30 @@ pub fn residual_bounds(discount: f64, residual: f64) -> (Option<f64>, Option<f64
 /// Bellman, *Dynamic Programming* (1957); Puterman, *Markov Decision Processes* (1994),
 /// §6.3; Russell & Norvig, *AIMA*, §17.2.
 pub fn value_iteration(mdp: &Mdp, params: &ValueIterationParams) -> MdpSolution {
+    value_iteration_observed(mdp, params, &mut |_, _| {})
+}
+
+/// [`value_iteration`] that shows `observe` the values after every sweep: the sweep's
+/// number (from 1) and the value vector `V_k` (for animations of the values spreading,
+/// and for watching convergence). The sweeps and the result are exactly
+/// [`value_iteration`]'s; the last call sees the returned values.
+///
+/// ```
+/// use piano_uncertainty::mdp::{GridWorld, ValueIterationParams, value_iteration_observed};
+/// let world = GridWorld::russell_norvig();
+/// let mdp = world.to_mdp();
+/// let mut sweeps = Vec::new();
+/// let sol = value_iteration_observed(&mdp.mdp, &ValueIterationParams::default(), &mut |k, v| {
+///     sweeps.push((k, v.to_vec()))
+/// });
+/// assert_eq!(sweeps.len(), sol.iterations);
+/// assert_eq!(sweeps.last().unwrap().1, sol.values);
+/// ```
+pub fn value_iteration_observed(
+    mdp: &Mdp,
+    params: &ValueIterationParams,
+    observe: &mut dyn FnMut(usize, &[f64]),
+) -> MdpSolution {
     let n = mdp.num_states();
     let gamma = mdp.discount();
     let threshold = if gamma < 1.0 {
@@ -112,6 +136,7 @@ pub fn value_iteration(mdp: &Mdp, params: &ValueIterationParams) -> MdpSolution 
             })
             .reduce(|| 0.0, f64::max);
         std::mem::swap(&mut v, &mut next);
+        observe(iterations, &v);
         if residual < threshold {
             break;
         }
