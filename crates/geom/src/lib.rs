@@ -43,6 +43,7 @@
 
 mod aabb;
 mod angle;
+pub mod heap;
 mod polygon;
 mod pose;
 mod predicates;

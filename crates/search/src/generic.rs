@@ -13,7 +13,7 @@
 //! same closures always give the same path and the same expansion order.
 
 use crate::SearchError;
-use crate::heap::{FgKey, MinFirst};
+use piano_geom::heap::{FgKey, MinFirst};
 use std::collections::hash_map::Entry;
 use std::collections::{BinaryHeap, HashMap, HashSet, VecDeque};
 use std::hash::Hash;

@@ -20,7 +20,7 @@
 
 use crate::SearchError;
 use crate::grid::{Grid, SQRT2, offset};
-use crate::heap::MinFirst;
+use piano_geom::heap::MinFirst;
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 

@@ -72,7 +72,6 @@
 
 mod error;
 mod generic;
-mod heap;
 
 pub mod dstar_lite;
 pub mod grid;

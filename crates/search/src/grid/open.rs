@@ -7,7 +7,7 @@
 //! * [`RadixHeap`]: monotone keys without a bound on their spread (jump point search,
 //!   whose jumps can be long).
 
-use crate::heap::{FgKey, MinFirst};
+use piano_geom::heap::{FgKey, MinFirst};
 use std::collections::BinaryHeap;
 
 /// An open-list entry of the grid searches; `BinaryHeap` pops the smallest `f`, then the
