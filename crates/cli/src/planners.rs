@@ -34,7 +34,7 @@ pub fn uses_valid_sampler(name: &str) -> bool {
 }
 
 /// A planner by name with its default (OMPL) parameters, overridden by `params`.
-pub fn make_planner<S: StateSpace + 'static>(
+pub fn make_planner<S: StateSpace + Clone + 'static>(
     name: &str,
     params: &[(String, String)],
 ) -> Result<Box<dyn Planner<S>>, String> {
@@ -50,7 +50,7 @@ pub fn make_planner<S: StateSpace + 'static>(
 
 /// A planner by name, configured by `setup`; parameters are checked against their
 /// ranges by the planner crates' registries.
-pub fn make_planner_with<S: StateSpace + 'static>(
+pub fn make_planner_with<S: StateSpace + Clone + 'static>(
     name: &str,
     setup: &PlannerSetup,
 ) -> Result<Box<dyn Planner<S>>, String> {

@@ -1,5 +1,5 @@
 //! `--threads N`: the same answer on any number of threads (the JSON, timings aside), and
-//! a clear error outside 1..=1024.
+//! a clear error outside 1..=1024; the portfolio by name.
 
 use std::process::Command;
 
@@ -35,13 +35,38 @@ fn without_times(json: &str) -> serde_json::Value {
 
 #[test]
 fn plan_gives_the_same_json_on_1_2_3_and_8_threads() {
-    for (scene, planner) in [
-        ("fixtures/scenes/point_maze.scene.json", "prm"),
-        ("fixtures/scenes/piano_movers.scene.json", "prm"),
-        ("fixtures/scenes/narrow_passage.scene.json", "rrt-connect"),
+    // Every planner with parallel parts, with budgets that reach them: PRM's rounds,
+    // FMT*'s expansions, PRM*'s prefetched samples and motion checks, BIT*'s batches, the
+    // portfolio's members (both rules; members that fail their budget included).
+    let maze = "fixtures/scenes/point_maze.scene.json";
+    let movers = "fixtures/scenes/piano_movers.scene.json";
+    for (scene, planner, iterations, params) in [
+        (maze, "prm", "20000", &[][..]),
+        (movers, "prm", "20000", &[]),
+        (
+            "fixtures/scenes/narrow_passage.scene.json",
+            "rrt-connect",
+            "20000",
+            &[],
+        ),
+        (maze, "fmt-star", "3000", &["num_samples=500"]),
+        (maze, "prm-star", "1500", &[]),
+        (maze, "bit-star", "3000", &[]),
+        (
+            movers,
+            "portfolio",
+            "1000000",
+            &["members=6", "member_iterations=1500"],
+        ),
+        (
+            maze,
+            "portfolio",
+            "1000000",
+            &["planner=prm", "members=3", "winner=shortest"],
+        ),
     ] {
         let run = |threads: &str| {
-            let (code, out, err) = piano(&[
+            let mut args = vec![
                 "plan",
                 scene,
                 "--planner",
@@ -49,11 +74,15 @@ fn plan_gives_the_same_json_on_1_2_3_and_8_threads() {
                 "--seed",
                 "4",
                 "--iterations",
-                "20000",
+                iterations,
                 "--json",
                 "--threads",
                 threads,
-            ]);
+            ];
+            for p in params {
+                args.extend(["--param", p]);
+            }
+            let (code, out, err) = piano(&args);
             assert_eq!(code, 0, "{scene} {planner} on {threads} threads: {err}");
             without_times(&out)
         };
@@ -62,10 +91,32 @@ fn plan_gives_the_same_json_on_1_2_3_and_8_threads() {
             assert_eq!(
                 one,
                 run(threads),
-                "{scene} {planner}: {threads} threads differ"
+                "{scene} {planner} {params:?}: {threads} threads differ"
             );
         }
     }
+}
+
+#[test]
+fn the_portfolio_lists_its_parameters_and_refuses_bad_ones() {
+    let (code, out, err) = piano(&["plan", "--planner", "portfolio", "--list-params"]);
+    assert_eq!(code, 0, "{err}");
+    for name in ["planner", "members", "member_iterations", "winner"] {
+        assert!(out.contains(name), "{out}");
+    }
+    let (code, _, err) = piano(&[
+        "plan",
+        "fixtures/scenes/point_maze.scene.json",
+        "--planner",
+        "portfolio",
+        "--param",
+        "winner=fastest",
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("winner") && err.contains("first_solved, shortest"),
+        "{err}"
+    );
 }
 
 #[test]

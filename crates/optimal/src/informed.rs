@@ -74,11 +74,15 @@ impl<S: StateSpace> InformedSet<'_, S> {
 }
 
 /// A sampler of the informed set.
+///
+/// [`Self::sample`] takes `&self`: a sampler draws from the generator it is given, not
+/// from state of its own (one that needs state keeps it behind a lock), so that
+/// [`Self::sample_valid_seeded`] can share one sampler between the threads.
 pub trait InformedSampler<S: StateSpace>: Send + Sync {
     /// A state of the informed set (within the bounds; not checked for validity), or
     /// `None` when `attempts` proposals all fell outside.
     fn sample(
-        &mut self,
+        &self,
         set: &InformedSet<'_, S>,
         attempts: usize,
         rng: &mut dyn Rng,
@@ -86,22 +90,18 @@ pub trait InformedSampler<S: StateSpace>: Send + Sync {
 
     /// One valid state of the informed set per seed, each from its own generator
     /// `seeded_rng(seed)` ([`Self::sample`], then the validity check; `None` when either
-    /// fails), in the seeds' order: a batch that depends on the seeds only. The default
-    /// draws one after another; the built-in samplers (no state) in parallel on rayon's
-    /// current pool.
+    /// fails), in the seeds' order: a batch that depends on the seeds only, drawn in
+    /// parallel on rayon's current pool.
     fn sample_valid_seeded(
-        &mut self,
+        &self,
         set: &InformedSet<'_, S>,
         attempts: usize,
         seeds: &[u64],
     ) -> Vec<Option<S::State>> {
-        seeds
-            .iter()
-            .map(|&seed| {
-                self.sample(set, attempts, &mut piano_cspace::seeded_rng(seed))
-                    .filter(|s| set.si.is_valid(s))
-            })
-            .collect()
+        piano_sampling::parallel::map_in_order(seeds, |&seed| {
+            self.sample(set, attempts, &mut piano_cspace::seeded_rng(seed))
+                .filter(|s| set.si.is_valid(s))
+        })
     }
 
     /// An upper bound on the measure of the informed set (at most the space's measure).
@@ -111,37 +111,13 @@ pub trait InformedSampler<S: StateSpace>: Send + Sync {
     fn name(&self) -> &'static str;
 }
 
-/// [`InformedSampler::sample_valid_seeded`] for a sampler without state: a copy per seed,
-/// in parallel, in the seeds' order.
-fn sample_valid_copies<S: StateSpace, T: InformedSampler<S> + Copy>(
-    sampler: T,
-    set: &InformedSet<'_, S>,
-    attempts: usize,
-    seeds: &[u64],
-) -> Vec<Option<S::State>> {
-    piano_sampling::parallel::map_in_order(seeds, |&seed| {
-        let mut copy = sampler;
-        copy.sample(set, attempts, &mut piano_cspace::seeded_rng(seed))
-            .filter(|s| set.si.is_valid(s))
-    })
-}
-
 /// Uniform proposals, rejected outside the informed set (any space, any objective).
 #[derive(Clone, Copy, Debug, Default)]
 pub struct RejectionSampler;
 
 impl<S: StateSpace> InformedSampler<S> for RejectionSampler {
-    fn sample_valid_seeded(
-        &mut self,
-        set: &InformedSet<'_, S>,
-        attempts: usize,
-        seeds: &[u64],
-    ) -> Vec<Option<S::State>> {
-        sample_valid_copies(*self, set, attempts, seeds)
-    }
-
     fn sample(
-        &mut self,
+        &self,
         set: &InformedSet<'_, S>,
         attempts: usize,
         rng: &mut dyn Rng,
@@ -353,17 +329,8 @@ impl<const K: usize> PhsSampler<K> {
 }
 
 impl<S: PositionPart<K>, const K: usize> InformedSampler<S> for PhsSampler<K> {
-    fn sample_valid_seeded(
-        &mut self,
-        set: &InformedSet<'_, S>,
-        attempts: usize,
-        seeds: &[u64],
-    ) -> Vec<Option<S::State>> {
-        sample_valid_copies(*self, set, attempts, seeds)
-    }
-
     fn sample(
-        &mut self,
+        &self,
         set: &InformedSet<'_, S>,
         attempts: usize,
         rng: &mut dyn Rng,
@@ -473,7 +440,7 @@ mod tests {
             goal: &goal,
             best,
         };
-        let mut s = default_informed_sampler::<RealVectorSpace<2>>();
+        let s = default_informed_sampler::<RealVectorSpace<2>>();
         assert_eq!(s.name(), "prolate_hyperspheroid");
         let mut rng = seeded_rng(1);
         let n = 20_000;
@@ -518,7 +485,7 @@ mod tests {
             goal: &goal,
             best: 6.0,
         };
-        let mut s = default_informed_sampler::<SE2Space>();
+        let s = default_informed_sampler::<SE2Space>();
         assert_eq!(s.name(), "prolate_hyperspheroid");
         let mut rng = seeded_rng(2);
         for _ in 0..2000 {
@@ -548,7 +515,7 @@ mod tests {
             best: 0.2,
         };
         // No heuristic for clearance: every state may improve.
-        let mut s = default_informed_sampler::<RealVectorSpace<2>>();
+        let s = default_informed_sampler::<RealVectorSpace<2>>();
         assert!(s.sample(&set, 1, &mut seeded_rng(3)).is_some());
     }
 }

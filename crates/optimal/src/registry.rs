@@ -27,6 +27,7 @@ use piano_sampling::param::{
     COUNT, PROBABILITY, Params, find_planner, sampler_planners, unknown_planner,
 };
 pub use piano_sampling::param::{ParamDef, ParamError, ParamRange, ParamValue, PlannerInfo};
+use piano_sampling::portfolio::{Portfolio, PortfolioParams, Winner};
 use piano_sampling::sampler::{Sampler, UniformValidSampler};
 use std::sync::Arc;
 
@@ -397,15 +398,110 @@ pub fn make_planner<S: StateSpace + 'static>(
     })
 }
 
-/// Every geometric planner of piano: piano-sampling's, then this crate's.
+/// The planners a [`PORTFOLIO`] can run: every geometric planner but the portfolio
+/// (the names of [`geometric_planners`]; a test keeps the two lists equal).
+pub const PORTFOLIO_MEMBERS: &[&str] = &[
+    "rrt-connect",
+    "rrt",
+    "est",
+    "biest",
+    "prm",
+    "lazy-prm",
+    "rrt-star",
+    "informed-rrt-star",
+    "prm-star",
+    "bit-star",
+    "fmt-star",
+];
+
+/// The parameters of [`PORTFOLIO`] itself; any other parameter is the member planner's.
+const PORTFOLIO_PARAMS: &[ParamDef] = &[
+    p(
+        "planner",
+        ParamRange::Choice(PORTFOLIO_MEMBERS),
+        "the member planner, every member the same (default rrt-connect)",
+    ),
+    p(
+        "members",
+        ParamRange::Whole { min: 1, max: 1024 },
+        "the number of seeded runs (default 4)",
+    ),
+    p(
+        "member_iterations",
+        COUNT,
+        "each member's iteration budget (default 10000)",
+    ),
+    p(
+        "winner",
+        ParamRange::Choice(&["first_solved", "shortest"]),
+        "first_solved: the lowest member that solves within its budget; shortest: the shortest path of all, ties to the lower member (default first_solved)",
+    ),
+];
+
+/// The seeded portfolio (`piano_sampling::portfolio`) in the registry: independent runs
+/// of one planner from sub-seeds, in parallel, with a winner that does not depend on
+/// timing. Parameters other than its own ([`PORTFOLIO_PARAMS`]: `planner`, `members`,
+/// `member_iterations`, `winner`) configure the member planner and are checked by the
+/// member's registry; a valid-state sampler goes to the members that use one.
+pub const PORTFOLIO: PlannerInfo = PlannerInfo {
+    name: "portfolio",
+    ompl: "portfolio",
+    aliases: &[],
+    doc: "seeded portfolio: k runs of one planner from sub-seeds in parallel, the winner by a rule, not by timing",
+    params: PORTFOLIO_PARAMS,
+    uses_valid_sampler: true,
+};
+
+/// Every geometric planner of piano: piano-sampling's, then this crate's, then the
+/// portfolio.
 pub fn geometric_planners() -> impl Iterator<Item = &'static PlannerInfo> {
-    piano_sampling::registry::PLANNERS.iter().chain(PLANNERS)
+    piano_sampling::registry::PLANNERS
+        .iter()
+        .chain(PLANNERS)
+        .chain(std::iter::once(&PORTFOLIO))
 }
 
-/// The geometric planner (piano-sampling's or this crate's) named `name` in piano's or
-/// OMPL's spelling.
+/// The geometric planner (piano-sampling's, this crate's or the portfolio) named `name`
+/// in piano's or OMPL's spelling.
 pub fn find_geometric(name: &str) -> Option<&'static PlannerInfo> {
-    find(name).or_else(|| piano_sampling::registry::find(name))
+    find(name)
+        .or_else(|| piano_sampling::registry::find(name))
+        .or_else(|| find_planner(std::slice::from_ref(&PORTFOLIO), name))
+}
+
+/// The portfolio configured by `setup` (see [`PORTFOLIO`]).
+fn make_portfolio<S: StateSpace + Clone + 'static>(
+    setup: &PlannerSetup,
+) -> Result<Box<dyn Planner<S>>, OptimalError> {
+    let (own, member): (Vec<_>, Vec<_>) = setup
+        .params
+        .iter()
+        .cloned()
+        .partition(|(k, _)| PORTFOLIO.param(k).is_some());
+    let v = PORTFOLIO.read(&own)?;
+    let defaults = PortfolioParams::default();
+    let params = PortfolioParams {
+        members: v.count("members").unwrap_or(defaults.members),
+        member_iterations: v
+            .whole("member_iterations")
+            .unwrap_or(defaults.member_iterations),
+        winner: match v.word("winner") {
+            Some("shortest") => Winner::Shortest,
+            _ => Winner::FirstSolved,
+        },
+    };
+    let name = v.word("planner").unwrap_or("rrt-connect");
+    let member_setup = PlannerSetup {
+        params: member,
+        sampler: setup.sampler.clone(),
+    };
+    // Built once here so that a bad member parameter is an error now; the members the
+    // portfolio builds later are configured the same way and cannot fail.
+    make_geometric_planner::<S>(name, &member_setup)?;
+    Ok(Box::new(Portfolio::new(params, move || {
+        make_geometric_planner::<S>(name, &member_setup)
+            .expect("the member's configuration was checked when the portfolio was made")
+    })))
 }
 
 /// How a geometric planner is configured by name: its parameters and its valid-state
@@ -421,8 +517,9 @@ pub struct PlannerSetup {
     pub sampler: Option<String>,
 }
 
-/// Any geometric planner of piano (piano-sampling's or this crate's) by name, configured
-/// by `setup`.
+/// Any geometric planner of piano (piano-sampling's, this crate's or the [`PORTFOLIO`] of
+/// one of them) by name, configured by `setup`. (The space is `Clone` because each member
+/// of a portfolio counts its checks on its own copy of the space information.)
 ///
 /// ```
 /// use piano_cspace::RealVectorSpace;
@@ -435,7 +532,7 @@ pub struct PlannerSetup {
 /// # Errors
 /// [`ParamError::UnknownPlanner`] listing every geometric planner, the registries'
 /// parameter errors, or an unknown sampler name.
-pub fn make_geometric_planner<S: StateSpace + 'static>(
+pub fn make_geometric_planner<S: StateSpace + Clone + 'static>(
     name: &str,
     setup: &PlannerSetup,
 ) -> Result<Box<dyn Planner<S>>, OptimalError> {
@@ -443,6 +540,9 @@ pub fn make_geometric_planner<S: StateSpace + 'static>(
         let all: Vec<PlannerInfo> = geometric_planners().copied().collect();
         return Err(unknown_planner("geometric", &all, name).into());
     };
+    if info.name == PORTFOLIO.name {
+        return make_portfolio::<S>(setup);
+    }
     let sampler = match &setup.sampler {
         Some(n) if info.uses_valid_sampler => {
             Some(piano_sampling::registry::sampler_by_name::<S>(n)?)
@@ -490,7 +590,16 @@ mod tests {
             find_geometric("RRTConnect").map(|p| p.name),
             Some("rrt-connect")
         );
-        assert_eq!(geometric_planners().count(), 11);
+        assert_eq!(geometric_planners().count(), 12);
+        let members: Vec<&str> = geometric_planners()
+            .map(|p| p.name)
+            .filter(|&n| n != "portfolio")
+            .collect();
+        assert_eq!(members, PORTFOLIO_MEMBERS);
+        assert_eq!(
+            find_geometric("Portfolio").map(|p| p.name),
+            Some("portfolio")
+        );
     }
 
     #[test]
@@ -555,5 +664,80 @@ mod tests {
             .unwrap()
             .to_string();
         assert!(e.contains("rrt-connect") && e.contains("fmt-star"), "{e}");
+    }
+
+    #[test]
+    fn the_portfolio_is_configured_by_name_with_typed_errors() {
+        let setup = |pairs: &[(&str, &str)]| PlannerSetup {
+            params: pairs
+                .iter()
+                .map(|(k, v)| (k.to_string(), v.to_string()))
+                .collect(),
+            sampler: None,
+        };
+        let p = make_geometric_planner::<R2>(
+            "portfolio",
+            &setup(&[
+                ("planner", "rrt-star"),
+                ("members", "3"),
+                ("winner", "shortest"),
+                ("range", "0.5"),
+            ]),
+        )
+        .unwrap();
+        assert_eq!(p.name(), "portfolio");
+        for (k, v, range) in [
+            ("members", "0", "a whole number from 1 to 1024"),
+            ("member_iterations", "-1", "a whole number from 1"),
+            ("winner", "fastest", "one of first_solved, shortest"),
+            ("planner", "portfolio", "one of rrt-connect"),
+        ] {
+            let e = make_geometric_planner::<R2>("portfolio", &setup(&[(k, v)]))
+                .err()
+                .unwrap_or_else(|| panic!("portfolio {k}={v} accepted"));
+            assert!(
+                matches!(
+                    e,
+                    OptimalError::Param(ParamError::BadValue {
+                        planner: "portfolio",
+                        ..
+                    })
+                ),
+                "{e}"
+            );
+            let e = e.to_string();
+            assert!(e.contains(k) && e.contains(v) && e.contains(range), "{e}");
+        }
+        // The member's own parameters are checked by the member's registry.
+        let e = make_geometric_planner::<R2>(
+            "portfolio",
+            &setup(&[("planner", "rrt"), ("goal_bias", "2")]),
+        )
+        .err()
+        .unwrap();
+        assert!(
+            matches!(
+                e,
+                OptimalError::Param(ParamError::BadValue {
+                    planner: "rrt",
+                    key: "goal_bias",
+                    ..
+                })
+            ),
+            "{e}"
+        );
+        let e = make_geometric_planner::<R2>("portfolio", &setup(&[("rewire_factor", "2")]))
+            .err()
+            .unwrap();
+        assert!(
+            matches!(
+                e,
+                OptimalError::Param(ParamError::UnknownParameter {
+                    planner: "rrt-connect",
+                    ..
+                })
+            ),
+            "{e}"
+        );
     }
 }

@@ -450,7 +450,7 @@ impl<S: StateSpace + 'static> Planner<S> for RrtStar<S> {
         let mut order: Vec<usize> = Vec::new();
         let mut valid: Vec<i8> = Vec::new();
         let mut stack: Vec<u32> = Vec::new();
-        let mut rejection = RejectionSampler;
+        let rejection = RejectionSampler;
 
         while !termination.should_stop() {
             // 1. Sample.

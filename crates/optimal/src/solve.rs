@@ -107,7 +107,7 @@ impl Solve {
     /// The registry's [`OptimalError::Param`] (an unknown planner lists every planner; a
     /// bad parameter names the planner, the parameter, the value and its range) or an
     /// unknown sampler; a planner that finds nothing is a status, not an error.
-    pub fn plan<S: StateSpace + 'static>(
+    pub fn plan<S: StateSpace + Clone + 'static>(
         self,
         problem: &PlanningProblem<S>,
     ) -> Result<Planned<S>, OptimalError> {

@@ -13,6 +13,12 @@
 //! The bidirectional variant grows a tree from each end, alternating, and after every
 //! expansion tries to connect the new state to the other tree's states within `range`.
 //!
+//! # Parallelism
+//! Sequential: the vertex to expand is drawn from weights that the previous expansion
+//! changed, so each step depends on the last. Run seeded copies as a
+//! [`portfolio`](crate::portfolio) to use more threads with the same answer on any number
+//! of them.
+//!
 //! # Guarantees
 //! Probabilistically complete (Hsu, Latombe, Motwani); expansive spaces get an
 //! exponential convergence bound. Not optimal.

@@ -57,7 +57,7 @@ pub use est::{BiEst, Est, EstParams, EstWeight};
 pub use planner::{
     Planner, PlannerGraph, PlannerOutcome, PlannerStats, PlannerStatus, ProgressPoint,
 };
-pub use prm::{LazyPrm, Prm, PrmParams, RoadmapFile};
+pub use prm::{LazyPrm, PRM_MAX_ROUND, Prm, PrmParams, RoadmapFile};
 pub use rrt::{Rrt, RrtParams};
 pub use rrt_connect::{RrtConnect, RrtConnectParams};
 pub use termination::{Clock, ManualClock, StopReason, Stopwatch, Termination};

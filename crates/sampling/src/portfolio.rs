@@ -27,6 +27,13 @@
 //! With no exact solution, the answer is the approximate solution of the member nearest to
 //! the goal (ties to the lower index), else a timeout.
 //!
+//! # Parallelism
+//! The members run as parallel tasks on rayon's current pool, one per member (run `solve`
+//! inside `rayon::ThreadPool::install`, or `piano --threads N`, to choose the threads);
+//! each member's own parallel parts (PRM's rounds, FMT*'s expansions, …) share the same
+//! pool. By name: `piano plan SCENE --planner portfolio --param planner=NAME --param
+//! members=K` (piano-optimal's registry).
+//!
 //! ```
 //! use piano_collision::scene::Scene;
 //! use piano_cspace::seeded_rng;

@@ -15,18 +15,27 @@
 //! and the search is repeated. Checks are spent only on what a candidate path needs.
 //!
 //! # Parallelism
-//! PRM grows its roadmap in rounds of iterations (an eighth of the roadmap's size, 16 to
-//! 1 024; two growth steps for every expansion step). Each iteration draws one seed from
-//! the planner's generator, in order, and its sample or bounce walk comes from that
-//! seed's own generator, so a round's new states depend on the seed and the roadmap
-//! only. Sampling and validity checks, the walks, the neighbour queries (among the
-//! roadmap before the round and the round's earlier states) and every motion check of
-//! the round run in parallel on rayon's current pool (run `solve` inside
+//! PRM grows its roadmap in rounds of iterations (two growth steps for every expansion
+//! step). A round is a sixteenth of the iterations done before it, at least 1 and at most
+//! 1 024 ([`PRM_MAX_ROUND`], [`Prm::with_max_round`]): the first 32 iterations are one at
+//! a time, as the sequential PRM, and the rounds then grow geometrically. Each iteration
+//! draws one seed from the planner's generator, in order, and its sample or bounce walk
+//! comes from that seed's own generator, so a round's new states depend on the seed and
+//! the roadmap only. Sampling and validity checks, the walks, the neighbour queries
+//! (among the roadmap before the round and the round's earlier states) and every motion
+//! check of the round run in parallel on rayon's current pool (run `solve` inside
 //! `rayon::ThreadPool::install` to choose the threads); the states and edges are then
 //! added in iteration order. Roadmap, path and check counts are the same on any number of
 //! threads; the serial part left is the nearest-neighbour insertion and the union-find.
-//! A round is finished before the start–goal connection is looked at, so a query may
-//! overshoot its first solution by up to one round. Lazy PRM checks the unchecked
+//! The round's results are applied in iteration order and the start–goal connection is
+//! looked at after each iteration: the first iteration that joins them ends the query and
+//! the rest of the round is dropped, so the answer (roadmap, path, iteration count) is
+//! that of a run whose budget ended there. Only the dropped iterations' checks are spent
+//! in vain: less than a sixteenth of the iterations the query needed (rounds of at least
+//! 16 iterations, as before, cost a query solved in some 40 iterations a third more
+//! checks than the sequential loop).
+//!
+//! Lazy PRM checks the unchecked
 //! milestones of a candidate path in parallel (all of them are checked anyway, and the
 //! verdicts are applied in path order); its edge checks stay sequential, because they
 //! stop at the first invalid edge and checking the rest speculatively would change the
@@ -333,6 +342,25 @@ pub struct Prm<S: StateSpace> {
     components: UnionFind,
     expansion: WeightedSampler,
     iterations: u64,
+    max_round: usize,
+}
+
+/// The longest round of [`Prm`] by default, in iterations.
+pub const PRM_MAX_ROUND: usize = 1024;
+
+/// A round is this fraction (one in `ROUND_DIVISOR`) of the iterations done before it.
+const ROUND_DIVISOR: u64 = 16;
+
+/// The length of the round that follows `done` iterations: a sixteenth of them, at least
+/// 1 and at most `max`. Rounds therefore grow geometrically (by a sixteenth each) from
+/// single iterations, so a query that is solved during a round overshoots its first
+/// solution by less than a sixteenth of the iterations it needed (about a thirty-second
+/// on average), while a long run still gets rounds of up to `max` independent iterations
+/// for the threads.
+fn round_length(done: u64, max: usize) -> usize {
+    usize::try_from(done / ROUND_DIVISOR)
+        .unwrap_or(usize::MAX)
+        .clamp(1, max.max(1))
 }
 
 impl<S: StateSpace + 'static> Prm<S> {
@@ -358,7 +386,17 @@ impl<S: StateSpace + 'static> Prm<S> {
             components: UnionFind::default(),
             expansion: WeightedSampler::new(),
             iterations: 0,
+            max_round: PRM_MAX_ROUND,
         }
+    }
+
+    /// The same planner with rounds of at most `iterations` (at least 1; default
+    /// [`PRM_MAX_ROUND`]). With 1 every iteration is applied before the next is drawn and
+    /// the start–goal connection is looked at after each: the sequential PRM, which costs
+    /// one fork–join per iteration and which the rounds are measured against.
+    pub fn with_max_round(mut self, iterations: usize) -> Self {
+        self.max_round = iterations.max(1);
+        self
     }
 
     /// The number of milestones.
@@ -500,6 +538,7 @@ impl<S: StateSpace + 'static> Prm<S> {
         si: &SpaceInformation<S>,
         range: Real,
         grow: &[bool],
+        query: (usize, usize),
         rng: &mut dyn Rng,
     ) {
         use crate::parallel::map_in_order;
@@ -529,13 +568,17 @@ impl<S: StateSpace + 'static> Prm<S> {
         let base = self.roadmap.states.len();
         let mut fresh: Vec<S::State> = Vec::new();
         let mut items: Vec<RoundItem> = Vec::new();
-        for &g in grow {
+        // The round's iteration (index into `grow`) that made each item.
+        let mut item_iteration: Vec<usize> = Vec::new();
+        for (iteration, &g) in grow.iter().enumerate() {
             if g {
                 if let Some(s) = samples.next().flatten() {
                     items.push(RoundItem::Milestone(base + fresh.len()));
+                    item_iteration.push(iteration);
                     fresh.push(s);
                 }
             } else if let Some(w) = walks.next().filter(|w| !w.chain.is_empty()) {
+                item_iteration.push(iteration);
                 items.push(RoundItem::Walk {
                     from: w.from,
                     first: base + fresh.len(),
@@ -558,12 +601,28 @@ impl<S: StateSpace + 'static> Prm<S> {
         let lists = map_in_order(&queries, |&q| {
             let mut out = Vec::new();
             roadmap.neighbours(space, &fresh[q - base], params, &mut out);
-            out.extend((base..q).map(|j| (j, space.distance(&fresh[j - base], &fresh[q - base]))));
-            if let Some(r) = params.connection_radius {
-                out.retain(|&(_, d)| d <= r);
-                out.sort_by(crate::nn::by_distance_then_id);
-            } else {
-                out.sort_by(crate::nn::by_distance_then_id);
+            let mut earlier: Vec<(usize, Real)> = (base..q)
+                .map(|j| (j, space.distance(&fresh[j - base], &fresh[q - base])))
+                .collect();
+            let by = crate::nn::by_distance_then_id;
+            match params.connection_radius {
+                Some(r) => earlier.retain(|&(_, d)| d <= r),
+                None => {
+                    // Only the round's k nearest can be among the k nearest of all: select
+                    // them (the order is total, so they are the same k) rather than sort
+                    // the whole round's list for every query of a long round.
+                    let k = params.max_nearest_neighbors;
+                    if earlier.len() > k {
+                        if k > 0 {
+                            earlier.select_nth_unstable_by(k - 1, by);
+                        }
+                        earlier.truncate(k);
+                    }
+                }
+            }
+            out.extend(earlier);
+            out.sort_by(by);
+            if params.connection_radius.is_none() {
                 out.truncate(params.max_nearest_neighbors);
             }
             out
@@ -595,7 +654,7 @@ impl<S: StateSpace + 'static> Prm<S> {
         let valid = map_in_order(&motions, |&(n, q, _)| si.check_motion(state(n), state(q)));
         // Apply in iteration order.
         let mut fresh = fresh.into_iter();
-        for (item, span) in items.iter().zip(spans) {
+        for ((item, span), &iteration) in items.iter().zip(spans).zip(&item_iteration) {
             match item {
                 RoundItem::Milestone(_) => {
                     let id = self.add_vertex(space, fresh.next().expect("one state per milestone"));
@@ -618,6 +677,15 @@ impl<S: StateSpace + 'static> Prm<S> {
                         }
                     }
                 }
+            }
+            // The query is answered by the first iteration that joins start and goal: the
+            // rest of the round is dropped, so the roadmap, the path and the iteration
+            // count are those of a run whose budget ended at that iteration (a seed's run
+            // is the same up to any budget), and a round never overshoots the answer.
+            if self.components.find(query.0) == self.components.find(query.1) {
+                let dropped = grow.len() - (iteration + 1);
+                self.iterations -= dropped as u64;
+                break;
             }
         }
     }
@@ -672,9 +740,10 @@ impl<S: StateSpace + 'static> Planner<S> for Prm<S> {
                 return PlannerOutcome::exact(path, self.stats());
             }
             // A round of iterations, two growth steps for every expansion step (OMPL's
-            // time split); its length grows with the roadmap (an eighth of it, 16 to
-            // 1 024) so that a round has enough independent work for many threads.
-            let round = (self.roadmap.states.len() / 8).clamp(16, 1024);
+            // time split); its length grows with the iterations done (`round_length`), so
+            // that a round has work for many threads once the query is long, but a short
+            // query is looked at almost after every iteration.
+            let round = round_length(self.iterations, self.max_round);
             let mut grow = Vec::with_capacity(round);
             while grow.len() < round && !termination.should_stop() {
                 self.iterations += 1;
@@ -683,7 +752,7 @@ impl<S: StateSpace + 'static> Planner<S> for Prm<S> {
             if grow.is_empty() {
                 break;
             }
-            self.grow_round(si, range, &grow, rng);
+            self.grow_round(si, range, &grow, (start, goal), rng);
         }
         PlannerOutcome::failure(PlannerStatus::Timeout, self.stats())
     }

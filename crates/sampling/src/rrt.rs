@@ -6,6 +6,13 @@
 //! valid. The Voronoi bias of "nearest to a uniform sample" pulls the tree into the
 //! unexplored space.
 //!
+//! # Parallelism
+//! Sequential: each iteration's nearest state is found in the tree the iteration before
+//! left, and its one motion check decides what the next iteration sees, so there is no
+//! independent work inside a run to share. Run seeded copies as a
+//! [`portfolio`](crate::portfolio) to use more threads with the same answer on any number
+//! of them.
+//!
 //! # Guarantees
 //! Probabilistically complete; not asymptotically optimal (see RRT* for that). When the
 //! budget runs out without reaching the goal, the path to the state closest to the goal

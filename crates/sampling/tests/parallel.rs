@@ -49,6 +49,75 @@ fn prm_gives_the_same_roadmap_and_path_on_any_number_of_threads() {
 }
 
 #[test]
+fn prm_gives_the_same_roadmap_on_any_number_of_threads_in_long_rounds() {
+    // No path exists: PRM grows for the whole budget, into rounds of some 180 iterations.
+    let enclosed = scene("unsolvable/enclosed_goal.scene.json")
+        .r2_problem()
+        .unwrap();
+    piano_testkit::threads::same_on_any_threads("PRM, enclosed goal", &[1, 2], |seed| {
+        let mut prm = Prm::new(PrmParams::default());
+        let record = record_run(&enclosed, &mut prm, 3_000, seed);
+        assert!(record.path.is_none() && record.stats.iterations == 3_000);
+        (record, prm.roadmap(enclosed.si.space()))
+    });
+}
+
+/// PRM's validity and motion checks to a first solution, summed over `seeds`, with its
+/// rounds and with one iteration at a time (the sequential PRM).
+fn checks_to_a_first_solution<S: StateSpace + 'static>(
+    what: &str,
+    problem: &PlanningProblem<S>,
+    seeds: std::ops::Range<u64>,
+) -> [[u64; 2]; 2] {
+    let mut sums = [[0; 2]; 2];
+    for seed in seeds {
+        let sequential = record_run(
+            problem,
+            &mut Prm::new(PrmParams::default()).with_max_round(1),
+            200_000,
+            seed,
+        );
+        let rounds = record_run(problem, &mut Prm::new(PrmParams::default()), 200_000, seed);
+        assert!(sequential.path.is_some() && rounds.path.is_some(), "{what}");
+        // Up to 32 iterations the rounds are single iterations: the sequential PRM.
+        if sequential.stats.iterations <= 32 {
+            assert_eq!(sequential, rounds, "{what}, seed {seed}");
+        }
+        for (sum, r) in sums.iter_mut().zip([&sequential, &rounds]) {
+            sum[0] += r.checks.state_checks;
+            sum[1] += r.checks.motion_checks;
+        }
+    }
+    sums
+}
+
+#[test]
+fn prm_rounds_spend_about_the_checks_of_the_sequential_prm() {
+    // Rounds of at least 16 iterations spent 31 % more state checks and 37 % more motion
+    // checks than the sequential PRM on point_maze over these seeds (7 % and 11 % on
+    // piano_movers): these queries are solved in some 40 and 120 iterations.
+    let r2 = scene("point_maze.scene.json").r2_problem().unwrap();
+    let se2 = scene("piano_movers.scene.json").se2_problem().unwrap();
+    for (what, [sequential, rounds]) in [
+        ("point_maze", checks_to_a_first_solution("R2", &r2, 0..30)),
+        (
+            "piano_movers",
+            checks_to_a_first_solution("SE2", &se2, 0..30),
+        ),
+    ] {
+        for (kind, (s, r)) in ["state", "motion"]
+            .iter()
+            .zip(sequential.iter().zip(&rounds))
+        {
+            assert!(
+                (*r as f64) <= 1.1 * *s as f64,
+                "{what}: {r} {kind} checks with rounds, {s} one iteration at a time"
+            );
+        }
+    }
+}
+
+#[test]
 fn lazy_prm_gives_the_same_roadmap_and_path_on_any_number_of_threads() {
     let r2 = scene("point_maze.scene.json").r2_problem().unwrap();
     let lazy = || Box::new(LazyPrm::new(PrmParams::default())) as Box<dyn Planner<_>>;

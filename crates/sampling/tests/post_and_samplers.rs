@@ -178,9 +178,12 @@ fn prm_answers_several_queries_and_survives_save_and_load() {
         &mut seeded_rng(2),
     );
     assert!(out.status.is_exact());
+    // (A first query solved in a handful of iterations gives no scale: at least 16.)
     assert!(
-        out.stats.iterations < first.stats.iterations.max(1) * 2,
-        "the second query rebuilt the roadmap"
+        out.stats.iterations < first.stats.iterations.max(16) * 2,
+        "the second query rebuilt the roadmap: {} iterations after {}",
+        out.stats.iterations,
+        first.stats.iterations
     );
     assert!(prm.milestone_count() >= grown + 2);
     // Save, load into a fresh planner, and answer a query without growing.

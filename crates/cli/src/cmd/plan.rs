@@ -473,7 +473,7 @@ pub fn termination_of(
     })
 }
 
-fn run_planner<S: StateSpace + 'static>(
+fn run_planner<S: StateSpace + Clone + 'static>(
     problem: PlanningProblem<S>,
     view: &dyn SceneView<S>,
     scene: &SceneLabel,
