@@ -1,7 +1,7 @@
 //! # piano-bench — the benchmark runner behind `cargo xtask bench`
 //!
 //! ```text
-//! cargo xtask bench --suite SUITE [--data DIR] [--out DIR] [--runs N] [--time-limit S]
+//! cargo xtask bench --suite SUITE [--data DIR] [--out DIR] [--runs N] [--time S]
 //!                   [--planners a,b,c] [--jobs N] [--seed N] [--configs a,b] [--solvers a,b]
 //! ```
 //!
@@ -19,9 +19,13 @@ use std::process::ExitCode;
 
 /// Options shared by every suite; a suite ignores those it does not use.
 #[derive(Parser, Debug, Clone)]
-#[command(name = "piano-bench", about = "piano's benchmark runner")]
+#[command(
+    name = "piano-bench",
+    about = "piano's benchmark runner",
+    after_help = suites_help()
+)]
 pub struct BenchArgs {
-    /// Which suite to run.
+    /// Which suite to run (listed below).
     #[arg(long)]
     pub suite: String,
     /// Folder of external problems (for example ../shared/benchmarks/omplapp).
@@ -33,8 +37,13 @@ pub struct BenchArgs {
     /// Runs per planner and problem.
     #[arg(long, default_value_t = 10)]
     pub runs: usize,
-    /// Time limit per run, in seconds.
-    #[arg(long = "time-limit", default_value_t = 10.0)]
+    /// Time limit per run, in seconds (`--time-limit` is an alias, as in `piano plan`).
+    #[arg(
+        long = "time",
+        visible_alias = "time-limit",
+        value_name = "S",
+        default_value_t = 10.0
+    )]
     pub time_limit: f64,
     /// Comma-separated planner names.
     #[arg(long, value_delimiter = ',')]
@@ -58,6 +67,16 @@ pub struct BenchArgs {
     /// A peer to run side by side where the suite supports it (a binary or tool path).
     #[arg(long)]
     pub peer: Option<PathBuf>,
+}
+
+/// The text after `--help`: every suite of [`suites::SUITES`] with its description.
+fn suites_help() -> String {
+    let width = suites::SUITES.iter().map(|s| s.0.len()).max().unwrap_or(0);
+    let mut text = String::from("Suites (--suite):\n");
+    for (name, doc) in suites::SUITES {
+        text.push_str(&format!("  {name:<width$}  {doc}\n"));
+    }
+    text.trim_end().to_string()
 }
 
 impl BenchArgs {
@@ -85,6 +104,36 @@ fn main() -> ExitCode {
         Err(message) => {
             eprintln!("piano-bench: {message}");
             ExitCode::from(2)
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::CommandFactory;
+
+    #[test]
+    fn time_is_the_flag_and_time_limit_its_alias() {
+        let parse = |flag: &str| {
+            BenchArgs::try_parse_from(["piano-bench", "--suite", "pddl", flag, "2.5"])
+                .unwrap()
+                .time_limit
+        };
+        assert_eq!(parse("--time"), 2.5);
+        assert_eq!(parse("--time-limit"), 2.5);
+        let help = BenchArgs::command().render_long_help().to_string();
+        assert!(
+            help.contains("--time <S>") && help.contains("time-limit"),
+            "{help}"
+        );
+    }
+
+    #[test]
+    fn help_lists_every_suite_the_runner_knows() {
+        let help = BenchArgs::command().render_help().to_string();
+        for (name, _) in suites::SUITES {
+            assert!(help.contains(&format!("  {name} ")), "{name}: {help}");
         }
     }
 }

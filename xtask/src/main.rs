@@ -55,7 +55,8 @@ const USAGE: &str = "usage: cargo xtask <test|ci|lint|exercises|fixtures|bench|f
   lint       fmt check, clippy with warnings denied, doc build, exercises, fixtures
   exercises  check every exercise the rustlings way
   fixtures   parse every fixture and check start and goal
-  bench      run the benchmark runner in release mode (args go to piano-bench; try --help)
+  bench      build and run the benchmark runner in release mode (args go to piano-bench;
+             `cargo xtask bench --help` lists the suites and flags)
   fuzz       run every fuzz target briefly (nightly, cargo-fuzz): --time SECONDS, --runs N, --target NAME";
 
 /// The workspace root (the parent of this crate's folder).
@@ -136,17 +137,16 @@ fn fixtures() -> Result<(), String> {
 }
 
 fn bench(extra: &[String]) -> Result<(), String> {
+    // The release build can take minutes: build first with cargo's own progress (its
+    // bar on a terminal, `Compiling` lines elsewhere), then run without cargo's chatter.
+    let target = ["-p", "piano-benches", "--bin", "piano-bench"];
+    let mut build = cargo();
+    build.args(["build", "--release"]).args(target);
+    run(build, "cargo build --release piano-bench")?;
     let mut c = cargo();
-    c.args([
-        "run",
-        "--release",
-        "--quiet",
-        "-p",
-        "piano-benches",
-        "--bin",
-        "piano-bench",
-        "--",
-    ])
-    .args(extra);
+    c.args(["run", "--release", "--quiet"])
+        .args(target)
+        .arg("--")
+        .args(extra);
     run(c, "piano-bench (release)")
 }

@@ -71,6 +71,7 @@ impl Timeline {
 pub struct Element {
     tag: &'static str,
     attributes: String,
+    text: Option<String>,
     sets: Vec<(&'static str, String, Real)>,
 }
 
@@ -81,8 +82,19 @@ impl Element {
         Self {
             tag,
             attributes: attributes.to_string(),
+            text: None,
             sets: Vec::new(),
         }
+    }
+
+    /// The element's text content (for `<text>`), escaped for XML.
+    pub fn with_text(mut self, text: &str) -> Self {
+        self.text = Some(
+            text.replace('&', "&amp;")
+                .replace('<', "&lt;")
+                .replace('>', "&gt;"),
+        );
+        self
     }
 
     /// An element hidden until [`Element::show_at`].
@@ -113,10 +125,13 @@ impl Element {
 
 impl fmt::Display for Element {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        if self.sets.is_empty() {
+        if self.sets.is_empty() && self.text.is_none() {
             return write!(f, "<{} {}/>", self.tag, self.attributes);
         }
         write!(f, "<{} {}>", self.tag, self.attributes)?;
+        if let Some(text) = &self.text {
+            f.write_str(text)?;
+        }
         for (attribute, value, at) in &self.sets {
             write!(
                 f,
@@ -191,14 +206,7 @@ pub fn animate_plan<S: StateSpace>(
     picture: &PlanPicture<'_, S>,
     events: &[GraphEvent<S::State>],
 ) -> (String, AnimationStats) {
-    let bounds = view.view_box();
-    let mut svg = Svg::with_header(
-        bounds.loosened(0.02 * bounds.extents().max_element()),
-        800.0,
-        28.0,
-    );
-    svg.caption(&picture.title, 15.0);
-    view.draw_background(&mut svg);
+    let mut svg = crate::draw::plan_canvas(view, &picture.title);
     let space = picture.space;
     let shown = events.len().min(MAX_EVENTS);
     let capped = events.len() > shown;
@@ -516,4 +524,378 @@ fn write_cell(d: &mut String, q: Vec2, side: Real) {
         num(side),
         num(-side)
     ));
+}
+
+/// A bug robot's range sensor, for [`animate_bug`]: the world it senses and its radius
+/// (TangentBug).
+#[derive(Clone, Copy)]
+pub struct RangeSensor<'a> {
+    /// The world, asked through [`piano_bug::World::visible_within`] as the algorithm asks it.
+    pub world: &'a piano_bug::World,
+    /// The sensor radius.
+    pub range: Real,
+}
+
+/// Colour of the robot while it follows a boundary.
+pub const FOLLOWING: &str = crate::draw::HIT;
+
+/// Where a bug robot is at each step of its animation: `steps + 1` positions at equal
+/// arc length along the trace (the first its start, the last its end), the trace
+/// pieces driven in each step (piece `k − 1` ends at position `k`), and the step at which
+/// each trace vertex is reached.
+struct Drive {
+    positions: Vec<Vec2>,
+    pieces: Vec<Vec<Vec2>>,
+    step_of_vertex: Vec<usize>,
+}
+
+fn drive(trace: &[Vec2], steps: usize) -> Drive {
+    let mut cum = vec![0.0; trace.len()];
+    for j in 1..trace.len() {
+        cum[j] = cum[j - 1] + trace[j - 1].distance(trace[j]);
+    }
+    let total = cum.last().copied().unwrap_or(0.0);
+    let mut d = Drive {
+        positions: vec![trace[0]],
+        pieces: Vec::new(),
+        step_of_vertex: vec![0; trace.len()],
+    };
+    let mut j = 1;
+    for k in 1..=steps {
+        let s = total * k as Real / steps as Real;
+        let mut piece = vec![*d.positions.last().expect("the start")];
+        // The last step takes every remaining vertex, whatever the rounding of `s`.
+        while j < trace.len() && (k == steps || cum[j] <= s) {
+            piece.push(trace[j]);
+            d.step_of_vertex[j] = k;
+            j += 1;
+        }
+        let q = if j < trace.len() {
+            let (a, b) = (trace[j - 1], trace[j]);
+            a + (b - a) * ((s - cum[j - 1]) / (cum[j] - cum[j - 1]))
+        } else {
+            *trace.last().expect("a trace")
+        };
+        if piece.last() != Some(&q) {
+            piece.push(q);
+        }
+        d.positions.push(q);
+        d.pieces.push(piece);
+    }
+    d
+}
+
+/// An animation of a bug run: the robot drives along its trace at constant speed, in
+/// steps of equal length (about 1/300 of the picture's width each, at most
+/// [`MAX_FRAMES`]` − 1`), one frame per step, and the driven trace grows behind it
+/// (`class="driven"`, one piece per step). Contact is the bug's sensor: hit and leave
+/// points (`class="hit"`, `"leave"`) appear when the robot reaches them, and the robot
+/// (`class="robot"`) turns orange while it follows a boundary. With a range sensor
+/// (TangentBug) its disc (`class="sensor"`) moves with the robot and rays
+/// (`class="seen"`) point at what it reports at each step: the corners it sees and the
+/// points where a boundary leaves the disc. The last frame shows the whole trace, as
+/// [`crate::draw::draw_bug`] draws it.
+pub fn animate_bug(
+    p: &crate::draw::BugPicture<'_>,
+    sensor: Option<RangeSensor<'_>>,
+) -> (String, AnimationStats) {
+    let mut svg = crate::draw::bug_canvas(p);
+    let trace: Vec<Vec2> = if p.trace.is_empty() {
+        vec![p.start]
+    } else {
+        p.trace.to_vec()
+    };
+    let length: Real = trace.windows(2).map(|w| w[0].distance(w[1])).sum();
+    let world_width = (svg.width() - 20.0) / svg.scale();
+    let steps = if length > 0.0 {
+        ((length / (world_width / 300.0)).ceil() as usize).clamp(1, MAX_FRAMES - 1)
+    } else {
+        0
+    };
+    let d = drive(&trace, steps);
+    let timeline = Timeline::new(steps + 1);
+    let mut elements: Vec<Element> = Vec::new();
+    for (k, piece) in d.pieces.iter().enumerate() {
+        let mut e = Element::hidden(
+            "polyline",
+            &format!(
+                "class=\"driven\" points=\"{}\" {}",
+                svg.points(piece),
+                Style::stroke(PATH, 2.5).attributes()
+            ),
+        );
+        e.show_at(timeline.begin(k + 1));
+        elements.push(e);
+    }
+    for e in p.events {
+        let (class, colour) = match e.kind {
+            piano_bug::EventKind::Hit { .. } => ("hit", crate::draw::HIT),
+            piano_bug::EventKind::Leave { .. } => ("leave", crate::draw::LEAVE),
+            piano_bug::EventKind::End => continue,
+        };
+        let q = svg.to_px(e.at);
+        let mut dot = Element::hidden(
+            "circle",
+            &format!(
+                "class=\"{class}\" cx=\"{}\" cy=\"{}\" r=\"4\" {}",
+                num(q.x),
+                num(q.y),
+                Style::fill(colour).attributes()
+            ),
+        );
+        let step = d.step_of_vertex[e.index.min(trace.len() - 1)];
+        dot.show_at(timeline.begin(step));
+        elements.push(dot);
+    }
+    let start_px = svg.to_px(d.positions[0]);
+    let mut sensor_disc = sensor.map(|s| {
+        Element::new(
+            "circle",
+            &format!(
+                "class=\"sensor\" cx=\"{}\" cy=\"{}\" r=\"{}\" {}",
+                num(start_px.x),
+                num(start_px.y),
+                num(s.range * svg.scale()),
+                Style::fill_stroke(OPEN, "#b35806", 1.0)
+                    .with_opacity(0.3)
+                    .attributes()
+            ),
+        )
+    });
+    let mut seen = sensor.map(|_| {
+        Element::new(
+            "path",
+            &format!(
+                "class=\"seen\" d=\"\" {}",
+                Style::stroke("#b35806", 1.0).attributes()
+            ),
+        )
+    });
+    let mut robot = Element::new(
+        "circle",
+        &format!(
+            "class=\"robot\" cx=\"{}\" cy=\"{}\" r=\"5\" {}",
+            num(start_px.x),
+            num(start_px.y),
+            Style::fill_stroke(PATH, "#222222", 1.0).attributes()
+        ),
+    );
+    // Boundary following from each hit to the next leave (or the end).
+    let mut following = false;
+    let mut mode_changes: Vec<(usize, bool)> = Vec::new();
+    for e in p.events {
+        let now = matches!(e.kind, piano_bug::EventKind::Hit { .. });
+        if now != following {
+            mode_changes.push((d.step_of_vertex[e.index.min(trace.len() - 1)], now));
+            following = now;
+        }
+    }
+    for (k, &q) in d.positions.iter().enumerate() {
+        let at = timeline.begin(k);
+        let px = svg.to_px(q);
+        for e in [Some(&mut robot), sensor_disc.as_mut()]
+            .into_iter()
+            .flatten()
+        {
+            e.set_at("cx", num(px.x), at);
+            e.set_at("cy", num(px.y), at);
+        }
+        if let (Some(s), Some(rays)) = (sensor, seen.as_mut()) {
+            let mut path = String::new();
+            for v in s.world.visible_within(q, s.range) {
+                let w = svg.to_px(v);
+                path.push_str(&format!(
+                    "M{} {}L{} {}",
+                    num(px.x),
+                    num(px.y),
+                    num(w.x),
+                    num(w.y)
+                ));
+            }
+            rays.set_at("d", path, at);
+        }
+        for &(_, on) in mode_changes.iter().filter(|(step, _)| *step == k) {
+            let fill = if on { FOLLOWING } else { PATH };
+            robot.set_at("fill", fill.to_string(), at);
+        }
+    }
+    let mut body = String::new();
+    for e in elements
+        .iter()
+        .chain(sensor_disc.as_ref())
+        .chain(seen.as_ref())
+        .chain([&robot])
+    {
+        body.push_str(&e.to_string());
+        body.push('\n');
+    }
+    svg.raw(&body);
+    svg.dot(p.start, 5.0, &Style::fill(START));
+    svg.dot(p.goal, 5.0, &Style::fill(GOAL));
+    let changes = elements
+        .iter()
+        .chain(sensor_disc.as_ref())
+        .chain(seen.as_ref())
+        .chain([&robot])
+        .map(Element::changes)
+        .sum();
+    let stats = AnimationStats {
+        events: steps + 1,
+        changes,
+        frames: timeline.frames(),
+        capped: false,
+    };
+    (svg.finish(), stats)
+}
+
+/// Value iteration's value vectors, kept for [`animate_values`] while the sweeps run: at
+/// most [`MAX_FRAMES`]` − 1` of them, evenly spread. Every sweep is kept until that many
+/// are held; then every other one is dropped and only every second sweep kept from then
+/// on (the stride doubles again when the vector fills up), so memory stays bounded
+/// however many sweeps the solver takes.
+#[derive(Clone, Debug)]
+pub struct ValueHistory {
+    snapshots: Vec<(usize, Vec<f64>)>,
+    stride: usize,
+}
+
+impl Default for ValueHistory {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl ValueHistory {
+    /// An empty history.
+    pub fn new() -> Self {
+        Self {
+            snapshots: Vec::new(),
+            stride: 1,
+        }
+    }
+
+    /// Keeps the values after `sweep` (numbered from 1) if the stride takes it.
+    pub fn record(&mut self, sweep: usize, values: &[f64]) {
+        if !sweep.is_multiple_of(self.stride) {
+            return;
+        }
+        self.snapshots.push((sweep, values.to_vec()));
+        if self.snapshots.len() >= MAX_FRAMES - 1 {
+            self.stride *= 2;
+            let stride = self.stride;
+            self.snapshots.retain(|(k, _)| k % stride == 0);
+        }
+    }
+
+    /// The kept sweeps in order, ending with the solver's final values after sweep
+    /// `last` (added unless already kept).
+    pub fn finish(mut self, last: usize, values: &[f64]) -> Vec<(usize, Vec<f64>)> {
+        if self.snapshots.last().map(|s| s.0) != Some(last) {
+            self.snapshots.push((last, values.to_vec()));
+        }
+        self.snapshots
+    }
+}
+
+/// An animation of value iteration on a grid world: the values start at 0 and spread
+/// from the terminal cells sweep by sweep, each free cell (`class="value"`) changing its
+/// shade as [`piano_uncertainty::mdp::GridWorld::policy_svg`] shades it, on the scale of
+/// the final values, with a label `sweep k of N` (`class="sweep"`) per kept sweep; in
+/// the last frame the static picture `final_svg` (that function's output for the final
+/// values and the greedy policy: values printed, the policy's arrows) appears on top.
+pub fn animate_values(
+    world: &piano_uncertainty::mdp::GridWorld,
+    grid_mdp: &piano_uncertainty::mdp::GridMdp,
+    sweeps: &[(usize, Vec<f64>)],
+    final_svg: &str,
+    title: &str,
+) -> (String, AnimationStats) {
+    use piano_uncertainty::mdp::{Cell, SVG_CELL, SVG_MARGIN};
+    let (open_tag, rest) = final_svg.split_once('\n').unwrap_or((final_svg, ""));
+    let overlay = rest.trim_end().strip_suffix("</svg>").unwrap_or(rest);
+    let final_values = sweeps.last().map(|s| s.1.as_slice());
+    let range = final_values.map_or((0.0, 0.0), |v| world.value_range(grid_mdp, v));
+    let zeros = vec![0.0; grid_mdp.mdp.num_states()];
+    let timeline = Timeline::new(sweeps.len() + 1);
+    let mut cells: Vec<Element> = Vec::new();
+    for (i, c) in world.cells.iter().enumerate() {
+        let (x, y) = world.svg_cell_origin(i);
+        let class = if *c == Cell::Free { "value" } else { "fixed" };
+        let mut fill = world.cell_fill(grid_mdp, &zeros, i, range);
+        let mut e = Element::new(
+            "rect",
+            &format!(
+                "class=\"{class}\" x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"{fill}\" stroke=\"#222\" stroke-width=\"1\"",
+                num(x),
+                num(y),
+                num(SVG_CELL),
+                num(SVG_CELL)
+            ),
+        );
+        if *c == Cell::Free {
+            for (k, (_, values)) in sweeps.iter().enumerate() {
+                let now = world.cell_fill(grid_mdp, values, i, range);
+                if now != fill {
+                    e.set_at("fill", now.clone(), timeline.begin(k + 1));
+                    fill = now;
+                }
+            }
+        }
+        cells.push(e);
+    }
+    let total = sweeps.last().map_or(0, |s| s.0);
+    let label_y = SVG_MARGIN + 10.0 + world.height as f64 * SVG_CELL + 28.0;
+    let mut labels: Vec<Element> = Vec::new();
+    for (k, (sweep, _)) in sweeps.iter().enumerate() {
+        let mut e = Element::hidden(
+            "text",
+            &format!(
+                "class=\"sweep\" x=\"{}\" y=\"{}\" font-size=\"13\"",
+                num(SVG_MARGIN),
+                num(label_y)
+            ),
+        )
+        .with_text(&format!("sweep {sweep} of {total}"));
+        e.show_at(timeline.begin(k + 1));
+        e.hide_at(if k + 1 < sweeps.len() {
+            timeline.begin(k + 2)
+        } else {
+            timeline.end()
+        });
+        labels.push(e);
+    }
+    let mut doc = String::with_capacity(final_svg.len() * 2);
+    doc.push_str(open_tag);
+    doc.push('\n');
+    doc.push_str("<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n");
+    doc.push_str(
+        &Element::new(
+            "text",
+            &format!("x=\"{}\" y=\"20\" font-size=\"14\"", num(SVG_MARGIN)),
+        )
+        .with_text(title)
+        .to_string(),
+    );
+    doc.push('\n');
+    for e in cells.iter().chain(&labels) {
+        doc.push_str(&e.to_string());
+        doc.push('\n');
+    }
+    doc.push_str(&format!(
+        "<g class=\"final\" visibility=\"hidden\"><set attributeName=\"visibility\" to=\"visible\" begin=\"{}s\" fill=\"freeze\"/>\n{overlay}\n</g>\n</svg>\n",
+        num(timeline.end())
+    ));
+    let changes = cells
+        .iter()
+        .chain(&labels)
+        .map(Element::changes)
+        .sum::<usize>()
+        + 1;
+    let stats = AnimationStats {
+        events: sweeps.len(),
+        changes,
+        frames: timeline.frames() + 1,
+        capped: false,
+    };
+    (doc, stats)
 }

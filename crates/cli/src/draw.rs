@@ -533,14 +533,7 @@ pub struct PlanPicture<'a, S: StateSpace> {
 /// Draws the scene, the planner's graph, the path with the robot's footprint along it,
 /// and the start and goal.
 pub fn draw_plan<S: StateSpace>(view: &dyn SceneView<S>, picture: &PlanPicture<'_, S>) -> Svg {
-    let bounds = view.view_box();
-    let mut svg = Svg::with_header(
-        bounds.loosened(0.02 * bounds.extents().max_element()),
-        800.0,
-        28.0,
-    );
-    svg.caption(&picture.title, 15.0);
-    view.draw_background(&mut svg);
+    let mut svg = plan_canvas(view, &picture.title);
     let space = picture.space;
     let g = picture.graph;
     // Edges, one path element per tree colour.
@@ -593,6 +586,21 @@ pub fn draw_plan<S: StateSpace>(view: &dyn SceneView<S>, picture: &PlanPicture<'
     svg
 }
 
+/// The canvas of a planning picture: the scene's view box with a small margin, the
+/// caption and the background. The static picture and its animation start from it, so
+/// that their coordinates agree point for point.
+pub fn plan_canvas<S: StateSpace>(view: &dyn SceneView<S>, title: &str) -> Svg {
+    let bounds = view.view_box();
+    let mut svg = Svg::with_header(
+        bounds.loosened(0.02 * bounds.extents().max_element()),
+        800.0,
+        28.0,
+    );
+    svg.caption(title, 15.0);
+    view.draw_background(&mut svg);
+    svg
+}
+
 /// Draws the robot at the picture's start (green) and goal (red), on top.
 pub fn draw_start_and_goal<S: StateSpace>(
     view: &dyn SceneView<S>,
@@ -611,4 +619,64 @@ pub fn draw_start_and_goal<S: StateSpace>(
             &Style::fill_stroke(GOAL, "#7f1010", 1.0).with_opacity(0.85),
         );
     }
+}
+
+/// Colour of a bug robot's hit points (where boundary following starts).
+pub const HIT: &str = "#e66101";
+/// Colour of a bug robot's leave points (where motion to the goal resumes).
+pub const LEAVE: &str = "#5e3c99";
+
+/// What the pictures of a bug algorithm's run show.
+pub struct BugPicture<'a> {
+    /// The obstacles the robot met (grown by a disc robot's radius).
+    pub obstacles: &'a [Polygon],
+    /// The polyline the robot drove, from the start.
+    pub trace: &'a [Vec2],
+    /// Its hits and leaves.
+    pub events: &'a [piano_bug::Event],
+    /// The start.
+    pub start: Vec2,
+    /// The goal.
+    pub goal: Vec2,
+    /// The scene's bounds, if it has any (the picture shows them too).
+    pub bounds: Option<Aabb2>,
+    /// A caption.
+    pub title: String,
+}
+
+/// The canvas of a bug picture: everything the robot drove, the obstacles and the
+/// bounds in view, the caption, the obstacles and the start–goal line (the m-line).
+/// The static picture and its animation start from it, so their coordinates agree.
+pub fn bug_canvas(p: &BugPicture<'_>) -> Svg {
+    let mut bounds = Aabb2::from_points(p.trace.iter().copied().chain([p.start, p.goal]));
+    for o in p.obstacles {
+        bounds = bounds.merged(&o.aabb());
+    }
+    if let Some(b) = p.bounds {
+        bounds = bounds.merged(&b);
+    }
+    let view = bounds.loosened(0.03 * bounds.extents().max_element().max(1.0));
+    let mut svg = Svg::with_header(view, 720.0, 26.0);
+    svg.caption(&p.title, 14.0);
+    for o in p.obstacles {
+        svg.polygon(o.vertices(), &Style::fill(OBSTACLE));
+    }
+    svg.polyline(&[p.start, p.goal], &Style::stroke("#bbbbbb", 1.0));
+    svg
+}
+
+/// The picture of a bug run: the driven trace, its hit and leave points, start and goal.
+pub fn draw_bug(p: &BugPicture<'_>) -> Svg {
+    let mut svg = bug_canvas(p);
+    svg.polyline(p.trace, &Style::stroke(PATH, 2.5));
+    for e in p.events {
+        match e.kind {
+            piano_bug::EventKind::Hit { .. } => svg.dot(e.at, 4.0, &Style::fill(HIT)),
+            piano_bug::EventKind::Leave { .. } => svg.dot(e.at, 4.0, &Style::fill(LEAVE)),
+            piano_bug::EventKind::End => {}
+        }
+    }
+    svg.dot(p.start, 5.0, &Style::fill(START));
+    svg.dot(p.goal, 5.0, &Style::fill(GOAL));
+    svg
 }

@@ -192,7 +192,8 @@ fn grounding_3000_blocks_stops_at_the_time_and_memory_limits() {
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     assert_eq!(v["solved"], false);
     assert_eq!(v["phase"], "grounding");
-    let status = v["status"].as_str().unwrap();
+    assert_eq!(v["status"], "memory_limit");
+    let status = v["message"].as_str().unwrap();
     assert!(
         status.starts_with("memory limit of 64 MB exceeded during grounding ("),
         "{status}"
@@ -296,5 +297,6 @@ fn a_search_out_of_memory_says_memory_not_time() {
     ]);
     assert_eq!(code, 1, "{out}{err}");
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
-    assert_eq!(v["status"], "memory limit of 1 MB reached", "{out}");
+    assert_eq!(v["status"], "memory_limit", "{out}");
+    assert_eq!(v["message"], "memory limit of 1 MB reached", "{out}");
 }

@@ -532,3 +532,263 @@ fn grid_animate_closes_one_cell_per_expansion_and_ends_on_the_path() {
         .expect("the path");
     assert_eq!(path.0.attribute("points").unwrap(), static_path(&picture));
 }
+
+/// The (time, value) of each `<set>` of `attribute` on `node`, in document order.
+fn sets_of(node: &roxmltree::Node<'_, '_>, attribute: &str) -> Vec<(f64, String)> {
+    node.children()
+        .filter(|c| c.tag_name().name() == "set" && c.attribute("attributeName") == Some(attribute))
+        .map(|c| {
+            let begin = c.attribute("begin").unwrap().trim_end_matches('s');
+            (
+                begin.parse().unwrap(),
+                c.attribute("to").unwrap().to_string(),
+            )
+        })
+        .collect()
+}
+
+/// `x,y x,y …` as numbers.
+fn points_of(text: &str) -> Vec<(f64, f64)> {
+    text.split_whitespace()
+        .map(|p| {
+            let (x, y) = p.split_once(',').unwrap();
+            (x.parse().unwrap(), y.parse().unwrap())
+        })
+        .collect()
+}
+
+fn by_class<'a>(doc: &'a roxmltree::Document<'a>, class: &str) -> Vec<roxmltree::Node<'a, 'a>> {
+    doc.descendants()
+        .filter(|n| n.attribute("class") == Some(class))
+        .collect()
+}
+
+#[test]
+fn bug_animate_drives_the_trace_and_meets_each_hit_where_it_happened() {
+    for algo in ["bug2", "tangent"] {
+        let (json, picture, anim) = animate_twice(
+            &format!("anim-bug-{algo}"),
+            &["bug", "fixtures/bug/bug_field.scene.json", "--algo", algo],
+        );
+        let doc = roxmltree::Document::parse(&anim).expect("the animation is XML");
+        let robot = by_class(&doc, "robot");
+        assert_eq!(robot.len(), 1, "{algo}: one robot");
+        let (xs, ys) = (sets_of(&robot[0], "cx"), sets_of(&robot[0], "cy"));
+        let driven = by_class(&doc, "driven");
+        // One position per step, the start included; one driven piece per step after it.
+        assert_eq!(xs.len(), driven.len() + 1, "{algo}");
+        assert_eq!(ys.len(), xs.len());
+        assert!(driven.len() > 10, "{algo}: {} steps", driven.len());
+        let robot_at: Vec<(f64, f64, f64)> = xs
+            .iter()
+            .zip(&ys)
+            .map(|((t, x), (_, y))| (*t, x.parse().unwrap(), y.parse().unwrap()))
+            .collect();
+        // Frames in time order, one per step.
+        assert!(robot_at.windows(2).all(|w| w[0].0 < w[1].0), "{algo}");
+        // The last frame: the robot at the end of the trace the picture draws, and the
+        // driven pieces pass through every point of it in order.
+        let trace = points_of(&static_path(&picture));
+        let last = robot_at.last().unwrap();
+        let end = trace.last().unwrap();
+        assert!(
+            (last.1 - end.0).abs() < 0.02 && (last.2 - end.1).abs() < 0.02,
+            "{algo}"
+        );
+        let mut drawn: Vec<(f64, f64)> = Vec::new();
+        for piece in &driven {
+            drawn.extend(points_of(piece.attribute("points").unwrap()));
+        }
+        let mut next = 0;
+        for p in &drawn {
+            if next < trace.len() && *p == trace[next] {
+                next += 1;
+            }
+        }
+        assert_eq!(
+            next,
+            trace.len(),
+            "{algo}: the driven pieces cover the trace"
+        );
+        // Hits appear when the robot gets there: within one step of the robot.
+        let step = robot_at
+            .windows(2)
+            .map(|w| (w[1].1 - w[0].1).hypot(w[1].2 - w[0].2))
+            .fold(0.0, f64::max);
+        let hits = by_class(&doc, "hit");
+        let json_hits = json["events"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter(|e| e["kind"] == "hit")
+            .count();
+        assert_eq!(hits.len(), json_hits, "{algo}");
+        assert!(json_hits > 0, "{algo}: the field's obstacles are hit");
+        for h in &hits {
+            let shown = sets_of(h, "visibility")[0].0;
+            let (hx, hy): (f64, f64) = (
+                h.attribute("cx").unwrap().parse().unwrap(),
+                h.attribute("cy").unwrap().parse().unwrap(),
+            );
+            let r = robot_at.iter().find(|r| r.0 == shown).expect("a frame");
+            assert!(
+                (r.1 - hx).hypot(r.2 - hy) <= step + 0.02,
+                "{algo}: the hit at {hx},{hy} appears with the robot at {},{}",
+                r.1,
+                r.2
+            );
+        }
+        // The robot turns orange at each hit.
+        let orange = sets_of(&robot[0], "fill")
+            .iter()
+            .filter(|(_, c)| c == "#e66101")
+            .count();
+        assert_eq!(orange, json_hits, "{algo}");
+        let sensor = by_class(&doc, "sensor");
+        if algo == "tangent" {
+            // The sensor moves with the robot and its rays stay inside its disc.
+            assert_eq!(sets_of(&sensor[0], "cx"), xs);
+            let radius: f64 = sensor[0].attribute("r").unwrap().parse().unwrap();
+            let seen = by_class(&doc, "seen");
+            let rays = sets_of(&seen[0], "d");
+            assert_eq!(rays.len(), xs.len());
+            let mut some = 0;
+            for (_, d) in &rays {
+                for ray in d.split('M').filter(|r| !r.is_empty()) {
+                    let (a, b) = ray.split_once('L').unwrap();
+                    let p: Vec<f64> = a.split(' ').map(|v| v.parse().unwrap()).collect();
+                    let q: Vec<f64> = b.split(' ').map(|v| v.parse().unwrap()).collect();
+                    assert!((q[0] - p[0]).hypot(q[1] - p[1]) <= radius + 0.02, "{ray}");
+                    some += 1;
+                }
+            }
+            assert!(some > 0, "the sensor sees something on the field");
+        } else {
+            assert!(sensor.is_empty(), "bug2 senses by contact only");
+        }
+    }
+}
+
+#[test]
+fn mdp_animate_has_one_frame_per_sweep_and_ends_on_the_final_values() {
+    let (json, picture, anim) = animate_twice(
+        "anim-mdp",
+        &["mdp", "fixtures/mdp/russell_norvig_4x3.mdp.json"],
+    );
+    let doc = roxmltree::Document::parse(&anim).expect("the animation is XML");
+    let sweeps = json["iterations"].as_u64().unwrap() as usize;
+    let labels = by_class(&doc, "sweep");
+    assert_eq!(labels.len(), sweeps, "one frame per sweep");
+    assert_eq!(
+        labels.last().unwrap().text(),
+        Some(format!("sweep {sweeps} of {sweeps}").as_str())
+    );
+    // Each free cell ends on the static picture's shade for the final values.
+    let still = roxmltree::Document::parse(&picture).unwrap();
+    let cells = by_class(&doc, "value");
+    assert_eq!(cells.len(), 8, "4x3 minus a wall and two terminals");
+    let mut changed = 0;
+    for c in &cells {
+        let fills = sets_of(c, "fill");
+        changed += usize::from(!fills.is_empty());
+        let last = fills
+            .last()
+            .map(|f| f.1.clone())
+            .unwrap_or_else(|| c.attribute("fill").unwrap().to_string());
+        let same = still
+            .descendants()
+            .find(|n| {
+                n.tag_name().name() == "rect"
+                    && n.attribute("x") == c.attribute("x")
+                    && n.attribute("y") == c.attribute("y")
+            })
+            .expect("the cell in the picture");
+        assert_eq!(Some(last.as_str()), same.attribute("fill"));
+        // Shades change only at sweep frames.
+        for (t, _) in &fills {
+            assert!(labels.iter().any(|l| sets_of(l, "visibility")[0].0 == *t));
+        }
+    }
+    assert_eq!(changed, 8, "the values spread to every free cell");
+    // The last frame: the picture with the policy's arrows.
+    let overlay = by_class(&doc, "final");
+    assert_eq!(overlay.len(), 1);
+    let arrows = overlay[0]
+        .descendants()
+        .filter(|n| n.tag_name().name() == "line")
+        .count();
+    let moves = json["policy"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|a| !a.is_null())
+        .count();
+    assert_eq!(arrows, moves);
+    // Only value iteration has sweeps to show.
+    let (code, _, err) = piano(&[
+        "mdp",
+        "fixtures/mdp/russell_norvig_4x3.mdp.json",
+        "--solver",
+        "pi",
+        "--animate",
+        "x.svg",
+    ]);
+    assert_eq!(code, 2);
+    assert!(err.contains("--solver vi"), "{err}");
+}
+
+#[test]
+fn pddl_status_names_the_limit_in_plans_words() {
+    let status = |args: &[&str]| -> Value {
+        let mut full = args.to_vec();
+        full.push("--json");
+        let (code, out, err) = piano(&full);
+        assert!(code == 0 || code == 1, "{full:?}: {out}{err}");
+        serde_json::from_str(&out).expect("one JSON object")
+    };
+    let v = status(&["pddl", DOMAIN, PROBLEM]);
+    assert_eq!(v["status"], "solved", "{v}");
+    assert_eq!(v["stopped_by"], Value::Null, "{v}");
+    // The Sussman anomaly needs 6 steps: SATPlan up to 3 is stopped by --max-steps.
+    let v = status(&[
+        "pddl",
+        DOMAIN,
+        PROBLEM,
+        "--search",
+        "sat",
+        "--max-steps",
+        "3",
+    ]);
+    assert_eq!(v["status"], "horizon_limit", "{v}");
+    assert_eq!(v["stopped_by"], "horizon_limit", "{v}");
+    assert_eq!(v["message"], "no plan within 3 steps", "{v}");
+    let v = status(&[
+        "pddl",
+        "fixtures/pddl/logistics/domain.pddl",
+        "fixtures/pddl/logistics/probLOGISTICS-4-0.pddl",
+        "--search",
+        "bfs",
+        "--memory-limit",
+        "1",
+    ]);
+    assert_eq!(v["status"], "memory_limit", "{v}");
+    assert_eq!(v["stopped_by"], "memory_limit", "{v}");
+    assert_eq!(v["message"], "memory limit of 1 MB reached", "{v}");
+    // The same word as `piano plan` for the same limit.
+    let (_, out, _) = piano(&["plan", SCENE, "--time", "1e-9", "--json"]);
+    let plan: Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(plan["status"], "time_limit");
+    // A goal each of whose facts is reachable but not both: the search exhausts the
+    // state space without any limit stopping it.
+    let dir = scratch("pddl-unsolvable");
+    let problem = dir.join("cycle.pddl");
+    std::fs::write(
+        &problem,
+        "(define (problem cycle) (:domain blocks) (:objects a b)\n (:init (clear a) (clear b) (ontable a) (ontable b) (handempty))\n (:goal (and (on a b) (on b a))))\n",
+    )
+    .unwrap();
+    let v = status(&["pddl", DOMAIN, problem.to_str().unwrap(), "--search", "bfs"]);
+    assert_eq!(v["status"], "unsolvable", "{v}");
+    assert_eq!(v["stopped_by"], Value::Null, "{v}");
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -2,7 +2,7 @@
 //!
 //! ```text
 //! piano bug SCENE --algo bug0|bug1|bug2|tangent [--side right|left] [--range R] [--step S]
-//!                 [--svg FILE] [--json]
+//!                 [--svg FILE] [--animate FILE] [--json]
 //! ```
 //!
 //! SCENE is a scene file (R2, point robot; a disc robot's obstacles are grown by its
@@ -12,9 +12,9 @@
 //! when the goal was not reached.
 
 use crate::{CliError, Outcome};
-use piano_bug::{Algorithm, BugParams, EventKind, FollowSide, Run, World, simulate};
-use piano_geom::svg::{Style, Svg};
-use piano_geom::{Aabb2, Segment2};
+use piano_bug::{Algorithm, BugParams, EventKind, FollowSide, World, simulate};
+use piano_cli::draw::BugPicture;
+use piano_geom::Segment2;
 use serde_json::json;
 use std::path::PathBuf;
 
@@ -43,6 +43,11 @@ pub struct Args {
     /// Write a picture of the trace.
     #[arg(long)]
     pub svg: Option<PathBuf>,
+    /// Write an animated SVG of the run: the robot driving along its trace at constant
+    /// speed, hit and leave points appearing as it reaches them, the robot orange while
+    /// it follows a boundary, and TangentBug's sensor disc with rays to what it sees.
+    #[arg(long, value_name = "FILE")]
+    pub animate: Option<PathBuf>,
     /// Print one JSON object instead of text.
     #[arg(long)]
     pub json: bool,
@@ -125,9 +130,37 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
             .map(|(&n, p)| n as f64 * p)
             .sum::<f64>();
     let reached = run.status == piano_bug::Status::Reached;
+    let picture = BugPicture {
+        obstacles: &input.obstacles,
+        trace: &run.trace,
+        events: &run.events,
+        start: input.start,
+        goal: input.goal,
+        bounds: input.bounds,
+        title: format!(
+            "{}: {}, path length {:.3}",
+            run.algorithm.name(),
+            run.status.name(),
+            run.length
+        ),
+    };
     if let Some(svg_path) = &args.svg {
-        crate::error::write_text(svg_path, &picture(&world, &run, &input, &input.obstacles))?;
+        let svg = piano_cli::draw::draw_bug(&picture).finish();
+        crate::error::write_text(svg_path, &svg)?;
         crate::error::say_written("picture", svg_path, args.json);
+    }
+    if let Some(path) = &args.animate {
+        // TangentBug senses with its range sensor; the others only by contact.
+        let sensor =
+            (algorithm == Algorithm::TangentBug).then_some(piano_cli::animate::RangeSensor {
+                world: &world,
+                range: args.range,
+            });
+        let (svg, stats) = piano_cli::animate::animate_bug(&picture, sensor);
+        crate::error::write_text(path, &svg)?;
+        if !args.json {
+            println!("animation written to {} ({stats})", path.display());
+        }
     }
     if args.json {
         let events: Vec<_> = run
@@ -167,45 +200,4 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
         );
     }
     Ok(Outcome::from_found(reached))
-}
-
-fn picture(
-    _world: &World,
-    run: &Run,
-    input: &super::visgraph::PlanarInput,
-    obstacles: &[piano_geom::Polygon],
-) -> String {
-    let mut bounds = Aabb2::from_points(run.trace.iter().copied().chain([input.goal]));
-    for o in obstacles {
-        bounds = bounds.merged(&o.aabb());
-    }
-    if let Some(b) = input.bounds {
-        bounds = bounds.merged(&b);
-    }
-    let view = bounds.loosened(0.03 * bounds.extents().max_element().max(1.0));
-    let mut svg = Svg::with_header(view, 720.0, 26.0);
-    svg.caption(
-        &format!(
-            "{}: {}, path length {:.3}",
-            run.algorithm.name(),
-            run.status.name(),
-            run.length
-        ),
-        14.0,
-    );
-    for o in obstacles {
-        svg.polygon(o.vertices(), &Style::fill(piano_cli::draw::OBSTACLE));
-    }
-    svg.polyline(&[input.start, input.goal], &Style::stroke("#bbbbbb", 1.0));
-    svg.polyline(&run.trace, &Style::stroke(piano_cli::draw::PATH, 2.5));
-    for e in &run.events {
-        match e.kind {
-            EventKind::Hit { .. } => svg.dot(e.at, 4.0, &Style::fill("#e66101")),
-            EventKind::Leave { .. } => svg.dot(e.at, 4.0, &Style::fill("#5e3c99")),
-            EventKind::End => {}
-        }
-    }
-    svg.dot(input.start, 5.0, &Style::fill(piano_cli::draw::START));
-    svg.dot(input.goal, 5.0, &Style::fill(piano_cli::draw::GOAL));
-    svg.finish()
 }

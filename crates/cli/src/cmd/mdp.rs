@@ -3,13 +3,15 @@
 //!
 //! ```text
 //! piano mdp MODEL [--solver vi|pi|mpi|lrtdp] [--epsilon E] [--iterations N] [--sweeps M]
-//!           [--seed N] [--json] [--svg FILE]
+//!           [--seed N] [--json] [--svg FILE] [--animate FILE]
 //! ```
 //!
 //! With `--json` one object: `solver`, `model`, `discount`, `states`, `values`, `policy`
 //! (action names, `null` at terminal states or where LRTDP never looked), `iterations`,
 //! `converged`, `residual`, `value_error_bound`, `policy_loss_bound` (`null` when the
-//! discount is 1) and `time_s`. `--svg` draws a grid world's values and policy.
+//! discount is 1) and `time_s`. `--svg` draws a grid world's values and policy;
+//! `--animate` shows value iteration's values spreading over a grid world, sweep by
+//! sweep, and ends on the `--svg` picture.
 //! `lrtdp` needs a grid world with a start cell, negative step reward and discount 1
 //! (a shortest-path problem to the terminal cells).
 
@@ -18,7 +20,7 @@ use crate::{CliError, Outcome};
 use piano_uncertainty::mdp::{
     LrtdpParams, MdpModel, MdpSolution, ModifiedPolicyIterationParams, PolicyIterationParams,
     ShortestPathProblem, ValueIterationParams, lrtdp, modified_policy_iteration, policy_iteration,
-    read_mdp_file, value_iteration,
+    read_mdp_file, value_iteration_observed,
 };
 use std::path::PathBuf;
 use std::time::Instant;
@@ -50,20 +52,50 @@ pub struct Args {
     /// Write the grid world's values and policy as an SVG.
     #[arg(long)]
     pub svg: Option<PathBuf>,
+    /// Write an animated SVG of value iteration on a grid world (--solver vi): the
+    /// values spreading from the terminal cells sweep by sweep (at most 399 sweeps kept,
+    /// evenly spread), then the final values and the policy's arrows.
+    #[arg(long, value_name = "FILE")]
+    pub animate: Option<PathBuf>,
 }
 
 /// Runs `piano mdp`.
 pub fn run(args: Args) -> Result<Outcome, CliError> {
     let model = read_mdp_file(&args.model).map_err(|e| CliError::Input(e.to_string()))?;
     let mdp = model.mdp();
+    if let Some(path) = &args.animate {
+        if args.solver != "vi" {
+            return Err(CliError::Input(format!(
+                "--animate {}: the animation shows value iteration's sweeps; use --solver vi (not {})",
+                path.display(),
+                args.solver
+            )));
+        }
+        if !matches!(model, MdpModel::Grid(..)) {
+            return Err(CliError::Input(format!(
+                "--animate {}: {}: only grid worlds can be drawn",
+                path.display(),
+                args.model.display()
+            )));
+        }
+    }
+    let mut history = args
+        .animate
+        .as_ref()
+        .map(|_| piano_cli::animate::ValueHistory::new());
     let t0 = Instant::now();
     let cap = args.iterations;
     let solution: MdpSolution = match args.solver.as_str() {
-        "vi" => value_iteration(
+        "vi" => value_iteration_observed(
             mdp,
             &ValueIterationParams {
                 epsilon: args.epsilon,
                 max_iterations: cap.unwrap_or(ValueIterationParams::default().max_iterations),
+            },
+            &mut |sweep, values| {
+                if let Some(h) = history.as_mut() {
+                    h.record(sweep, values);
+                }
             },
         ),
         "pi" => policy_iteration(
@@ -146,7 +178,7 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
             args.model.display()
         )));
     }
-    if let Some(path) = &args.svg {
+    if args.svg.is_some() || args.animate.is_some() {
         let MdpModel::Grid(grid, gm) = &model else {
             return Err(CliError::Input(format!(
                 "{}: only grid worlds can be drawn",
@@ -161,11 +193,28 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
                 .unwrap_or_default(),
             args.solver
         );
-        write_text(
-            path,
-            &grid.policy_svg(gm, &solution.values, &solution.policy, &title),
-        )?;
-        crate::error::say_written("picture", path, args.json);
+        let picture = grid.policy_svg(gm, &solution.values, &solution.policy, &title);
+        if let Some(path) = &args.svg {
+            write_text(path, &picture)?;
+            crate::error::say_written("picture", path, args.json);
+        }
+        if let (Some(path), Some(history)) = (&args.animate, history) {
+            let sweeps = history.finish(solution.iterations, &solution.values);
+            let title = format!(
+                "{} — value iteration, {} sweeps",
+                args.model
+                    .file_name()
+                    .map(|f| f.to_string_lossy().into_owned())
+                    .unwrap_or_default(),
+                solution.iterations
+            );
+            let (svg, stats) =
+                piano_cli::animate::animate_values(grid, gm, &sweeps, &picture, &title);
+            write_text(path, &svg)?;
+            if !args.json {
+                println!("animation written to {} ({stats})", path.display());
+            }
+        }
     }
     let names = mdp.state_names();
     let actions = mdp.action_names();

@@ -11,6 +11,13 @@
 //! together: the time from the start of the command, the memory as piano-task's estimate
 //! of the bytes the ground task and the search (state table, nodes, open list) or the SAT
 //! solver hold. When one runs out, the command says which and where and exits with 1.
+//!
+//! With `--json` one object; its `status` is `solved`, `unsolvable` (the reachable state
+//! space was exhausted), or the limit that stopped the run in `piano plan`'s words:
+//! `time_limit`, `memory_limit`, `expansion_limit`, and for SATPlan `horizon_limit` (no
+//! plan up to `--max-steps`). `stopped_by` names that limit (`null` otherwise), and
+//! `message` says the same in words (`memory limit of 64 MB reached`); `phase` is
+//! `grounding` when a budget ran out before the search began.
 
 use crate::error::{read_text, write_text};
 use crate::{CliError, Outcome};
@@ -146,18 +153,38 @@ fn usize_in(lo: usize, hi: usize) -> impl Fn(&str) -> Result<usize, String> + Cl
 /// Prints why no plan was looked for (a budget ran out during grounding) and exits with 1.
 fn grounding_stopped(args: &Args, e: &TaskError, time_s: f64) -> Outcome {
     if args.json {
+        let limit = match e {
+            TaskError::GroundingTimeLimit { .. } => Limit::Time,
+            _ => Limit::Memory,
+        };
         println!(
             "{}",
             serde_json::json!({
                 "solved": false, "plan": [], "length": 0, "cost": 0, "expansions": 0,
-                "time_s": time_s, "status": e.to_string(), "search": args.search,
-                "phase": "grounding",
+                "time_s": time_s, "status": limit_name(limit), "stopped_by": limit_name(limit),
+                "message": e.to_string(), "search": args.search, "phase": "grounding",
             })
         );
     } else {
         println!("{e}");
     }
     Outcome::NotFound
+}
+
+/// The JSON name of a limit, in `piano plan`'s words: `time_limit`, `memory_limit`,
+/// `expansion_limit` (the search's counterpart of `iteration_limit`).
+fn limit_name(limit: Limit) -> &'static str {
+    match limit {
+        Limit::Time => "time_limit",
+        Limit::Memory => "memory_limit",
+        Limit::Expansions => "expansion_limit",
+    }
+}
+
+/// The JSON `status` of a search or SATPlan that stopped without a plan because of
+/// `limit` (`limit_reached` when the library did not say which).
+fn stopped_status(limit: Option<Limit>) -> &'static str {
+    limit.map_or("limit_reached", limit_name)
 }
 
 /// `time limit reached`, `memory limit of N MB reached` or `expansion limit reached`.
@@ -228,7 +255,9 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
         max_memory_bytes: Some(memory_bytes.saturating_sub(task.estimated_bytes())),
         ..Default::default()
     };
-    let (plan, status_text, solved, expansions, extra) = if args.search == "sat" {
+    let (plan, (status, stopped_by, status_text), solved, expansions, extra) = if args.search
+        == "sat"
+    {
         let encoding = match args.sat_encoding.as_str() {
             "sequential" => SatEncoding::Sequential,
             "forall" => SatEncoding::ForallStep,
@@ -252,10 +281,19 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
             },
         );
         progress.finish();
+        // `--max-steps` is the limit that stops SATPlan when every horizon is unsatisfiable.
         let status = match r.status {
-            SatStatus::Solved => format!("solved at horizon {}", r.steps),
-            SatStatus::NoPlanWithin(k) => format!("no plan within {k} steps"),
-            SatStatus::LimitReached => limit_text(r.limit, args.memory_limit),
+            SatStatus::Solved => ("solved", None, format!("solved at horizon {}", r.steps)),
+            SatStatus::NoPlanWithin(k) => (
+                "horizon_limit",
+                Some("horizon_limit"),
+                format!("no plan within {k} steps"),
+            ),
+            SatStatus::LimitReached => (
+                stopped_status(r.limit),
+                Some(stopped_status(r.limit)),
+                limit_text(r.limit, args.memory_limit),
+            ),
         };
         let extra = serde_json::json!({"horizon": r.steps, "variables": r.variables, "clauses": r.clauses, "solve_calls": r.solve_calls});
         (r.plan, status, r.status == SatStatus::Solved, 0u64, extra)
@@ -308,11 +346,17 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
             }
         }
         let status = match r.status {
-            SearchStatus::Solved => "solved".to_string(),
-            SearchStatus::Unsolvable => {
-                "no plan: the reachable state space was exhausted".to_string()
-            }
-            SearchStatus::LimitReached => limit_text(r.limit, args.memory_limit),
+            SearchStatus::Solved => ("solved", None, "solved".to_string()),
+            SearchStatus::Unsolvable => (
+                "unsolvable",
+                None,
+                "no plan: the reachable state space was exhausted".to_string(),
+            ),
+            SearchStatus::LimitReached => (
+                stopped_status(r.limit),
+                Some(stopped_status(r.limit)),
+                limit_text(r.limit, args.memory_limit),
+            ),
         };
         let extra = serde_json::json!({"heuristic": if algorithm == SearchAlgorithm::Bfs { "blind" } else { heuristic.name() },
             "generated": r.stats.generated, "evaluated": r.stats.evaluated, "states": r.stats.states});
@@ -385,7 +429,9 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
             "cost": cost,
             "expansions": expansions,
             "time_s": time_s,
-            "status": status_text,
+            "status": status,
+            "stopped_by": stopped_by,
+            "message": status_text,
             "search": args.search,
             "domain": task.domain,
             "problem": task.problem,
