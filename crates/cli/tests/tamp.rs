@@ -156,3 +156,186 @@ fn check_reads_tamp_scenes_and_names_the_file_and_field_of_a_bad_one() {
         "{text}"
     );
 }
+
+fn panda() -> PathBuf {
+    fixtures().join("../panda")
+}
+
+/// Runs `piano tamp` on a Panda problem with `--json --verbose`; checks the report
+/// against outside truths and returns it with the story: the plan replayed by piano's
+/// PDDL validator, every trajectory (7-joint waypoints, each action starting where the
+/// last ended, the first at the scene's home) re-checked at four times the planner's
+/// resolution with the held block, each action ending with the hand on its block, and
+/// the final stacks against the goal's `on` facts.
+fn arm_report(problem: &str, scene: &str) -> (serde_json::Value, String) {
+    use piano_tamp::arm::{ArmProblem, RESOLUTION};
+    let d = panda();
+    let (dom, prob, scene) = (d.join("domain.pddl"), d.join(problem), d.join(scene));
+    let out = piano(&[
+        "tamp",
+        dom.to_str().unwrap(),
+        prob.to_str().unwrap(),
+        scene.to_str().unwrap(),
+        "--json",
+        "--verbose",
+    ]);
+    let story = String::from_utf8_lossy(&out.stderr).to_string();
+    assert_eq!(out.status.code(), Some(0), "{story}");
+    let j: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(j["status"], "solved");
+    let p = ArmProblem::load(&dom, &prob, &scene).unwrap();
+    let plan: Vec<String> = j["plan"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_str().unwrap().to_string())
+        .collect();
+    let steps = piano_task::pddl::parse_plan(&plan.join("\n"), "stdout").unwrap();
+    piano_task::validate_pddl(&p.domain, &p.problem, &steps).unwrap();
+    let mut state = p.task.initial_state();
+    let mut last = p.home;
+    for (k, step) in j["steps"].as_array().unwrap().iter().enumerate() {
+        let action = step["action"].as_str().unwrap();
+        assert_eq!(action, plan[k]);
+        let op = p
+            .task
+            .operators
+            .iter()
+            .position(|o| o.name == action)
+            .unwrap();
+        let before = p.world(&state);
+        let mut after = state.clone();
+        p.task.apply(op, &mut after);
+        let traj: Vec<[f64; 7]> = step["trajectory"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|w| {
+                let v: Vec<f64> = w
+                    .as_array()
+                    .unwrap()
+                    .iter()
+                    .map(|x| x.as_f64().unwrap())
+                    .collect();
+                v.try_into().expect("7 joint values per waypoint")
+            })
+            .collect();
+        assert!(traj.len() >= 2, "{action}: no trajectory");
+        assert_eq!(
+            traj[0], last,
+            "{action}: starts where the last action ended"
+        );
+        let holding = before.held.map(|b| p.blocks[b].clone());
+        assert_eq!(step["held"].as_str(), holding.as_deref(), "{action}");
+        let checker = p.checker(&before);
+        for w in traj.windows(2) {
+            assert!(
+                checker.check_motion_f64(&w[0], &w[1], 4.0 * RESOLUTION),
+                "{action}: a segment collides at 4x resolution (held: {holding:?})"
+            );
+        }
+        let end = *traj.last().unwrap();
+        let block = action
+            .trim_matches(['(', ')'])
+            .split_whitespace()
+            .nth(1)
+            .unwrap();
+        let b = p.blocks.iter().position(|n| n == block).unwrap();
+        let centre = match before.held {
+            Some(_) => p.world(&after).resting[b].unwrap(),
+            None => before.resting[b].unwrap(),
+        };
+        let hand = p.ik.pose(&end).translation;
+        assert!(
+            (hand - centre).length() < 1e-3,
+            "{action}: the hand ends at the block"
+        );
+        last = end;
+        state = after;
+    }
+    let fin = p.world(&state);
+    for &g in &p.task.goal {
+        let (pred, args) = &p.task.fact_atoms[g as usize];
+        if pred == "on" {
+            let at =
+                |n: &String| fin.resting[p.blocks.iter().position(|b| b == n).unwrap()].unwrap();
+            let d = at(&args[0]) - at(&args[1]);
+            assert!(
+                d.x.abs() < 1e-9 && d.y.abs() < 1e-9 && (d.z - p.scene.block_size).abs() < 1e-9,
+                "goal ({pred} {args:?}) does not hold in the final scene"
+            );
+        }
+    }
+    let t = &j["times"];
+    let sum = t["task_s"].as_f64().unwrap()
+        + t["motion_s"].as_f64().unwrap()
+        + t["integration_s"].as_f64().unwrap();
+    assert!((sum - t["total_s"].as_f64().unwrap()).abs() < 1e-6);
+    assert_eq!(
+        j["constraints_added"].as_u64(),
+        Some(j["constraints"].as_array().unwrap().len() as u64)
+    );
+    (j, story)
+}
+
+#[test]
+fn arm_scene_json_report_is_validated_end_to_end() {
+    let (j, story) = arm_report("sussman.pddl", "table.arm-tamp.json");
+    // The Sussman anomaly takes six actions; nothing in the table's way.
+    assert_eq!(j["plan"].as_array().unwrap().len(), 6);
+    assert_eq!(j["motion_failures"], 0);
+    assert!(story.contains("Task plan 1 (6 actions)"), "{story}");
+    assert!(story.contains("Solved: 6 actions"), "{story}");
+}
+
+#[test]
+fn check_reads_arm_scenes_and_names_the_file_and_field_of_a_bad_one() {
+    let good = panda().join("table.arm-tamp.json");
+    let out = piano(&["check", good.to_str().unwrap()]);
+    let text = String::from_utf8_lossy(&out.stdout).to_string();
+    assert!(out.status.success(), "{text}");
+    assert!(
+        text.contains("arm TAMP scene") && text.contains("4 cells") && text.contains("4 blocks"),
+        "{text}"
+    );
+    // The robot's paths made absolute, so that the broken copies can live elsewhere.
+    let arm = panda().join("../../arm/panda/");
+    let original = std::fs::read_to_string(&good)
+        .unwrap()
+        .replace("../../arm/panda/", arm.to_str().unwrap());
+    // Each edit breaks one field; the message must name the file, the line and the field.
+    let cases = [
+        ("\"c3\": [0.62, 0.0]", "\"c3\": [1.62, 0.0]", "cells.c3"),
+        (
+            "\"link\": \"panda_grasptarget\"",
+            "\"link\": \"panda_grasptarget\", \"touch_links\": [\"panda_thumb\"]",
+            "robot.touch_links",
+        ),
+        ("panda_spherized.urdf", "no_such_robot.urdf", "robot.urdf"),
+        (
+            "\"block_size\": 0.05",
+            "\"block_size\": \"big\"",
+            "block_size",
+        ),
+        (
+            "\"link\": \"panda_grasptarget\"",
+            "\"link\": \"panda_nose\"",
+            "robot.link",
+        ),
+    ];
+    for (k, (from, to, field)) in cases.iter().enumerate() {
+        assert!(original.contains(from), "{from}");
+        let bad =
+            std::env::temp_dir().join(format!("piano-{}-{k}.arm-tamp.json", std::process::id()));
+        std::fs::write(&bad, original.replace(from, to)).unwrap();
+        let out = piano(&["check", bad.to_str().unwrap()]);
+        std::fs::remove_file(&bad).ok();
+        assert_eq!(out.status.code(), Some(2), "{field}");
+        let text = String::from_utf8_lossy(&out.stdout).to_string()
+            + &String::from_utf8_lossy(&out.stderr);
+        assert!(
+            text.contains(bad.to_str().unwrap()) && text.contains("line ") && text.contains(field),
+            "{field}: {text}"
+        );
+    }
+}

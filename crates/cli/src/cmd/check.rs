@@ -64,7 +64,7 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
 }
 
 /// The file names `piano check` knows, for messages.
-const KNOWN: &str = "*.scene.json, *.tamp.json, *.cfg, *.pddl, *.map, *.map.scen, *.pomdp, *.pomdp.gz, *.mdp.json, *.policy, *.policy.gz, *.urdf, *.srdf; named: MBM problem sets (*.json)";
+const KNOWN: &str = "*.scene.json, *.tamp.json, *.arm-tamp.json, *.cfg, *.pddl, *.map, *.map.scen, *.pomdp, *.pomdp.gz, *.mdp.json, *.policy, *.policy.gz, *.urdf, *.srdf; named: MBM problem sets (*.json)";
 
 fn collect(dir: &std::path::Path, out: &mut Vec<PathBuf>) -> Result<(), CliError> {
     let rd = std::fs::read_dir(dir).map_err(|e| CliError::io(dir, e))?;
@@ -86,6 +86,8 @@ fn kind_of(path: &std::path::Path) -> Option<&'static str> {
         Some("scene")
     } else if name.ends_with(".tamp.json") {
         Some("tamp-scene")
+    } else if name.ends_with(".arm-tamp.json") {
+        Some("arm-tamp-scene")
     } else if name.ends_with(".cfg") {
         Some("cfg")
     } else if name.ends_with(".pddl") {
@@ -115,6 +117,7 @@ fn check_file(path: &std::path::Path) -> Result<String, CliError> {
     match kind_of(path) {
         Some("scene") => crate::cmd::plan::check_scene_file(path),
         Some("tamp-scene") => crate::cmd::tamp::check_scene_file(path),
+        Some("arm-tamp-scene") => crate::cmd::tamp::check_arm_scene_file(path),
         Some("cfg") => crate::cmd::plan::check_cfg_file(path),
         Some("pddl") => crate::cmd::pddl::check_pddl_file(path),
         Some("movingai-map") => crate::cmd::grid::check_map_file(path),

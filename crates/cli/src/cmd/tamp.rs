@@ -13,7 +13,7 @@
 
 use crate::error::{read_text, write_text};
 use crate::{CliError, Outcome};
-use piano_tamp::arm::ArmProblem;
+use piano_tamp::arm::{ArmProblem, ArmScene};
 use piano_tamp::{
     ConstraintKind, Params, Problem, Status, TampResult, TaskPlanner, draw, solve, solve_with,
 };
@@ -196,5 +196,27 @@ pub fn check_scene_file(path: &std::path::Path) -> Result<String, CliError> {
         scene.blocks.len(),
         scene.regions.len(),
         scene.obstacles.len()
+    ))
+}
+
+/// `piano check` on an arm TAMP scene file (`*.arm-tamp.json`): reads it and the robot it
+/// names as `piano tamp` does (grasping link, home configuration, touch links, cells on
+/// the table) and summarises it. As for planar scenes, the binding to a PDDL problem is
+/// checked only by `piano tamp`.
+pub fn check_arm_scene_file(path: &std::path::Path) -> Result<String, CliError> {
+    let input = |e: piano_tamp::TampError| CliError::Input(e.to_string());
+    let scene = ArmScene::parse(&read_text(path)?, &path.display().to_string()).map_err(input)?;
+    let model = scene
+        .load_model(path.parent().unwrap_or(std::path::Path::new(".")))
+        .map_err(input)?;
+    let name = model.name().to_string();
+    let arm = scene.arm(model).map_err(input)?;
+    Ok(format!(
+        "arm TAMP scene: robot {name} grasping with {}, {} cells, {} blocks of {} m, {} spheres checked against the held block",
+        arm.ik.link_name(),
+        scene.cells.len(),
+        scene.blocks.len(),
+        scene.block_size,
+        arm.held_spheres.len()
     ))
 }
