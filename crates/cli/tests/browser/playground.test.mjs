@@ -289,7 +289,10 @@ await check("sampling: RRT*'s best cost streams live; the sampler's dots are the
   await page.waitForFunction(() => /best \d/.test(document.getElementById("plan-live").textContent), null, { timeout: 20000 });
   const live = await page.evaluate(() => window.playground.plane.live);
   assert.ok(live.length > 0 && live.every((p, i) => i === 0 || p[1] < live[i - 1][1]), JSON.stringify(live));
-  assert.ok(live.every((p) => p[1] >= Math.hypot(8, 8) - 1e-9), "no cost below the straight line");
+  // The straight line between the page's own start and goal (an earlier step moved the goal).
+  const [s, g] = await page.evaluate(() => [window.playground.plane.start, window.playground.plane.goal]);
+  const straight = Math.hypot(g[0] - s[0], g[1] - s[1]);
+  assert.ok(live.every((p) => p[1] >= straight - 1e-9), `no cost below the straight line ${straight}`);
   await page.screenshot({ path: join(artefacts, "sampling-live-cost.png") });
   await page.click("#plan-cancel");
   await page.waitForFunction(() => document.getElementById("plan-live").textContent === "cancelled", null, { timeout: 5000 });
