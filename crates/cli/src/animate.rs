@@ -12,8 +12,11 @@
 //! use piano_cli::animate::{Element, Timeline};
 //! let timeline = Timeline::new(10);
 //! let mut dot = Element::hidden("circle", r#"cx="5" cy="5" r="2""#);
+//! // The last of 10 events is frame 9 of 10: it begins at 9/10 of the 8 s, and the final
+//! // state stays on screen from `timeline.end()`.
 //! dot.show_at(timeline.begin(9));
-//! assert!(dot.to_string().contains(r#"<set attributeName="visibility" to="visible" begin="8s" fill="freeze"/>"#));
+//! assert!(dot.to_string().contains(r#"<set attributeName="visibility" to="visible" begin="7.2s" fill="freeze"/>"#));
+//! assert_eq!(timeline.end(), 8.0);
 //! ```
 
 use crate::draw::{GOAL, PATH, PlanPicture, START, SceneView, TREES, densify};
