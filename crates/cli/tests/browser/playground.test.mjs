@@ -299,9 +299,12 @@ await check("sampling: RRT*'s best cost streams live; the sampler's dots are the
   for (const sampler of ["uniform", "gaussian", "bridge_test"]) {
     await page.selectOption("#plan-sampler", sampler);
     await runAndWait("plan-samples", "plan-dots");
-    const body = { scene: await page.evaluate(() => planScene()), sampler, count: 500, seed: 1 };
+    // The request the page makes: its own seed and dot count (earlier steps may change them).
+    const seed = +(await page.inputValue("#plan-seed"));
+    const count = +(await page.inputValue("#plan-dot-count"));
+    const body = { scene: await page.evaluate(() => planScene()), sampler, count, seed };
     const want = await (await fetch(`${url}api/samples`, { method: "POST", headers: { "content-type": "application/json" }, body: JSON.stringify(body) })).json();
-    assert.equal(await text("plan-dots"), `${sampler}: ${want.returned} of 500 calls, ${want.collision_checks} checks`);
+    assert.equal(await text("plan-dots"), `${sampler}: ${want.returned} of ${count} calls, ${want.collision_checks} checks`);
     assert.deepEqual(await page.evaluate(() => window.playground.plane.samples.points), want.points);
     await page.screenshot({ path: join(artefacts, `sampling-dots-${sampler}.png`) });
   }
