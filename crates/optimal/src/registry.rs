@@ -440,7 +440,7 @@ const PORTFOLIO_PARAMS: &[ParamDef] = &[
 
 /// The seeded portfolio (`piano_sampling::portfolio`) in the registry: independent runs
 /// of one planner from sub-seeds, in parallel, with a winner that does not depend on
-/// timing. Parameters other than its own ([`PORTFOLIO_PARAMS`]: `planner`, `members`,
+/// timing. Parameters other than its own (`planner`, `members`,
 /// `member_iterations`, `winner`) configure the member planner and are checked by the
 /// member's registry; a valid-state sampler goes to the members that use one.
 pub const PORTFOLIO: PlannerInfo = PlannerInfo {
