@@ -16,13 +16,22 @@ fn piano(args: &[&str]) -> (i32, String, String) {
     )
 }
 
-/// The JSON with the fields that measure time removed.
+/// The JSON with the fields that measure time removed (the time of each entry of a
+/// `cost_history` too: its `[seconds, cost]` pairs keep only the cost).
 fn without_times(json: &str) -> serde_json::Value {
     let mut v: serde_json::Value = serde_json::from_str(json).expect("JSON output");
     fn strip(v: &mut serde_json::Value) {
         match v {
             serde_json::Value::Object(map) => {
                 map.retain(|k, _| !k.contains("time"));
+                if let Some(serde_json::Value::Array(history)) = map.get_mut("cost_history") {
+                    for entry in history.iter_mut() {
+                        if let serde_json::Value::Array(pair) = entry {
+                            let cost = pair.pop().expect("a [seconds, cost] pair");
+                            *entry = cost;
+                        }
+                    }
+                }
                 map.values_mut().for_each(strip);
             }
             serde_json::Value::Array(items) => items.iter_mut().for_each(strip),
