@@ -686,7 +686,7 @@ fn mdp_animate_has_one_frame_per_sweep_and_ends_on_the_final_values() {
     // Each free cell ends on the static picture's shade for the final values.
     let still = roxmltree::Document::parse(&picture).unwrap();
     let cells = by_class(&doc, "value");
-    assert_eq!(cells.len(), 8, "4x3 minus a wall and two terminals");
+    assert_eq!(cells.len(), 9, "4x3 minus a wall and two terminals");
     let mut changed = 0;
     for c in &cells {
         let fills = sets_of(c, "fill");
@@ -717,13 +717,10 @@ fn mdp_animate_has_one_frame_per_sweep_and_ends_on_the_final_values() {
         .descendants()
         .filter(|n| n.tag_name().name() == "line")
         .count();
-    let moves = json["policy"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .filter(|a| !a.is_null())
-        .count();
-    assert_eq!(arrows, moves);
+    // One arrow on each free cell: the terminals' actions (in the JSON's policy too) end
+    // the episode and are not moves on the grid.
+    assert!(json["policy"].as_array().unwrap().len() >= cells.len());
+    assert_eq!(arrows, cells.len(), "an arrow on every free cell");
     // Only value iteration has sweeps to show.
     let (code, _, err) = piano(&[
         "mdp",
