@@ -714,29 +714,21 @@ mod tests {
             &setup(&[("planner", "rrt"), ("goal_bias", "2")]),
         )
         .err()
-        .unwrap();
+        .unwrap()
+        .to_string();
+        // RRT's registry is piano-sampling's, so its typed error arrives wrapped; what a
+        // user reads names the member planner, the parameter and the value.
         assert!(
-            matches!(
-                e,
-                OptimalError::Param(ParamError::BadValue {
-                    planner: "rrt",
-                    key: "goal_bias",
-                    ..
-                })
-            ),
+            e.contains("planner rrt") && e.contains("goal_bias") && e.contains("\"2\""),
             "{e}"
         );
+        // A parameter neither the portfolio nor its member (RRT-Connect by default) has.
         let e = make_geometric_planner::<R2>("portfolio", &setup(&[("rewire_factor", "2")]))
             .err()
-            .unwrap();
+            .unwrap()
+            .to_string();
         assert!(
-            matches!(
-                e,
-                OptimalError::Param(ParamError::UnknownParameter {
-                    planner: "rrt-connect",
-                    ..
-                })
-            ),
+            e.contains("planner rrt-connect") && e.contains("rewire_factor"),
             "{e}"
         );
     }
