@@ -309,19 +309,21 @@ impl<S: StateSpace> SpaceInformation<S> {
     /// Checks the motion from `a` towards `b` in order from the start, and reports where
     /// it first became invalid (OMPL's `checkMotion` with `lastValid`).
     ///
-    /// With a [`MotionValidator`], the motion the answer stands for (the whole motion when
-    /// `Valid`, the motion to `last_valid` otherwise) must pass the validator too; when it
-    /// does not, the answer is `Invalid` with `last_valid = a` (fraction 0), so a planner
-    /// never keeps a motion the validator refused.
+    /// The motion the answer stands for (the whole motion when `Valid`, the motion to
+    /// `last_valid` otherwise) is one [`SpaceInformation::check_motion`] accepts, so a
+    /// planner may keep it as an edge without checking it again. The states are checked
+    /// in order at the discrete states of the whole motion; the motion kept is then
+    /// checked once more by the motion validator if one was given, else exactly where the
+    /// checker decides segments (a discrete pass can step over an obstacle's corner that
+    /// the exact check sees), else at its own states when the space's interpolation is not
+    /// geodesic (elsewhere they are the states already checked). When that check refuses
+    /// it, the answer is `Invalid` with `last_valid = a` (fraction 0): no step of the
+    /// motion is known to be valid.
     pub fn check_motion_until(&self, a: &S::State, b: &S::State) -> MotionCheck<S::State> {
         self.motion_checks.fetch_add(1, Ordering::Relaxed);
         let found = self.check_motion_until_discrete(a, b);
-        let Some(validator) = &self.motion_validator else {
-            return found;
-        };
-        // Refused by the validator: no step of the motion is known to be valid.
-        let (end, first_invalid_fraction) = match &found {
-            MotionCheck::Valid => (b, 1.0 / self.motion_segments(a, b) as Real),
+        let (end, whole, first_invalid_fraction) = match &found {
+            MotionCheck::Valid => (b, true, 1.0 / self.motion_segments(a, b) as Real),
             MotionCheck::Invalid {
                 last_valid,
                 last_valid_fraction,
@@ -330,10 +332,23 @@ impl<S: StateSpace> SpaceInformation<S> {
                 if *last_valid_fraction == 0.0 {
                     return found;
                 }
-                (last_valid, *first_invalid_fraction)
+                (last_valid, false, *first_invalid_fraction)
             }
         };
-        if validator.check_motion(self, a, end) {
+        let confirmed = if let Some(validator) = &self.motion_validator {
+            validator.check_motion(self, a, end)
+        } else if self.exact_segments
+            && let Some(valid) = self.checker.segment_is_valid(a, end)
+        {
+            self.state_checks.fetch_add(1, Ordering::Relaxed);
+            valid
+        } else {
+            // The whole motion's states are the ones `check_motion_discrete` visits. So are
+            // the shorter motion's where interpolation is geodesic: it is cut into the
+            // j - 1 segments found valid, as ⌈(j - 1)·d/n / ℓ⌉ = j - 1 for n = ⌈d/ℓ⌉.
+            whole || self.space.interpolation_is_geodesic() || self.check_motion_discrete(a, end)
+        };
+        if confirmed {
             return found;
         }
         MotionCheck::Invalid {
@@ -472,6 +487,52 @@ mod tests {
         assert!(open.check_motion(&[1.0, 1.0], &[6.0, 1.0]));
         assert_eq!(
             open.check_motion_until(&[1.0, 1.0], &[6.0, 1.0]),
+            MotionCheck::Valid
+        );
+    }
+
+    /// A wall 0.1 thick at 5.1 < x < 5.2, which the exact segment check sees and the
+    /// discrete states of a motion along y = 1 step over.
+    struct ThinWall;
+    impl StateValidityChecker<[Real; 2]> for ThinWall {
+        fn is_valid(&self, s: &[Real; 2]) -> bool {
+            !(s[0] > 5.1 && s[0] < 5.2)
+        }
+        fn segment_is_valid(&self, a: &[Real; 2], b: &[Real; 2]) -> Option<bool> {
+            let (lo, hi) = (a[0].min(b[0]), a[0].max(b[0]));
+            Some(hi <= 5.1 || lo >= 5.2)
+        }
+    }
+
+    #[test]
+    fn check_motion_until_keeps_only_motions_the_exact_check_accepts() {
+        let plane = RealVectorSpace::new([0.0, 0.0], [10.0, 10.0]).unwrap();
+        // Segments of 0.05 × √200 ≈ 0.707: the motion from x = 1 to x = 9 has 12 states
+        // 0.667 apart (…, 5.0, 5.667, …), none of them in the wall.
+        let si = SpaceInformation::with_resolution(plane, Arc::new(ThinWall), 0.05)
+            .with_exact_segments();
+        assert!(!si.check_motion(&[1.0, 1.0], &[9.0, 1.0]));
+        for end in [[9.0, 1.0], [5.15, 1.0]] {
+            match si.check_motion_until(&[1.0, 1.0], &end) {
+                MotionCheck::Invalid {
+                    last_valid,
+                    last_valid_fraction,
+                    ..
+                } => {
+                    assert!(si.check_motion(&[1.0, 1.0], &last_valid), "to {end:?}");
+                    if end == [9.0, 1.0] {
+                        // Every discrete state passed, yet the wall is crossed.
+                        assert_eq!((last_valid, last_valid_fraction), ([1.0, 1.0], 0.0));
+                    } else {
+                        // Stopped at the state before the wall: 5.0 is kept.
+                        assert!(last_valid[0] <= 5.1 && last_valid_fraction > 0.0);
+                    }
+                }
+                MotionCheck::Valid => panic!("the wall was crossed on the way to {end:?}"),
+            }
+        }
+        assert_eq!(
+            si.check_motion_until(&[1.0, 1.0], &[5.0, 1.0]),
             MotionCheck::Valid
         );
     }

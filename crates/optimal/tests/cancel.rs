@@ -17,7 +17,7 @@ use piano_optimal::{
     BitStar, BitStarParams, FmtStar, FmtStarParams, PathLength, PrmStar, PrmStarParams, RrtStar,
     RrtStarParams,
 };
-use piano_sampling::{Planner, PlannerOutcome, StopReason, Termination};
+use piano_sampling::{Planner, PlannerOutcome, Prm, PrmParams, StopReason, Termination};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -137,4 +137,33 @@ fn anytime_planners_return_their_best_path_when_cancelled() {
         &mut PrmStar::new(PrmStarParams::default()),
         after,
     );
+}
+
+#[test]
+fn prm_cancelled_in_its_parallel_rounds_keeps_a_valid_roadmap() {
+    // No path exists, so only the cancel stops PRM; what it has is its roadmap, kept for
+    // the next query.
+    let problem = common::scene("scenes/unsolvable/enclosed_goal.scene.json")
+        .r2_problem()
+        .unwrap();
+    let mut prm = Prm::new(PrmParams::default());
+    let after = 200_000;
+    let run = cancelled_after(&problem, &mut prm, after, 3);
+    assert_eq!(run.stopped_by, Some(StopReason::Cancelled));
+    assert!(run.state_checks >= after);
+    assert!(run.outcome.path.is_none());
+    let graph = prm.graph();
+    assert!(
+        graph.states.len() > 100 && !graph.edges.is_empty(),
+        "the roadmap grew: {} milestones",
+        graph.states.len()
+    );
+    let finer = problem.si.at_resolution(problem.si.resolution() / 4.0);
+    for &(a, b) in &graph.edges {
+        assert!(
+            finer.check_motion(&graph.states[a], &graph.states[b]),
+            "roadmap edge {a}-{b} invalid at 4x resolution"
+        );
+    }
+    assert_eq!(run.outcome.stats.graph_states, graph.states.len());
 }
