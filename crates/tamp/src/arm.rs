@@ -59,7 +59,7 @@
 //! vertical moves are short joint-space lines; each is checked like any motion.
 
 use crate::TampError;
-use crate::solve::Refiner;
+use crate::solve::{Refiner, Symbols};
 use crate::world::MotionFailure;
 use glam::{DMat3, DVec3};
 use piano_arm::{ArmChecker, ArmModel, Environment, Ik, IkParams, IkTarget, Obstacle};
@@ -1114,8 +1114,12 @@ impl Refiner for ArmProblem {
     type Conf = ArmConf;
     type Waypoint = Q;
 
-    fn task(&self) -> &Task {
-        &self.task
+    fn symbols(&self) -> Symbols<'_> {
+        Symbols {
+            task: &self.task,
+            objects: &self.blocks,
+            seed: self.scene.motion.seed,
+        }
     }
 
     fn home(&self) -> ArmConf {
@@ -1123,10 +1127,6 @@ impl Refiner for ArmProblem {
             q: self.home,
             above: self.home,
         }
-    }
-
-    fn seed(&self) -> u64 {
-        self.scene.motion.seed
     }
 
     fn refine(
@@ -1144,10 +1144,6 @@ impl Refiner for ArmProblem {
         };
         let (w0, w1) = (self.world(before), self.world(after));
         Some(self.refine_move(pick, block, &w0, &w1, from, seed))
-    }
-
-    fn object_name(&self, i: usize) -> String {
-        self.blocks[i].clone()
     }
 
     fn fact_object(&self, fact: usize) -> Option<usize> {

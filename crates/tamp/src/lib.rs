@@ -61,6 +61,6 @@ pub mod world;
 pub use error::TampError;
 pub use scene::Scene;
 pub use solve::{
-    ConstraintKind, Event, Params, Problem, RefinedStep, Refiner, Status, TampResult, TaskPlanner,
-    Times, final_world, solve, solve_with,
+    ConstraintKind, Event, Params, Problem, RefinedStep, Refiner, Status, Symbols, TampResult,
+    TaskPlanner, Times, final_world, solve, solve_with,
 };

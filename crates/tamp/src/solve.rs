@@ -388,6 +388,19 @@ struct Rule {
     absent: Vec<u32>,
 }
 
+/// What the loop reads of a world's symbols, the same for every [`Refiner`]: the ground
+/// task the plans are over, the names of the movable objects ([`MotionFailure::colliding`]
+/// indexes them) and the scene's seed (mixed with each plan prefix for its motions).
+#[derive(Clone, Copy, Debug)]
+pub struct Symbols<'a> {
+    /// The ground task.
+    pub task: &'a Task,
+    /// The movable objects' names.
+    pub objects: &'a [String],
+    /// The scene's seed.
+    pub seed: u64,
+}
+
 /// What the loop needs of a world: the robot's starting configuration and the
 /// refinement of one ground action. [`Problem`] (the planar blocks) and
 /// [`ArmProblem`](crate::arm::ArmProblem) (the Panda on a table grid) are the two.
@@ -397,12 +410,10 @@ pub trait Refiner {
     type Conf: Clone;
     /// A waypoint of a trajectory.
     type Waypoint: Clone;
-    /// The ground task the plans are over.
-    fn task(&self) -> &Task;
+    /// The task, the movable objects and the seed.
+    fn symbols(&self) -> Symbols<'_>;
     /// The configuration before the first action.
     fn home(&self) -> Self::Conf;
-    /// The scene's seed (mixed with each plan prefix for its motions).
-    fn seed(&self) -> u64;
     /// Refines operator `op`, applied in symbolic state `before` (giving `after`), from
     /// configuration `from`: `None` for a symbolic action (no motion), else the path
     /// (`from` first), the configuration it ends in and the object carried along.
@@ -416,8 +427,6 @@ pub trait Refiner {
         from: &Self::Conf,
         seed: u64,
     ) -> Option<Result<(Vec<Self::Waypoint>, Self::Conf, Option<String>), MotionFailure>>;
-    /// The name of movable object `i` (the indices of [`MotionFailure::colliding`]).
-    fn object_name(&self, i: usize) -> String;
     /// The movable object whose place fact `fact` is (for the `objects` constraint).
     fn fact_object(&self, fact: usize) -> Option<usize>;
 }
@@ -426,16 +435,16 @@ impl Refiner for Problem {
     type Conf = Conf;
     type Waypoint = Conf;
 
-    fn task(&self) -> &Task {
-        &self.task
+    fn symbols(&self) -> Symbols<'_> {
+        Symbols {
+            task: &self.task,
+            objects: &self.blocks,
+            seed: self.scene.motion.seed,
+        }
     }
 
     fn home(&self) -> Conf {
         self.scene.gripper.home
-    }
-
-    fn seed(&self) -> u64 {
-        self.scene.motion.seed
     }
 
     fn refine(
@@ -474,13 +483,87 @@ impl Refiner for Problem {
         Some(r.map(|path| (path, goal, world.held.map(|b| self.blocks[b].clone()))))
     }
 
-    fn object_name(&self, i: usize) -> String {
-        self.blocks[i].clone()
-    }
-
     fn fact_object(&self, fact: usize) -> Option<usize> {
         self.at_fact[fact].map(|(b, _)| b)
     }
+}
+
+/// The loop's bookkeeping of one motion failure, the same for every [`Refiner`]: the
+/// names of what was in the way (movable objects, then fixed ones), and the constraint
+/// of `kind` learned from the failure of `plan[i]` in state `state`, with its text for
+/// the story. The `objects` kind falls back to `state` when no movable object was hit.
+fn learn<R: Refiner>(
+    p: &R,
+    kind: ConstraintKind,
+    plan: &[usize],
+    i: usize,
+    state: &[u64],
+    f: &MotionFailure,
+) -> (Vec<String>, PlanConstraint, String) {
+    let Symbols { task, objects, .. } = p.symbols();
+    let o = plan[i];
+    let mut colliding: Vec<String> = f.colliding.iter().map(|&b| objects[b].clone()).collect();
+    colliding.extend(f.colliding_fixed.iter().cloned());
+    let name = |o: usize| task.operators[o].name.as_str();
+    let shown = |facts: &[u32], sep: &str| {
+        let names: Vec<&str> = facts
+            .iter()
+            .map(|&f| task.facts[f as usize].as_str())
+            .collect();
+        names.join(sep)
+    };
+    let state_facts: Vec<u32> = true_facts(state).collect();
+    let kind = match kind {
+        ConstraintKind::Objects if f.colliding.is_empty() => ConstraintKind::State,
+        k => k,
+    };
+    let (c, text) = match kind {
+        ConstraintKind::Plan => (
+            PlanConstraint::Plan(plan.to_vec()),
+            format!(
+                "forbid the plan {}",
+                plan.iter().map(|&o| name(o)).collect::<Vec<_>>().join(" ")
+            ),
+        ),
+        ConstraintKind::State => {
+            let absent: Vec<u32> = (0..task.facts.len() as u32)
+                .filter(|f| state_facts.binary_search(f).is_err())
+                .collect();
+            let text = format!(
+                "forbid {} in the state {{{}}}",
+                name(o),
+                shown(&state_facts, " ")
+            );
+            (
+                PlanConstraint::ActionWhen {
+                    op: o,
+                    holds: state_facts,
+                    absent,
+                },
+                text,
+            )
+        }
+        ConstraintKind::Objects => {
+            let holds: Vec<u32> = state_facts
+                .iter()
+                .copied()
+                .filter(|&fct| {
+                    p.fact_object(fct as usize)
+                        .is_some_and(|b| f.colliding.contains(&b))
+                })
+                .collect();
+            let text = format!("forbid {} while {}", name(o), shown(&holds, " and "));
+            (
+                PlanConstraint::ActionWhen {
+                    op: o,
+                    holds,
+                    absent: Vec::new(),
+                },
+                text,
+            )
+        }
+    };
+    (colliding, c, text)
 }
 
 fn fnv(prefix: &[usize], seed: u64) -> u64 {
@@ -523,7 +606,7 @@ pub fn solve_with<R: Refiner>(
         ));
     }
     let total = Stopwatch::start();
-    let task = p.task();
+    let Symbols { task, seed, .. } = p.symbols();
     let mut out = TampResult {
         status: Status::GaveUp(String::new()),
         steps: Vec::new(),
@@ -635,8 +718,7 @@ pub fn solve_with<R: Refiner>(
             let o = plan[i];
             let action = task.operators[o].name.clone();
             let clock = Stopwatch::start();
-            let seed = fnv(&plan[..=i], p.seed());
-            let r = p.refine(o, &states[i], &states[i + 1], &conf, seed);
+            let r = p.refine(o, &states[i], &states[i + 1], &conf, fnv(&plan[..=i], seed));
             match r {
                 None => {
                     steps.push(RefinedStep {
@@ -672,74 +754,12 @@ pub fn solve_with<R: Refiner>(
             break;
         };
         out.motion_failures += 1;
-        let o = plan[i];
-        let mut colliding: Vec<String> = f.colliding.iter().map(|&b| p.object_name(b)).collect();
-        colliding.extend(f.colliding_fixed.iter().cloned());
+        let (colliding, c, text) = learn(p, params.constraint, &plan, i, &states[i], &f);
         out.events.push(Event::MotionFailed {
-            action: task.operators[o].name.clone(),
+            action: task.operators[plan[i]].name.clone(),
             reason: f.reason.clone(),
             colliding,
         });
-        // the constraint
-        let s = &states[i];
-        let state_facts: Vec<u32> = true_facts(s).collect();
-        let kind = match params.constraint {
-            ConstraintKind::Objects if f.colliding.is_empty() => ConstraintKind::State,
-            k => k,
-        };
-        let (c, text) = match kind {
-            ConstraintKind::Plan => (
-                PlanConstraint::Plan(plan.clone()),
-                format!("forbid the plan {}", names(&plan).join(" ")),
-            ),
-            ConstraintKind::State => {
-                let absent: Vec<u32> = (0..task.facts.len() as u32)
-                    .filter(|f| state_facts.binary_search(f).is_err())
-                    .collect();
-                let shown: Vec<&str> = state_facts
-                    .iter()
-                    .map(|&f| task.facts[f as usize].as_str())
-                    .collect();
-                (
-                    PlanConstraint::ActionWhen {
-                        op: o,
-                        holds: state_facts.clone(),
-                        absent,
-                    },
-                    format!(
-                        "forbid {} in the state {{{}}}",
-                        task.operators[o].name,
-                        shown.join(" ")
-                    ),
-                )
-            }
-            ConstraintKind::Objects => {
-                let holds: Vec<u32> = state_facts
-                    .iter()
-                    .copied()
-                    .filter(|&fct| {
-                        p.fact_object(fct as usize)
-                            .is_some_and(|b| f.colliding.contains(&b))
-                    })
-                    .collect();
-                let shown: Vec<&str> = holds
-                    .iter()
-                    .map(|&f| task.facts[f as usize].as_str())
-                    .collect();
-                (
-                    PlanConstraint::ActionWhen {
-                        op: o,
-                        holds,
-                        absent: Vec::new(),
-                    },
-                    format!(
-                        "forbid {} while {}",
-                        task.operators[o].name,
-                        shown.join(" and ")
-                    ),
-                )
-            }
-        };
         match &mut session {
             Some(s) => s.add_constraint(c),
             None => {

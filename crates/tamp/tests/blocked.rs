@@ -28,6 +28,32 @@ fn load(problem: &str, scene: &str) -> Problem {
     .unwrap()
 }
 
+/// Problem `n` of a family folder beside `blocked` (`blocked`, `tight`):
+/// `FAMILY/FAMILY-n.pddl` with its scene `FAMILY/FAMILY-n.tamp.json`.
+fn sized(family: &str, n: usize) -> Problem {
+    load(
+        &format!("../{family}/{family}-{n}.pddl"),
+        &format!("../{family}/{family}-{n}.tamp.json"),
+    )
+}
+
+/// Solves `p` with `planner` and constraint `kind` (the other parameters the defaults)
+/// and checks the result with [`check`]; returns it with its plan length.
+fn solve_checked(
+    p: &Problem,
+    planner: TaskPlanner,
+    kind: ConstraintKind,
+) -> (piano_tamp::TampResult, usize) {
+    let params = Params {
+        planner,
+        constraint: kind,
+        ..Default::default()
+    };
+    let r = solve(p, &params).unwrap();
+    let n = check(p, &r);
+    (r, n)
+}
+
 /// Interior overlap of boxes `[x0, x1] × [y0, y1]` deeper than 1e-9 (rounding of a
 /// resting or grasped block is contact, not collision).
 fn overlap(a: [f64; 4], b: [f64; 4]) -> bool {
@@ -193,13 +219,7 @@ fn blocked_is_solved_by_every_planner_and_constraint_kind_and_the_results_check_
         (TaskPlanner::Search, ConstraintKind::State),
         (TaskPlanner::Search, ConstraintKind::Objects),
     ] {
-        let params = Params {
-            planner,
-            constraint: kind,
-            ..Default::default()
-        };
-        let r = solve(&p, &params).unwrap();
-        let n = check(&p, &r);
+        let (r, n) = solve_checked(&p, planner, kind);
         // The first plan puts a next to b in the red region: the geometry says no.
         assert!(
             r.motion_failures >= 1,
@@ -232,19 +252,11 @@ fn blocked_is_solved_by_every_planner_and_constraint_kind_and_the_results_check_
 #[test]
 fn more_blocks_still_solve_and_check_out() {
     for n in [4, 8] {
-        let p = load(
-            &format!("blocked-{n}.pddl"),
-            &format!("blocked-{n}.tamp.json"),
+        solve_checked(
+            &sized("blocked", n),
+            TaskPlanner::Sat,
+            ConstraintKind::Objects,
         );
-        let r = solve(
-            &p,
-            &Params {
-                constraint: ConstraintKind::Objects,
-                ..Default::default()
-            },
-        )
-        .unwrap();
-        check(&p, &r);
     }
 }
 
@@ -336,13 +348,7 @@ fn the_table_setting_recovers_when_the_cup_set_down_first_leaves_no_room_for_the
         (TaskPlanner::Sat, ConstraintKind::Objects),
         (TaskPlanner::Search, ConstraintKind::State),
     ] {
-        let params = Params {
-            planner,
-            constraint: kind,
-            ..Default::default()
-        };
-        let r = solve(&p, &params).unwrap();
-        let n = check(&p, &r);
+        let (r, n) = solve_checked(&p, planner, kind);
         let story = r.story();
         assert!(
             story.starts_with("Task plan 1 (3 actions): (place cup saucer saucer-1)"),
@@ -378,19 +384,11 @@ fn tight_packs_two_blocks_into_a_region_two_and_a_half_wide() {
     // With the red slots a quarter block apart, most pairs of red slots overlap: the
     // loop must find a pair at least a block apart.
     for n in [2, 4, 8] {
-        let p = load(
-            &format!("../tight/tight-{n}.pddl"),
-            &format!("../tight/tight-{n}.tamp.json"),
+        let (r, len) = solve_checked(
+            &sized("tight", n),
+            TaskPlanner::Sat,
+            ConstraintKind::Objects,
         );
-        let r = solve(
-            &p,
-            &Params {
-                constraint: ConstraintKind::Objects,
-                ..Default::default()
-            },
-        )
-        .unwrap();
-        let len = check(&p, &r);
         assert_eq!(len, 4, "{}", r.story());
     }
 }

@@ -91,6 +91,18 @@ fn spheres_moving_past_the_hand(p: &ArmProblem) -> Vec<usize> {
         .collect()
 }
 
+/// Solves `p` with `planner` (the other parameters the defaults) and checks the result
+/// with [`check`].
+fn solve_checked(p: &ArmProblem, planner: TaskPlanner) -> TampResult<Q> {
+    let params = Params {
+        planner,
+        ..Params::default()
+    };
+    let r = solve_with(p, &params).unwrap();
+    check(p, &r);
+    r
+}
+
 fn check(p: &ArmProblem, r: &TampResult<Q>) {
     assert_eq!(r.status, Status::Solved, "{}", r.story());
     // 1. the plan on the PDDL semantics
@@ -234,12 +246,7 @@ fn check(p: &ArmProblem, r: &TampResult<Q>) {
 fn sussman_anomaly_with_the_panda() {
     let p = load("sussman.pddl");
     for planner in [TaskPlanner::Sat, TaskPlanner::Search] {
-        let params = Params {
-            planner,
-            ..Params::default()
-        };
-        let r = solve_with(&p, &params).unwrap();
-        check(&p, &r);
+        let r = solve_checked(&p, planner);
         assert_eq!(r.steps.len(), 6, "{}", r.story());
     }
 }
@@ -247,8 +254,7 @@ fn sussman_anomaly_with_the_panda() {
 #[test]
 fn four_block_tower_reversed_with_the_panda() {
     let p = load("reverse-4.pddl");
-    let r = solve_with(&p, &Params::default()).unwrap();
-    check(&p, &r);
+    let r = solve_checked(&p, Params::default().planner);
     // Every block moves once at least: 4 picks and 4 places, d first to the table.
     assert!(r.steps.len() >= 8, "{}", r.story());
     let again = solve_with(&p, &Params::default()).unwrap();
@@ -267,12 +273,7 @@ fn four_block_tower_reversed_with_the_panda() {
 fn stacking_3_5_and_10_blocks() {
     for n in [3, 5, 10] {
         let p = load_on(&format!("stack-{n}.pddl"), "stack.arm-tamp.json");
-        let params = Params {
-            planner: TaskPlanner::Search,
-            ..Params::default()
-        };
-        let r = solve_with(&p, &params).unwrap();
-        check(&p, &r);
+        let r = solve_checked(&p, TaskPlanner::Search);
         // b_n can stay; every other block must be picked and stacked at least once
         // (GBFS does not promise the shortest plan), picks and places alternate.
         assert!(r.steps.len() >= 2 * (n - 1), "{}", r.story());
@@ -392,12 +393,7 @@ fn a_cluttered_spot_is_cleared_after_the_first_plan_fails() {
     // and the loop ends by moving b and c away first.
     let p = load_on("clutter.pddl", "clutter.arm-tamp.json");
     for planner in [TaskPlanner::Sat, TaskPlanner::Search] {
-        let params = Params {
-            planner,
-            ..Params::default()
-        };
-        let r = solve_with(&p, &params).unwrap();
-        check(&p, &r);
+        let r = solve_checked(&p, planner);
         let story = r.story();
         assert!(r.motion_failures >= 1, "{story}");
         assert_eq!(r.constraints.len(), r.motion_failures, "{story}");
