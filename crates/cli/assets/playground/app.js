@@ -1171,10 +1171,230 @@ async function pomdpInit() {
   pomdpPlayer.load(0, false);
 }
 
+// ---------- the Panda (piano-arm's own 3D player) ----------
+
+// The player is the page piano-arm's player_html writes (`piano plan SET.json --problem N
+// --html FILE`), shown in a frame; the buttons above drive its time slider.
+const panda = { result: null, loading: false };
+
+function pandaFrame(f) {
+  const doc = $("panda-player").contentDocument;
+  const slider = doc && doc.getElementById("time");
+  if (!slider) return;
+  slider.value = Math.min(f, +slider.max);
+  slider.dispatchEvent(new Event("input"));
+}
+
+// Until a button is pressed the library's player plays on its own (at its own pace).
+const pandaPlayer = makePlayer("arm", (f) => { if (panda.result && !panda.loading) pandaFrame(f); });
+
+async function pandaRun() {
+  $("panda-error").textContent = "";
+  const [set, index] = $("panda-problem").value.split(":");
+  try {
+    const r = await api("/api/arm", {
+      set, problem: +index, planner: $("panda-planner").value, seed: +$("panda-seed").value,
+      iterations: +$("panda-iterations").value, frames: +$("panda-frames").value,
+    });
+    panda.result = r;
+    $("panda-solved").textContent = r.solved ? "yes" : "no";
+    $("panda-status").textContent = r.status;
+    $("panda-length").textContent = fmt(r.length, 4);
+    $("panda-waypoints").textContent = r.path ? r.path.length : "none";
+    $("panda-checks").textContent = r.collision_checks;
+    $("panda-motions").textContent = r.motion_checks;
+    $("panda-iters").textContent = r.iterations;
+    $("panda-states").textContent = r.graph_states;
+    $("panda-time").textContent = `${(r.time_s * 1000).toFixed(2)} ms`;
+    $("panda-recheck").textContent = r.path ? `${r.invalid_motions}, ${r.invalid_motions_4x} invalid segments` : "none";
+    $("panda-obstacles").textContent = r.obstacles;
+    const frame = $("panda-player");
+    frame.onload = () => { panda.loading = true; pandaPlayer.load(r.frames - 1, false); panda.loading = false; };
+    frame.srcdoc = r.player_html;
+  } catch (e) { $("panda-error").textContent = e.message; }
+}
+
+async function pandaInit() {
+  $("panda-run").onclick = pandaRun;
+  try {
+    const info = await api("/api/arm/problems");
+    for (const s of info.sets) {
+      for (const p of s.problems) {
+        const o = document.createElement("option");
+        o.value = `${s.set}:${p.index}`;
+        o.textContent = `${s.set} #${p.index} (${p.obstacles} obstacles${p.valid ? "" : ", marked invalid"})`;
+        $("panda-problem").appendChild(o);
+      }
+    }
+    for (const name of info.planners) {
+      const o = document.createElement("option"); o.value = name; o.textContent = name; $("panda-planner").appendChild(o);
+    }
+  } catch (e) { $("panda-error").textContent = e.message; }
+  pandaPlayer.load(0, false);
+}
+
+// ---------- learned sampling (piano-learn) ----------
+
+const learnView = { result: null };
+
+function learnCanvas(canvas, r, which, frame) {
+  const k = canvas.getContext("2d"), s = canvas.width;
+  const px = (q) => [q[0] * s, (1 - q[1]) * s];
+  k.fillStyle = "#fff"; k.fillRect(0, 0, s, s);
+  if (!r) return;
+  const side = r[which], cell = s / r.cells;
+  const max = Math.max(1, ...side.bins);
+  // The density: draws per cell, square-root scale so the uniform share stays visible.
+  side.bins.forEach((n, idx) => {
+    if (!n) return;
+    const t = Math.sqrt(n / max), i = idx % r.cells, j = Math.floor(idx / r.cells);
+    k.fillStyle = `rgb(255,${Math.round(255 * (1 - 0.85 * t))},${Math.round(255 * (1 - t))})`;
+    k.fillRect(i * cell, s - (j + 1) * cell, cell + 0.5, cell + 0.5);
+  });
+  k.fillStyle = "rgba(70,70,70,0.85)";
+  for (const b of r.rects) { const [x0, y1] = px(b.min), [x1, y0] = px(b.max); k.fillRect(x0, y0, x1 - x0, y1 - y0); }
+  k.fillStyle = which === "learned" ? "#c05000" : "#333";
+  for (const q of side.dots.slice(0, frame)) { const [x, y] = px(q); k.fillRect(x - 1, y - 1, 2, 2); }
+  if (which === "learned") {
+    k.fillStyle = "#036";
+    for (const c of r.centres) { const [x, y] = px(c); k.beginPath(); k.arc(x, y, 2, 0, 2 * Math.PI); k.fill(); }
+  }
+  const path = r.paths[which === "learned" ? 1 : 0];
+  if (path && frame >= side.dots.length) {
+    k.strokeStyle = "#06c"; k.lineWidth = 2; k.beginPath();
+    path.forEach((q, i) => { const [x, y] = px(q); if (i === 0) k.moveTo(x, y); else k.lineTo(x, y); });
+    k.stroke();
+  }
+  for (const [q, c] of [[r.start, "#080"], [r.goal, "#c00"]]) { const [x, y] = px(q); k.fillStyle = c; k.beginPath(); k.arc(x, y, 5, 0, 2 * Math.PI); k.fill(); }
+}
+
+function learnDraw(frame) {
+  learnCanvas($("learn-canvas"), learnView.result, "learned", frame);
+  learnCanvas($("learn-uniform"), learnView.result, "uniform", frame);
+}
+
+const learnPlayer = makePlayer("learn", learnDraw);
+
+async function learnRun() {
+  $("learn-error").textContent = "";
+  try {
+    const r = await api("/api/learn", {
+      problem: +$("learn-problem").value, sampler: $("learn-sampler").value, bias: +$("learn-bias").value,
+      draws: +$("learn-draws").value, seed: +$("learn-seed").value, iterations: +$("learn-iterations").value,
+    });
+    learnView.result = r;
+    const [u, l] = r.runs;
+    $("learn-label").textContent = `${r.sampler}, λ = ${r.bias}, σ = ${r.sigma}`;
+    $("learn-retrieved").textContent = r.centres.length;
+    $("learn-ingap").textContent = `${r.learned.in_gap} / ${r.uniform.in_gap}`;
+    $("learn-solved").textContent = l.solved ? "yes" : "no";
+    $("learn-checks").textContent = l.checks;
+    $("learn-length").textContent = fmt(l.length, 4);
+    $("learn-u-solved").textContent = u.solved ? "yes" : "no";
+    $("learn-u-checks").textContent = u.checks;
+    $("learn-u-length").textContent = fmt(u.length, 4);
+    $("learn-time").textContent = `${(l.time_s * 1000).toFixed(2)} ms, ${(u.time_s * 1000).toFixed(2)} ms`;
+    learnPlayer.load(r.learned.dots.length, true);
+  } catch (e) { $("learn-error").textContent = e.message; }
+}
+
+async function learnInit() {
+  $("learn-run").onclick = learnRun;
+  try {
+    const info = await api("/api/learn/problems");
+    for (const p of info.problems) {
+      const o = document.createElement("option"); o.value = p.index; o.textContent = `${info.family} #${p.index}`; $("learn-problem").appendChild(o);
+    }
+  } catch (e) { $("learn-error").textContent = e.message; }
+  learnPlayer.load(0, false);
+  learnDraw(0);
+}
+
+// ---------- task and motion planning (piano-tamp) ----------
+
+const tampView = { result: null };
+
+function tampText(e, n) {
+  if (e.kind === "plan") return `Task plan ${n} (${e.plan.length} actions): ${e.plan.join(" ")}`;
+  if (e.kind === "cached") return `first ${e.actions} actions refined before (cache)`;
+  if (e.kind === "refined") return `refined ${e.action}`;
+  if (e.kind === "motion_failed") return `Motion planning failed! ${e.action}: ${e.reason}${e.colliding.length ? ` (in collision: ${e.colliding.join(", ")})` : ""}`;
+  return `constraint added: ${e.constraint}`;
+}
+
+// The storyboard shown after `shown` events: the final plan's actions refined so far.
+function tampBoard(r, shown) {
+  let last = -1;
+  r.events.forEach((e, i) => { if (e.kind === "plan") last = i; });
+  if (shown <= last || last < 0) return 0;
+  let k = 0;
+  for (const e of r.events.slice(last, shown)) { if (e.kind === "cached") k += e.actions; if (e.kind === "refined") k += 1; }
+  return Math.min(k, r.storyboards.length - 1);
+}
+
+function tampDraw(frame) {
+  const r = tampView.result, log = $("tamp-log");
+  log.innerHTML = "";
+  if (!r) return;
+  let n = 0;
+  r.events.slice(0, frame).forEach((e, i) => {
+    if (e.kind === "plan") n += 1;
+    const li = document.createElement("li");
+    li.textContent = tampText(e, n);
+    li.className = { plan: "plan", motion_failed: "failure", constraint: "constraint" }[e.kind] || "";
+    if (i === frame - 1) li.classList.add("current");
+    log.appendChild(li);
+  });
+  if (frame >= r.events.length) {
+    const li = document.createElement("li");
+    li.textContent = r.status === "solved" ? `Solved: ${r.plan.length} actions after ${r.task_plans} task plans, ${r.motion_failures} motion failures` : `No solution: ${r.message}`;
+    li.className = "plan";
+    log.appendChild(li);
+  }
+  log.scrollTop = log.scrollHeight;
+  const k = tampBoard(r, frame);
+  $("tamp-storyboard").dataset.panels = k + 1;
+  $("tamp-storyboard").innerHTML = r.storyboards[k];
+}
+
+const tampPlayer = makePlayer("tamp", tampDraw);
+
+async function tampRun() {
+  $("tamp-error").textContent = "";
+  try {
+    const r = await api("/api/tamp", {
+      example: $("tamp-example").value, planner: $("tamp-planner").value, constraint: $("tamp-constraint").value,
+      max_steps: +$("tamp-steps").value, max_plans: +$("tamp-plans").value,
+    });
+    tampView.result = r;
+    $("tamp-status").textContent = r.status;
+    $("tamp-task-plans").textContent = r.task_plans;
+    $("tamp-failures").textContent = r.motion_failures;
+    $("tamp-constraints").textContent = r.constraints_added;
+    $("tamp-cached").textContent = r.cached_actions;
+    $("tamp-length").textContent = r.plan.length;
+    $("tamp-time").textContent = `${(r.times.total_s * 1000).toFixed(2)} ms (${(r.times.task_s * 1000).toFixed(2)}, ${(r.times.motion_s * 1000).toFixed(2)})`;
+    // One event per frame: slow enough to read.
+    tampPlayer.load(r.events.length, false);
+    tampPlayer.end();
+  } catch (e) { $("tamp-error").textContent = e.message; }
+}
+
+async function tampInit() {
+  $("tamp-run").onclick = tampRun;
+  try {
+    for (const e of await api("/api/tamp/examples")) {
+      const o = document.createElement("option"); o.value = e.name; o.textContent = e.name; $("tamp-example").appendChild(o);
+    }
+  } catch (e) { $("tamp-error").textContent = e.message; }
+  tampPlayer.load(0, false);
+}
+
 // ---------- start ----------
 
 showView(location.hash.slice(1) || "grid");
 window.playground = {
   grid, plane, bugs, arm, tpoly, curve, kino: kinoView, mdp: mdpView, pomdp: pomdpView,
-  ready: Promise.all([gridInit(), planInit(), bugInit(), armInit(), tpInit(), curveInit(), kinoInit(), mdpInit(), pomdpInit()]),
+  panda, learn: learnView, tamp: tampView,
+  ready: Promise.all([gridInit(), planInit(), bugInit(), armInit(), tpInit(), curveInit(), kinoInit(), mdpInit(), pomdpInit(), pandaInit(), learnInit(), tampInit()]),
 };

@@ -5,7 +5,8 @@
 //! the server needs nothing but itself. The API calls the library crates directly
 //! (piano-search's grid searches and D* Lite, the planner registries and samplers of
 //! piano-sampling and piano-optimal, piano-cspace's Minkowski C-obstacles,
-//! piano-kinodynamic's planners and its Dubins and Reeds–Shepp curves) and answers with the
+//! piano-kinodynamic's planners and its Dubins and Reeds–Shepp curves, piano-arm's Panda
+//! and its 3D player, piano-learn's learned samplers, piano-tamp's loop) and answers with the
 //! same numbers `piano … --json` prints for the same world and seed, plus the traces the
 //! page animates (expansion order, the planner's graph).
 //!
@@ -26,16 +27,19 @@
 //! # }
 //! ```
 
+mod arm;
 mod assets;
 mod bug;
 mod cobstacles;
 mod curves;
 mod grid;
 mod kino;
+mod learn;
 mod mdp;
 mod plan;
 mod samples;
 mod stream;
+mod tamp;
 
 use axum::Router;
 use axum::body::Bytes;
@@ -111,6 +115,12 @@ pub fn router(limits: Limits) -> Router {
         .route("/api/cobstacles", post(cobstacles::cobstacles))
         .route("/api/samples", post(samples::samples))
         .route("/api/kino", post(kino::kino))
+        .route("/api/arm", post(arm::arm))
+        .route("/api/arm/problems", get(arm::problems))
+        .route("/api/learn", post(learn::learn))
+        .route("/api/learn/problems", get(learn::problems))
+        .route("/api/tamp", post(tamp::tamp))
+        .route("/api/tamp/examples", get(tamp::examples))
         .route("/api/bug", post(bug::bug))
         .route("/api/mdp", post(mdp::mdp))
         .route("/api/mdp/worlds", get(mdp::worlds))
@@ -144,6 +154,10 @@ async fn limits_of(State(app): State<App>) -> Response {
         "grid_cells": grid::MAX_GRID_CELLS,
         "mdp_cells": mdp::MAX_MDP_CELLS,
         "samples": samples::MAX_SAMPLES,
+        "arm_frames": arm::MAX_FRAMES,
+        "learn_draws": learn::MAX_DRAWS,
+        "tamp_steps": tamp::MAX_STEPS,
+        "tamp_plans": tamp::MAX_PLANS,
     }))
     .into_response()
 }

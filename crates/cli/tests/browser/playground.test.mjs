@@ -436,6 +436,92 @@ await check("pomdp: tiger with SARSOP, bounds and simulation equal piano pomdp -
   await page.screenshot({ path: join(artefacts, "pomdp.png") });
 });
 
+await check("arm: the Panda on box #1, numbers equal piano plan --json, the 3D player steps", async () => {
+  await open("arm");
+  await page.waitForFunction(() => document.querySelectorAll("#panda-problem option").length > 1);
+  await page.selectOption("#panda-problem", "box:1");
+  await page.selectOption("#panda-planner", "rrt-connect");
+  await page.fill("#panda-seed", "7");
+  await page.fill("#panda-iterations", "50000");
+  await page.fill("#panda-frames", "30");
+  await runAndWait("panda-run", "panda-checks");
+  const want = cli(["plan", "fixtures/arm/panda/box.json", "--problem", "1", "--planner", "rrt-connect", "--seed", "7",
+    "--iterations", "50000", "--json"]);
+  assert.equal(await text("panda-checks"), String(want.collision_checks), "states checked");
+  assert.equal(await text("panda-length"), want.length.toFixed(4), "path length");
+  assert.equal(await text("panda-iters"), String(want.iterations), "iterations");
+  assert.equal(await text("panda-waypoints"), String(want.path.length), "waypoints");
+  // The library's player in the frame: reset and three steps show its fourth frame.
+  const player = page.frameLocator("#panda-player");
+  await player.locator("#label").waitFor();
+  await page.click('.player[data-for="arm"] [data-act="reset"]');
+  for (let i = 0; i < 3; i++) await page.click('.player[data-for="arm"] [data-act="step"]');
+  assert.equal(await player.locator("#label").textContent(), "frame 4 / 30");
+  assert.equal(await player.locator("#time").inputValue(), "3");
+  await page.click('.player[data-for="arm"] [data-act="play"]');
+  await page.waitForFunction(() => { const p = document.querySelector('.player[data-for="arm"]'); return p.dataset.frame === p.dataset.frames; }, null, { timeout: 30000 });
+  assert.equal(await player.locator("#label").textContent(), "frame 30 / 30");
+  await page.screenshot({ path: join(artefacts, "arm.png") });
+});
+
+await check("learn: the local-primitive density on passages_test #1, runs equal piano learn eval --json", async () => {
+  const db = join(scratch, "passages.db.json");
+  const c = spawnSync(piano, ["learn", "collect", "fixtures/learn/passages_train.json", "--out", db], { cwd: repo, encoding: "utf8" });
+  assert.equal(c.status, 0, c.stderr);
+  await open("learn");
+  await page.waitForFunction(() => document.querySelectorAll("#learn-problem option").length > 1);
+  await page.selectOption("#learn-problem", "1");
+  await page.selectOption("#learn-sampler", "local");
+  await page.fill("#learn-seed", "2");
+  await page.fill("#learn-draws", "6000");
+  await runAndWait("learn-run", "learn-checks");
+  const want = cli(["learn", "eval", "fixtures/learn/passages_test.json", "--db", db, "--problems", "1",
+    "--samplers", "uniform,local", "--bias", "0.5", "--seeds", "2", "--iterations", "100000", "--json"]);
+  const run = (sampler) => want.runs.find((r) => r.seed === 2 && r.sampler === sampler);
+  assert.equal(await text("learn-checks"), String(run("local").checks), "learned: states checked");
+  assert.equal(await text("learn-u-checks"), String(run("uniform").checks), "uniform: states checked");
+  assert.equal(await text("learn-retrieved"), String(run("local").retrieved), "retrieved configurations");
+  // The density crowds the gap: more learned draws land there than uniform ones.
+  const [learned, uniform] = (await text("learn-ingap")).split(" / ").map(Number);
+  assert.ok(learned > 4 * Math.max(uniform, 1), `in the gap: learned ${learned}, uniform ${uniform}`);
+  await page.evaluate(() => document.querySelector('.player[data-for="learn"] [data-act="speed"]').value = 6);
+  await page.waitForFunction(() => { const p = document.querySelector('.player[data-for="learn"]'); return p.dataset.frame === p.dataset.frames; }, null, { timeout: 30000 });
+  await page.screenshot({ path: join(artefacts, "learn.png") });
+});
+
+await check("tamp: the table setting's loop equals piano tamp --json, the log and storyboard step", async () => {
+  await open("tamp");
+  await page.waitForFunction(() => document.querySelectorAll("#tamp-example option").length > 1);
+  await page.selectOption("#tamp-example", "table-setting");
+  await page.selectOption("#tamp-planner", "sat");
+  await runAndWait("tamp-run", "tamp-status");
+  const want = cli(["tamp", "fixtures/tamp/table/domain.pddl", "fixtures/tamp/table/setting-1.pddl",
+    "fixtures/tamp/table/table.tamp.json", "--json"]);
+  assert.equal(await text("tamp-status"), want.status);
+  assert.equal(await text("tamp-task-plans"), String(want.task_plans), "task plans");
+  assert.equal(await text("tamp-failures"), String(want.motion_failures), "motion failures");
+  assert.equal(await text("tamp-constraints"), String(want.constraints_added), "constraints");
+  assert.equal(await text("tamp-length"), String(want.plan.length), "plan length");
+  // Step through the log from the start: the first task plan, then its motion failure
+  // and the constraint it adds, before the storyboard fills in.
+  await page.click('.player[data-for="tamp"] [data-act="reset"]');
+  await page.click('.player[data-for="tamp"] [data-act="step"]');
+  assert.match(await page.locator("#tamp-log li").first().textContent(), /^Task plan 1 \(/);
+  let steps = 1;
+  while ((await page.locator("#tamp-log li.failure").count()) === 0 && steps < 50) {
+    await page.click('.player[data-for="tamp"] [data-act="step"]'); steps++;
+  }
+  assert.match(await page.locator("#tamp-log li.failure").first().textContent(), /^Motion planning failed! /);
+  assert.equal(await page.locator("#tamp-storyboard").getAttribute("data-panels"), "1", "the start only while plan 1 fails");
+  await page.click('.player[data-for="tamp"] [data-act="step"]');
+  assert.equal(await page.locator("#tamp-log li.constraint").first().textContent(), `constraint added: ${want.constraints[0]}`);
+  await page.click('.player[data-for="tamp"] [data-act="play"]');
+  await page.waitForFunction(() => { const p = document.querySelector('.player[data-for="tamp"]'); return p.dataset.frame === p.dataset.frames; }, null, { timeout: 30000 });
+  assert.equal(await page.locator("#tamp-storyboard").getAttribute("data-panels"), String(want.plan.length + 1), "every panel at the end");
+  assert.match(await page.locator("#tamp-log li").last().textContent(), /^Solved: /);
+  await page.screenshot({ path: join(artefacts, "tamp.png"), fullPage: true });
+});
+
 await check("no script errors on the page", async () => {
   assert.deepEqual(pageErrors, []);
 });
