@@ -192,7 +192,7 @@ pub fn recorder_for<S: StateSpace>(
         Ok(Some(recorder))
     } else {
         Err(format!(
-            "--animate {}: planner {} does not record its growth; rrt, rrt-connect, est, biest, rrt-star and informed-rrt-star do",
+            "--animate {}: planner {} does not record its growth; rrt, rrt-connect, est, biest, prm, lazy-prm, rrt-star, informed-rrt-star, prm-star, fmt-star and bit-star do",
             file.display(),
             planner.name()
         ))
@@ -200,7 +200,9 @@ pub fn recorder_for<S: StateSpace>(
 }
 
 /// An animation of a planner's recorded growth: each added state's edge (or a root's
-/// dot) appears, rewired edges move to their new parent, pruned states vanish, and each
+/// dot, or a roadmap sample's small dot) appears, links (roadmap and batch-tree edges)
+/// appear and go, rewired edges move to their new parent, pruned states vanish with
+/// their links, and each
 /// new best path replaces the last; the last frame shows the planner's final path as
 /// `draw_plan` draws it (the same polyline points). States appear at
 /// [`SceneView::point`] (an SE(2) robot's position), edges are straight.
@@ -217,8 +219,13 @@ pub fn animate_plan<S: StateSpace>(
     let px = |svg: &Svg, s: &S::State| svg.to_px(view.point(s));
     let line = |a: Vec2, b: Vec2| format!("M{} {}L{} {}", num(a.x), num(a.y), num(b.x), num(b.y));
     let mut elements: Vec<Element> = Vec::new();
-    // Serial number -> (its element, its pixel position).
-    let mut vertex: HashMap<usize, (usize, Vec2)> = HashMap::new();
+    // Serial number -> (its element, its pixel position, its tree).
+    let mut vertex: HashMap<usize, (usize, Vec2, u32)> = HashMap::new();
+    // Links (roadmap and batch-tree edges) by their pair of ends, and each vertex's links.
+    let mut links: HashMap<(usize, usize), usize> = HashMap::new();
+    let mut incident: HashMap<usize, Vec<(usize, usize)>> = HashMap::new();
+    // Trees that have their root (their first state without a parent) already.
+    let mut rooted: Vec<u32> = Vec::new();
     let mut best = Element::new(
         "polyline",
         &format!(
@@ -248,7 +255,7 @@ pub fn animate_plan<S: StateSpace>(
                 let p = px(&svg, state);
                 let colour = TREES[(*tree as usize).min(TREES.len() - 1)];
                 let mut e = match parent.and_then(|q| vertex.get(&q)) {
-                    Some(&(_, q)) => Element::hidden(
+                    Some(&(_, q, _)) => Element::hidden(
                         "path",
                         &format!(
                             "d=\"{}\" {}",
@@ -256,27 +263,66 @@ pub fn animate_plan<S: StateSpace>(
                             style_attributes(&Style::stroke(colour, 1.0))
                         ),
                     ),
-                    None => Element::hidden(
-                        "circle",
-                        &format!(
-                            "cx=\"{}\" cy=\"{}\" r=\"3\" {}",
-                            num(p.x),
-                            num(p.y),
-                            style_attributes(&Style::fill(colour))
-                        ),
-                    ),
+                    None => {
+                        // A tree's root is a large dot, a roadmap's or batch's sample a
+                        // small one.
+                        let root = !rooted.contains(tree);
+                        if root {
+                            rooted.push(*tree);
+                        }
+                        Element::hidden(
+                            "circle",
+                            &format!(
+                                "cx=\"{}\" cy=\"{}\" r=\"{}\" {}",
+                                num(p.x),
+                                num(p.y),
+                                if root { "3" } else { "1.5" },
+                                style_attributes(&Style::fill(colour))
+                            ),
+                        )
+                    }
                 };
                 e.show_at(at);
-                vertex.insert(*id, (elements.len(), p));
+                vertex.insert(*id, (elements.len(), p, *tree));
                 elements.push(e);
             }
             GraphEvent::Rewire { id, parent } => {
-                if let (Some(&(e, p)), Some(&(_, q))) = (vertex.get(id), vertex.get(parent)) {
+                if let (Some(&(e, p, _)), Some(&(_, q, _))) = (vertex.get(id), vertex.get(parent)) {
                     elements[e].set_at("d", line(q, p), at);
                 }
             }
             GraphEvent::Remove { id } => {
-                if let Some((e, _)) = vertex.remove(id) {
+                if let Some((e, _, _)) = vertex.remove(id) {
+                    elements[e].hide_at(at);
+                }
+                for key in incident.remove(id).unwrap_or_default() {
+                    if let Some(e) = links.remove(&key) {
+                        elements[e].hide_at(at);
+                    }
+                }
+            }
+            GraphEvent::Link { a, b } => {
+                let key = ((*a).min(*b), (*a).max(*b));
+                if let (Some(&(_, p, tree)), Some(&(_, q, _))) = (vertex.get(a), vertex.get(b)) {
+                    let colour = TREES[(tree as usize).min(TREES.len() - 1)];
+                    let mut e = Element::hidden(
+                        "path",
+                        &format!(
+                            "d=\"{}\" {}",
+                            line(p, q),
+                            style_attributes(&Style::stroke(colour, 1.0))
+                        ),
+                    );
+                    e.show_at(at);
+                    links.insert(key, elements.len());
+                    incident.entry(*a).or_default().push(key);
+                    incident.entry(*b).or_default().push(key);
+                    elements.push(e);
+                }
+            }
+            GraphEvent::Unlink { a, b } => {
+                let key = ((*a).min(*b), (*a).max(*b));
+                if let Some(e) = links.remove(&key) {
                     elements[e].hide_at(at);
                 }
             }

@@ -85,6 +85,21 @@ impl Progress {
         }
     }
 
+    /// Follows a live source while the line is shown: every 200 ms the message becomes
+    /// `what` followed by `status()` (such as the planner graph's size and the best cost
+    /// so far, read from the planner's recorder). Nothing when no line is shown.
+    pub fn watch(&self, what: &str, status: impl Fn() -> String + Send + 'static) {
+        if let Some(b) = &self.0 {
+            let (b, what) = (b.clone(), what.to_string());
+            std::thread::spawn(move || {
+                while !b.is_finished() {
+                    b.set_message(format!("{what}: {}", status()));
+                    std::thread::sleep(Duration::from_millis(200));
+                }
+            });
+        }
+    }
+
     /// Clears the line; the command's own output follows on a clean line.
     pub fn finish(self) {
         if let Some(b) = self.0 {

@@ -59,6 +59,7 @@ use piano_cspace::problem::PlanningProblem;
 use piano_cspace::{Real, Rng, StateSpace};
 use piano_sampling::nn::{NearestNeighbors, default_nearest};
 use piano_sampling::planner::check_start_and_goal;
+use piano_sampling::record::Recorder;
 use piano_sampling::{
     Planner, PlannerGraph, PlannerOutcome, PlannerStats, PlannerStatus, ProgressPoint, Termination,
 };
@@ -174,6 +175,9 @@ pub struct BitStar<S: StateSpace> {
     vertex_count: usize,
     sample_count: usize,
     progress: Progress,
+    /// Where samples, tree edges (added, rewired, pruned) and best paths are recorded
+    /// (off: `None`).
+    recorder: Option<Recorder<S::State>>,
 }
 
 impl<S: StateSpace + 'static> BitStar<S> {
@@ -200,6 +204,7 @@ impl<S: StateSpace + 'static> BitStar<S> {
             vertex_count: 0,
             sample_count: 0,
             progress: Progress::default(),
+            recorder: None,
         }
     }
 }
@@ -214,6 +219,17 @@ enum Phase {
 }
 
 impl<S: StateSpace> BitStar<S> {
+    /// The tree path from the root to node `id`, root first.
+    fn path_to(&self, mut id: u32) -> Vec<S::State> {
+        let mut out = vec![self.nodes[id as usize].state.clone()];
+        while self.nodes[id as usize].parent != NONE {
+            id = self.nodes[id as usize].parent;
+            out.push(self.nodes[id as usize].state.clone());
+        }
+        out.reverse();
+        out
+    }
+
     /// Replaces the informed sampler.
     pub fn with_informed_sampler(mut self, sampler: Box<dyn InformedSampler<S>>) -> Self {
         self.informed = sampler;
@@ -252,6 +268,9 @@ impl<S: StateSpace> BitStar<S> {
         let h_hat = obj.cost_to_go(si, &state, &problem.goal);
         let goal = problem.goal.is_satisfied(si.space(), &state);
         let id = self.nodes.len() as u32;
+        if let Some(r) = &self.recorder {
+            r.add(0, id as usize, None, state.clone());
+        }
         self.nodes.push(Node {
             state,
             g_hat,
@@ -309,6 +328,16 @@ impl<S: StateSpace> BitStar<S> {
                     stack.push(c);
                 }
             }
+        }
+        if let Some(r) = &self.recorder {
+            // Edges into vertices cut off from the start go; removed states take their
+            // edges with them.
+            for (i, node) in self.nodes.iter().enumerate() {
+                if keep[i] && node.vertex && !connected[i] && node.parent != NONE {
+                    r.unlink(0, node.parent as usize, i);
+                }
+            }
+            r.retain(0, &keep);
         }
         let mut new_id = vec![NONE; n];
         let mut next = 0u32;
@@ -687,6 +716,13 @@ impl<S: StateSpace + 'static> Planner<S> for BitStar<S> {
                         self.vertex_count += 1;
                         self.sample_count -= 1;
                     }
+                    if let Some(r) = &self.recorder {
+                        let old = self.nodes[x as usize].parent;
+                        if was_vertex && old != NONE {
+                            r.unlink(0, old as usize, x as usize);
+                        }
+                        r.link(0, v as usize, x as usize);
+                    }
                     {
                         let xn = &mut self.nodes[x as usize];
                         xn.parent = v;
@@ -735,6 +771,9 @@ impl<S: StateSpace + 'static> Planner<S> for BitStar<S> {
                     if best_node != self.best_goal || obj.is_better(best_now, best) {
                         self.best_goal = best_node;
                         self.progress.improve(obj, termination, best_now);
+                        if let (Some(r), Some(g)) = (&self.recorder, best_node) {
+                            r.best(self.path_to(g), best_now);
+                        }
                     }
                     if self.best_goal.is_none() {
                         let d = problem.goal.distance(space, &self.nodes[x as usize].state);
@@ -747,15 +786,7 @@ impl<S: StateSpace + 'static> Planner<S> for BitStar<S> {
         }
 
         let stats = self.stats(termination.iterations_done());
-        let path_to = |mut id: u32| {
-            let mut out = vec![self.nodes[id as usize].state.clone()];
-            while self.nodes[id as usize].parent != NONE {
-                id = self.nodes[id as usize].parent;
-                out.push(self.nodes[id as usize].state.clone());
-            }
-            out.reverse();
-            out
-        };
+        let path_to = |id: u32| self.path_to(id);
         match self.best_goal {
             Some(g) => PlannerOutcome::exact(path_to(g), stats),
             None if approx.0 != root => PlannerOutcome {
@@ -776,6 +807,9 @@ impl<S: StateSpace + 'static> Planner<S> for BitStar<S> {
         self.vertex_count = 0;
         self.sample_count = 0;
         self.progress.clear();
+        if let Some(r) = &self.recorder {
+            r.clear_tree(0);
+        }
     }
 
     fn graph(&self) -> PlannerGraph<S::State> {
@@ -798,6 +832,13 @@ impl<S: StateSpace + 'static> Planner<S> for BitStar<S> {
 
     fn progress(&self) -> Vec<ProgressPoint> {
         self.progress.points.clone()
+    }
+
+    fn set_recorder(&mut self, recorder: Option<Recorder<S::State>>) -> bool {
+        // Each solve starts from no nodes (`clear`), so recording starts empty.
+        self.clear();
+        self.recorder = recorder;
+        true
     }
 }
 

@@ -46,6 +46,7 @@ use piano_cspace::{Real, Rng, StateSpace};
 use piano_sampling::nn::{NearestNeighbors, default_nearest};
 use piano_sampling::parallel::map_in_order;
 use piano_sampling::planner::check_start_and_goal;
+use piano_sampling::record::Recorder;
 use piano_sampling::sampler::{Sampler, UniformValidSampler};
 use piano_sampling::{
     Planner, PlannerGraph, PlannerOutcome, PlannerStats, PlannerStatus, ProgressPoint, Termination,
@@ -118,6 +119,9 @@ pub struct FmtStar<S: StateSpace> {
     /// The best path found by any search so far.
     best_path: Option<(Vec<S::State>, Cost)>,
     progress: Progress,
+    /// Where samples, tree edges (dropped at each new search) and best paths are recorded
+    /// (off: `None`).
+    recorder: Option<Recorder<S::State>>,
 }
 
 impl<S: StateSpace + 'static> FmtStar<S> {
@@ -152,6 +156,7 @@ impl<S: StateSpace + 'static> FmtStar<S> {
             mark: Vec::new(),
             best_path: None,
             progress: Progress::default(),
+            recorder: None,
         }
     }
 }
@@ -179,6 +184,9 @@ impl<S: StateSpace> FmtStar<S> {
     fn add(&mut self, space: &S, s: S::State, goal: bool) {
         let id = self.states.len();
         self.nn.add(space, s.clone(), id);
+        if let Some(r) = &self.recorder {
+            r.add(0, id, None, s.clone());
+        }
         self.states.push(s);
         self.goal.push(goal);
     }
@@ -328,6 +336,14 @@ impl<S: StateSpace + 'static> Planner<S> for FmtStar<S> {
                     k = fmt_star_k(dim, n, p.radius_multiplier);
                     radius = (!p.nearest_k)
                         .then(|| fmt_star_radius(dim, free_measure, n, p.radius_multiplier));
+                    if let Some(r) = &self.recorder {
+                        // The last search's tree goes; the new one grows over all samples.
+                        for (x, &y) in self.parent.iter().enumerate() {
+                            if y != NONE {
+                                r.unlink(0, y as usize, x);
+                            }
+                        }
+                    }
                     self.neighbours = vec![None; n];
                     self.cost = vec![obj.infinite(); n];
                     self.parent = vec![NONE; n];
@@ -349,6 +365,9 @@ impl<S: StateSpace + 'static> Planner<S> for FmtStar<S> {
                         {
                             self.best_path = Some((self.path_to(z), c));
                             self.progress.improve(obj, termination, c);
+                            if let (Some(r), Some((path, _))) = (&self.recorder, &self.best_path) {
+                                r.best(path.clone(), c);
+                            }
                         }
                         if !p.anytime || obj.is_satisfied(c) {
                             break;
@@ -406,6 +425,9 @@ impl<S: StateSpace + 'static> Planner<S> for FmtStar<S> {
                         if valid {
                             self.cost[x as usize] = c;
                             self.parent[x as usize] = y;
+                            if let Some(r) = &self.recorder {
+                                r.link(0, y as usize, x as usize);
+                            }
                             fresh.push(x);
                         } else {
                             failed.insert((y, x));
@@ -450,6 +472,9 @@ impl<S: StateSpace + 'static> Planner<S> for FmtStar<S> {
         self.mark.clear();
         self.best_path = None;
         self.progress.clear();
+        if let Some(r) = &self.recorder {
+            r.clear_tree(0);
+        }
     }
 
     fn graph(&self) -> PlannerGraph<S::State> {
@@ -469,5 +494,12 @@ impl<S: StateSpace + 'static> Planner<S> for FmtStar<S> {
 
     fn progress(&self) -> Vec<ProgressPoint> {
         self.progress.points.clone()
+    }
+
+    fn set_recorder(&mut self, recorder: Option<Recorder<S::State>>) -> bool {
+        // Each solve starts from no samples (`clear`), so recording starts empty.
+        self.clear();
+        self.recorder = recorder;
+        true
     }
 }

@@ -49,6 +49,7 @@ use piano_sampling::parallel::{Prefetch, map_in_order};
 /// number of threads.
 const SAMPLE_BATCH: usize = 32;
 use piano_sampling::planner::check_start_and_goal;
+use piano_sampling::record::Recorder;
 use piano_sampling::sampler::{Sampler, UniformValidSampler};
 use piano_sampling::{
     Planner, PlannerGraph, PlannerOutcome, PlannerStats, PlannerStatus, ProgressPoint, Termination,
@@ -116,6 +117,8 @@ pub struct PrmStar<S: StateSpace> {
     goals: Vec<u32>,
     edges: usize,
     progress: Progress,
+    /// Where milestones, edges and best paths are recorded (off: `None`).
+    recorder: Option<Recorder<S::State>>,
 }
 
 impl<S: StateSpace + 'static> PrmStar<S> {
@@ -153,6 +156,7 @@ impl<S: StateSpace + 'static> PrmStar<S> {
             goals: Vec::new(),
             edges: 0,
             progress: Progress::default(),
+            recorder: None,
         }
     }
 }
@@ -185,6 +189,9 @@ impl<S: StateSpace> PrmStar<S> {
         self.h_hat
             .push(self.objective.cost_to_go(si, &s, &problem.goal));
         self.nn.add(space, s.clone(), id as usize);
+        if let Some(r) = &self.recorder {
+            r.add(0, id as usize, None, s.clone());
+        }
         self.states.push(s);
         self.adjacency.push(Vec::new());
         self.cost.push(infinite);
@@ -256,6 +263,9 @@ impl<S: StateSpace> PrmStar<S> {
             self.adjacency[x as usize].push((id, c));
             self.adjacency[id as usize].push((x, c));
             self.edges += 1;
+            if let Some(r) = &self.recorder {
+                r.link(0, id as usize, x as usize);
+            }
             // Through the neighbour into x, and through x into the neighbour.
             let via = obj.combine(self.cost[id as usize], c);
             if obj.is_better(via, self.cost[x as usize]) {
@@ -302,6 +312,13 @@ impl<S: StateSpace> PrmStar<S> {
             }
         }
         best
+    }
+
+    /// Records the path to goal milestone `g` as the new best, of cost `c`.
+    fn record_best(&self, g: u32, c: Cost) {
+        if let Some(r) = &self.recorder {
+            r.best(self.path_to(g), c);
+        }
     }
 
     fn path_to(&self, mut g: u32) -> Vec<S::State> {
@@ -377,8 +394,9 @@ impl<S: StateSpace + 'static> Planner<S> for PrmStar<S> {
             if let Some(g) = goal_pending.take() {
                 self.connect(problem, g, rule, &mut nbh, &mut heap, None);
                 best = self.best_goal();
-                if let Some((_, c)) = best {
+                if let Some((g, c)) = best {
                     self.progress.improve(obj, termination, c);
+                    self.record_best(g, c);
                 }
                 continue;
             }
@@ -402,10 +420,11 @@ impl<S: StateSpace + 'static> Planner<S> for PrmStar<S> {
             }
             self.connect(problem, x, rule, &mut nbh, &mut heap, best.map(|b| b.1));
             let now = self.best_goal();
-            if let Some((_, c)) = now
+            if let Some((g, c)) = now
                 && best.is_none_or(|(_, b)| obj.is_better(c, b))
             {
                 self.progress.improve(obj, termination, c);
+                self.record_best(g, c);
                 best = now;
             }
         }
@@ -428,6 +447,9 @@ impl<S: StateSpace + 'static> Planner<S> for PrmStar<S> {
         self.goals.clear();
         self.edges = 0;
         self.progress.clear();
+        if let Some(r) = &self.recorder {
+            r.clear_tree(0);
+        }
     }
 
     fn graph(&self) -> PlannerGraph<S::State> {
@@ -448,5 +470,12 @@ impl<S: StateSpace + 'static> Planner<S> for PrmStar<S> {
 
     fn progress(&self) -> Vec<ProgressPoint> {
         self.progress.points.clone()
+    }
+
+    fn set_recorder(&mut self, recorder: Option<Recorder<S::State>>) -> bool {
+        // Each solve starts from an empty roadmap (`clear`), so recording starts empty.
+        self.clear();
+        self.recorder = recorder;
+        true
     }
 }

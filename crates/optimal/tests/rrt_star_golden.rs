@@ -58,6 +58,8 @@ fn fingerprint<S: StateSpace + 'static>(
                 } => format!("add {id} {parent:?} {tree} {:?}", bits(&state)),
                 Rewire { id, parent } => format!("rewire {id} {parent}"),
                 Remove { id } => format!("remove {id}"),
+                Link { a, b } => format!("link {a} {b}"),
+                Unlink { a, b } => format!("unlink {a} {b}"),
                 Best { path, cost } => format!(
                     "best {} {:?}",
                     cost.to_bits(),

@@ -147,6 +147,9 @@ struct Roadmap<S: StateSpace> {
     adjacency: Vec<Vec<(u32, Real)>>,
     nn: Box<dyn NearestNeighbors<S>>,
     edges: usize,
+    /// Where milestones and edges are recorded, in the order they are applied (off:
+    /// `None`).
+    recorder: Option<crate::record::Recorder<S::State>>,
 }
 
 impl<S: StateSpace> Roadmap<S> {
@@ -156,6 +159,7 @@ impl<S: StateSpace> Roadmap<S> {
             adjacency: Vec::new(),
             nn,
             edges: 0,
+            recorder: None,
         }
     }
 
@@ -164,11 +168,17 @@ impl<S: StateSpace> Roadmap<S> {
         self.adjacency.clear();
         self.nn.clear();
         self.edges = 0;
+        if let Some(r) = &self.recorder {
+            r.clear_tree(0);
+        }
     }
 
     fn add_state(&mut self, space: &S, s: S::State) -> usize {
         let id = self.states.len();
         self.nn.add(space, s.clone(), id);
+        if let Some(r) = &self.recorder {
+            r.add(0, id, None, s.clone());
+        }
         self.states.push(s);
         self.adjacency.push(Vec::new());
         id
@@ -178,6 +188,9 @@ impl<S: StateSpace> Roadmap<S> {
         self.adjacency[a].push((b as u32, cost));
         self.adjacency[b].push((a as u32, cost));
         self.edges += 1;
+        if let Some(r) = &self.recorder {
+            r.link(0, a, b);
+        }
     }
 
     fn remove_edge(&mut self, a: usize, b: usize) {
@@ -186,6 +199,33 @@ impl<S: StateSpace> Roadmap<S> {
         self.adjacency[b].retain(|&(x, _)| x as usize != a);
         if self.adjacency[a].len() < before {
             self.edges -= 1;
+            if let Some(r) = &self.recorder {
+                r.unlink(0, a, b);
+            }
+        }
+    }
+
+    /// Records from now on into `recorder`; a roadmap kept from earlier queries (or
+    /// loaded) is recorded first, its milestones and then its edges.
+    fn set_recorder(&mut self, recorder: Option<crate::record::Recorder<S::State>>) {
+        if let Some(r) = &recorder {
+            for (i, s) in self.states.iter().enumerate() {
+                r.add(0, i, None, s.clone());
+            }
+            for (a, list) in self.adjacency.iter().enumerate() {
+                for &(b, _) in list.iter().filter(|&&(b, _)| b as usize > a) {
+                    r.link(0, a, b as usize);
+                }
+            }
+        }
+        self.recorder = recorder;
+    }
+
+    /// Records `path` as the answer (its length as the cost), when recording.
+    fn record_best(&self, space: &S, path: &[S::State]) {
+        if let Some(r) = &self.recorder {
+            let cost = path.windows(2).map(|w| space.distance(&w[0], &w[1])).sum();
+            r.best(path.to_vec(), cost);
         }
     }
 
@@ -733,10 +773,11 @@ impl<S: StateSpace + 'static> Planner<S> for Prm<S> {
                     .roadmap
                     .shortest_path(space, start, goal, &|_| true)
                     .expect("start and goal share a component");
-                let path = ids
+                let path: Vec<S::State> = ids
                     .into_iter()
                     .map(|i| self.roadmap.states[i].clone())
                     .collect();
+                self.roadmap.record_best(space, &path);
                 return PlannerOutcome::exact(path, self.stats());
             }
             // A round of iterations, two growth steps for every expansion step (OMPL's
@@ -767,6 +808,11 @@ impl<S: StateSpace + 'static> Planner<S> for Prm<S> {
     fn graph(&self) -> PlannerGraph<S::State> {
         let mut uf = self.components.clone();
         self.roadmap.graph(|i| (uf.find(i) % 4) as u32)
+    }
+
+    fn set_recorder(&mut self, recorder: Option<crate::record::Recorder<S::State>>) -> bool {
+        self.roadmap.set_recorder(recorder);
+        true
     }
 }
 
@@ -932,10 +978,11 @@ impl<S: StateSpace + 'static> Planner<S> for LazyPrm<S> {
         loop {
             if self.roadmap.states.len() >= next_attempt {
                 if let Some(ids) = self.try_path(si, start, goal) {
-                    let path = ids
+                    let path: Vec<S::State> = ids
                         .into_iter()
                         .map(|i| self.roadmap.states[i].clone())
                         .collect();
+                    self.roadmap.record_best(space, &path);
                     return PlannerOutcome::exact(path, self.stats());
                 }
                 let n = self.roadmap.states.len();
@@ -970,5 +1017,10 @@ impl<S: StateSpace + 'static> Planner<S> for LazyPrm<S> {
             Known::Unchecked => 1,
             Known::Invalid => 2,
         })
+    }
+
+    fn set_recorder(&mut self, recorder: Option<crate::record::Recorder<S::State>>) -> bool {
+        self.roadmap.set_recorder(recorder);
+        true
     }
 }

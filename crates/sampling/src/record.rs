@@ -4,7 +4,10 @@
 //! (the default) recording costs one untaken branch per added state. When it is set, the
 //! planner appends one [`GraphEvent`] per change of its graph, in the order the changes
 //! happen: a state added under its parent, a state given a new parent (RRT*'s rewiring),
-//! states removed (pruning), and each improvement of the best path. Vertices are named
+//! states removed (pruning), and each improvement of the best path. Roadmaps and the batch
+//! planners' trees (PRM, PRM*, Lazy PRM, FMT*, BIT*) add their states without a parent
+//! and their edges as links, which can go again (a failed lazy check, a new search, a
+//! rewiring). Vertices are named
 //! by a serial number that stays fixed while the planner renumbers its own arrays.
 //!
 //! ```
@@ -55,6 +58,21 @@ pub enum GraphEvent<State> {
         /// The removed vertex.
         id: usize,
     },
+    /// An edge between vertices `a` and `b` appeared (a roadmap edge, or a batch
+    /// planner's tree edge from parent `a` to child `b`).
+    Link {
+        /// One end (the parent, for a tree edge).
+        a: usize,
+        /// The other end.
+        b: usize,
+    },
+    /// The edge between `a` and `b` went away (the same pair as its [`GraphEvent::Link`]).
+    Unlink {
+        /// One end.
+        a: usize,
+        /// The other end.
+        b: usize,
+    },
     /// A new best path to the goal, start first, and its cost.
     Best {
         /// The path's states.
@@ -71,6 +89,19 @@ struct Log<State> {
     events: Vec<GraphEvent<State>>,
     serials: Vec<Vec<usize>>,
     next: usize,
+    /// Whether events are kept (false: only the counts, for progress lines).
+    keep: bool,
+    /// The last best cost recorded.
+    best: Option<Real>,
+}
+
+/// What a [`Recorder`] has seen so far, for a progress line.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct GrowthSummary {
+    /// States in the planner's graph now (added and not removed).
+    pub states: usize,
+    /// The best cost recorded so far (`None`: no path yet).
+    pub best_cost: Option<Real>,
 }
 
 /// A shared handle on an event log; clones append to the same log.
@@ -92,11 +123,31 @@ impl<State> Default for Recorder<State> {
 impl<State> Recorder<State> {
     /// An empty log.
     pub fn new() -> Self {
+        Self::with_events(true)
+    }
+
+    /// A recorder that keeps no events, only what [`Recorder::summary`] reports (the
+    /// graph's size and the best cost, for a live progress line).
+    pub fn counting() -> Self {
+        Self::with_events(false)
+    }
+
+    fn with_events(keep: bool) -> Self {
         Recorder(Arc::new(Mutex::new(Log {
             events: Vec::new(),
             serials: Vec::new(),
             next: 0,
+            keep,
+            best: None,
         })))
+    }
+
+    /// The graph's size now and the best cost so far.
+    pub fn summary(&self) -> GrowthSummary {
+        self.with(|log| GrowthSummary {
+            states: log.serials.iter().map(Vec::len).sum(),
+            best_cost: log.best,
+        })
     }
 
     fn with<R>(&self, f: impl FnOnce(&mut Log<State>) -> R) -> R {
@@ -119,6 +170,9 @@ impl<State> Recorder<State> {
             log.next += 1;
             let parent = parent.map(|p| log.serials[t][p]);
             log.serials[t].push(id);
+            if !log.keep {
+                return;
+            }
             log.events.push(GraphEvent::Add {
                 id,
                 parent,
@@ -133,7 +187,31 @@ impl<State> Recorder<State> {
         self.with(|log| {
             let s = &log.serials[tree as usize];
             let (id, parent) = (s[index], s[parent]);
-            log.events.push(GraphEvent::Rewire { id, parent });
+            if log.keep {
+                log.events.push(GraphEvent::Rewire { id, parent });
+            }
+        });
+    }
+
+    /// Records an edge between indices `a` and `b` of tree `tree`.
+    pub fn link(&self, tree: u32, a: usize, b: usize) {
+        self.with(|log| {
+            let s = &log.serials[tree as usize];
+            let (a, b) = (s[a], s[b]);
+            if log.keep {
+                log.events.push(GraphEvent::Link { a, b });
+            }
+        });
+    }
+
+    /// Records that the edge between indices `a` and `b` of tree `tree` went away.
+    pub fn unlink(&self, tree: u32, a: usize, b: usize) {
+        self.with(|log| {
+            let s = &log.serials[tree as usize];
+            let (a, b) = (s[a], s[b]);
+            if log.keep {
+                log.events.push(GraphEvent::Unlink { a, b });
+            }
         });
     }
 
@@ -146,7 +224,7 @@ impl<State> Recorder<State> {
             for (i, id) in old.into_iter().enumerate() {
                 if keep.get(i).copied().unwrap_or(false) {
                     log.serials[t].push(id);
-                } else {
+                } else if log.keep {
                     log.events.push(GraphEvent::Remove { id });
                 }
             }
@@ -158,7 +236,9 @@ impl<State> Recorder<State> {
         self.with(|log| {
             if let Some(s) = log.serials.get_mut(tree as usize) {
                 for id in std::mem::take(s) {
-                    log.events.push(GraphEvent::Remove { id });
+                    if log.keep {
+                        log.events.push(GraphEvent::Remove { id });
+                    }
                 }
             }
         });
@@ -166,7 +246,12 @@ impl<State> Recorder<State> {
 
     /// Records a new best path and its cost.
     pub fn best(&self, path: Vec<State>, cost: Real) {
-        self.with(|log| log.events.push(GraphEvent::Best { path, cost }));
+        self.with(|log| {
+            log.best = Some(cost);
+            if log.keep {
+                log.events.push(GraphEvent::Best { path, cost });
+            }
+        });
     }
 
     /// The number of events so far.

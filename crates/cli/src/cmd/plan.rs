@@ -490,11 +490,37 @@ fn run_planner<S: StateSpace + Clone + 'static>(
     let recorder = piano_cli::animate::recorder_for(&mut *planner, args.animate.as_deref())
         .map_err(CliError::Input)?;
     let clock = Instant::now();
+    let what = format!("{} on {}", planner.name(), scene.name);
     let progress = piano_cli::progress::Progress::start(
-        &format!("{} on {}", planner.name(), scene.name),
+        &what,
         termination.time_limit().map(|t| t.as_secs_f64()),
         args.json,
     );
+    if progress.is_shown() {
+        // The live line reads the planner's recorder: the animation's, or one that only
+        // counts (recording never changes the answer; without a terminal none is set).
+        let live = match &recorder {
+            Some(r) => Some(r.clone()),
+            None => {
+                let r = piano_sampling::record::Recorder::counting();
+                planner.set_recorder(Some(r.clone())).then_some(r)
+            }
+        };
+        if let Some(r) = live {
+            let count = problem.si.clone();
+            progress.watch(&what, move || {
+                let s = r.summary();
+                let best = s
+                    .best_cost
+                    .map_or("no path yet".to_string(), |c| format!("best cost {c:.4}"));
+                format!(
+                    "{} graph states, {} collision checks, {best}",
+                    s.states,
+                    count.counts().state_checks
+                )
+            });
+        }
+    }
     let outcome = planner.solve(&problem, &mut termination, &mut rng);
     progress.finish();
     let time_s = clock.elapsed().as_secs_f64();
