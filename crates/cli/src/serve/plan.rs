@@ -390,7 +390,8 @@ impl LiveGraph {
             match e {
                 GraphEvent::Add { .. } => self.states += 1,
                 GraphEvent::Remove { .. } => self.states = self.states.saturating_sub(1),
-                GraphEvent::Rewire { .. } => {}
+                GraphEvent::Rewire { .. } | GraphEvent::Link { .. } | GraphEvent::Unlink { .. } => {
+                }
                 GraphEvent::Best { cost, .. } => best.push([elapsed_s, cost]),
             }
         }
