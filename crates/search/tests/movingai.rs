@@ -209,12 +209,14 @@ fn full_moving_ai_set() {
     let mut scens = Vec::new();
     find_scens(&dir, &mut scens);
     assert!(!scens.is_empty(), "no .map.scen under {}", dir.display());
-    let mut checked = 0;
-    for scen in scens {
+    // The files are independent: spread them over the cores (CI runs this test alone).
+    let checked: usize = piano_testkit::threads::map_in_parallel(scens, |scen| {
         let (grid, scenarios) = load(&scen);
         check_all(&grid, &scenarios, &scen.display().to_string(), false);
         println!("{}: {} scenarios optimal", scen.display(), scenarios.len());
-        checked += scenarios.len();
-    }
+        scenarios.len()
+    })
+    .into_iter()
+    .sum();
     assert!(checked > 0);
 }

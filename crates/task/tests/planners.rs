@@ -297,14 +297,14 @@ fn shared_benchmarks_gbfs_solves_and_astar_is_optimal() {
     let full = std::env::var_os("PIANO_PDDL_FULL").is_some_and(|v| v == "1");
     let rows = optimal_rows(&csv);
     assert!(rows.len() >= 60, "{} rows in {}", rows.len(), csv.display());
-    let mut optimal_checked = 0;
-    for (dom, prob, optimal) in rows {
+    // The problems are independent: spread them over the cores (CI runs this test alone).
+    let optimal_checked = piano_testkit::threads::map_in_parallel(rows, |(dom, prob, optimal)| {
         let (d, p, t) = load_from(&root.join(&dom), &prob);
         let g = run(&t, SearchAlgorithm::Gbfs, HeuristicKind::Hff);
         assert_eq!(g.status, SearchStatus::Solved, "{dom} {prob}: GBFS");
         check_plan(&d, &p, &t, &g.plan);
         if !full && ASTAR_TOO_SLOW.contains(&format!("{dom}/{prob}").as_str()) {
-            continue;
+            return false;
         }
         let r = search(
             &t,
@@ -326,8 +326,11 @@ fn shared_benchmarks_gbfs_solves_and_astar_is_optimal() {
         );
         assert_eq!(r.plan.len(), optimal, "{dom} {prob}: A* is not optimal");
         check_plan(&d, &p, &t, &r.plan);
-        optimal_checked += 1;
-    }
+        true
+    })
+    .into_iter()
+    .filter(|&checked| checked)
+    .count();
     assert!(
         optimal_checked >= 59,
         "{optimal_checked} optimal lengths checked"

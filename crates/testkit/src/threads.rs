@@ -42,3 +42,35 @@ pub fn same_on_any_threads<T: PartialEq + Debug + Send>(
         }
     }
 }
+
+/// Runs `f` on every item in parallel (rayon's global pool, one task per item) and returns
+/// the results in item order.
+///
+/// For the data-backed tests whose items are long and independent (a benchmark set's
+/// files or problems): the test runner runs such a test alone at the end of its binary, so
+/// a serial loop would leave all cores but one idle. A panic in `f` (a failed assertion)
+/// fails the test with its own message.
+pub fn map_in_parallel<T: Send, R: Send>(
+    items: Vec<T>,
+    f: impl Fn(T) -> R + Sync + Send,
+) -> Vec<R> {
+    use rayon::prelude::*;
+    items.into_par_iter().map(f).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn map_in_parallel_keeps_item_order_on_any_pool() {
+        let items: Vec<u64> = (0..1_000).collect();
+        let squares: Vec<u64> = items.iter().map(|i| i * i).collect();
+        for threads in [1, 2, 8] {
+            assert_eq!(
+                on_threads(threads, || map_in_parallel(items.clone(), |i| i * i)),
+                squares
+            );
+        }
+    }
+}
