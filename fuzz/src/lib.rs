@@ -78,8 +78,20 @@ pub fn movingai_scen(data: &[u8]) {
     let _ = piano_search::grid::parse_scenarios(text, Path::new("fuzz.scen"));
 }
 
+/// The grounding budget of the [`pddl`] target, as `piano pddl` grounds within its
+/// `--time-limit` and `--memory-limit`: a few kilobytes of PDDL can legitimately ask for
+/// millions of operators (a mutated Sokoban whose push lost its adjacency precondition
+/// found 990 000 in 5 s), so an unbounded grounding is a hang of the harness, not of
+/// the reader. The time limit stays well under libFuzzer's `-timeout`.
+const PDDL_GROUNDING: piano_task::Limits = piano_task::Limits {
+    time: Some(std::time::Duration::from_secs(2)),
+    max_expansions: None,
+    max_memory_bytes: Some(256 << 20),
+    clock: None,
+};
+
 /// A PDDL domain and problem, separated by the first NUL byte (a domain alone when there
-/// is none): parse both, then ground.
+/// is none): parse both, then ground within [`PDDL_GROUNDING`].
 pub fn pddl(data: &[u8]) {
     let Some(text) = text(data) else { return };
     let (domain_text, problem_text) = text.split_once('\0').unwrap_or((text, ""));
@@ -90,7 +102,7 @@ pub fn pddl(data: &[u8]) {
     else {
         return;
     };
-    let _ = piano_task::ground(&domain, &problem);
+    let _ = piano_task::ground_with(&domain, &problem, &PDDL_GROUNDING);
 }
 
 /// A Cassandra `.pomdp` model as file bytes: plain text, or gzip when the bytes say so

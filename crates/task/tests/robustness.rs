@@ -253,6 +253,47 @@ fn grounding_3000_blocks_stops_at_the_memory_limit_and_says_how_far_it_got() {
     }
 }
 
+/// The fuzzer's timeout on `pddl` (2026-12-22): a Sokoban domain whose push lost its
+/// adjacency preconditions grounds every player, stone, three locations and a direction
+/// — millions of operators from a few kilobytes. That is a legitimate task, so grounding
+/// it must be bounded by the budget (the fuzz target grounds within one, as `piano pddl`
+/// does), and the budget must stop it deterministically while it grows.
+#[test]
+fn a_push_without_adjacency_grows_until_the_memory_limit_stops_it() {
+    let text = include_str!("../../../fixtures/pddl/sokoban/domain.pddl");
+    let start = text.find("(:action push-to-nongoal").unwrap();
+    let end = start + text[start..].find(":effect").unwrap();
+    let mut push = text[start..end].to_string();
+    for precondition in [
+        "(clear ?to)",
+        "(MOVE-DIR ?ppos ?from ?dir)",
+        "(MOVE-DIR ?from ?to ?dir)",
+    ] {
+        assert!(push.contains(precondition), "{precondition}");
+        push = push.replacen(precondition, "", 1);
+    }
+    let mutated = format!("{}{push}{}", &text[..start], &text[end..]);
+    let d = parse_domain(&mutated, "sokoban-mutated.pddl").unwrap();
+    let problem = include_str!("../../../fixtures/pddl/sokoban/task05.pddl");
+    let p = parse_problem(problem, "task05.pddl", &d).unwrap();
+    let limits = Limits {
+        max_memory_bytes: Some(64 << 20),
+        ..Default::default()
+    };
+    let first = ground_with(&d, &p, &limits);
+    match &first {
+        Err(e @ TaskError::GroundingMemoryLimit { operators, .. }) => {
+            assert!(*operators > 100_000, "{e}");
+        }
+        other => panic!("expected the memory limit, got {other:?}"),
+    }
+    // Deterministic: the same budget stops at the same operator.
+    assert_eq!(
+        format!("{first:?}"),
+        format!("{:?}", ground_with(&d, &p, &limits))
+    );
+}
+
 #[test]
 fn grounding_3000_blocks_stops_at_the_time_limit() {
     let d = domain();
