@@ -119,7 +119,7 @@ fn roadmap_and_batch_planners_animate_without_changing_their_answer() {
     for (planner, iterations, params) in [
         // PRM* (2.4 MB at 1500 iterations), FMT* and BIT* record too; their cases are
         // to be added with a budget that keeps the file small.
-        ("prm", "20000", &[][..]),
+        ("prm", "20000", &[] as &[&str]),
         ("lazy-prm", "20000", &[]),
     ] {
         let dir = scratch(planner);
