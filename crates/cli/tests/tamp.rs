@@ -2,7 +2,7 @@
 //! the PDDL, every action with a trajectory, failures and constraints counted, TMKit's
 //! times), the story of --verbose, the storyboard, the exit statuses.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::Command;
 
 fn fixtures() -> PathBuf {
@@ -19,6 +19,49 @@ fn piano(args: &[&str]) -> std::process::Output {
         .unwrap()
 }
 
+/// `piano tamp DOMAIN PROBLEM SCENE EXTRA...`.
+fn tamp(dom: &Path, prob: &Path, scene: &Path, extra: &[&str]) -> std::process::Output {
+    let mut args = vec![
+        "tamp",
+        dom.to_str().unwrap(),
+        prob.to_str().unwrap(),
+        scene.to_str().unwrap(),
+    ];
+    args.extend_from_slice(extra);
+    piano(&args)
+}
+
+/// The action names of a JSON report's plan.
+fn plan_of(j: &serde_json::Value) -> Vec<String> {
+    j["plan"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_str().unwrap().to_string())
+        .collect()
+}
+
+/// TMKit's breakdown adds up: total = task + motion + integration.
+fn assert_times_add_up(j: &serde_json::Value) {
+    let t = &j["times"];
+    let sum = t["task_s"].as_f64().unwrap()
+        + t["motion_s"].as_f64().unwrap()
+        + t["integration_s"].as_f64().unwrap();
+    assert!((sum - t["total_s"].as_f64().unwrap()).abs() < 1e-6, "{t}");
+}
+
+/// `piano check` on a temporary file `name` holding `text`: the exit code, stdout and
+/// stderr together, and the file's path (already removed).
+fn check_written(name: &str, text: &str) -> (Option<i32>, String, PathBuf) {
+    let path = std::env::temp_dir().join(format!("piano-{}-{name}", std::process::id()));
+    std::fs::write(&path, text).unwrap();
+    let out = piano(&["check", path.to_str().unwrap()]);
+    std::fs::remove_file(&path).ok();
+    let all =
+        String::from_utf8_lossy(&out.stdout).to_string() + &String::from_utf8_lossy(&out.stderr);
+    (out.status.code(), all, path)
+}
+
 #[test]
 fn blocked_json_report_has_the_plan_trajectories_failures_and_times() {
     let d = fixtures();
@@ -28,16 +71,12 @@ fn blocked_json_report_has_the_plan_trajectories_failures_and_times() {
         d.join("blocked-2.tamp.json"),
     );
     let svg = std::env::temp_dir().join(format!("piano-tamp-test-{}.svg", std::process::id()));
-    let out = piano(&[
-        "tamp",
-        dom.to_str().unwrap(),
-        prob.to_str().unwrap(),
-        scene.to_str().unwrap(),
-        "--json",
-        "--verbose",
-        "--svg",
-        svg.to_str().unwrap(),
-    ]);
+    let out = tamp(
+        &dom,
+        &prob,
+        &scene,
+        &["--json", "--verbose", "--svg", svg.to_str().unwrap()],
+    );
     assert_eq!(
         out.status.code(),
         Some(0),
@@ -46,12 +85,7 @@ fn blocked_json_report_has_the_plan_trajectories_failures_and_times() {
     );
     let j: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(j["status"], "solved");
-    let plan: Vec<String> = j["plan"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|v| v.as_str().unwrap().to_string())
-        .collect();
+    let plan = plan_of(&j);
     let dt = std::fs::read_to_string(&dom).unwrap();
     let pt = std::fs::read_to_string(&prob).unwrap();
     let dd = piano_task::pddl::parse_domain(&dt, "domain").unwrap();
@@ -68,11 +102,7 @@ fn blocked_json_report_has_the_plan_trajectories_failures_and_times() {
     assert!(failures >= 1);
     assert_eq!(j["constraints_added"].as_u64().unwrap(), failures);
     assert!(j["task_plans"].as_u64().unwrap() > failures);
-    let t = &j["times"];
-    let sum = t["task_s"].as_f64().unwrap()
-        + t["motion_s"].as_f64().unwrap()
-        + t["integration_s"].as_f64().unwrap();
-    assert!((sum - t["total_s"].as_f64().unwrap()).abs() < 1e-6);
+    assert_times_add_up(&j);
     let story = String::from_utf8_lossy(&out.stderr);
     assert!(
         story.contains("Motion Planning Failed!") && story.contains("constraint added"),
@@ -90,14 +120,7 @@ fn unsolvable_and_bad_input_exit_with_1_and_2() {
     let d = fixtures();
     let (dom, prob) = (d.join("domain.pddl"), d.join("blocked-2.pddl"));
     let lidded = d.join("lidded-2.tamp.json");
-    let out = piano(&[
-        "tamp",
-        dom.to_str().unwrap(),
-        prob.to_str().unwrap(),
-        lidded.to_str().unwrap(),
-        "--max-steps",
-        "6",
-    ]);
+    let out = tamp(&dom, &prob, &lidded, &["--max-steps", "6"]);
     assert_eq!(out.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&out.stdout).contains("no task plan of at most 6 steps"));
     let bad = std::env::temp_dir().join(format!("piano-tamp-bad-{}.json", std::process::id()));
@@ -106,12 +129,7 @@ fn unsolvable_and_bad_input_exit_with_1_and_2() {
         "{\n  \"bounds\": {\"min\": [0, 0], \"max\": [1]}\n}\n",
     )
     .unwrap();
-    let out = piano(&[
-        "tamp",
-        dom.to_str().unwrap(),
-        prob.to_str().unwrap(),
-        bad.to_str().unwrap(),
-    ]);
+    let out = tamp(&dom, &prob, &bad, &[]);
     let _ = std::fs::remove_file(&bad);
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8_lossy(&out.stderr);
@@ -119,16 +137,12 @@ fn unsolvable_and_bad_input_exit_with_1_and_2() {
         err.contains("piano-tamp-bad-") && err.contains("line 2") && err.contains("bounds.max"),
         "{err}"
     );
-    let out = piano(&[
-        "tamp",
-        dom.to_str().unwrap(),
-        prob.to_str().unwrap(),
-        lidded.to_str().unwrap(),
-        "--planner",
-        "search",
-        "--constraint",
-        "plan",
-    ]);
+    let out = tamp(
+        &dom,
+        &prob,
+        &lidded,
+        &["--planner", "search", "--constraint", "plan"],
+    );
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("needs the SAT planner"));
 }
@@ -144,13 +158,8 @@ fn check_reads_tamp_scenes_and_names_the_file_and_field_of_a_bad_one() {
     );
     assert!(String::from_utf8_lossy(&out.stdout).contains("4 blocks"));
 
-    let bad = std::env::temp_dir().join(format!("piano-check-{}.tamp.json", std::process::id()));
-    std::fs::write(&bad, "{\n  \"bounds\": 1\n}\n").unwrap();
-    let out = piano(&["check", bad.to_str().unwrap()]);
-    std::fs::remove_file(&bad).ok();
-    assert_eq!(out.status.code(), Some(2));
-    let text =
-        String::from_utf8_lossy(&out.stdout).to_string() + &String::from_utf8_lossy(&out.stderr);
+    let (code, text, bad) = check_written("check.tamp.json", "{\n  \"bounds\": 1\n}\n");
+    assert_eq!(code, Some(2));
     assert!(
         text.contains(bad.to_str().unwrap()) && text.contains("line 2") && text.contains("bounds"),
         "{text}"
@@ -171,25 +180,13 @@ fn arm_report(problem: &str, scene: &str) -> (serde_json::Value, String) {
     use piano_tamp::arm::{ArmProblem, RESOLUTION};
     let d = panda();
     let (dom, prob, scene) = (d.join("domain.pddl"), d.join(problem), d.join(scene));
-    let out = piano(&[
-        "tamp",
-        dom.to_str().unwrap(),
-        prob.to_str().unwrap(),
-        scene.to_str().unwrap(),
-        "--json",
-        "--verbose",
-    ]);
+    let out = tamp(&dom, &prob, &scene, &["--json", "--verbose"]);
     let story = String::from_utf8_lossy(&out.stderr).to_string();
     assert_eq!(out.status.code(), Some(0), "{story}");
     let j: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(j["status"], "solved");
     let p = ArmProblem::load(&dom, &prob, &scene).unwrap();
-    let plan: Vec<String> = j["plan"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|v| v.as_str().unwrap().to_string())
-        .collect();
+    let plan = plan_of(&j);
     let steps = piano_task::pddl::parse_plan(&plan.join("\n"), "stdout").unwrap();
     piano_task::validate_pddl(&p.domain, &p.problem, &steps).unwrap();
     let mut state = p.task.initial_state();
@@ -266,11 +263,7 @@ fn arm_report(problem: &str, scene: &str) -> (serde_json::Value, String) {
             );
         }
     }
-    let t = &j["times"];
-    let sum = t["task_s"].as_f64().unwrap()
-        + t["motion_s"].as_f64().unwrap()
-        + t["integration_s"].as_f64().unwrap();
-    assert!((sum - t["total_s"].as_f64().unwrap()).abs() < 1e-6);
+    assert_times_add_up(&j);
     assert_eq!(
         j["constraints_added"].as_u64(),
         Some(j["constraints"].as_array().unwrap().len() as u64)
@@ -325,14 +318,9 @@ fn check_reads_arm_scenes_and_names_the_file_and_field_of_a_bad_one() {
     ];
     for (k, (from, to, field)) in cases.iter().enumerate() {
         assert!(original.contains(from), "{from}");
-        let bad =
-            std::env::temp_dir().join(format!("piano-{}-{k}.arm-tamp.json", std::process::id()));
-        std::fs::write(&bad, original.replace(from, to)).unwrap();
-        let out = piano(&["check", bad.to_str().unwrap()]);
-        std::fs::remove_file(&bad).ok();
-        assert_eq!(out.status.code(), Some(2), "{field}");
-        let text = String::from_utf8_lossy(&out.stdout).to_string()
-            + &String::from_utf8_lossy(&out.stderr);
+        let (code, text, bad) =
+            check_written(&format!("{k}.arm-tamp.json"), &original.replace(from, to));
+        assert_eq!(code, Some(2), "{field}");
         assert!(
             text.contains(bad.to_str().unwrap()) && text.contains("line ") && text.contains(field),
             "{field}: {text}"
